@@ -1,0 +1,4 @@
+//! Demonstrations to a task AST (thesis chapters 2–5).
+//!
+//! Architecture invariant: builds `phd_compiler` AST nodes and never writes
+//! `.phd` text by hand; does no IO beyond what its caller hands it.

@@ -1,0 +1,3 @@
+//! LCM message types, the executor state machine and safety supervision.
+//!
+//! Architecture invariant: all LCM transport stays behind one bus module.

@@ -1,0 +1,34 @@
+//! The `phd` command: robot programming by human demonstration.
+//!
+//! Only this package reads files and arguments; every stage is a library.
+//! Each subcommand lives in `src/commands/<name>.rs` with an `Args` struct and
+//! a `run` function.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "phd", version, about = "Robot programming by human demonstration")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}
