@@ -7,6 +7,14 @@
 //! Architecture invariant: depends on nothing of ours; parses from strings
 //! and readers, so the caller decides where files come from.
 
+pub mod csv;
+pub mod error;
+pub mod truth;
+
+pub use csv::{read_csv, read_csv_from, write_csv, DemoFile};
+pub use error::{DemoError, ErrorCode};
+pub use truth::{GroundTruth, Misalignment};
+
 use serde::{Deserialize, Serialize};
 
 /// One recorded sample of a demonstration.
