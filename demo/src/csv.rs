@@ -1,0 +1,202 @@
+//! The demonstration CSV format: `t,x,y,z,fx,fy,fz,grip` (s, mm, N, grip 0/1).
+//!
+//! Lines starting with `#` are comments; before the header, comments of the
+//! form `# key: value` are metadata (the simulator writes `world`,
+//! `tool_mass_kg`, `gravity_m_per_s2`, `force_frame` there so analysis can
+//! remove the tool's weight). Columns may come in any order and extra columns
+//! (orientation, for instance) are ignored. Numbers are written with Rust's
+//! shortest round-trip `Display` of `f64`, so writing and reading is exact.
+
+use crate::error::{DemoError, ErrorCode};
+use crate::{Demonstration, Sample};
+use std::collections::BTreeMap;
+use std::io::Read;
+
+/// The columns every demonstration file must have.
+pub const REQUIRED_COLUMNS: [&str; 8] = ["t", "x", "y", "z", "fx", "fy", "fz", "grip"];
+
+/// A demonstration read from a file, with the file's metadata comments.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoFile {
+    pub demonstration: Demonstration,
+    /// `# key: value` comments before the header, in key order.
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// Writes a demonstration as CSV, with `# key: value` metadata lines first.
+pub fn write_csv(demo: &Demonstration, metadata: &[(&str, String)]) -> String {
+    let mut out = String::with_capacity(64 * (demo.samples.len() + 4));
+    for (key, value) in metadata {
+        // One line per entry: a newline inside a value would end the comment.
+        let value = value.replace(['\n', '\r'], " ");
+        out.push_str(&format!("# {key}: {value}\n"));
+    }
+    out.push_str(&REQUIRED_COLUMNS.join(","));
+    out.push('\n');
+    for s in &demo.samples {
+        let [x, y, z] = s.position_mm;
+        let [fx, fy, fz] = s.force_n;
+        let grip = u8::from(s.grip_closed);
+        out.push_str(&format!("{},{x},{y},{z},{fx},{fy},{fz},{grip}\n", s.t_s));
+    }
+    out
+}
+
+/// Reads a demonstration from a reader; `file` names it in errors and its
+/// stem becomes the demonstration's name.
+pub fn read_csv_from<R: Read>(mut reader: R, file: &str) -> Result<DemoFile, DemoError> {
+    let mut text = String::new();
+    reader.read_to_string(&mut text).map_err(|e| DemoError {
+        code: ErrorCode::Unreadable,
+        file: file.to_string(),
+        line: 0,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    read_csv(&text, file)
+}
+
+/// Reads a demonstration from CSV text; `file` names it in errors and its
+/// stem becomes the demonstration's name.
+pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
+    let err = |code, line, message: String| DemoError {
+        code,
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let mut metadata = BTreeMap::new();
+    let mut columns: Option<[usize; 8]> = None;
+    let mut width = 0;
+    let mut samples: Vec<Sample> = Vec::new();
+    for (index, raw) in text.lines().enumerate() {
+        let line_no = index + 1;
+        let line = raw.trim();
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(comment) = line.strip_prefix('#') {
+            if columns.is_none() {
+                if let Some((key, value)) = comment.split_once(':') {
+                    metadata.insert(key.trim().to_string(), value.trim().to_string());
+                }
+            }
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let Some(cols) = columns else {
+            columns = Some(parse_header(&cells).map_err(|(code, m)| err(code, line_no, m))?);
+            width = cells.len();
+            continue;
+        };
+        if cells.len() < width {
+            return Err(err(
+                ErrorCode::TruncatedLine,
+                line_no,
+                format!(
+                    "truncated line: {} cells, the header has {width}",
+                    cells.len()
+                ),
+            ));
+        }
+        if cells.len() > width {
+            return Err(err(
+                ErrorCode::ExtraCells,
+                line_no,
+                format!("{} cells, the header has {width}", cells.len()),
+            ));
+        }
+        let mut values = [0.0; 7];
+        for (k, value) in values.iter_mut().enumerate() {
+            let cell = cells[cols[k]];
+            let name = REQUIRED_COLUMNS[k];
+            *value = cell.parse::<f64>().map_err(|_| {
+                err(
+                    ErrorCode::NonNumericCell,
+                    line_no,
+                    format!("column `{name}`: `{cell}` is not a number"),
+                )
+            })?;
+            if !value.is_finite() {
+                return Err(err(
+                    ErrorCode::NotFinite,
+                    line_no,
+                    format!("column `{name}`: `{cell}` is not a finite number"),
+                ));
+            }
+        }
+        let grip_closed = match cells[cols[7]] {
+            "0" => false,
+            "1" => true,
+            other => {
+                return Err(err(
+                    ErrorCode::NonNumericCell,
+                    line_no,
+                    format!("column `grip`: `{other}` is not 0 or 1"),
+                ))
+            }
+        };
+        let t_s = values[0];
+        if let Some(last) = samples.last() {
+            if t_s <= last.t_s {
+                return Err(err(
+                    ErrorCode::TimeNotIncreasing,
+                    line_no,
+                    format!("time {t_s} s does not increase (previous {} s)", last.t_s),
+                ));
+            }
+        }
+        samples.push(Sample {
+            t_s,
+            position_mm: [values[1], values[2], values[3]],
+            force_n: [values[4], values[5], values[6]],
+            grip_closed,
+        });
+    }
+    if columns.is_none() {
+        return Err(err(
+            ErrorCode::MissingColumn,
+            0,
+            format!("no header line: expected `{}`", REQUIRED_COLUMNS.join(",")),
+        ));
+    }
+    Ok(DemoFile {
+        demonstration: Demonstration {
+            name: file_stem(file),
+            samples,
+        },
+        metadata,
+    })
+}
+
+/// Maps each required column to its index in the header.
+fn parse_header(cells: &[&str]) -> Result<[usize; 8], (ErrorCode, String)> {
+    for (i, a) in cells.iter().enumerate() {
+        if cells[..i].contains(a) {
+            return Err((
+                ErrorCode::DuplicateColumn,
+                format!("the header names column `{a}` twice"),
+            ));
+        }
+    }
+    let mut cols = [0; 8];
+    for (k, name) in REQUIRED_COLUMNS.iter().enumerate() {
+        cols[k] = cells.iter().position(|c| c == name).ok_or_else(|| {
+            (
+                ErrorCode::MissingColumn,
+                format!(
+                    "missing column `{name}` (the header must name {})",
+                    REQUIRED_COLUMNS.join(",")
+                ),
+            )
+        })?;
+    }
+    Ok(cols)
+}
+
+fn file_stem(file: &str) -> String {
+    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
+    match base.rsplit_once('.') {
+        Some((stem, _)) if !stem.is_empty() => stem.to_string(),
+        _ => base.to_string(),
+    }
+}
