@@ -10,7 +10,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "phd", version, about = "Robot programming by human demonstration")]
+#[command(
+    name = "phd",
+    version,
+    about = "Robot programming by human demonstration"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -18,11 +22,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Rewrite scripts in the canonical layout (or check that they are).
+    Fmt(commands::fmt::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
+        Command::Fmt(args) => commands::fmt::run(&args),
     };
     match result {
         Ok(code) => code,

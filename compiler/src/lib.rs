@@ -3,3 +3,10 @@
 //!
 //! Architecture invariant: this crate does no IO and knows nothing of
 //! analysis, targets, LCM or the simulator.
+
+pub mod diagnostics;
+pub mod printer;
+pub mod syntax;
+
+pub use diagnostics::{Code, Diagnostic};
+pub use syntax::{parse, Parsed, Span};

@@ -1,0 +1,139 @@
+//! The one table of diagnostic codes. Codes are stable: never renumber or
+//! reuse one. Grouped by stage: E00xx syntax, E01xx names, E02xx units,
+//! E03xx values and geometry (robot model and target codes follow in E04xx
+//! and up).
+
+/// A stable diagnostic code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Code {
+    UnexpectedToken,
+    UnterminatedComment,
+    InvalidCharacter,
+    InvalidNumber,
+    UnknownIdentifier,
+    DuplicateSubtask,
+    DuplicateClause,
+    MissingUnit,
+    UnknownUnit,
+    WrongUnit,
+    NotUnitVector,
+    EmptyStiffnessRange,
+    WrongDimension,
+    OutOfRange,
+    PathTooShort,
+}
+
+/// What a code is, why it matters and an example that triggers it.
+#[derive(Debug)]
+pub struct CodeInfo {
+    pub code: Code,
+    pub id: &'static str,
+    pub title: &'static str,
+    pub why: &'static str,
+    pub example: &'static str,
+}
+
+const fn info(
+    code: Code,
+    id: &'static str,
+    title: &'static str,
+    why: &'static str,
+    example: &'static str,
+) -> CodeInfo {
+    CodeInfo {
+        code,
+        id,
+        title,
+        why,
+        example,
+    }
+}
+
+/// Every code, in order.
+pub const CODES: &[CodeInfo] = &[
+    info(Code::UnexpectedToken, "E0001", "syntax error: unexpected token",
+        "The script does not follow grammar/phd.ebnf at this point.",
+        "guarded approach { speed 60 mm/s until }"),
+    info(Code::UnterminatedComment, "E0002", "unterminated block comment",
+        "A `/*` without its `*/` would swallow the rest of the file.",
+        "/* approach from above"),
+    info(Code::InvalidCharacter, "E0003", "invalid character",
+        "Only words, numbers, brackets, commas, `/`, comparisons and comments form tokens.",
+        "speed 60 mm/s;"),
+    info(Code::InvalidNumber, "E0004", "invalid number",
+        "A number must be a finite 64-bit float.",
+        "buffer 1e999 mm"),
+    info(Code::UnknownIdentifier, "E0101", "unknown identifier",
+        "Frames, axes, named directions and evidence keys come from fixed lists; a typo would silently change meaning.",
+        "comply in surfce(normal [0, 0, -1]) { }"),
+    info(Code::DuplicateSubtask, "E0102", "duplicate subtask name",
+        "Subtask names identify contact states in diffs, reports and task status.",
+        "guarded slide { } guarded slide { }"),
+    info(Code::DuplicateClause, "E0103", "duplicate clause",
+        "A subtask has one motion, one compliance, one termination; two would be ambiguous.",
+        "guarded a { speed 10 mm/s speed 20 mm/s }"),
+    info(Code::MissingUnit, "E0201", "missing unit",
+        "Every quantity carries its unit; a bare number is a guess waiting to crash a robot.",
+        "buffer 2.5"),
+    info(Code::UnknownUnit, "E0202", "unknown unit",
+        "Known units: mm, m, N, N/mm, N/m, deg, rad, s, mm/s, m/s.",
+        "buffer 2.5 inch"),
+    info(Code::WrongUnit, "E0203", "wrong unit",
+        "The unit's dimension does not fit the place (a speed in mm, a force in N/mm).",
+        "speed 60 mm"),
+    info(Code::NotUnitVector, "E0301", "direction is not a unit vector",
+        "Directions are normalised; a long or short vector scales thresholds and forces.",
+        "until force along [0, 0, -2] > 3 N"),
+    info(Code::EmptyStiffnessRange, "E0302", "empty stiffness range",
+        "No stiffness satisfies both bounds, so no controller can meet them (thesis §3.5).",
+        "stiffness x >= 2 N/mm, x <= 1 N/mm"),
+    info(Code::WrongDimension, "E0303", "wrong vector dimension",
+        "Directions and positions are 3D; points on a surface may be 2D; all points of a path agree.",
+        "tool gripper at [0, 105] mm"),
+    info(Code::OutOfRange, "E0304", "value out of range",
+        "Speeds and radii must be positive; buffers and stiffnesses not negative.",
+        "speed -5 mm/s"),
+    info(Code::PathTooShort, "E0305", "path with fewer than two points",
+        "A path runs from a start to a target; one point is a `move to`.",
+        "path [[0, 0, 300]] mm buffer 2 mm"),
+];
+
+impl Code {
+    pub fn info(self) -> &'static CodeInfo {
+        // The table is in enum order; the test `table_is_in_enum_order` keeps it so.
+        &CODES[self as usize]
+    }
+
+    /// The stable identifier, `E0101`.
+    pub fn id(self) -> &'static str {
+        self.info().id
+    }
+
+    pub fn from_id(id: &str) -> Option<Code> {
+        CODES
+            .iter()
+            .find(|c| c.id.eq_ignore_ascii_case(id))
+            .map(|c| c.code)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_is_in_enum_order() {
+        for (i, c) in CODES.iter().enumerate() {
+            assert_eq!(c.code as usize, i, "{} out of order", c.id);
+        }
+    }
+
+    #[test]
+    fn ids_are_unique_and_well_formed() {
+        let mut ids: Vec<_> = CODES.iter().map(|c| c.id).collect();
+        ids.sort();
+        ids.dedup();
+        assert_eq!(ids.len(), CODES.len());
+        assert!(ids.iter().all(|id| id.len() == 5 && id.starts_with('E')));
+    }
+}

@@ -1,0 +1,72 @@
+//! Text to AST: lexer, parser, comment attachment.
+
+pub mod ast;
+mod comments;
+mod lexer;
+mod parser;
+mod span;
+
+pub use parser::{is_keyword, KEYWORDS};
+pub use span::Span;
+
+use crate::diagnostics::{Code, Diagnostic};
+use chumsky::error::{Rich, RichReason};
+use chumsky::prelude::*;
+
+/// The result of parsing: always a tree (perhaps with error nodes, or with
+/// no task when nothing could be recognised) and the syntax diagnostics.
+#[derive(Debug)]
+pub struct Parsed {
+    pub file: ast::File,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Parses a `.phd` source. Never panics, never fails.
+pub fn parse(source: &str) -> Parsed {
+    let lexed = lexer::lex(source);
+    let mut diagnostics = lexed.diagnostics;
+    let eoi = SimpleSpan::from(source.len()..source.len());
+    let (task, errors) = parser::file_parser()
+        .parse(lexed.tokens.as_slice().map(eoi, |(t, s)| (t, s)))
+        .into_output_errors();
+    diagnostics.extend(errors.iter().map(syntax_diagnostic));
+    let mut file = ast::File {
+        leading: Vec::new(),
+        task,
+        trailing: Vec::new(),
+        span: parser::file_span(source.len()),
+    };
+    comments::attach(&mut file, &lexed.comments, source);
+    Parsed { file, diagnostics }
+}
+
+fn syntax_diagnostic(error: &Rich<'_, lexer::Token<'_>, SimpleSpan>) -> Diagnostic {
+    let span = Span::from(*error.span());
+    if let RichReason::Custom(message) = error.reason() {
+        return Diagnostic::error(Code::UnexpectedToken, message.clone())
+            .with_label(span, "here")
+            .with_help("move anything after the task into comments, or into the task's block");
+    }
+    let found = match error.found() {
+        Some(token) => format!("unexpected {token}"),
+        None => "unexpected end of file".to_string(),
+    };
+    let mut expected: Vec<String> = error.expected().map(|p| p.to_string()).collect();
+    expected.sort();
+    expected.dedup();
+    let label = match expected.len() {
+        0 => "not expected here".to_string(),
+        1 => format!("expected {}", expected[0]),
+        _ => format!("expected one of {}", expected.join(", ")),
+    };
+    let help = match error.found() {
+        Some(lexer::Token::Word(w)) if is_keyword(w) => {
+            format!("`{w}` is a keyword and cannot be a name or unit here; see grammar/LANGUAGE.md")
+        }
+        None => "a block is missing its closing `}`, or a statement is cut short".to_string(),
+        _ => "see grammar/phd.ebnf for what may follow here".to_string(),
+    };
+    Diagnostic::error(Code::UnexpectedToken, found)
+        .with_label(span, label)
+        .with_help(help)
+}
