@@ -1,0 +1,248 @@
+//! Which constraint a contact state is (thesis §3.4.2): one surface when the
+//! constraint-force direction f̂_c stays constant (mean-angle test, eq. 3.8),
+//! two surfaces when the motion is a straight line (line fit against the
+//! position noise, App. I/II), ambiguous when both hold in every
+//! demonstration (analysed both ways, §3.5.2.3).
+
+use std::fmt;
+
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+use super::forces::ContactSample;
+
+/// Thresholds of the configuration tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConfigurationOptions {
+    /// Mean β below which f̂_c counts as constant (eq. 3.8); the thesis
+    /// measured it over a known single surface and used 5° (§4.4).
+    pub mean_angle_threshold_rad: f64,
+    /// Standard deviation of the position noise σ_n, mm (§4.4: 1.0 mm).
+    pub position_noise_sigma_mm: f64,
+    /// Constraint force below which a sample is not in contact, N.
+    pub min_constraint_force_n: f64,
+    /// Fraction of samples in contact above which a demonstration is in
+    /// contact (and below `1 − this`, free).
+    pub contact_fraction: f64,
+}
+
+impl Default for ConfigurationOptions {
+    fn default() -> Self {
+        ConfigurationOptions {
+            mean_angle_threshold_rad: 5f64.to_radians(),
+            position_noise_sigma_mm: 1.0,
+            min_constraint_force_n: 1.0,
+            contact_fraction: 0.5,
+        }
+    }
+}
+
+/// The constraint configuration of a contact state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Configuration {
+    /// No constraint force: free motion.
+    Free,
+    /// One constraint surface: f̂_c constant, v̂ varies.
+    OneSurface,
+    /// Two constraint surfaces (an edge): v̂ constant, f̂_c varies.
+    TwoSurfaces,
+    /// Both constant in every demonstration: either could hold.
+    Ambiguous,
+}
+
+/// The tests of §3.4.2 on one demonstration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoConfigurationTest {
+    /// Share of samples with a constraint force above the minimum.
+    pub contact_fraction: f64,
+    /// f̄_c,i: normalised mean constraint-force direction.
+    pub mean_force_direction: Option<Vector3<f64>>,
+    /// Mean of β_k (eq. 3.8), radians.
+    pub mean_beta_rad: Option<f64>,
+    pub force_constant: bool,
+    /// v̄_i: direction of the least-squares line, oriented start → end.
+    pub line_direction: Vector3<f64>,
+    /// Sum of squared distances of the samples to that line, mm².
+    pub line_error_mm2: f64,
+    /// σ_n² [n + 2√(2n)] with n = 2K (two residual components per sample).
+    pub line_threshold_mm2: f64,
+    pub motion_straight: bool,
+}
+
+/// Runs the mean-angle test and the line test on one demonstration.
+pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> DemoConfigurationTest {
+    let in_contact: Vec<&ContactSample> = samples
+        .iter()
+        .filter(|s| s.constraint_n.norm() >= opts.min_constraint_force_n)
+        .collect();
+    let contact_fraction = in_contact.len() as f64 / samples.len().max(1) as f64;
+    // At rest f_c still holds static friction (eq. 3.6 needs |v| > 0):
+    // prefer the moving samples for the direction of the constraint force.
+    let moving: Vec<&ContactSample> = in_contact.iter().copied().filter(|s| s.moving).collect();
+    let used = if moving.is_empty() {
+        &in_contact
+    } else {
+        &moving
+    };
+    let units: Vec<Vector3<f64>> = used
+        .iter()
+        .filter_map(|s| s.constraint_n.try_normalize(1e-12))
+        .collect();
+    let mean_force_direction = units.iter().sum::<Vector3<f64>>().try_normalize(1e-12);
+    let mean_beta_rad = mean_force_direction.map(|mean| {
+        // eq. 3.8: β_k = arccos(f̂_c,k · f̄_c)
+        units
+            .iter()
+            .map(|u| u.dot(&mean).clamp(-1.0, 1.0).acos())
+            .sum::<f64>()
+            / units.len() as f64
+    });
+    let force_constant = mean_beta_rad.is_some_and(|b| b < opts.mean_angle_threshold_rad);
+
+    let points: Vec<Vector3<f64>> = samples.iter().map(|s| s.position_mm).collect();
+    let line = fit_line(&points);
+    let n = 2.0 * points.len() as f64;
+    let line_threshold_mm2 = opts.position_noise_sigma_mm.powi(2) * (n + 2.0 * (2.0 * n).sqrt());
+    DemoConfigurationTest {
+        contact_fraction,
+        mean_force_direction,
+        mean_beta_rad,
+        force_constant,
+        line_direction: line.direction,
+        line_error_mm2: line.error_mm2,
+        line_threshold_mm2,
+        motion_straight: line.error_mm2 <= line_threshold_mm2,
+    }
+}
+
+/// A least-squares straight line through a set of points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineFit {
+    pub centroid_mm: Vector3<f64>,
+    /// Unit direction, oriented from the first point towards the last.
+    pub direction: Vector3<f64>,
+    /// Sum of squared perpendicular distances, mm².
+    pub error_mm2: f64,
+}
+
+/// Total least squares: the line along the principal axis of the scatter.
+pub fn fit_line(points: &[Vector3<f64>]) -> LineFit {
+    let k = points.len().max(1) as f64;
+    let centroid = points.iter().sum::<Vector3<f64>>() / k;
+    let scatter: Matrix3<f64> = points
+        .iter()
+        .map(|p| (p - centroid) * (p - centroid).transpose())
+        .sum();
+    let eig = SymmetricEigen::new(scatter);
+    let (imax, _) = eig.eigenvalues.argmax();
+    let mut direction: Vector3<f64> = eig.eigenvectors.column(imax).into_owned();
+    if let (Some(first), Some(last)) = (points.first(), points.last()) {
+        if direction.dot(&(last - first)) < 0.0 {
+            direction = -direction;
+        }
+    }
+    // The perpendicular error is the scatter not along the line.
+    let error_mm2 = (eig.eigenvalues.sum() - eig.eigenvalues[imax]).max(0.0);
+    LineFit {
+        centroid_mm: centroid,
+        direction,
+        error_mm2,
+    }
+}
+
+/// Why the demonstrations of a contact state have no configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConfigurationError {
+    /// Some demonstrations are in contact and others are not: the samples
+    /// handed in do not belong to one contact state.
+    MixedContact {
+        free: Vec<String>,
+        in_contact: Vec<String>,
+    },
+    /// Neither f̂_c nor v̂ is constant in every demonstration: the state holds
+    /// a contact transition (segmentation, Ch. 4) or the thresholds are low.
+    NeitherConstant {
+        varying_force: Vec<(String, f64)>,
+        curved_motion: Vec<(String, f64)>,
+    },
+    /// No demonstration was handed in.
+    NoDemonstrations,
+}
+
+impl fmt::Display for ConfigurationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigurationError::MixedContact { free, in_contact } => write!(
+                f,
+                "demonstrations {} are in free motion but {} are in contact: not one contact state",
+                free.join(", "),
+                in_contact.join(", ")
+            ),
+            ConfigurationError::NeitherConstant {
+                varying_force,
+                curved_motion,
+            } => {
+                let force: Vec<String> = varying_force
+                    .iter()
+                    .map(|(d, b)| format!("{d} (mean β {:.1}°)", b.to_degrees()))
+                    .collect();
+                let line: Vec<String> = curved_motion
+                    .iter()
+                    .map(|(d, r)| format!("{d} (line error {r:.1}× threshold)"))
+                    .collect();
+                write!(
+                    f,
+                    "neither the constraint-force direction nor the direction of motion is constant (§3.4.2): \
+                     force varies in {}; motion curves in {}",
+                    force.join(", "),
+                    line.join(", ")
+                )
+            }
+            ConfigurationError::NoDemonstrations => {
+                write!(f, "no demonstration samples for this contact state")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ConfigurationError {}
+
+/// §3.4.2: combines the per-demonstration tests into the configuration.
+pub fn classify(
+    tests: &[(String, DemoConfigurationTest)],
+    opts: &ConfigurationOptions,
+) -> Result<Configuration, ConfigurationError> {
+    if tests.is_empty() {
+        return Err(ConfigurationError::NoDemonstrations);
+    }
+    let (free, in_contact): (Vec<_>, Vec<_>) = tests
+        .iter()
+        .partition(|(_, t)| t.contact_fraction < opts.contact_fraction);
+    if in_contact.is_empty() {
+        return Ok(Configuration::Free);
+    }
+    if !free.is_empty() {
+        return Err(ConfigurationError::MixedContact {
+            free: free.iter().map(|(n, _)| n.clone()).collect(),
+            in_contact: in_contact.iter().map(|(n, _)| n.clone()).collect(),
+        });
+    }
+    let force_constant = tests.iter().all(|(_, t)| t.force_constant);
+    let straight = tests.iter().all(|(_, t)| t.motion_straight);
+    match (force_constant, straight) {
+        (true, false) => Ok(Configuration::OneSurface),
+        (false, true) => Ok(Configuration::TwoSurfaces),
+        (true, true) => Ok(Configuration::Ambiguous),
+        (false, false) => Err(ConfigurationError::NeitherConstant {
+            varying_force: tests
+                .iter()
+                .filter(|(_, t)| !t.force_constant)
+                .map(|(n, t)| (n.clone(), t.mean_beta_rad.unwrap_or(f64::NAN)))
+                .collect(),
+            curved_motion: tests
+                .iter()
+                .filter(|(_, t)| !t.motion_straight)
+                .map(|(n, t)| (n.clone(), t.line_error_mm2 / t.line_threshold_mm2))
+                .collect(),
+        }),
+    }
+}
