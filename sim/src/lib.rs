@@ -1,4 +1,11 @@
 //! Workpiece worlds, contact physics, the simulated human demonstrator and
 //! the simulated compliant robot.
 //!
-//! Architecture invariant: depends on nothing of ours.
+//! Architecture invariant: depends on nothing of ours but the demonstration
+//! data types (phd-demo); does no file IO (worlds are parsed from strings).
+
+pub mod contact;
+pub mod geometry;
+
+pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
+pub use geometry::{ConvexPolyhedron, Vec3};
