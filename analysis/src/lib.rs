@@ -4,3 +4,4 @@
 //! `.phd` text by hand; does no IO beyond what its caller hands it.
 
 pub mod contact;
+pub mod free_space;

@@ -1,0 +1,200 @@
+//! The 2D obstacle-free region (thesis §2.2.1–2.2.3): the union of the
+//! regions enclosed between every pair of demonstrations, and the check that
+//! the demonstrations pass what they avoid on the same side (assumption 5).
+//!
+//! A point lies between demonstrations `i` and `j` when the closed curve
+//! `x_i` followed by `x_j` reversed has odd crossing parity around it (Jordan
+//! curve, lemma 2). Parities add (`P_ij = P_i1 ⊕ P_1j`), so the union over
+//! all pairs equals the union over the pairs `(1, i)`: n − 1 even-odd fills
+//! and one union, which the polygon engine does robustly, instead of the
+//! thesis's incremental left/right boundary walk.
+
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::float::simplify::SimplifyShape;
+
+use super::error::FreeSpaceError;
+use super::geometry::{
+    distance_to_contour, point_in_polygon, point_segment_distance, signed_area, P2,
+};
+
+/// The obstacle-free region `R_F` as one counter-clockwise polygon.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleFreeRegion2d {
+    pub boundary: Vec<P2>,
+    pub start: P2,
+    pub target: P2,
+}
+
+impl ObstacleFreeRegion2d {
+    pub fn contains(&self, p: P2) -> bool {
+        point_in_polygon(p, &self.boundary)
+    }
+
+    pub fn distance_to_boundary(&self, p: P2) -> f64 {
+        distance_to_contour(p, &self.boundary)
+    }
+}
+
+/// Builds `R_F` from loop-free demonstrations that all start at `start` and
+/// end at `target` (the appended segments of assumption 3).
+pub fn obstacle_free_region(
+    demos: &[Vec<P2>],
+    start: P2,
+    target: P2,
+) -> Result<ObstacleFreeRegion2d, FreeSpaceError> {
+    if demos.len() < 2 {
+        return Err(FreeSpaceError::TooFewDemonstrations { found: demos.len() });
+    }
+    let first = &demos[0];
+    let mut pieces: Vec<Vec<P2>> = Vec::new();
+    for other in &demos[1..] {
+        // J = x_1 then x_i reversed: both share start and target, so drop
+        // the repeated end points.
+        let mut contour: Vec<P2> = first.clone();
+        contour.extend(
+            other
+                .iter()
+                .rev()
+                .skip(1)
+                .take(other.len().saturating_sub(2)),
+        );
+        if contour.len() < 3 {
+            continue;
+        }
+        for shape in contour.simplify_shape_as::<i64>(FillRule::EvenOdd) {
+            pieces.extend(shape);
+        }
+    }
+    // Fills come back with outer contours counter-clockwise and holes
+    // clockwise, so a non-zero fill of all of them is their union.
+    let union = pieces.simplify_shape_as::<i64>(FillRule::NonZero);
+    match union.len() {
+        0 => {
+            return Err(FreeSpaceError::RegionNotSimple {
+                detail: "the demonstrations enclose no area (they coincide)".into(),
+            })
+        }
+        1 => {}
+        n => {
+            return Err(FreeSpaceError::RegionNotSimple {
+                detail: format!(
+                    "it falls apart into {n} pieces that touch where all demonstrations cross at one point; \
+                     record more demonstrations or vary them more"
+                ),
+            })
+        }
+    }
+    let shape = &union[0];
+    if shape.len() > 1 {
+        let hole = &shape[1];
+        let c = centroid(hole);
+        return Err(FreeSpaceError::RegionNotSimple {
+            detail: format!(
+                "it encloses a hole near ({:.1}, {:.1}) mm: a demonstration re-enters a region it already bounded (assumption 6)",
+                c[0], c[1]
+            ),
+        });
+    }
+    let mut boundary = shape[0].clone();
+    if signed_area(&boundary) < 0.0 {
+        boundary.reverse();
+    }
+    Ok(ObstacleFreeRegion2d {
+        boundary,
+        start,
+        target,
+    })
+}
+
+fn centroid(points: &[P2]) -> P2 {
+    let n = points.len().max(1) as f64;
+    let sx: f64 = points.iter().map(|p| p[0]).sum();
+    let sy: f64 = points.iter().map(|p| p[1]).sum();
+    [sx / n, sy / n]
+}
+
+/// Parity of the crossings of a ray from `p` with polyline `demo`. Two
+/// demonstrations pass `p` on the same side exactly when their parities
+/// agree (eq. 2.5).
+pub fn side_parity(p: P2, demo: &[P2]) -> bool {
+    // A ray direction no real data lines up with.
+    let dir = [0.923_879_532_511_286_7, 0.382_683_432_365_089_8];
+    let far = [p[0] + dir[0] * 1e9, p[1] + dir[1] * 1e9];
+    demo.windows(2)
+        .filter(|w| super::geometry::segment_intersection(p, far, w[0], w[1]).is_some())
+        .count()
+        % 2
+        == 1
+}
+
+/// Assumption 5 as far as data can tell: the region must not enclose a
+/// clear disc wider than `max_unvisited_radius_mm` (searched on a grid)
+/// that the demonstrations pass on different sides.
+pub fn check_same_side(
+    demos: &[Vec<P2>],
+    names: &[String],
+    region: &ObstacleFreeRegion2d,
+    max_unvisited_radius_mm: f64,
+) -> Result<(), FreeSpaceError> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &region.boundary {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    // Grid spacing: fine enough to see a disc of the limiting radius, capped
+    // at about 10^4 probes.
+    let area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    let h = (max_unvisited_radius_mm / 2.0).max((area / 1e4).sqrt());
+    if !(h.is_finite() && h > 0.0) {
+        return Ok(());
+    }
+    let segments: Vec<(P2, P2)> = demos
+        .iter()
+        .flat_map(|d| d.windows(2).map(|w| (w[0], w[1])))
+        .collect();
+    let mut best: Option<(f64, P2)> = None;
+    let mut y = lo[1] + h / 2.0;
+    while y < hi[1] {
+        let mut x = lo[0] + h / 2.0;
+        while x < hi[0] {
+            let p = [x, y];
+            if region.contains(p) {
+                let clear = segments
+                    .iter()
+                    .map(|&(a, b)| point_segment_distance(p, a, b))
+                    .fold(f64::INFINITY, f64::min);
+                if best.is_none_or(|(c, _)| clear > c) {
+                    best = Some((clear, p));
+                }
+            }
+            x += h;
+        }
+        y += h;
+    }
+    let Some((clear, at)) = best else {
+        return Ok(());
+    };
+    if clear <= max_unvisited_radius_mm {
+        return Ok(());
+    }
+    let reference = side_parity(at, &demos[0]);
+    let (mut side_a, mut side_b) = (Vec::new(), Vec::new());
+    for (demo, name) in demos.iter().zip(names) {
+        if side_parity(at, demo) == reference {
+            side_a.push(name.clone());
+        } else {
+            side_b.push(name.clone());
+        }
+    }
+    if side_b.is_empty() {
+        return Ok(());
+    }
+    Err(FreeSpaceError::DemonstrationsOnDifferentSides {
+        at_mm: at,
+        clear_radius_mm: clear,
+        side_a,
+        side_b,
+    })
+}

@@ -1,0 +1,117 @@
+//! The spatial free-motion pipeline (thesis App. III): fit, common start and
+//! target, loops, the quadrant-method baseline, the shorter certified path,
+//! cross-section clearance.
+
+use phd_demo::Demonstration;
+
+use super::fit::piecewise_linear_fit;
+use super::geometry::{dist3, polyline_length, P3};
+use super::loops::remove_loops_3d;
+use super::quadrant::{quadrant_path, Zones};
+use super::region3d::{clearance_mm, shorter_path};
+use super::{
+    positions_and_events, validate, FreeMotionConfig, FreeMotionEvidence, FreeMotionPlan,
+    FreeSpaceError,
+};
+
+/// Everything the spatial analysis computed, for tests and plots.
+#[derive(Debug, Clone)]
+pub struct SpatialAnalysis {
+    pub fitted: Vec<Vec<P3>>,
+    /// Fits with appended start/target segments, loops removed.
+    pub loop_free: Vec<Vec<P3>>,
+    pub zones: Zones,
+    /// The App. III quadrant-method path (the baseline).
+    pub quadrant_path: Vec<P3>,
+    pub path: Vec<P3>,
+    pub plan: FreeMotionPlan,
+}
+
+fn mean(points: impl Iterator<Item = P3>) -> P3 {
+    let (mut s, mut n) = ([0.0; 3], 0.0);
+    for p in points {
+        for k in 0..3 {
+            s[k] += p[k];
+        }
+        n += 1.0;
+    }
+    [s[0] / n, s[1] / n, s[2] / n]
+}
+
+/// Runs the spatial analysis.
+pub fn analyse_spatial(
+    demos: &[Demonstration],
+    config: &FreeMotionConfig,
+) -> Result<SpatialAnalysis, FreeSpaceError> {
+    validate(demos, config)?;
+    let fitted: Vec<Vec<P3>> = demos
+        .iter()
+        .map(|d| {
+            let (positions, events) = positions_and_events(d);
+            piecewise_linear_fit(&positions, &events, config.noise)
+        })
+        .collect();
+    let start = mean(fitted.iter().filter_map(|f| f.first().copied()));
+    let target = mean(fitted.iter().filter_map(|f| f.last().copied()));
+    let mut loops_removed = 0;
+    let loop_free: Vec<Vec<P3>> = fitted
+        .iter()
+        .map(|f| {
+            let mut joined = Vec::with_capacity(f.len() + 2);
+            joined.push(start);
+            joined.extend_from_slice(f);
+            joined.push(target);
+            let (clean, loops) = remove_loops_3d(&joined, config.loop_tolerance_mm);
+            loops_removed += loops;
+            clean
+        })
+        .collect();
+    let spread = |end: P3, pick: fn(&Vec<P3>) -> Option<&P3>| {
+        fitted
+            .iter()
+            .filter_map(pick)
+            .map(|p| dist3(*p, end))
+            .fold(0.0, f64::max)
+    };
+    let b = config.buffer_mm;
+    let zones: Zones = [
+        (
+            start,
+            config
+                .zone_mm
+                .unwrap_or(10.0 * b + spread(start, |f| f.first())),
+        ),
+        (
+            target,
+            config
+                .zone_mm
+                .unwrap_or(10.0 * b + spread(target, |f| f.last())),
+        ),
+    ];
+    let baseline = quadrant_path(&loop_free, start, target, b, &zones)?;
+    let path = shorter_path(&loop_free, &baseline, b, &zones);
+    let lengths: Vec<f64> = fitted.iter().map(|f| polyline_length(f)).collect();
+    let plan = FreeMotionPlan {
+        path_mm: path.clone(),
+        buffer_mm: b,
+        start_zone_mm: zones[0].1,
+        target_zone_mm: zones[1].1,
+        planar: false,
+        evidence: FreeMotionEvidence {
+            demos: demos.len(),
+            shortest_demo_mm: lengths.iter().copied().fold(f64::INFINITY, f64::min),
+            mean_demo_mm: lengths.iter().sum::<f64>() / lengths.len() as f64,
+            path_length_mm: polyline_length(&path),
+            min_clearance_mm: clearance_mm(&loop_free, &path, &zones, 1.0),
+            loops_removed,
+        },
+    };
+    Ok(SpatialAnalysis {
+        fitted,
+        loop_free,
+        zones,
+        quadrant_path: baseline,
+        path,
+        plan,
+    })
+}
