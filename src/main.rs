@@ -24,12 +24,15 @@ struct Cli {
 enum Command {
     /// Rewrite scripts in the canonical layout (or check that they are).
     Fmt(commands::fmt::Args),
+    /// Check scripts: names, units, directions, stiffness ranges.
+    Check(commands::check::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
+        Command::Check(args) => commands::check::run(&args),
     };
     match result {
         Ok(code) => code,

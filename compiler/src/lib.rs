@@ -4,9 +4,11 @@
 //! Architecture invariant: this crate does no IO and knows nothing of
 //! analysis, targets, LCM or the simulator.
 
+pub mod check;
 pub mod diagnostics;
 pub mod printer;
 pub mod syntax;
+pub mod units;
 
 pub use diagnostics::{Code, Diagnostic};
 pub use syntax::{parse, Parsed, Span};
