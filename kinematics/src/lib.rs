@@ -2,4 +2,41 @@
 //! joint and velocity limits.
 //!
 //! Architecture invariant: depends on nothing of ours; parses URDF text that
-//! its caller reads.
+//! its caller reads (no file IO here).
+//!
+//! Units: the URDF is in metres and radians; this API speaks millimetres and
+//! radians, and says so in its names (`tool_pose_mm`, `position_mm`). A joint
+//! value is radians for a revolute or continuous joint and millimetres for a
+//! prismatic one.
+//!
+//! ```
+//! use phd_kinematics::{IkOptions, IkTarget, RobotModel};
+//! let urdf = r#"<robot name="one">
+//!   <link name="base"/><link name="arm"/>
+//!   <joint name="j1" type="revolute">
+//!     <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+//!     <limit lower="-1.5" upper="1.5" effort="1" velocity="2"/>
+//!   </joint></robot>"#;
+//! let chain = RobotModel::from_urdf_str(urdf, None, None)?
+//!     .with_tool_offset_mm([100.0, 0.0, 0.0].into());
+//! let p = chain.tool_position_mm(&[std::f64::consts::FRAC_PI_2]);
+//! assert!((p.y - 100.0).abs() < 1e-9);
+//! let ik = chain.inverse_kinematics(&IkTarget::position_mm(p), &IkOptions::default());
+//! assert!(ik.is_reachable());
+//! # Ok::<(), phd_kinematics::ModelError>(())
+//! ```
+
+mod chain;
+mod error;
+mod ik;
+mod limits;
+mod model;
+mod solver;
+mod speed;
+
+pub use chain::{Chain, ChainJoint, JointKind};
+pub use error::{ChainCandidate, LinkRole, ModelError};
+pub use ik::{DroppedOrientation, IkOptions, IkOutcome, IkSolution, IkTarget, Unreachable};
+pub use limits::LimitViolation;
+pub use model::RobotModel;
+pub use speed::{JointSpeeds, SpeedViolation};
