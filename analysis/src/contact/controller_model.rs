@@ -7,6 +7,10 @@
 //! (the nominal position is xⁿ = (dⁿ, 0, 0), AIV.8), nominal constraint force
 //! along y (f_cⁿ = (0, fⁿ, 0), AIV.9), origin at the first contact.
 //!
+//! Contacts are bilateral here: a constraint force that turns negative along
+//! the nominal direction means the real (unilateral) contact is lost, which
+//! §3.5 excludes with eq. 3.28.
+//!
 //! Force sign: forces are those the robot exerts. AIV.33 writes the friction
 //! part as −μ|f_c| A_p a_p; the robot has to push *along* the motion to
 //! overcome friction, so here it is +μ|f_c| A_p a_p. That is the sign that
