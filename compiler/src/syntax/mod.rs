@@ -10,7 +10,7 @@ pub use parser::{is_keyword, KEYWORDS};
 pub use span::Span;
 
 use crate::diagnostics::{Code, Diagnostic};
-use chumsky::error::{Rich, RichReason};
+use chumsky::error::{Rich, RichPattern, RichReason};
 use chumsky::prelude::*;
 
 /// The result of parsing: always a tree (perhaps with error nodes, or with
@@ -51,7 +51,16 @@ fn syntax_diagnostic(error: &Rich<'_, lexer::Token<'_>, SimpleSpan>) -> Diagnost
         Some(token) => format!("unexpected {token}"),
         None => "unexpected end of file".to_string(),
     };
-    let mut expected: Vec<String> = error.expected().map(|p| p.to_string()).collect();
+    let mut expected: Vec<String> = error
+        .expected()
+        .map(|p| match p {
+            RichPattern::Token(t) => t.to_string(),
+            RichPattern::Label(l) => l.to_string(),
+            RichPattern::Identifier(i) => format!("`{i}`"),
+            RichPattern::EndOfInput => "end of file".to_string(),
+            _ => "something else".to_string(),
+        })
+        .collect();
     expected.sort();
     expected.dedup();
     let label = match expected.len() {

@@ -1,0 +1,75 @@
+//! Every diagnostic code has bad scripts in tests/cases/<stage>/<CODE>[-what].phd.
+//! Each is parsed and checked; the report must carry the code its file is
+//! named after, and the rendered report is a snapshot beside the source.
+
+use phd_compiler::diagnostics::{render_all, CODES};
+use std::path::{Path, PathBuf};
+
+fn cases() -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases");
+    let mut files = Vec::new();
+    for stage in ["syntax", "check"] {
+        for entry in std::fs::read_dir(root.join(stage)).expect("cases folder") {
+            let path = entry.expect("entry").path();
+            if path.extension().is_some_and(|e| e == "phd") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+fn code_of(path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or_default();
+    stem.split('-').next().unwrap_or_default().to_string()
+}
+
+#[test]
+fn every_code_has_a_bad_script() {
+    let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
+    for info in CODES {
+        assert!(
+            covered.iter().any(|c| c == info.id),
+            "no tests/cases/*/{}.phd for `{}`",
+            info.id,
+            info.title
+        );
+    }
+}
+
+#[test]
+fn bad_scripts_report_their_code() {
+    for path in cases() {
+        let source = std::fs::read_to_string(&path).expect("readable case");
+        let parsed = phd_compiler::parse(&source);
+        let mut diagnostics = parsed.diagnostics;
+        diagnostics.extend(phd_compiler::check::check(&parsed.file));
+        let code = code_of(&path);
+        let name = format!(
+            "{}/{}",
+            path.parent()
+                .and_then(|p| p.file_name())
+                .and_then(|s| s.to_str())
+                .unwrap_or(""),
+            path.file_name().and_then(|s| s.to_str()).unwrap_or("")
+        );
+        assert!(
+            diagnostics.iter().any(|d| d.code.id() == code),
+            "{name}: expected {code}, got {:?}",
+            diagnostics.iter().map(|d| d.code.id()).collect::<Vec<_>>()
+        );
+        assert!(
+            diagnostics.iter().all(|d| d.help.is_some()),
+            "{name}: a report without a help line"
+        );
+        let rendered = render_all(&diagnostics, &name, &source, false);
+        let snapshot = name.trim_end_matches(".phd").replace('/', "__");
+        insta::with_settings!({ snapshot_path => "cases/snapshots", prepend_module_to_snapshot => false, description => name.clone() }, {
+            insta::assert_snapshot!(snapshot, format!("{source}\n----- report -----\n{rendered}"));
+        });
+    }
+}
