@@ -196,7 +196,7 @@ impl Checker {
             let unit: Vec<String> = v
                 .components
                 .iter()
-                .map(|c| format!("{:.3}", c / norm))
+                .map(|c| printer::number((c / norm * 1000.0).round() / 1000.0))
                 .collect();
             format!("normalise it: [{}]", unit.join(", "))
         } else {
