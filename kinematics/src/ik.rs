@@ -65,7 +65,7 @@ impl Default for IkOptions {
             position_tolerance_mm: 1e-3,
             orientation_tolerance_rad: 1e-5,
             max_iterations: 100,
-            attempts: 24,
+            attempts: 64,
             relaxed_attempts: 8,
             seed: None,
             rng_seed: 0x5eed_1234,
@@ -170,6 +170,9 @@ impl IkOutcome {
     }
 }
 
+/// Random configurations drawn per restart seed (see `sampled_seed`).
+const SEED_SAMPLES: usize = 8;
+
 /// SplitMix64: a tiny deterministic generator for restart seeds.
 struct SplitMix(u64);
 
@@ -198,6 +201,22 @@ impl Chain {
                 lo + (hi - lo) * rng.unit()
             })
             .collect()
+    }
+
+    /// The best of a few random configurations by distance to the target:
+    /// a descent from near the target is likelier to stay within limits.
+    fn sampled_seed(&self, problem: &Problem<'_>, rng: &mut SplitMix) -> Vec<f64> {
+        let mut best = self.random_configuration(rng);
+        let mut best_cost = problem.cost_at(&best);
+        for _ in 1..SEED_SAMPLES {
+            let q = self.random_configuration(rng);
+            let cost = problem.cost_at(&q);
+            if cost < best_cost {
+                best = q;
+                best_cost = cost;
+            }
+        }
+        best
     }
 
     /// Inverse kinematics of the tool point (see the module doc).
@@ -230,7 +249,7 @@ impl Chain {
             let seed = if k == 0 {
                 first.clone()
             } else {
-                self.random_configuration(&mut rng)
+                self.sampled_seed(&problem, &mut rng)
             };
             let attempt = descend(&mut problem, &seed);
             if attempt.converged {

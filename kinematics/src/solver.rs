@@ -143,6 +143,11 @@ impl Problem<'_> {
         }
     }
 
+    /// Squared task error at `q`, without projection: ranks seeds.
+    pub fn cost_at(&self, q: &[f64]) -> f64 {
+        self.residual(&self.chain.tool_pose_mm(q), &[]).cost
+    }
+
     /// Descends from `seed`.
     pub fn descend(&self, seed: &[f64]) -> Attempt {
         let chain = self.chain;
