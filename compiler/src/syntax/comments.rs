@@ -94,7 +94,9 @@ fn attach_block<K>(
     lines: &Lines,
     inside: &mut dyn FnMut(&mut Item<K>, Vec<Comment>),
 ) {
-    let open_line = lines.of(block.span.start);
+    // A run of comments after code continues on the line where the previous
+    // one ended (a block comment may span lines).
+    let line_after = |end: u32| lines.of(end.saturating_sub(1));
     let mut within: Vec<Vec<Comment>> = block.items.iter().map(|_| Vec::new()).collect();
     for c in comments {
         let next = block
@@ -110,11 +112,23 @@ fn attach_block<K>(
             None => block.items.len().checked_sub(1),
         };
         let line = lines.of(c.span.start);
+        let opening_end = block
+            .opening
+            .last()
+            .map_or(block.span.start + 1, |o| o.span.end);
         match prev {
-            Some(p) if lines.of(block.items[p].span.end.saturating_sub(1)) == line => {
+            Some(p)
+                if line_after(
+                    block.items[p]
+                        .comments
+                        .trailing
+                        .last()
+                        .map_or(block.items[p].span.end, |t| t.span.end),
+                ) == line =>
+            {
                 block.items[p].comments.trailing.push(c)
             }
-            None if line == open_line => block.opening.push(c),
+            None if line_after(opening_end) == line => block.opening.push(c),
             _ => match next {
                 Some(i) => block.items[i].comments.leading.push(c),
                 None => block.dangling.push(c),
