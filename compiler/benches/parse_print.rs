@@ -1,0 +1,47 @@
+//! Parse and print a generated script of 10,000 subtasks (goal: < 100 ms).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::fmt::Write;
+
+/// A script of `n` subtasks in the shape `phd analyze` writes.
+pub fn script(n: usize) -> String {
+    let mut s =
+        String::from("task generated {\n  robot rv_m1\n  tool gripper at [0, 0, 105] mm\n\n");
+    s.push_str("  supervise {\n    force < 16 N\n    speed < 150 mm/s\n  }\n");
+    for i in 0..n {
+        let x = i as f64 * 0.5;
+        let _ = write!(
+            s,
+            "\n  guarded s{i} {{ // contact state {i}\n    comply in surface(normal [0.01, -0.03, -1]) {{\n      \
+             stiffness x >= 0.8 N/mm, y <= 1.2 N/mm, z >= 0.8 N/mm\n      force 6 N along normal\n    }}\n    \
+             path [[{x}, 0, 300], [182.5, 40, 214], [205, 61.25, 160]] mm buffer 2.5 mm\n    speed 20 mm/s\n    \
+             until force along [1, 0, 0] > 3.1 N or distance >= 41 mm\n    \
+             evidence {{ demos 10, misalignment 1.5 deg, f_max 12 N, mu 0.66 }}\n  }}\n"
+        );
+    }
+    s.push_str("}\n");
+    s
+}
+
+fn bench(c: &mut Criterion) {
+    let text = script(10_000);
+    let mut group = c.benchmark_group("10k subtasks");
+    group.sample_size(10);
+    group.bench_function("parse", |b| b.iter(|| phd_compiler::parse(&text)));
+    let parsed = phd_compiler::parse(&text);
+    assert!(parsed.diagnostics.is_empty());
+    group.bench_function("print", |b| {
+        b.iter(|| phd_compiler::printer::print(&parsed.file))
+    });
+    group.bench_function("parse+check+print", |b| {
+        b.iter(|| {
+            let p = phd_compiler::parse(&text);
+            let d = phd_compiler::check::check(&p.file);
+            (phd_compiler::printer::print(&p.file), d.len())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

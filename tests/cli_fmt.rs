@@ -1,0 +1,58 @@
+//! `phd fmt` and `phd check` as a user runs them.
+
+use std::process::Command;
+
+fn phd() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_phd"))
+}
+
+const MESSY: &str = "task t {\n    robot rv_m1   // the arm\n  guarded a { move along [0, 0, -1.00]\n speed 20 mm/s }\n}\n";
+const TIDY: &str = "task t {\n  robot rv_m1 // the arm\n\n  guarded a {\n    move along [0, 0, -1]\n    speed 20 mm/s\n  }\n}\n";
+
+#[test]
+fn fmt_check_reports_a_diff_and_changes_nothing() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("t.phd");
+    std::fs::write(&file, MESSY).expect("write");
+    let out = phd().args(["fmt", "--check"]).arg(&file).output().expect("run phd");
+    assert_eq!(out.status.code(), Some(1));
+    let diff = String::from_utf8_lossy(&out.stdout);
+    assert!(diff.contains("-    robot rv_m1   // the arm") && diff.contains("+  robot rv_m1 // the arm"), "{diff}");
+    assert_eq!(std::fs::read_to_string(&file).expect("read"), MESSY);
+}
+
+#[test]
+fn fmt_rewrites_in_place_and_is_then_clean() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("t.phd");
+    std::fs::write(&file, MESSY).expect("write");
+    assert!(phd().arg("fmt").arg(&file).status().expect("run").success());
+    assert_eq!(std::fs::read_to_string(&file).expect("read"), TIDY);
+    assert_eq!(phd().args(["fmt", "--check"]).arg(&file).status().expect("run").code(), Some(0));
+    // Nothing else was left in the folder (the rewrite is by rename).
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 1);
+}
+
+#[test]
+fn fmt_refuses_a_file_with_syntax_errors_and_leaves_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("bad.phd");
+    std::fs::write(&file, "task t {\n  guarded a { speed 20 mm/s;\n}\n").expect("write");
+    let out = phd().arg("fmt").arg(&file).output().expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("[E0003]") && err.contains("bad.phd:2:"), "{err}");
+    assert_eq!(std::fs::read_to_string(&file).expect("read"), "task t {\n  guarded a { speed 20 mm/s;\n}\n");
+}
+
+#[test]
+fn check_names_the_file_line_and_code() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = dir.path().join("units.phd");
+    std::fs::write(&file, "task t {\n  guarded a {\n    move along z\n    speed 20 mm\n  }\n}\n").expect("write");
+    let out = phd().arg("check").arg(&file).output().expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("[E0203]") && err.contains("units.phd:4:14"), "{err}");
+    assert!(err.contains("Help:"), "{err}");
+}
