@@ -9,134 +9,19 @@
 //!
 //! No network: the bus is `memq://`; subprocesses get LCM_DEFAULT_URL=memq://.
 
+#[path = "peer_support/peer.rs"]
+mod peer;
 #[path = "peer_support/phdtest.rs"]
 mod phdtest;
 
 use std::collections::BTreeMap;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::sync::OnceLock;
+use std::path::PathBuf;
 
+use peer::{peer, peer_py, run, timed};
 use phd_runtime::bus::{Bus, LogReader};
 use phd_runtime::messages::*;
 use phdtest::{Node, Sink};
 use serde_json::{json, Value};
-
-/// The peer's generated code, generated once per test binary.
-struct Peer {
-    python: PathBuf,
-    /// (label, directory of generated Python) per lcm-gen build.
-    generated: Vec<(&'static str, PathBuf)>,
-    _dir: tempfile::TempDir,
-}
-
-fn manifest_dir() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Runs `cmd` (bounded by coreutils `timeout`), feeding `stdin`, and returns
-/// stdout; panics with stderr on failure.
-fn run(what: &str, cmd: &mut Command, stdin: &str) -> String {
-    cmd.env("LCM_DEFAULT_URL", "memq://")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    let mut child = cmd
-        .spawn()
-        .unwrap_or_else(|e| panic!("{what}: cannot start: {e}"));
-    if let Some(mut input) = child.stdin.take() {
-        input
-            .write_all(stdin.as_bytes())
-            .unwrap_or_else(|e| panic!("{what}: writing stdin: {e}"));
-    }
-    let out = child
-        .wait_with_output()
-        .unwrap_or_else(|e| panic!("{what}: {e}"));
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap_or_else(|e| panic!("{what}: stdout not UTF-8: {e}"))
-}
-
-fn timed(program: &Path) -> Command {
-    let mut cmd = Command::new("timeout");
-    cmd.arg("120").arg(program);
-    cmd
-}
-
-fn peer() -> &'static Peer {
-    static PEER: OnceLock<Peer> = OnceLock::new();
-    PEER.get_or_init(|| {
-        let setup = manifest_dir().join("tests/peer/setup.sh");
-        let python = PathBuf::from(
-            run(
-                "tests/peer/setup.sh (Python lcm peer)",
-                &mut timed(&setup),
-                "",
-            )
-            .trim(),
-        );
-        let pypi_gen = python.with_file_name("lcm-gen");
-        let debian_gen = PathBuf::from("/usr/bin/lcm-gen");
-        assert!(
-            debian_gen.exists(),
-            "{} missing: install Debian's liblcm-bin (scripts/bootstrap does)",
-            debian_gen.display()
-        );
-        let mut lcm_files: Vec<PathBuf> = std::fs::read_dir(manifest_dir().join("lcm"))
-            .unwrap_or_else(|e| panic!("runtime/lcm: {e}"))
-            .map(|entry| {
-                entry
-                    .map(|e| e.path())
-                    .unwrap_or_else(|e| panic!("runtime/lcm: {e}"))
-            })
-            .filter(|p| p.extension().is_some_and(|x| x == "lcm"))
-            .collect();
-        lcm_files.sort();
-        assert_eq!(lcm_files.len(), 6, "runtime/lcm/*.lcm: {lcm_files:?}");
-        lcm_files.push(manifest_dir().join("tests/peer/lcm/phdtest.lcm"));
-        let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("tempdir: {e}"));
-        let mut generated = Vec::new();
-        for (label, lcm_gen) in [
-            ("lcm-gen 1.5.3 (PyPI)", pypi_gen),
-            ("lcm-gen 1.3.1 (Debian)", debian_gen),
-        ] {
-            let out = dir
-                .path()
-                .join(label.split_whitespace().last().unwrap_or("gen"));
-            std::fs::create_dir_all(&out).unwrap_or_else(|e| panic!("{}: {e}", out.display()));
-            run(
-                label,
-                timed(&lcm_gen)
-                    .arg("-p")
-                    .arg("--ppath")
-                    .arg(&out)
-                    .args(&lcm_files),
-                "",
-            );
-            generated.push((label, out));
-        }
-        Peer {
-            python,
-            generated,
-            _dir: dir,
-        }
-    })
-}
-
-fn peer_py(gen_dir: &Path, args: &[&str], stdin: &Value) -> Value {
-    let p = peer();
-    let script = manifest_dir().join("tests/peer/peer.py");
-    let mut cmd = timed(&p.python);
-    cmd.arg(script).arg(gen_dir).args(args);
-    let out = run(&format!("peer.py {args:?}"), &mut cmd, &stdin.to_string());
-    serde_json::from_str(&out).unwrap_or_else(|e| panic!("peer.py {args:?}: bad JSON ({e}): {out}"))
-}
 
 type DecodeCheck = Box<dyn Fn(&[u8]) -> Result<(), String> + Send + Sync>;
 

@@ -8,6 +8,9 @@ speaks JSON on stdin/stdout, so that the Rust test decides what is compared:
   peer.py GEN_DIR decode   < encoded -> {"name": fields of type.decode(), ...}
   peer.py GEN_DIR readlog  PATH      -> [{"channel", "timestamp", "type", "fields"}]
   peer.py GEN_DIR writelog PATH < samples   (an lcm.EventLog, one event each)
+  peer.py GEN_DIR udpm-client URL N         -> {"rtt_us": [...], "echoes": [...]}
+      (tests/udpm_netns.rs: sends compliance commands 1..N, one at a time, to
+      the Rust echo node and collects the robot states it answers with)
 
 samples: {"name": {"type": "pkg.type", "fields": {...}}}; encoded:
 {"name": {"type": "pkg.type", "hex": "..."}}.
@@ -79,6 +82,53 @@ def all_types(gen_dir):
             yield f"{path.parent.name}.{path.stem}"
 
 
+def udpm_command(sequence):
+    """The command the echo node answers; tests/udpm_netns.rs checks the echo."""
+    phd = importlib.import_module("phd")
+    c = phd.compliance_command_t()
+    c.time_us = 1000 * sequence
+    c.sequence = sequence
+    c.reference.position_mm = [float(sequence), 2.0, 3.0]
+    c.frame = phd.compliance_command_t.FRAME_CONTACT
+    c.stiffness_n_per_mm = [0.8, 1.2, 0.8]
+    c.nominal_force_n = [0.0, 0.0, 0.5 * sequence]
+    c.gripper_closed = sequence % 2 == 0
+    return c.encode()
+
+
+def udpm_client(url, n):
+    import time
+    import lcm
+    phd = importlib.import_module("phd")
+    bus = lcm.LCM(url)
+    states = []
+    bus.subscribe("PHD_ROBOT_STATE", lambda channel, data: states.append(
+        (time.perf_counter(), phd.robot_state_t.decode(data))))
+    # Until the echo node (started just before us) has subscribed, commands
+    # are lost: repeat sequence 0 until it answers.
+    deadline = time.monotonic() + 15
+    while not states:
+        if time.monotonic() > deadline:
+            raise SystemExit("udpm-client: the echo node never answered")
+        bus.publish("PHD_COMPLIANCE_COMMAND", udpm_command(0))
+        bus.handle_timeout(50)
+    rtt_us, echoes = [], []
+    for sequence in range(1, n + 1):
+        states.clear()
+        sent = time.perf_counter()
+        bus.publish("PHD_COMPLIANCE_COMMAND", udpm_command(sequence))
+        echo = None
+        while echo is None:
+            if time.perf_counter() - sent > 2:
+                raise SystemExit(f"udpm-client: no echo of command {sequence}")
+            bus.handle_timeout(100)
+            echo = next(((t, s) for t, s in states if s.sequence == sequence), None)
+        rtt_us.append((echo[0] - sent) * 1e6)
+        echoes.append(fields_of(echo[1]))
+    bus.publish("PHD_COMPLIANCE_COMMAND", udpm_command(-1))
+    return {"rtt_us": rtt_us, "echoes": echoes}
+
+
 def main():
     gen_dir, command = sys.argv[1], sys.argv[2]
     sys.path.insert(0, gen_dir)
@@ -108,6 +158,8 @@ def main():
             log.write_event(1_000_000 + i, name, build(s["type"], s["fields"]).encode())
         log.close()
         out = len(samples)
+    elif command == "udpm-client":
+        out = udpm_client(sys.argv[3], int(sys.argv[4]))
     else:
         raise SystemExit(f"peer.py: unknown command {command}")
     json.dump(out, sys.stdout)
