@@ -17,7 +17,7 @@
 //! is inside the friction cone.
 
 use crate::geometry::{ConvexPolyhedron, Vec3};
-use nalgebra::{DMatrix, DVector, Matrix3};
+use nalgebra::Matrix3;
 
 /// The fixed scene: polyhedra (world frame), the held sphere, friction.
 #[derive(Debug, Clone)]
@@ -112,8 +112,18 @@ impl Scene {
             })
             .collect();
         halves.sort_by(|a, b| a.0.total_cmp(&b.0));
-        halves.truncate(8);
-        let halves: Vec<HalfSpace> = halves.into_iter().map(|(_, h)| h).collect();
+        // Coplanar pieces (a floor made of several convex pieces) give the
+        // same half-space twice: keep one, the contact is one constraint.
+        let mut unique: Vec<HalfSpace> = Vec::new();
+        for (_, h) in halves {
+            let twin = unique
+                .iter()
+                .any(|u| (u.a - h.a).norm() < 1e-6 && (u.b - h.b).abs() < 1e-6);
+            if !twin && unique.len() < 8 {
+                unique.push(h);
+            }
+        }
+        let halves = unique;
         let k_inv = stiffness.try_inverse().unwrap_or_else(Matrix3::identity);
 
         let (x_free, active, mut lambda) = frictionless(&halves, x_ref, stiffness, &k_inv);
@@ -170,8 +180,8 @@ fn frictionless(
     for size in 1..=3.min(m) {
         for subset in subsets(m, size) {
             // x = x_ref + K⁻¹Aᵀλ with A x = b  ⇒  (A K⁻¹ Aᵀ) λ = b − A x_ref.
-            let mut g = DMatrix::zeros(size, size);
-            let mut rhs = DVector::zeros(size);
+            let mut g = Matrix3::identity();
+            let mut rhs = Vec3::zeros();
             for (p, &i) in subset.iter().enumerate() {
                 rhs[p] = halves[i].b - halves[i].a.dot(&x_ref);
                 for (q, &j) in subset.iter().enumerate() {
@@ -184,6 +194,7 @@ fn frictionless(
             let Some(lambda) = g.lu().solve(&rhs) else {
                 continue;
             };
+            let lambda: Vec<f64> = lambda.iter().take(size).copied().collect();
             if lambda.iter().any(|&l| l < -1e-9) {
                 continue;
             }
@@ -199,7 +210,7 @@ fn frictionless(
             }
             let energy = (x - x_ref).dot(&(k * (x - x_ref)));
             if best.as_ref().is_none_or(|b| energy < b.0 - 1e-12) {
-                best = Some((energy, x, subset, lambda.iter().copied().collect()));
+                best = Some((energy, x, subset, lambda));
             }
         }
         if best.is_some() {
@@ -234,19 +245,23 @@ fn subsets(m: usize, size: usize) -> Vec<Vec<usize>> {
 
 /// Normal multipliers λ with `Σ λ_j a_j` the normal part of `f_env`.
 fn normal_forces(rows: &[HalfSpace], f_env: &Vec3) -> Vec<f64> {
-    let n = rows.len();
-    let mut g = DMatrix::zeros(n, n);
-    let mut rhs = DVector::zeros(n);
-    for (p, hp) in rows.iter().enumerate() {
+    let n = rows.len().min(3);
+    let mut g = Matrix3::zeros();
+    let mut rhs = Vec3::zeros();
+    for (p, hp) in rows.iter().take(3).enumerate() {
         rhs[p] = hp.a.dot(f_env);
-        for (q, hq) in rows.iter().enumerate() {
+        for (q, hq) in rows.iter().take(3).enumerate() {
             g[(p, q)] = hp.a.dot(&hq.a);
         }
     }
-    g.lu()
-        .solve(&rhs)
-        .map(|v| v.iter().copied().collect())
-        .unwrap_or_else(|| vec![0.0; n])
+    // Pseudo-inverse: nearly parallel normals must not blow up or vanish.
+    let mut out: Vec<f64> = g
+        .svd(true, true)
+        .solve(&rhs, 1e-9)
+        .map(|v| v.iter().take(n).copied().collect())
+        .unwrap_or_else(|_| vec![0.0; n]);
+    out.resize(rows.len(), 0.0);
+    out
 }
 
 /// Minimises spring energy plus friction dissipation `c |Δx|` on the affine
@@ -258,22 +273,34 @@ fn with_friction(rows: &[HalfSpace], x_free: Vec3, x_prev: Vec3, k: &Matrix3<f64
     if dim == 0 {
         return x_free;
     }
-    let n = DMatrix::from_fn(3, dim, |i, j| basis[j][i]);
-    let kd = DMatrix::from_fn(3, 3, |i, j| k[(i, j)]);
-    let a = n.transpose() * &kd * &n;
-    let y_p = n.transpose() * DVector::from_column_slice((x_prev - x_free).as_slice());
-    let d = -&y_p;
-    let g = &a * &d;
+    // Coordinates in the tangent basis, padded to 3×3 (unused rows are
+    // identity, so they solve to zero).
+    let mut a = Matrix3::identity();
+    let mut y_p = Vec3::zeros();
+    for i in 0..dim {
+        y_p[i] = basis[i].dot(&(x_prev - x_free));
+        for j in 0..dim {
+            a[(i, j)] = basis[i].dot(&(k * basis[j]));
+        }
+    }
+    let d = -y_p;
+    let mut g = a * d;
+    for i in dim..3 {
+        g[i] = 0.0;
+    }
     let z = if g.norm() <= c {
-        DVector::zeros(dim) // inside the friction cone: stick
+        Vec3::zeros() // inside the friction cone: stick
     } else {
         // Sliding: A(z − d) + c z/|z| = 0, z = (A + (c/s) I)⁻¹ A d with s = |z|.
-        let z_of = |s: f64| -> DVector<f64> {
-            let m = &a + DMatrix::identity(dim, dim) * (c / s);
-            m.lu().solve(&g).unwrap_or_else(|| d.clone())
+        let z_of = |s: f64| -> Vec3 {
+            let mut m = a;
+            for i in 0..dim {
+                m[(i, i)] += c / s;
+            }
+            m.lu().solve(&g).unwrap_or(d)
         };
         let (mut lo, mut hi) = (0.0, d.norm());
-        for _ in 0..80 {
+        for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
             if z_of(mid).norm() > mid {
                 lo = mid;

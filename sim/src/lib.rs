@@ -9,3 +9,12 @@ pub mod geometry;
 
 pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
 pub use geometry::{ConvexPolyhedron, Vec3};
+pub mod demonstrator;
+pub mod human;
+pub mod path;
+pub mod task;
+pub mod world;
+pub mod worlds;
+
+pub use demonstrator::{demonstrate, simulate, Simulated};
+pub use world::World;

@@ -1,0 +1,33 @@
+//! The example worlds, embedded so the `phd` binary works from any
+//! directory: `obstacles2d`, `obstacles3d`, `corner`, `lid_on_box`.
+
+use crate::world::World;
+
+/// Names and TOML text of the built-in worlds.
+pub const BUILTIN: [(&str, &str); 4] = [
+    (
+        "obstacles2d",
+        include_str!("../../examples/worlds/obstacles2d.toml"),
+    ),
+    (
+        "obstacles3d",
+        include_str!("../../examples/worlds/obstacles3d.toml"),
+    ),
+    ("corner", include_str!("../../examples/worlds/corner.toml")),
+    (
+        "lid_on_box",
+        include_str!("../../examples/worlds/lid_on_box.toml"),
+    ),
+];
+
+/// A built-in world by name.
+pub fn builtin(name: &str) -> Result<World, String> {
+    let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+        format!(
+            "no built-in world `{name}` (built-in: {})",
+            names.join(", ")
+        )
+    })?;
+    World::from_toml_str(text, &format!("examples/worlds/{name}.toml"))
+}
