@@ -26,6 +26,8 @@ enum Command {
     Fmt(commands::fmt::Args),
     /// Check scripts: names, units, directions, stiffness ranges.
     Check(commands::check::Args),
+    /// Explain a diagnostic code (E0302), or list them all.
+    Explain(commands::explain::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Explain(args) => commands::explain::run(&args),
     };
     match result {
         Ok(code) => code,

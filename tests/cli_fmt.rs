@@ -14,10 +14,18 @@ fn fmt_check_reports_a_diff_and_changes_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = dir.path().join("t.phd");
     std::fs::write(&file, MESSY).expect("write");
-    let out = phd().args(["fmt", "--check"]).arg(&file).output().expect("run phd");
+    let out = phd()
+        .args(["fmt", "--check"])
+        .arg(&file)
+        .output()
+        .expect("run phd");
     assert_eq!(out.status.code(), Some(1));
     let diff = String::from_utf8_lossy(&out.stdout);
-    assert!(diff.contains("-    robot rv_m1   // the arm") && diff.contains("+  robot rv_m1 // the arm"), "{diff}");
+    assert!(
+        diff.contains("-    robot rv_m1   // the arm")
+            && diff.contains("+  robot rv_m1 // the arm"),
+        "{diff}"
+    );
     assert_eq!(std::fs::read_to_string(&file).expect("read"), MESSY);
 }
 
@@ -28,7 +36,15 @@ fn fmt_rewrites_in_place_and_is_then_clean() {
     std::fs::write(&file, MESSY).expect("write");
     assert!(phd().arg("fmt").arg(&file).status().expect("run").success());
     assert_eq!(std::fs::read_to_string(&file).expect("read"), TIDY);
-    assert_eq!(phd().args(["fmt", "--check"]).arg(&file).status().expect("run").code(), Some(0));
+    assert_eq!(
+        phd()
+            .args(["fmt", "--check"])
+            .arg(&file)
+            .status()
+            .expect("run")
+            .code(),
+        Some(0)
+    );
     // Nothing else was left in the folder (the rewrite is by rename).
     assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 1);
 }
@@ -41,18 +57,47 @@ fn fmt_refuses_a_file_with_syntax_errors_and_leaves_it() {
     let out = phd().arg("fmt").arg(&file).output().expect("run");
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("[E0003]") && err.contains("bad.phd:2:"), "{err}");
-    assert_eq!(std::fs::read_to_string(&file).expect("read"), "task t {\n  guarded a { speed 20 mm/s;\n}\n");
+    assert!(
+        err.contains("[E0003]") && err.contains("bad.phd:2:"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("read"),
+        "task t {\n  guarded a { speed 20 mm/s;\n}\n"
+    );
 }
 
 #[test]
 fn check_names_the_file_line_and_code() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = dir.path().join("units.phd");
-    std::fs::write(&file, "task t {\n  guarded a {\n    move along z\n    speed 20 mm\n  }\n}\n").expect("write");
+    std::fs::write(
+        &file,
+        "task t {\n  guarded a {\n    move along z\n    speed 20 mm\n  }\n}\n",
+    )
+    .expect("write");
     let out = phd().arg("check").arg(&file).output().expect("run");
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("[E0203]") && err.contains("units.phd:4:14"), "{err}");
+    assert!(
+        err.contains("[E0203]") && err.contains("units.phd:4:14"),
+        "{err}"
+    );
     assert!(err.contains("Help:"), "{err}");
+}
+
+#[test]
+fn explain_gives_the_code_table_entry() {
+    let out = phd().args(["explain", "e0302"]).output().expect("run");
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("E0302: empty stiffness range"), "{text}");
+    assert_eq!(
+        phd()
+            .args(["explain", "E9999"])
+            .status()
+            .expect("run")
+            .code(),
+        Some(2)
+    );
 }
