@@ -196,3 +196,40 @@ fn malformed_messages_are_rejected_with_the_reason() {
         })
     ));
 }
+
+mod arbitrary_bytes {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        // Whatever arrives on a channel, decoding returns (never panics), and
+        // it only succeeds when the bytes re-encode to themselves.
+        #[test]
+        fn decoding_garbage_never_panics(body in proptest::collection::vec(any::<u8>(), 0..200)) {
+            for fingerprint in [RobotState::FINGERPRINT, TaskStatus::FINGERPRINT, DemoSample::FINGERPRINT] {
+                let mut bytes = fingerprint.to_be_bytes().to_vec();
+                bytes.extend_from_slice(&body);
+                if let Ok(m) = RobotState::decode(&bytes) {
+                    // booleans other than 0/1 decode as true and re-encode as 1
+                    prop_assert_eq!(RobotState::decode(&m.encode()), Ok(m));
+                }
+                if let Ok(m) = TaskStatus::decode(&bytes) {
+                    prop_assert_eq!(m.encode(), bytes.clone());
+                }
+                if let Ok(m) = DemoSample::decode(&bytes) {
+                    prop_assert_eq!(DemoSample::decode(&m.encode()), Ok(m));
+                }
+            }
+        }
+
+        #[test]
+        fn every_truncation_of_a_valid_message_is_an_error(cut in 0usize..150) {
+            let bytes = sample_state().encode();
+            let cut = cut.min(bytes.len() - 1);
+            prop_assert!(
+                matches!(RobotState::decode(&bytes[..cut]), Err(DecodeError::Truncated { .. })),
+                "cut at {}", cut
+            );
+        }
+    }
+}

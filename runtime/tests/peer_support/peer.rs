@@ -61,14 +61,11 @@ pub fn peer() -> &'static Peer {
     static PEER: OnceLock<Peer> = OnceLock::new();
     PEER.get_or_init(|| {
         let setup = manifest_dir().join("tests/peer/setup.sh");
-        let python = PathBuf::from(
-            run(
-                "tests/peer/setup.sh (Python lcm peer)",
-                &mut timed(&setup),
-                "",
-            )
-            .trim(),
-        );
+        // pip may download the wheel: allow it longer than the other steps.
+        let mut setup_cmd = Command::new("timeout");
+        setup_cmd.arg("300").arg(&setup);
+        let python =
+            PathBuf::from(run("tests/peer/setup.sh (Python lcm peer)", &mut setup_cmd, "").trim());
         let pypi_gen = python.with_file_name("lcm-gen");
         let debian_gen = PathBuf::from("/usr/bin/lcm-gen");
         assert!(
