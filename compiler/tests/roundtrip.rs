@@ -86,13 +86,12 @@ fn direction() -> impl Strategy<Value = Direction> {
 }
 
 fn block_comment() -> impl Strategy<Value = Comment> {
-    "[a-z \n*/]{0,12}"
-        .prop_filter("no */", |t| !t.contains("*/"))
-        .prop_map(|t| Comment {
-            kind: CommentKind::Block,
-            text: format!("/*{t}*/"),
-            span: S,
-        })
+    "[a-z \n*/]{0,12}".prop_map(|t| Comment {
+        kind: CommentKind::Block,
+        // A block comment ends at its first `*/`.
+        text: format!("/*{}*/", t.replace("*/", "* /")),
+        span: S,
+    })
 }
 
 fn line_comment() -> impl Strategy<Value = Comment> {
