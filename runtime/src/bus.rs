@@ -10,6 +10,11 @@
 //! - [`Bus::record`] writes every message seen on the bus to an event log.
 //!
 //! A `Bus` is not `Send`: create it on the thread that uses it.
+//!
+//! ```compile_fail
+//! fn needs_send<T: Send>() {}
+//! needs_send::<phd_runtime::bus::Bus>();
+//! ```
 
 mod ffi;
 mod log;
