@@ -28,6 +28,8 @@ enum Command {
     Check(commands::check::Args),
     /// Explain a diagnostic code (E0302), or list them all.
     Explain(commands::explain::Args),
+    /// Simulate demonstrations of a world: CSV files plus ground truth.
+    Demonstrate(commands::demonstrate::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Explain(args) => commands::explain::run(&args),
+        Command::Demonstrate(args) => commands::demonstrate::run(&args),
     };
     match result {
         Ok(code) => code,

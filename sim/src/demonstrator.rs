@@ -193,7 +193,8 @@ impl Run<'_> {
         }
         self.record(&res, label);
         self.last = Some(res);
-        self.t += self.dt;
+        // Sample times are index / rate exactly, not an accumulated sum.
+        self.t = self.samples.len() as f64 * self.dt;
     }
 
     fn record(&mut self, res: &StepResult, label: u8) {
@@ -464,4 +465,23 @@ fn side_of(tangent: &Vec3) -> Vec3 {
         .cross(&Vec3::z())
         .try_normalize(0.1)
         .unwrap_or_else(|| tangent.cross(&Vec3::x()).normalize())
+}
+
+/// The `# key: value` lines a demonstration CSV carries, so that a reader
+/// without the sidecar still knows the tool's weight and the sample rate.
+pub fn csv_metadata(truth: &GroundTruth) -> Vec<(&'static str, String)> {
+    let g = truth.gravity_m_per_s2;
+    vec![
+        ("world", truth.world.clone()),
+        ("seed", truth.seed.to_string()),
+        ("index", truth.index.to_string()),
+        ("sample_rate_hz", truth.sample_rate_hz.to_string()),
+        ("tool_mass_kg", truth.tool_mass_kg.to_string()),
+        ("gravity_m_per_s2", format!("{},{},{}", g[0], g[1], g[2])),
+        ("sphere_radius_mm", truth.sphere_radius_mm.to_string()),
+        (
+            "force",
+            "world frame, as the sensor reads it (tool weight included): force on the workpiece = f + tool_mass_kg * gravity".into(),
+        ),
+    ]
 }

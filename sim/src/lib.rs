@@ -16,5 +16,5 @@ pub mod task;
 pub mod world;
 pub mod worlds;
 
-pub use demonstrator::{demonstrate, simulate, Simulated};
+pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
 pub use world::World;

@@ -31,3 +31,28 @@ pub fn builtin(name: &str) -> Result<World, String> {
     })?;
     World::from_toml_str(text, &format!("examples/worlds/{name}.toml"))
 }
+
+/// The TOML text of a built-in world.
+pub fn builtin_text(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// A world from a TOML file's text or, when `name_or_path` is not a file
+/// (`read` returns None), a built-in world by name. Returns the world and
+/// its TOML text.
+pub fn resolve(
+    name_or_path: &str,
+    read: impl FnOnce(&str) -> Option<Result<String, String>>,
+) -> Result<(World, String), String> {
+    match read(name_or_path) {
+        Some(Ok(text)) => Ok((World::from_toml_str(&text, name_or_path)?, text)),
+        Some(Err(e)) => Err(format!("{name_or_path}: {e}")),
+        None => {
+            let world = builtin(name_or_path)?;
+            Ok((
+                world,
+                builtin_text(name_or_path).unwrap_or_default().to_string(),
+            ))
+        }
+    }
+}

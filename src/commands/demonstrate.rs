@@ -1,0 +1,91 @@
+//! `phd demonstrate --world W --count N --seed S --out DIR`: simulated
+//! demonstrations of a world (a TOML file or a built-in world's name), one
+//! CSV per demonstration plus a `.truth.json` sidecar with the ground truth,
+//! and a copy of the world as `world.toml`.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A world TOML file, or a built-in world: obstacles2d, obstacles3d,
+    /// corner, lid_on_box.
+    #[arg(long)]
+    world: String,
+    /// Number of demonstrations.
+    #[arg(long, default_value_t = 10)]
+    count: usize,
+    /// Seed: the same seed gives the same demonstrations.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let (world, text) = phd_sim::worlds::resolve(&args.world, |p| {
+        let path = Path::new(p);
+        path.is_file()
+            .then(|| std::fs::read_to_string(path).map_err(|e| e.to_string()))
+    })
+    .map_err(anyhow::Error::msg)?;
+    if args.count == 0 {
+        bail!("--count must be at least 1");
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    write(&args.out.join("world.toml"), &text)?;
+    let mut failed = 0;
+    let mut lengths = Vec::new();
+    for index in 0..args.count {
+        let sim = phd_sim::simulate(&world, args.seed, index);
+        let name = &sim.demonstration.name;
+        let csv = phd_demo::write_csv(&sim.demonstration, &phd_sim::csv_metadata(&sim.truth));
+        write(&args.out.join(format!("{name}.csv")), &csv)?;
+        write(
+            &args.out.join(format!("{name}.truth.json")),
+            &sim.truth.to_json(),
+        )?;
+        lengths.push(path_length(&sim.truth.true_position_mm));
+        if !sim.reached_goal {
+            failed += 1;
+            let why = sim
+                .failure
+                .clone()
+                .unwrap_or_else(|| format!("ended {:.1} mm from the goal", sim.goal_error_mm));
+            eprintln!("warning: {name}: {why}");
+        }
+    }
+    let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
+    let min = lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    println!(
+        "wrote {} demonstrations of `{}` (seed {}) to {}: path length mean {mean:.0} mm, shortest {min:.0} mm",
+        args.count,
+        world.spec.name,
+        args.seed,
+        args.out.display()
+    );
+    if failed > 0 {
+        eprintln!("{failed} demonstration(s) did not reach the goal");
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn path_length(points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            (0..3)
+                .map(|k| (w[1][k] - w[0][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
