@@ -243,6 +243,19 @@ impl Chain {
             _ => self.home(),
         };
 
+        // Farther from the first joint than every link laid end to end: no
+        // restart can help; one descent gives the closest pose.
+        let from_first =
+            (target.position_mm.coords - self.joints[0].origin.translation.vector).norm();
+        if from_first > self.reach_mm() + options.position_tolerance_mm {
+            let closest = descend(&mut problem, &first);
+            return IkOutcome::Unreachable(Unreachable::OutOfWorkspace {
+                position_error_mm: closest.position_error_mm,
+                orientation_error_rad: closest.orientation_error_rad,
+                closest: closest.q,
+            });
+        }
+
         // Phase 1: within limits.
         let mut best: Option<Attempt> = None;
         for k in 0..options.attempts.max(1) {

@@ -15,7 +15,7 @@
 //!   <link name="base"/><link name="arm"/>
 //!   <joint name="j1" type="revolute">
 //!     <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
-//!     <limit lower="-1.5" upper="1.5" effort="1" velocity="2"/>
+//!     <limit lower="-2" upper="2" effort="1" velocity="2"/>
 //!   </joint></robot>"#;
 //! let chain = RobotModel::from_urdf_str(urdf, None, None)?
 //!     .with_tool_offset_mm([100.0, 0.0, 0.0].into());
