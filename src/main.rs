@@ -30,6 +30,8 @@ enum Command {
     Explain(commands::explain::Args),
     /// Simulate demonstrations of a world: CSV files plus ground truth.
     Demonstrate(commands::demonstrate::Args),
+    /// Draw demonstrations over their world, and force against time (SVG).
+    Plot(commands::plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +41,7 @@ fn main() -> ExitCode {
         Command::Check(args) => commands::check::run(&args),
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -18,3 +18,4 @@ pub mod worlds;
 
 pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
 pub use world::World;
+pub mod plot;

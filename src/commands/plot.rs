@@ -1,0 +1,76 @@
+//! `phd plot DIR --out demos.svg`: the demonstrations of a directory (its
+//! `*.csv`, and `world.toml` if present) drawn over their world, with the
+//! force magnitude against time.
+
+use anyhow::{bail, Context, Result};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Directory of demonstration CSV files (as `phd demonstrate` writes).
+    dir: PathBuf,
+    /// SVG file to write.
+    #[arg(long, default_value = "demos.svg")]
+    out: PathBuf,
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&args.dir)
+        .with_context(|| format!("cannot read directory {}", args.dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        bail!("no .csv demonstrations in {}", args.dir.display());
+    }
+    let mut files = Vec::new();
+    for p in &paths {
+        let shown = p.display().to_string();
+        let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
+        let demo = phd_demo::read_csv_from(file, &shown)?;
+        let mass: f64 = demo
+            .metadata
+            .get("tool_mass_kg")
+            .and_then(|m| m.parse().ok())
+            .unwrap_or(0.0);
+        let g = demo
+            .metadata
+            .get("gravity_m_per_s2")
+            .and_then(|g| {
+                let v: Vec<f64> = g.split(',').filter_map(|c| c.trim().parse().ok()).collect();
+                (v.len() == 3).then(|| [v[0], v[1], v[2]])
+            })
+            .unwrap_or([0.0, 0.0, -9.81]);
+        files.push((demo.demonstration, mass, g));
+    }
+    let world_path = args.dir.join("world.toml");
+    let world = if world_path.is_file() {
+        let text = std::fs::read_to_string(&world_path)
+            .with_context(|| format!("cannot read {}", world_path.display()))?;
+        Some(
+            phd_sim::World::from_toml_str(&text, &world_path.display().to_string())
+                .map_err(anyhow::Error::msg)?,
+        )
+    } else {
+        None
+    };
+    let drawn: Vec<phd_sim::plot::Drawn> = files
+        .iter()
+        .map(|(d, m, g)| phd_sim::plot::Drawn {
+            demo: d,
+            tool_mass_kg: *m,
+            gravity_m_per_s2: *g,
+        })
+        .collect();
+    let svg = phd_sim::plot::svg(&drawn, world.as_ref());
+    std::fs::write(&args.out, svg)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    println!(
+        "drew {} demonstration(s) to {}",
+        drawn.len(),
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
