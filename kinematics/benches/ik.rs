@@ -68,6 +68,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("rv_m1 ik joint limit", |b| {
         b.iter(|| black_box(chain.inverse_kinematics(&behind, &options)))
     });
+    // A 200 mm straight move sampled every 1 mm (201 seeded solves).
+    let (from, to) = (
+        Point3::new(200.0, -100.0, 150.0),
+        Point3::new(300.0, 73.2, 150.0),
+    );
+    c.bench_function("rv_m1 straight move 200 mm / 1 mm", |b| {
+        b.iter(|| black_box(chain.straight_move(from, to, None, 1.0, &options)))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -31,6 +31,7 @@ mod error;
 mod ik;
 mod limits;
 mod model;
+mod segment;
 mod solver;
 mod speed;
 
@@ -39,4 +40,5 @@ pub use error::{ChainCandidate, LinkRole, ModelError};
 pub use ik::{DroppedOrientation, IkOptions, IkOutcome, IkSolution, IkTarget, Unreachable};
 pub use limits::LimitViolation;
 pub use model::RobotModel;
+pub use segment::{MoveFailure, MoveSample, SampledMove};
 pub use speed::{JointSpeeds, SpeedViolation};

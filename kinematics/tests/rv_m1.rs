@@ -293,3 +293,41 @@ fn structure_matches_the_real_rv_m2_model() {
         );
     }
 }
+
+#[test]
+fn straight_move_fails_where_it_leaves_the_workspace() {
+    // Along x at shoulder height, the flange reaches at most 482 mm out:
+    // a move from x = 200 to x = 600 fails at (482 - 200) / 400 = 0.705.
+    let c = rv_m1();
+    let from = Point3::new(200.0, 0.0, 300.0);
+    let to = Point3::new(600.0, 0.0, 300.0);
+    let Err(failure) = c.straight_move(from, to, None, 1.0, &IkOptions::default()) else {
+        panic!("600 mm is out of reach");
+    };
+    assert!(
+        failure.fraction > 0.705 && failure.fraction <= 0.705 + 1.0 / 400.0 + 1e-9,
+        "{}",
+        failure.fraction
+    );
+    assert!(matches!(failure.reason, Unreachable::OutOfWorkspace { .. }));
+
+    // Inside the workspace every sample is reached, and neighbours are close.
+    let to = Point3::new(400.0, 100.0, 250.0);
+    let Ok(sampled) = c.straight_move(from, to, None, 2.0, &IkOptions::default()) else {
+        panic!("the move stays inside the workspace");
+    };
+    assert_eq!(
+        sampled.samples.len(),
+        116,
+        "ceil(229.1 mm / 2 mm) + 1 samples"
+    );
+    for s in &sampled.samples {
+        assert!((c.tool_position_mm(&s.joints) - s.position_mm).norm() < 0.01);
+        assert!(c.within_limits(&s.joints));
+    }
+    assert!(
+        sampled.largest_joint_step.1 < 2f64.to_radians(),
+        "{:?}",
+        sampled.largest_joint_step
+    );
+}
