@@ -78,7 +78,12 @@ impl Scene {
         max_substep_mm: f64,
     ) -> StepResult {
         let n = (((ref_to - ref_from).norm() / max_substep_mm).ceil() as usize).max(1);
-        let mut result = self.step(x, ref_from, stiffness);
+        let mut result = StepResult {
+            position_mm: x,
+            environment_force_n: Vec3::zeros(),
+            friction_force_n: Vec3::zeros(),
+            contacts: Vec::new(),
+        };
         for i in 1..=n {
             let r = ref_from + (ref_to - ref_from) * (i as f64 / n as f64);
             result = self.step(result.position_mm, r, stiffness);
@@ -130,8 +135,15 @@ impl Scene {
         let mut x = x_free;
         if !active.is_empty() && self.friction > 0.0 {
             let rows: Vec<HalfSpace> = active.iter().map(|&j| halves[j]).collect();
+            let mut c_last = f64::NAN;
             for _ in 0..4 {
                 let c = self.friction * lambda.iter().map(|l| l.max(0.0)).sum::<f64>();
+                // The normal forces settle at once unless K couples normal
+                // and tangential directions: stop when the friction bound does.
+                if (c - c_last).abs() <= 1e-12 * c.max(1.0) {
+                    break;
+                }
+                c_last = c;
                 let candidate = with_friction(&rows, x_free, x_prev, stiffness, c);
                 if halves.iter().any(|h| h.a.dot(&candidate) < h.b - 1e-9) {
                     break; // keep the frictionless point rather than penetrate
@@ -290,6 +302,9 @@ fn with_friction(rows: &[HalfSpace], x_free: Vec3, x_prev: Vec3, k: &Matrix3<f64
     }
     let z = if g.norm() <= c {
         Vec3::zeros() // inside the friction cone: stick
+    } else if dim == 1 {
+        // Along an edge: a (z − d) + c sign(z) = 0.
+        Vec3::new(d[0] - c / a[(0, 0)] * d[0].signum(), 0.0, 0.0)
     } else {
         // Sliding: A(z − d) + c z/|z| = 0, z = (A + (c/s) I)⁻¹ A d with s = |z|.
         let z_of = |s: f64| -> Vec3 {
