@@ -50,7 +50,7 @@ impl Chain {
         orientation: Option<UnitQuaternion<f64>>,
         max_step_mm: f64,
         options: &IkOptions,
-    ) -> Result<SampledMove, MoveFailure> {
+    ) -> Result<SampledMove, Box<MoveFailure>> {
         let length = (to_mm - from_mm).norm();
         let steps = if max_step_mm > 0.0 && length.is_finite() {
             (length / max_step_mm).ceil().max(1.0) as usize
@@ -85,11 +85,11 @@ impl Chain {
                     });
                 }
                 IkOutcome::Unreachable(reason) => {
-                    return Err(MoveFailure {
+                    return Err(Box::new(MoveFailure {
                         fraction,
                         position_mm,
                         reason,
-                    })
+                    }))
                 }
             }
         }
