@@ -16,6 +16,11 @@ use nalgebra::{Isometry3, Matrix6, SymmetricEigen, Unit, UnitQuaternion, Vector3
 
 use crate::chain::Chain;
 
+/// A step keeping more than this fraction of the squared error gains little.
+const STALL_FRACTION: f64 = 0.999;
+/// Steps of little gain in a row after which a descent gives up.
+const STALL_STEPS: usize = 4;
+
 /// What the target constrains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Mode {
@@ -161,6 +166,7 @@ impl Problem<'_> {
         let mut converged = self.converged(&r);
         let mut free = vec![true; q.len()];
         let mut trial = q.clone();
+        let mut stalled = 0;
         for _ in 0..self.max_iterations {
             if converged {
                 break;
@@ -204,8 +210,20 @@ impl Problem<'_> {
             (pose, columns) = chain.jacobian(&q);
             scaled = self.scaled_columns(&columns);
             dropped = self.dropped_axes(&scaled);
+            let previous_cost = r.cost;
             r = self.residual(&pose, &dropped);
             converged = self.converged(&r);
+            // A descent that gains under 0.1 % per step for several steps is
+            // stuck (on a limit, or at a point out of reach): a restart is
+            // worth more than more iterations.
+            if r.cost > STALL_FRACTION * previous_cost {
+                stalled += 1;
+                if stalled >= STALL_STEPS {
+                    break;
+                }
+            } else {
+                stalled = 0;
+            }
         }
         Attempt {
             q,
