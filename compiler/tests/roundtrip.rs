@@ -19,10 +19,11 @@ fn ident() -> impl Strategy<Value = Ident> {
 }
 
 fn word() -> impl Strategy<Value = Ident> {
+    let keyword = prop_oneof![Just("buffer"), Just("along"), Just("tool")];
     prop_oneof![
         ident(),
-        Just(Ident {
-            name: "buffer".into(),
+        keyword.prop_map(|k| Ident {
+            name: k.into(),
             span: S
         })
     ]
@@ -169,7 +170,7 @@ fn predicate() -> impl Strategy<Value = Predicate> {
 
 fn comply_item() -> impl Strategy<Value = ComplyItem> {
     let op = prop_oneof![comparison(), Just(Comparison::Eq)];
-    let bound = (ident(), op, quantity()).prop_map(|(axis, comparison, value)| StiffnessBound {
+    let bound = (word(), op, quantity()).prop_map(|(axis, comparison, value)| StiffnessBound {
         axis,
         comparison,
         value,
@@ -195,7 +196,14 @@ fn subtask_item() -> impl Strategy<Value = SubtaskItem> {
         vector,
         span: S,
     });
-    let frame = (ident(), vec(arg, 0..3)).prop_map(|(kind, args)| Frame {
+    let kind = prop_oneof![
+        ident(),
+        Just(Ident {
+            name: "tool".into(),
+            span: S
+        })
+    ];
+    let frame = (kind, vec(arg, 0..3)).prop_map(|(kind, args)| Frame {
         kind,
         args,
         span: S,

@@ -29,7 +29,15 @@ pub fn parse(source: &str) -> Parsed {
     let (task, errors) = parser::file_parser()
         .parse(lexed.tokens.as_slice().map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
-    diagnostics.extend(errors.iter().map(syntax_diagnostic));
+    for d in errors.iter().map(syntax_diagnostic) {
+        // Recovery at two levels can report one mistake twice.
+        let seen = diagnostics
+            .iter()
+            .any(|e| e.primary_span().same_location(d.primary_span()) && e.message == d.message);
+        if !seen {
+            diagnostics.push(d);
+        }
+    }
     let mut file = ast::File {
         leading: Vec::new(),
         task,

@@ -282,7 +282,12 @@ where
             vector,
             span: sp(e.span()),
         });
-    let frame = ident()
+    // `tool` is a keyword elsewhere but names a frame here.
+    let frame_kind = ident().or(just(Token::Word("tool")).map_with(|_, e| Ident {
+        name: "tool".to_string(),
+        span: sp(e.span()),
+    }));
+    let frame = frame_kind
         .then(
             frame_arg
                 .separated_by(ctrl(','))
@@ -296,8 +301,9 @@ where
             span: sp(e.span()),
         });
     let bound_op = comparison().or(just(Token::Op("=")).to(Comparison::Eq));
+    // Any word is an axis here: `along` is a keyword elsewhere.
     let bound =
-        ident()
+        word()
             .then(bound_op)
             .then(quantity())
             .map_with(|((axis, comparison), value), e| StiffnessBound {
