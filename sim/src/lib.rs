@@ -17,5 +17,7 @@ pub mod world;
 pub mod worlds;
 
 pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
+pub use robot::{Compliance, CompliantRobot, RobotState};
 pub use world::World;
 pub mod plot;
+pub mod robot;
