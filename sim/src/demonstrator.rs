@@ -11,9 +11,8 @@
 //! from a script.
 
 use crate::contact::{Scene, StepResult};
-use crate::geometry::{rotation_xyz_deg, Vec3};
+use crate::geometry::Vec3;
 use crate::human::{Chance, Character};
-use crate::path::{minimum_jerk, Polyline};
 use crate::task::PhaseSpec;
 use crate::world::{Pose, World};
 use nalgebra::Matrix3;
@@ -24,7 +23,7 @@ const SUBSTEP_MM: f64 = 0.5;
 /// Normal force above which the human notices a contact, N.
 const FEEL_N: f64 = 0.3;
 /// A phase longer than this means the human is lost.
-const PHASE_TIMEOUT_S: f64 = 60.0;
+pub(crate) const PHASE_TIMEOUT_S: f64 = 60.0;
 
 /// One simulated demonstration with what the simulator knows about it.
 #[derive(Debug, Clone)]
@@ -124,30 +123,30 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
 
 /// How a phase ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Ending {
+pub(crate) enum Ending {
     Contact(Vec3),
     Other,
 }
 
-struct Run<'w> {
-    world: &'w World,
-    scene: Scene,
-    pose: Pose,
-    chance: Chance,
-    character: Character,
-    stiffness: Matrix3<f64>,
-    dt: f64,
-    t: f64,
+pub(crate) struct Run<'w> {
+    pub(crate) world: &'w World,
+    pub(crate) scene: Scene,
+    pub(crate) pose: Pose,
+    pub(crate) chance: Chance,
+    pub(crate) character: Character,
+    pub(crate) stiffness: Matrix3<f64>,
+    pub(crate) dt: f64,
+    pub(crate) t: f64,
     /// True sphere centre and hand reference, world frame.
-    x: Vec3,
-    h: Vec3,
-    last: Option<StepResult>,
-    grip: bool,
-    samples: Vec<Sample>,
-    labels: Vec<u8>,
-    counts: Vec<u8>,
-    truth_x: Vec<[f64; 3]>,
-    min_clearance: f64,
+    pub(crate) x: Vec3,
+    pub(crate) h: Vec3,
+    pub(crate) last: Option<StepResult>,
+    pub(crate) grip: bool,
+    pub(crate) samples: Vec<Sample>,
+    pub(crate) labels: Vec<u8>,
+    pub(crate) counts: Vec<u8>,
+    pub(crate) truth_x: Vec<[f64; 3]>,
+    pub(crate) min_clearance: f64,
 }
 
 impl Run<'_> {
@@ -181,7 +180,7 @@ impl Run<'_> {
     }
 
     /// One sample: move the hand to `h_new`, settle the sphere, record.
-    fn advance(&mut self, h_new: Vec3, label: u8) {
+    pub(crate) fn advance(&mut self, h_new: Vec3, label: u8) {
         let res = self
             .scene
             .settle(self.x, self.h, h_new, &self.stiffness, SUBSTEP_MM);
@@ -231,7 +230,7 @@ impl Run<'_> {
         self.truth_x.push([self.x.x, self.x.y, self.x.z]);
     }
 
-    fn frame(&self, phase: &PhaseSpec) -> Pose {
+    pub(crate) fn frame(&self, phase: &PhaseSpec) -> Pose {
         if phase.frame == "workpiece" {
             self.pose
         } else {
@@ -242,7 +241,7 @@ impl Run<'_> {
         }
     }
 
-    fn touching(&self, group: Option<&str>) -> Option<Vec3> {
+    pub(crate) fn touching(&self, group: Option<&str>) -> Option<Vec3> {
         let last = self.last.as_ref()?;
         last.contacts
             .iter()
@@ -253,218 +252,11 @@ impl Run<'_> {
             .map(|c| c.normal)
     }
 
-    fn phase(&mut self, p: &PhaseSpec, next_label: u8, before: Ending) -> Result<Ending, String> {
-        let frame = self.frame(p);
-        let spread = p.via_spread_mm;
-        let via: Vec<Vec3> = p
-            .via
-            .iter()
-            .map(|v| {
-                let jitter = Vec3::new(
-                    self.chance.symmetric(spread[0]),
-                    self.chance.symmetric(spread[1]),
-                    self.chance.symmetric(spread[2]),
-                );
-                frame.apply(&Vec3::from(*v)) + jitter
-            })
-            .collect();
-        let group = p.until_group.as_deref();
-        let contact_ends = p.until == "contact";
-        let start_t = self.t;
-        let mut travelled = 0.0;
-        let distance = p.distance_mm + self.chance.symmetric(p.distance_spread_mm);
-        let mut released = 0;
-        let mut seen_contact = false;
-        // Returns Some(ending) when the phase's termination holds now.
-        let mut check = |run: &mut Run, moved: f64| -> Option<Ending> {
-            travelled += moved;
-            match p.until.as_str() {
-                "contact" => run.touching(group).map(Ending::Contact),
-                "distance" => (travelled >= distance).then_some(Ending::Other),
-                "release" => {
-                    // Only a contact held in this phase can be lost.
-                    let touching = run.touching(group).is_some();
-                    seen_contact |= touching;
-                    released = if touching || !seen_contact {
-                        0
-                    } else {
-                        released + 1
-                    };
-                    (released >= 2).then_some(Ending::Other)
-                }
-                _ => None,
-            }
-        };
-        let label_for = |e: &Option<Ending>| match e {
-            Some(Ending::Contact(_)) if contact_ends => next_label,
-            _ => p.label,
-        };
-
-        if p.kind == "path" {
-            let mut pts = vec![self.x];
-            pts.extend(via.iter().copied());
-            let line = Polyline::through(&pts);
-            let length = line.length_mm();
-            let peak = p.speed_mm_per_s * self.character.speed_factor;
-            let duration = (1.875 * length / peak).max(self.dt);
-            let wiggle = p.wiggle_mm * self.chance.uniform(0.3, 1.0);
-            let wavelength = self.chance.uniform(60.0, 160.0);
-            let wphase = self.chance.uniform(0.0, std::f64::consts::TAU);
-            let pause_at = self
-                .chance
-                .chance(0.3)
-                .then(|| self.chance.uniform(0.25, 0.75));
-            let mut pause_left = self.chance.uniform(0.2, 0.5);
-            let mut u = 0.0;
-            while u < 1.0 {
-                let wob = self.character.speed_at(self.t) / self.character.speed_factor;
-                if pause_at.is_some_and(|a| u >= a) && pause_left > 0.0 {
-                    pause_left -= self.dt;
-                } else {
-                    u = (u + wob * self.dt / duration).min(1.0);
-                }
-                let s = length * minimum_jerk(u);
-                let (point, tangent) = line.at(s);
-                let side = side_of(&tangent);
-                let envelope = (std::f64::consts::PI * s / length.max(1e-9)).sin();
-                let w = wiggle * envelope * (std::f64::consts::TAU * s / wavelength + wphase).sin();
-                let before_x = self.x;
-                let end = {
-                    self.advance(point + side * w, p.label);
-                    check(self, (self.x - before_x).norm())
-                };
-                if let Some(e) = end {
-                    self.relabel(label_for(&Some(e)));
-                    return Ok(e);
-                }
-                if self.t - start_t > PHASE_TIMEOUT_S {
-                    return Err("timed out".into());
-                }
-            }
-            return Ok(Ending::Other);
-        }
-
-        // A `move`: optional bounce, hesitation while the push builds up,
-        // then constant-speed motion of the hand reference.
-        let k = self.character.stiffness_n_per_mm;
-        let push_dir_jitter = rotation_xyz_deg([
-            self.chance.symmetric(3.0),
-            self.chance.symmetric(3.0),
-            self.chance.symmetric(3.0),
-        ]);
-        let push = frame.rotation * (push_dir_jitter * Vec3::from(p.push_n));
-        // The hand moves across the intended push direction (the surface
-        // normal, or between the normals of an edge), not across the
-        // jittered one: the human keeps the force up, so the reference
-        // does not drift off the surface.
-        let push_axis = (frame.rotation * Vec3::from(p.push_n)).try_normalize(1e-9);
-        let mut direction = p
-            .direction
-            .map(|d| frame.rotation * Vec3::from(d).normalize());
-        if let (Some(d), Some(n)) = (direction, push_axis) {
-            // A small turn of the intended direction about the push axis:
-            // inconsistency that no misalignment explains.
-            let turn = nalgebra::Rotation3::from_axis_angle(
-                &nalgebra::Unit::new_normalize(n),
-                self.chance.symmetric(1.0).to_radians(),
-            );
-            direction = Some(turn * d);
-        }
-        if let (true, Ending::Contact(normal)) = (p.bounce, before) {
-            if self.chance.chance(0.5) {
-                let lift = self.chance.uniform(1.5, 3.0);
-                let n = self.chance.int(2, 4);
-                let top = self.x + normal * lift;
-                for _ in 0..n {
-                    self.advance(top, p.label);
-                }
-            }
-        }
-        let hesitate = self
-            .chance
-            .uniform(p.hesitate_s[0], p.hesitate_s[1])
-            .max(0.15);
-        let pause_at = self
-            .chance
-            .chance(0.25)
-            .then(|| self.chance.uniform(0.5, 2.5));
-        let pause_len = self.chance.uniform(0.3, 0.7);
-        let offset0 = self.h - self.x;
-        let mut base = self.x;
-        let mut via_index = 0;
-        let mut via_from = self.x;
-        // Heading: the phase direction, or towards the next via point, or
-        // past the last via point the last heading.
-        let mut last_d = direction.unwrap_or_else(Vec3::zeros);
-        let mut moving_t = 0.0;
-        loop {
-            let since = self.t - start_t;
-            let ramp = (since / hesitate).min(1.0);
-            let push_now = push * self.character.force_at(self.t) / k;
-            let offset = offset0 * (1.0 - ramp) + push_now * ramp;
-            if ramp >= 1.0 {
-                let paused = pause_at.is_some_and(|a| moving_t >= a && moving_t < a + pause_len);
-                let speed = if paused {
-                    0.0
-                } else {
-                    p.speed_mm_per_s * self.character.speed_at(self.t)
-                };
-                moving_t += self.dt;
-                let mut d = last_d;
-                if via_index < via.len() {
-                    while via_index < via.len() {
-                        let target = via[via_index];
-                        let mut to = target - self.x;
-                        if let Some(n) = push_axis {
-                            to -= n * n.dot(&to);
-                        }
-                        // Passed when close, or beyond it along the leg.
-                        let leg = target - via_from;
-                        if to.norm() >= 3.0 && leg.dot(&to) > 0.0 {
-                            d = to.normalize();
-                            break;
-                        }
-                        via_from = target;
-                        via_index += 1;
-                        if let Some(n) = push_axis {
-                            let l = leg - n * n.dot(&leg);
-                            d = l.try_normalize(1e-9).unwrap_or(d);
-                        }
-                    }
-                    if via_index >= via.len() && p.until == "end" {
-                        return Ok(Ending::Other);
-                    }
-                }
-                last_d = d;
-                base += d * speed * self.dt;
-            }
-            let before_x = self.x;
-            self.advance(base + offset, p.label);
-            let end = check(self, (self.x - before_x).norm());
-            if let Some(e) = end {
-                self.relabel(label_for(&Some(e)));
-                return Ok(e);
-            }
-            if self.t - start_t > PHASE_TIMEOUT_S {
-                return Err("timed out".into());
-            }
-        }
-    }
-
-    fn relabel(&mut self, label: u8) {
+    pub(crate) fn relabel(&mut self, label: u8) {
         if let Some(l) = self.labels.last_mut() {
             *l = label;
         }
     }
-}
-
-/// A unit vector across the direction of travel for wiggles: horizontal
-/// when the path is not vertical.
-fn side_of(tangent: &Vec3) -> Vec3 {
-    tangent
-        .cross(&Vec3::z())
-        .try_normalize(0.1)
-        .unwrap_or_else(|| tangent.cross(&Vec3::x()).normalize())
 }
 
 /// The `# key: value` lines a demonstration CSV carries, so that a reader

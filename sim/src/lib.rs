@@ -12,6 +12,7 @@ pub use geometry::{ConvexPolyhedron, Vec3};
 pub mod demonstrator;
 pub mod human;
 pub mod path;
+mod phase;
 pub mod task;
 pub mod world;
 pub mod worlds;
