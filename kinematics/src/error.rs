@@ -43,7 +43,12 @@ pub struct ChainCandidate {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelError {
     /// urdf-rs could not read the text (not XML, not a `<robot>`, a bad number).
-    Parse { message: String },
+    Parse {
+        message: String,
+        /// Best-effort line of the cause (a mismatched tag, a bad number,
+        /// a joint missing an element).
+        line: Option<usize>,
+    },
     /// The URDF declares no link at all.
     NoLinks,
     /// A joint names a parent or child link that is not declared.
@@ -101,7 +106,9 @@ impl fmt::Display for ModelError {
             None => String::new(),
         };
         match self {
-            ModelError::Parse { message } => write!(f, "cannot read the URDF: {message}"),
+            ModelError::Parse { message, line } => {
+                write!(f, "cannot read the URDF{}: {message}", at(line))
+            }
             ModelError::NoLinks => write!(f, "the URDF declares no link"),
             ModelError::UndeclaredLink { joint, link, line } => write!(
                 f,
@@ -177,32 +184,6 @@ impl fmt::Display for ModelError {
 }
 
 impl std::error::Error for ModelError {}
-
-/// The 1-based line of the `<element ... name="NAME"` start tag in `text`,
-/// so errors can point into the file (urdf-rs keeps no positions).
-pub(crate) fn line_of(text: &str, element: &str, name: &str) -> Option<usize> {
-    let open = format!("<{element}");
-    let mut from = 0;
-    while let Some(rel) = text[from..].find(&open) {
-        let start = from + rel;
-        let after = start + open.len();
-        // `<joint` must not match `<jointfoo`.
-        let boundary = text[after..]
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_whitespace() || c == '>' || c == '/');
-        let end = text[after..].find('>').map_or(text.len(), |e| after + e);
-        let tag = &text[after..end];
-        if boundary
-            && (tag.contains(&format!("name=\"{name}\""))
-                || tag.contains(&format!("name='{name}'")))
-        {
-            return Some(text[..start].matches('\n').count() + 1);
-        }
-        from = after;
-    }
-    None
-}
 
 /// Levenshtein distance, for "did you mean" suggestions on link names.
 pub(crate) fn edit_distance(a: &str, b: &str) -> usize {

@@ -33,6 +33,7 @@ mod limits;
 mod model;
 mod segment;
 mod solver;
+mod source_lines;
 mod speed;
 
 pub use chain::{Chain, ChainJoint, JointKind};

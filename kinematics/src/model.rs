@@ -11,7 +11,8 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use crate::chain::{Chain, ChainJoint, JointKind};
-use crate::error::{edit_distance, line_of, ChainCandidate, LinkRole, ModelError};
+use crate::error::{edit_distance, ChainCandidate, LinkRole, ModelError};
+use crate::source_lines::{line_of, locate_parse_error};
 
 /// URDF lengths are metres; the API speaks millimetres.
 const MM_PER_M: f64 = 1000.0;
@@ -60,8 +61,12 @@ impl RobotModel {
     /// Reads the link tree of a URDF. Joints off the chain later chosen are
     /// not validated, so a bad finger joint does not block the arm.
     pub fn parse(text: &str) -> Result<RobotModel, ModelError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse {
-            message: e.to_string(),
+        let robot = urdf_rs::read_from_string(text).map_err(|e| {
+            let message = e.to_string();
+            ModelError::Parse {
+                line: locate_parse_error(text, &message),
+                message,
+            }
         })?;
         if robot.links.is_empty() {
             return Err(ModelError::NoLinks);

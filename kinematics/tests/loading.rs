@@ -269,6 +269,28 @@ fn not_a_tree_or_not_urdf() {
         error_of("<robot name=\"x\"><link name=", None, None),
         ModelError::Parse { .. }
     ));
+    // Parse errors point at the likely line.
+    let cases = [
+        ("<robot name=\"x\">\n<link name=\"a\"/>\n<link name=\"b\">\n</robot>", 4),
+        (
+            "<robot name=\"x\">\n<link name=\"a\"/>\n<joint name=\"j\" type=\"revolute\">\n<parent link=\"a\"/>\n</joint>\n</robot>",
+            3,
+        ),
+        (
+            "<robot name=\"x\">\n<link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\">\n<origin xyz=\"0 0 0.1m\"/>\n</joint></robot>",
+            4,
+        ),
+    ];
+    for (text, line) in cases {
+        let ModelError::Parse {
+            line: found,
+            message,
+        } = error_of(text, None, None)
+        else {
+            panic!("expected a parse error for {text}");
+        };
+        assert_eq!(found, Some(line), "{message}");
+    }
     assert_eq!(
         error_of("<robot name=\"x\"></robot>", None, None),
         ModelError::NoLinks
