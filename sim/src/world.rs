@@ -251,9 +251,8 @@ fn build_shape(p: &PieceSpec) -> Result<ConvexPolyhedron, String> {
                 pts.push(lift(q, ext[0])?);
                 pts.push(lift(q, ext[1])?);
             }
-            let hull = ConvexPolyhedron::hull(&pts)?;
-            check_all_vertices_used(&hull, &pts, "polygon is not convex")?;
-            Ok(hull)
+            check_convex(poly)?;
+            ConvexPolyhedron::hull(&pts)
         }
         "hull" => {
             let Some(v) = &p.vertices else {
@@ -267,15 +266,28 @@ fn build_shape(p: &PieceSpec) -> Result<ConvexPolyhedron, String> {
 }
 
 /// A prism whose polygon is not convex would silently become its hull.
-fn check_all_vertices_used(hull: &ConvexPolyhedron, pts: &[Vec3], msg: &str) -> Result<(), String> {
-    for p in pts {
-        let on_boundary = hull
-            .faces
-            .iter()
-            .any(|f| f.vertices.iter().any(|v| (v - p).norm() < 1e-7));
-        if !on_boundary {
-            return Err(format!("{msg} (vertex {p:?} lies inside)"));
+fn check_convex(poly: &[[f64; 2]]) -> Result<(), String> {
+    let n = poly.len();
+    if n < 3 {
+        return Err(format!("a prism polygon needs at least 3 points, not {n}"));
+    }
+    let mut sign = 0.0;
+    for i in 0..n {
+        let (a, b, c) = (poly[i], poly[(i + 1) % n], poly[(i + 2) % n]);
+        let turn = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+        if turn.abs() < 1e-9 {
+            continue;
         }
+        if sign == 0.0 {
+            sign = turn.signum();
+        } else if turn.signum() != sign {
+            return Err(format!(
+                "polygon is not convex (it turns the other way at {b:?})"
+            ));
+        }
+    }
+    if sign == 0.0 {
+        return Err("polygon points are all on one line".into());
     }
     Ok(())
 }

@@ -1,0 +1,78 @@
+//! The world format: every example world on disk parses (and is the one
+//! embedded in the binary), and bad worlds are rejected with a message that
+//! names the file and the problem.
+
+use phd_sim::{worlds, World};
+use std::path::Path;
+
+#[test]
+fn example_worlds_on_disk_parse_and_match_the_embedded_ones() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/worlds");
+    for (name, embedded) in worlds::BUILTIN {
+        let path = dir.join(format!("{name}.toml"));
+        let text = std::fs::read_to_string(&path).expect("example world on disk");
+        assert_eq!(text, embedded, "{name}: embedded copy differs");
+        let w = World::from_toml_str(&text, &path.display().to_string()).expect("parses");
+        assert_eq!(w.spec.name, name);
+    }
+    let names: Vec<&str> = worlds::BUILTIN.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names,
+        ["obstacles2d", "obstacles3d", "corner", "lid_on_box"]
+    );
+}
+
+fn corner_with(from: &str, to: &str) -> String {
+    let text = worlds::builtin_text("corner").expect("corner").to_string();
+    assert!(text.contains(from), "{from}");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn bad_worlds_are_rejected_with_file_and_reason() {
+    let cases = [
+        (corner_with("friction = 0.45", "friction = \"high\""), "friction"),
+        (corner_with("sample_rate_hz = 37.0", "sample_rate_hz = 0.0"), "sample_rate_hz"),
+        (corner_with("until_group = \"floor\"", "until_group = \"flor\""), "no piece has group `flor`"),
+        (corner_with("shape = \"prism\"", "shape = \"sphere\""), "shape"),
+        (corner_with("label = 5", "label = 9"), "label 9"),
+        (
+            corner_with(
+                "polygon = [[-150.0, 10.0], [40.0, 10.0], [-15.0, 50.0], [-80.0, 65.0], [-150.0, 20.0]]",
+                "polygon = [[-150.0, 10.0], [40.0, 10.0], [-100.0, 20.0], [-80.0, 65.0], [-150.0, 20.0]]",
+            ),
+            "not convex",
+        ),
+        (corner_with("until = \"distance\"", "until = \"whenever\""), "until must be"),
+        (corner_with("[noise]", "[noise]\nbogus = 1"), "bogus"),
+    ];
+    for (text, expected) in cases {
+        let err = World::from_toml_str(&text, "bad/corner.toml").expect_err(expected);
+        assert!(err.starts_with("bad/corner.toml"), "{err}");
+        assert!(err.contains(expected), "expected `{expected}` in: {err}");
+    }
+    let err = worlds::builtin("nowhere").expect_err("unknown");
+    assert!(err.contains("corner"), "{err}");
+}
+
+#[test]
+fn misalignment_stays_inside_the_world_ranges() {
+    let world = worlds::builtin("corner").expect("world");
+    let range = world.spec.workpiece.misalignment;
+    let mut largest = [0.0f64; 6];
+    for (_, truth) in phd_sim::demonstrate(&world, 1, 9)
+        .iter()
+        .chain(&phd_sim::demonstrate(&world, 1, 10))
+    {
+        let m = truth.misalignment;
+        for k in 0..3 {
+            assert!(m.translation_mm[k].abs() <= range.translation_mm[k]);
+            assert!(m.rotation_deg[k].abs() <= range.rotation_deg[k]);
+            largest[k] = largest[k].max(m.translation_mm[k].abs());
+            largest[k + 3] = largest[k + 3].max(m.rotation_deg[k].abs());
+        }
+        assert_eq!(truth.sample_rate_hz, 37.0);
+        assert_eq!(truth.tool_mass_kg, 0.35);
+    }
+    assert!(largest.iter().all(|&v| v > 0.0));
+}
