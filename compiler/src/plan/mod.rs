@@ -1,0 +1,187 @@
+//! The plan: a checked script lowered for the backends. Units are resolved
+//! to the thesis's base units (mm, N, s, rad, N/mm, mm/s, in the names),
+//! frames are resolved to rotations, directions to world unit vectors.
+//! The Movemaster backend and the runtime executor consume only this.
+
+mod frames;
+mod lower;
+
+pub use frames::constraint_frame;
+pub use lower::{lower, LowerError};
+
+use nalgebra::{Rotation3, Vector3};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Where a plan element came from in the script.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Source {
+    /// 1-based line of the statement.
+    pub line: u32,
+    pub start: u32,
+    pub end: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plan {
+    pub task: String,
+    pub robot: Option<String>,
+    /// The tool point in the flange frame.
+    pub tool_offset_mm: Vector3<f64>,
+    pub supervision: Supervision,
+    pub steps: Vec<Step>,
+}
+
+/// The safety envelope: exceeding either stops the task.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Supervision {
+    pub max_force_n: Option<f64>,
+    pub max_speed_mm_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Step {
+    Subtask(Subtask),
+    Grip { close: bool, source: Source },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Subtask {
+    pub name: String,
+    pub source: Source,
+    pub motion: Motion,
+    pub speed_mm_s: Option<f64>,
+    pub compliance: Option<Compliance>,
+    /// Ends the subtask when any holds; empty means "when the motion ends".
+    pub until: Vec<Termination>,
+    /// Evidence values in base units (counts and ratios as they are).
+    pub evidence: BTreeMap<String, f64>,
+}
+
+/// Where points of a motion are given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum PointFrame {
+    World,
+    /// In the subtask's constraint frame, relative to where the subtask
+    /// starts: only known at run time.
+    Constraint,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Motion {
+    /// No motion: the subtask holds its position (e.g. waits for a force).
+    Hold,
+    /// Through the points in order; past the last one, on along the last
+    /// segment until a termination holds (LANGUAGE.md, `path`).
+    Path {
+        frame: PointFrame,
+        points_mm: Vec<Vector3<f64>>,
+        buffer_mm: f64,
+    },
+    /// In a straight line along a world direction.
+    Along { direction: Vector3<f64> },
+    /// In a straight line to a point.
+    To {
+        frame: PointFrame,
+        point_mm: Vector3<f64>,
+    },
+}
+
+/// Bounds on one diagonal entry of K, N/mm; `None` is unbounded.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StiffnessRange {
+    pub min_n_per_mm: Option<f64>,
+    pub max_n_per_mm: Option<f64>,
+}
+
+impl StiffnessRange {
+    pub fn contains(&self, k_n_per_mm: f64) -> bool {
+        self.min_n_per_mm.is_none_or(|lo| k_n_per_mm >= lo)
+            && self.max_n_per_mm.is_none_or(|hi| k_n_per_mm <= hi)
+    }
+
+    /// A value inside the range: the geometric middle when both ends are
+    /// finite, else one end (or 1 N/mm when unbounded).
+    pub fn pick(&self) -> f64 {
+        match (self.min_n_per_mm, self.max_n_per_mm) {
+            (Some(lo), Some(hi)) if lo > 0.0 => (lo * hi).sqrt(),
+            (Some(lo), Some(hi)) => (lo + hi) / 2.0,
+            (Some(lo), None) => lo,
+            (None, Some(hi)) => hi,
+            (None, None) => 1.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum FrameKind {
+    World,
+    Tool,
+    /// One constraint surface; y is the normal.
+    Surface,
+    /// Two constraints; x is the free direction.
+    Edge,
+}
+
+/// Compliance in a constraint frame (thesis §3.5, eq. 3.22–3.23).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Compliance {
+    pub frame: FrameKind,
+    /// Columns are the frame's x, y, z axes in world coordinates.
+    pub rotation: Rotation3<f64>,
+    /// Along the frame's x, y, z axes.
+    pub stiffness: [StiffnessRange; 3],
+    /// The nominal force fⁿ, world frame.
+    pub nominal_force_n: Option<Vector3<f64>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Comparison {
+    Below,
+    AtMost,
+    Above,
+    AtLeast,
+}
+
+impl Comparison {
+    pub fn holds(self, value: f64, threshold: f64) -> bool {
+        match self {
+            Comparison::Below => value < threshold,
+            Comparison::AtMost => value <= threshold,
+            Comparison::Above => value > threshold,
+            Comparison::AtLeast => value >= threshold,
+        }
+    }
+}
+
+/// A termination predicate (thesis §5.2).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Termination {
+    /// The force component along a world direction, or the magnitude.
+    Force {
+        direction: Option<Vector3<f64>>,
+        comparison: Comparison,
+        threshold_n: f64,
+    },
+    /// The velocity component along a world direction, or the speed.
+    Velocity {
+        direction: Option<Vector3<f64>>,
+        comparison: Comparison,
+        threshold_mm_s: f64,
+    },
+    /// Distance travelled since the subtask started.
+    Distance {
+        comparison: Comparison,
+        threshold_mm: f64,
+    },
+    /// Time since the subtask started.
+    Time {
+        comparison: Comparison,
+        threshold_s: f64,
+    },
+    /// Within a radius of a world point: the target region (type 2).
+    Within {
+        center_mm: Vector3<f64>,
+        radius_mm: f64,
+    },
+}
