@@ -83,10 +83,17 @@ fn ground_truth_round_trips() {
         contact_states: vec!["free".into(), "ramp".into()],
         labels: vec![0, 0, 1],
         contact_count: vec![0, 0, 1],
-        true_position_mm: vec![[0.1, 0.2, 0.3]; 3],
+        true_position_mm: (0..300)
+            .map(|i| [awkward(i), awkward(i + 1) * 1e-3, (i as f64).sqrt() * 17.123456789])
+            .collect(),
     };
     let back = phd_demo::GroundTruth::from_json(&gt.to_json(), "t.json").expect("parses");
     assert_eq!(back, gt);
+    for (a, b) in gt.true_position_mm.iter().zip(&back.true_position_mm) {
+        for k in 0..3 {
+            assert_eq!(a[k].to_bits(), b[k].to_bits(), "{} vs {}", a[k], b[k]);
+        }
+    }
     let err = phd_demo::GroundTruth::from_json("{\"world\": 3}", "t.json").expect_err("bad");
     assert_eq!(err.file, "t.json");
 }

@@ -89,3 +89,57 @@ fn path_length(points: &[[f64; 3]]) -> f64 {
         })
         .sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn files_hold_exactly_what_the_simulator_produced_and_plot_reads_them() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let out = dir.path().join("demos");
+        let args = Args {
+            world: "lid_on_box".into(),
+            count: 2,
+            seed: 7,
+            out: out.clone(),
+        };
+        assert_eq!(run(&args).expect("runs"), ExitCode::SUCCESS);
+        let world = phd_sim::worlds::builtin("lid_on_box").expect("world");
+        for i in 0..2 {
+            let sim = phd_sim::simulate(&world, 7, i);
+            let path = out.join(format!("demo_{i:02}.csv"));
+            let text = std::fs::read_to_string(&path).expect("csv written");
+            let file = phd_demo::read_csv(&text, &path.display().to_string()).expect("parses");
+            assert_eq!(file.demonstration, sim.demonstration);
+            assert_eq!(
+                file.metadata.get("tool_mass_kg").map(String::as_str),
+                Some("0.35")
+            );
+            let json = std::fs::read_to_string(out.join(format!("demo_{i:02}.truth.json")))
+                .expect("sidecar");
+            let truth = phd_demo::GroundTruth::from_json(&json, "sidecar").expect("sidecar parses");
+            assert_eq!(truth, sim.truth);
+        }
+        let svg = dir.path().join("demos.svg");
+        let plot_args = crate::commands::plot::Args::for_test(out, svg.clone());
+        assert_eq!(
+            crate::commands::plot::run(&plot_args).expect("plots"),
+            ExitCode::SUCCESS
+        );
+        let text = std::fs::read_to_string(svg).expect("svg written");
+        assert!(text.starts_with("<svg") && text.contains("lid_on_box"));
+    }
+
+    #[test]
+    fn unknown_world_is_an_error_naming_the_built_in_ones() {
+        let args = Args {
+            world: "no_such_world".into(),
+            count: 1,
+            seed: 1,
+            out: std::env::temp_dir().join("phd-never-written"),
+        };
+        let err = run(&args).expect_err("unknown world");
+        assert!(err.to_string().contains("obstacles2d"), "{err}");
+    }
+}

@@ -74,3 +74,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     );
     Ok(ExitCode::SUCCESS)
 }
+
+#[cfg(test)]
+impl Args {
+    pub fn for_test(dir: PathBuf, out: PathBuf) -> Args {
+        Args { dir, out }
+    }
+}
