@@ -58,6 +58,9 @@ pub struct DemoConfigurationTest {
     pub mean_force_direction: Option<Vector3<f64>>,
     /// Mean of β_k (eq. 3.8), radians.
     pub mean_beta_rad: Option<f64>,
+    /// Samples the mean β is taken over.
+    pub force_samples: usize,
+    /// This demonstration alone passes the mean-angle test.
     pub force_constant: bool,
     /// v̄_i: direction of the least-squares line, oriented start → end.
     pub line_direction: Vector3<f64>,
@@ -65,6 +68,9 @@ pub struct DemoConfigurationTest {
     pub line_error_mm2: f64,
     /// σ_n² [n + 2√(2n)] with n = 2K (two residual components per sample).
     pub line_threshold_mm2: f64,
+    /// Samples in the line fit (K).
+    pub line_samples: usize,
+    /// This demonstration alone passes the line test.
     pub motion_straight: bool,
 }
 
@@ -106,10 +112,12 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
         contact_fraction,
         mean_force_direction,
         mean_beta_rad,
+        force_samples: units.len(),
         force_constant,
         line_direction: line.direction,
         line_error_mm2: line.error_mm2,
         line_threshold_mm2,
+        line_samples: points.len(),
         motion_straight: line.error_mm2 <= line_threshold_mm2,
     }
 }
@@ -226,8 +234,26 @@ pub fn classify(
             in_contact: in_contact.iter().map(|(n, _)| n.clone()).collect(),
         });
     }
-    let force_constant = tests.iter().all(|(_, t)| t.force_constant);
-    let straight = tests.iter().all(|(_, t)| t.motion_straight);
+    // The thesis asks each demonstration to pass (§3.4.2). Each test is at
+    // two standard deviations, so ten straight demonstrations would fail
+    // one of them about 1 − 0.977¹⁰ ≈ 21 % of the time. The state is decided
+    // on the pooled statistics instead: the sample-weighted mean β against
+    // the same threshold, and the summed line error against σ²[n + 2√(2n)]
+    // with n = Σ 2K_i. The per-demonstration verdicts stay in the tests.
+    let force_samples: usize = tests.iter().map(|(_, t)| t.force_samples).sum();
+    let pooled_beta = tests
+        .iter()
+        .map(|(_, t)| t.mean_beta_rad.unwrap_or(f64::INFINITY) * t.force_samples as f64)
+        .sum::<f64>()
+        / force_samples.max(1) as f64;
+    let force_constant = force_samples > 0 && pooled_beta < opts.mean_angle_threshold_rad;
+    let n = tests
+        .iter()
+        .map(|(_, t)| 2.0 * t.line_samples as f64)
+        .sum::<f64>();
+    let pooled_error: f64 = tests.iter().map(|(_, t)| t.line_error_mm2).sum();
+    let straight =
+        pooled_error <= opts.position_noise_sigma_mm.powi(2) * (n + 2.0 * (2.0 * n).sqrt());
     match (force_constant, straight) {
         (true, false) => Ok(Configuration::OneSurface),
         (false, true) => Ok(Configuration::TwoSurfaces),

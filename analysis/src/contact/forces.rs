@@ -38,10 +38,12 @@ impl GravityLoad {
 /// Thresholds of the pre-processing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceOptions {
-    /// Samples each side of a sample used for its velocity (a central
-    /// difference over `2 w` sample intervals: position noise is divided by
-    /// the distance travelled, so a wider window is less noisy).
-    pub velocity_half_window: usize,
+    /// Width of the centred time window of the velocity fit, s.
+    /// Differentiating positions magnifies their noise (§3.4.2); a tilt ε
+    /// of v̂ out of the surface moves μN sin²ε of friction into f̂_c, so v̂
+    /// must be good to a few degrees: at 1 mm noise, 20 mm/s and 37 Hz a
+    /// 1 s window gives about 1.5°.
+    pub velocity_window_s: f64,
     /// Below this speed the friction part cannot be told from the
     /// constraint part (eq. 3.5 needs |v| > 0); §4.4 uses 5 mm/s.
     pub min_speed_mm_per_s: f64,
@@ -53,7 +55,7 @@ pub struct ForceOptions {
 impl Default for ForceOptions {
     fn default() -> Self {
         ForceOptions {
-            velocity_half_window: 3,
+            velocity_window_s: 1.0,
             min_speed_mm_per_s: 5.0,
             min_constraint_force_n: 1.0,
         }
@@ -67,7 +69,7 @@ pub struct ContactSample {
     pub position_mm: Vector3<f64>,
     /// Contact force with gravity removed, world frame, N.
     pub force_n: Vector3<f64>,
-    /// Velocity by central difference, mm/s.
+    /// Velocity, local least-squares quadratic over the window, mm/s.
     pub velocity_mm_per_s: Vector3<f64>,
     /// Friction part f_f (eq. 3.5); zero when not moving.
     pub friction_n: Vector3<f64>,
@@ -94,6 +96,10 @@ impl ContactSample {
     }
 }
 
+/// Fewer samples than this in a velocity window (near the ends of a
+/// demonstration) leave v̂ too noisy to split the force.
+const MIN_WINDOW_SAMPLES: usize = 5;
+
 /// Pre-processes the samples of one demonstration in one contact state.
 pub fn preprocess(
     samples: &[Sample],
@@ -101,20 +107,30 @@ pub fn preprocess(
     opts: &ForceOptions,
 ) -> Vec<ContactSample> {
     let n = samples.len();
-    let w = opts.velocity_half_window.max(1);
+    let (t_first, t_last) = match (samples.first(), samples.last()) {
+        (Some(a), Some(b)) => (a.t_s, b.t_s),
+        _ => return Vec::new(),
+    };
+    // A demonstration shorter than two windows still gets some velocities.
+    let half = (0.5 * opts.velocity_window_s.max(0.0)).min(0.25 * (t_last - t_first));
     (0..n)
         .map(|k| {
-            let lo = k.saturating_sub(w);
-            let hi = (k + w).min(n - 1);
-            let dt = samples[hi].t_s - samples[lo].t_s;
-            let velocity = if hi > lo && dt > 0.0 {
-                (Vector3::from(samples[hi].position_mm) - Vector3::from(samples[lo].position_mm))
-                    / dt
-            } else {
-                Vector3::zeros()
-            };
+            let t = samples[k].t_s;
+            // Symmetric about the sample: a one-sided window on a curve
+            // gives a chord, not the tangent, and turns friction into f̂_c.
+            // Shorter windows near the ends are far noisier, and the mean of
+            // f̂_c is a telescoping sum whose end terms they would dominate:
+            // only full windows split the force.
+            let h = half.min(t - t_first).min(t_last - t);
+            let full = h >= half - 1e-9;
+            let lo = samples[..k].partition_point(|s| s.t_s < t - h - 1e-9);
+            let hi = k + samples[k..].partition_point(|s| s.t_s <= t + h + 1e-9);
+            let window = &samples[lo..hi];
+            let velocity = slope(window, t);
             let force = gravity.contact_force(samples[k].force_n);
-            let moving = velocity.norm() > opts.min_speed_mm_per_s;
+            let moving = full
+                && window.len() >= MIN_WINDOW_SAMPLES
+                && velocity.norm() > opts.min_speed_mm_per_s;
             let (friction, constraint) = match velocity.try_normalize(1e-12) {
                 Some(v_hat) if moving => split_friction(force, v_hat),
                 _ => (Vector3::zeros(), force),
@@ -132,47 +148,100 @@ pub fn preprocess(
         .collect()
 }
 
+/// The velocity at time `t` from a least-squares quadratic through the
+/// window (zero when it is degenerate). A straight-line fit on a curve
+/// walked at a changing speed tilts the direction by about curvature ×
+/// acceleration × window²; the quadratic removes that, and at the centre of
+/// a symmetric window its slope is no noisier than the line's.
+fn slope(window: &[Sample], t: f64) -> Vector3<f64> {
+    let mut normal = nalgebra::Matrix3::zeros();
+    let mut rhs = nalgebra::Matrix3::<f64>::zeros(); // columns: x, y, z
+    for s in window {
+        let tau = s.t_s - t;
+        let basis = Vector3::new(1.0, tau, tau * tau);
+        normal += basis * basis.transpose();
+        rhs += basis * Vector3::from(s.position_mm).transpose();
+    }
+    match normal.try_inverse() {
+        Some(inv) => (inv * rhs).row(1).transpose(),
+        None => Vector3::zeros(),
+    }
+}
+
 /// eq. 3.5: f_f = (fᵀ v̂) v̂ and eq. 3.6: f_c = f − f_f.
 pub fn split_friction(force: Vector3<f64>, v_hat: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let friction = force.dot(&v_hat) * v_hat;
     (friction, force - friction)
 }
 
-/// The largest friction coefficient of a set of samples (eq. 3.7), taken as
-/// the `quantile` of the per-sample μ (1.0 is the plain maximum, which a
-/// single noisy sample at low force can dominate). `None` when no sample is
-/// moving under a constraint force.
+/// The largest friction coefficient of the demonstrations (eq. 3.7): per
+/// demonstration the `quantile` of its per-sample μ(t) (0.5, the median,
+/// estimates that workpiece's μ; noise on f and v̂ only ever adds to |f_f|,
+/// so high quantiles of single samples overstate it), then the largest over
+/// demonstrations, since μ may change from workpiece to workpiece.
+/// `None` when no sample is moving under a constraint force.
 pub fn friction_coefficient_max(
     samples: &[&[ContactSample]],
     quantile: f64,
     min_constraint_force_n: f64,
 ) -> Option<f64> {
-    let mut mus: Vec<f64> = samples
+    samples
         .iter()
-        .flat_map(|demo| demo.iter())
-        .filter_map(|s| s.friction_coefficient(min_constraint_force_n))
-        .collect();
-    if mus.is_empty() {
-        return None;
-    }
-    mus.sort_by(f64::total_cmp);
-    let q = quantile.clamp(0.0, 1.0);
-    let idx = ((mus.len() - 1) as f64 * q).round() as usize;
-    Some(mus[idx])
+        .filter_map(|demo| {
+            let mut mus: Vec<f64> = demo
+                .iter()
+                .filter_map(|s| s.friction_coefficient(min_constraint_force_n))
+                .collect();
+            if mus.is_empty() {
+                return None;
+            }
+            mus.sort_by(f64::total_cmp);
+            let idx = ((mus.len() - 1) as f64 * quantile.clamp(0.0, 1.0)).round() as usize;
+            Some(mus[idx])
+        })
+        .reduce(f64::max)
 }
+
+/// Samples in the moving average of |f_c| before its maximum is taken: the
+/// maximum of raw samples is the maximum of the sensor noise too.
+const F_MAX_AVERAGE_SAMPLES: usize = 5;
 
 /// Largest constraint force magnitude |f_c| (§3.6: f_max), over moving
 /// samples (at rest f_c still holds the static friction, eq. 3.6 needs
-/// |v| > 0); over all samples when none moves.
+/// |v| > 0) or over all samples when none moves, after a moving average
+/// over a few samples.
 pub fn constraint_force_max(samples: &[&[ContactSample]]) -> f64 {
-    let all = || samples.iter().flat_map(|demo| demo.iter());
-    let moving = all()
-        .filter(|s| s.moving)
-        .map(|s| s.constraint_n.norm())
-        .fold(0.0, f64::max);
-    if all().any(|s| s.moving) {
-        moving
-    } else {
-        all().map(|s| s.constraint_n.norm()).fold(0.0, f64::max)
-    }
+    let any_moving = samples.iter().any(|demo| demo.iter().any(|s| s.moving));
+    samples
+        .iter()
+        .map(|demo| {
+            let magnitudes: Vec<f64> = demo
+                .iter()
+                .filter(|s| s.moving || !any_moving)
+                .map(|s| s.constraint_n.norm())
+                .collect();
+            let w = F_MAX_AVERAGE_SAMPLES.min(magnitudes.len()).max(1);
+            magnitudes
+                .windows(w)
+                .map(|m| m.iter().sum::<f64>() / w as f64)
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// f̂_c,i of one demonstration on a single surface: the direction of the
+/// summed constraint forces of the moving samples. Summing the vectors
+/// (rather than averaging unit vectors, as eq. 3.8's f̄_c does) weights each
+/// sample by its load: the sensor noise is fixed in newtons, so a sample
+/// at 9 N knows the direction three times better than one at 3 N.
+pub fn surface_normal(
+    samples: &[ContactSample],
+    min_constraint_force_n: f64,
+) -> Option<Vector3<f64>> {
+    samples
+        .iter()
+        .filter(|s| s.moving && s.constraint_n.norm() >= min_constraint_force_n)
+        .map(|s| s.constraint_n)
+        .sum::<Vector3<f64>>()
+        .try_normalize(1e-12)
 }

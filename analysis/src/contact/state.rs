@@ -13,8 +13,8 @@ use super::configuration::{
     DemoConfigurationTest,
 };
 use super::forces::{
-    constraint_force_max, friction_coefficient_max, preprocess, ContactSample, ForceOptions,
-    GravityLoad,
+    constraint_force_max, friction_coefficient_max, preprocess, surface_normal, ContactSample,
+    ForceOptions, GravityLoad,
 };
 use super::misalignment::{self as mis, DemoMisalignment, SurfaceFrame};
 
@@ -36,7 +36,8 @@ pub struct ContactOptions {
     pub buffer_mm: f64,
     /// d_start, mean spread of the task's start positions, mm (§3.5.2.1).
     pub d_start_mm: f64,
-    /// Quantile of the per-sample μ taken as μ_max (1.0 = plain maximum).
+    /// Quantile of each demonstration's per-sample μ taken as its μ (0.5:
+    /// the median); μ_max is the largest over demonstrations.
     pub mu_quantile: f64,
     /// Task-wide f_max and μ_max (§3.6 uses one value for every state);
     /// `None` takes this state's own.
@@ -54,7 +55,7 @@ impl Default for ContactOptions {
             configuration: ConfigurationOptions::default(),
             buffer_mm: 10.0,
             d_start_mm: 15.0,
-            mu_quantile: 0.95,
+            mu_quantile: 0.5,
             task_f_max_n: None,
             task_mu: None,
             force_band_bins: 10,
@@ -68,7 +69,8 @@ pub struct SurfacePath {
     pub demo: String,
     /// (x', z') of every sample, mm, starting at the origin.
     pub points_mm: Vec<[f64; 2]>,
-    /// RMS of y' (distance off the detected surface), mm: noise only.
+    /// RMS of y' about its mean (distance off the detected surface), mm:
+    /// position noise only when the detected surface is right.
     pub off_surface_rms_mm: f64,
 }
 
@@ -225,7 +227,13 @@ pub fn analyze_contact_state(
         configuration,
         Configuration::OneSurface | Configuration::Ambiguous
     ) {
-        out.one_surface = Some(one_surface_view(states, &pre, &out.tests, nominal_force));
+        out.one_surface = Some(one_surface_view(
+            states,
+            &pre,
+            &out.tests,
+            nominal_force,
+            opts,
+        ));
     }
     if matches!(
         configuration,
@@ -310,10 +318,28 @@ fn one_surface_view(
     states: &[StateSamples<'_>],
     pre: &[Vec<ContactSample>],
     tests: &[(String, DemoConfigurationTest)],
-    nominal_normal: Vector3<f64>,
+    first_guess: Vector3<f64>,
+    opts: &ContactOptions,
 ) -> OneSurfaceView {
-    // x along the mean displacement over the state (§3.5.1.1: towards the
-    // point of evaluation).
+    let normals: Vec<Vector3<f64>> = pre
+        .iter()
+        .zip(tests)
+        .map(|(p, (_, t))| {
+            let n = surface_normal(p, opts.forces.min_constraint_force_n)
+                .or(t.mean_force_direction)
+                .unwrap_or(first_guess);
+            // The motion lies in the surface. Noise tilts each local v̂ out
+            // of it by ε, which tilts f̂_c by ε along v̂ (eq. 3.5–3.6); the
+            // principal axis of the whole path is known to σ√(12/K)/L
+            // (~0.07° over 170 mm), so the normal is made perpendicular to
+            // it: the force keeps what only it knows, the tilt across.
+            let u = t.line_direction;
+            (n - n.dot(&u) * u).try_normalize(1e-9).unwrap_or(n)
+        })
+        .collect();
+    let nominal_normal = mis::nominal_direction(&normals).unwrap_or(first_guess); // eq. 3.9
+                                                                                  // x along the mean displacement over the state (§3.5.1.1: towards the
+                                                                                  // point of evaluation).
     let displacement: Vector3<f64> = pre
         .iter()
         .filter_map(|p| Some(p.last()?.position_mm - p.first()?.position_mm))
@@ -322,12 +348,8 @@ fn one_surface_view(
     let mut misalignments = Vec::new();
     let mut paths = Vec::new();
     let mut d_mm = 0.0f64;
-    for ((state, p), (_, t)) in states.iter().zip(pre).zip(tests) {
-        let m = mis::one_surface(
-            &frame,
-            state.demo,
-            t.mean_force_direction.unwrap_or(nominal_normal),
-        );
+    for ((state, p), normal) in states.iter().zip(pre).zip(&normals) {
+        let m = mis::one_surface(&frame, state.demo, *normal);
         let positions: Vec<Vector3<f64>> = p.iter().map(|s| s.position_mm).collect();
         let local = mis::into_detected_frame(&frame, &m, &positions);
         let points_mm: Vec<[f64; 2]> = local.iter().map(|q| [q.x, q.z]).collect();
@@ -335,7 +357,10 @@ fn one_surface_view(
             .iter()
             .map(|q| q[0].hypot(q[1]))
             .fold(d_mm, f64::max);
-        let rms = (local.iter().map(|q| q.y * q.y).sum::<f64>() / local.len().max(1) as f64).sqrt();
+        // About the mean: the first sample's own noise offsets every y'.
+        let count = local.len().max(1) as f64;
+        let mean_y = local.iter().map(|q| q.y).sum::<f64>() / count;
+        let rms = (local.iter().map(|q| (q.y - mean_y).powi(2)).sum::<f64>() / count).sqrt();
         paths.push(SurfacePath {
             demo: state.demo.to_string(),
             points_mm,
