@@ -216,8 +216,9 @@ impl Run<'_> {
             } else {
                 self.chance.symmetric(noise.position_mm)
             };
-            pos[k] = self.x[k] + e;
-            f[k] = force[k] + noise.force_n * self.chance.gaussian();
+            // Sensor resolution 0.01 mm and 0.001 N (and shorter files).
+            pos[k] = ((self.x[k] + e) * 100.0).round() / 100.0;
+            f[k] = ((force[k] + noise.force_n * self.chance.gaussian()) * 1000.0).round() / 1000.0;
         }
         self.samples.push(Sample {
             t_s: self.t,
