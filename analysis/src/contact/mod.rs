@@ -13,6 +13,7 @@ pub mod forces;
 pub mod hand_edit;
 pub mod misalignment;
 pub mod state;
+pub mod views;
 
 pub use compliance::{
     derive_bounds, Axis, AxisRange, Bound, ComplianceError, ComplianceEvidence, StiffnessBounds,
@@ -23,5 +24,6 @@ pub use hand_edit::{check_stated, StatedCompliance, StatedRange, Violation};
 pub use misalignment::SurfaceFrame;
 pub use state::{
     analyze_contact_state, ComplianceResult, ContactAnalysis, ContactError, ContactOptions,
-    ForceBand, OneSurfaceView, StateSamples, SurfacePath, TwoSurfaceView,
+    StateSamples,
 };
+pub use views::{ForceBand, OneSurfaceView, SurfacePath, TwoSurfaceView};
