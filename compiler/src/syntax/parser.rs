@@ -62,21 +62,21 @@ pub fn is_keyword(word: &str) -> bool {
 
 fn kw<'t, 's: 't, I>(word: &'static str) -> impl Parser<'t, I, (), Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     just(Token::Word(word)).ignored()
 }
 
 fn ctrl<'t, 's: 't, I>(c: char) -> impl Parser<'t, I, (), Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     just(Token::Ctrl(c)).ignored()
 }
 
 fn ident<'t, 's: 't, I>() -> impl Parser<'t, I, Ident, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     select! { Token::Word(w) if !is_keyword(w) => w }
         .map_with(|w, e| Ident {
@@ -84,12 +84,13 @@ where
             span: sp(e.span()),
         })
         .labelled("identifier")
+        .boxed()
 }
 
 /// Any word, keywords included (evidence keys).
 fn word<'t, 's: 't, I>() -> impl Parser<'t, I, Ident, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     select! { Token::Word(w) => w }
         .map_with(|w, e| Ident {
@@ -97,18 +98,19 @@ where
             span: sp(e.span()),
         })
         .labelled("name")
+        .boxed()
 }
 
 fn number<'t, 's: 't, I>() -> impl Parser<'t, I, f64, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
-    select! { Token::Number(n) => n }.labelled("number")
+    select! { Token::Number(n) => n }.labelled("number").boxed()
 }
 
 fn unit<'t, 's: 't, I>() -> impl Parser<'t, I, UnitName, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     ident()
         .then(ctrl('/').ignore_then(ident()).or_not())
@@ -120,11 +122,12 @@ where
             span: sp(e.span()),
         })
         .labelled("unit")
+        .boxed()
 }
 
 fn quantity<'t, 's: 't, I>() -> impl Parser<'t, I, Quantity, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     number()
         .then(unit().or_not())
@@ -133,11 +136,12 @@ where
             unit,
             span: sp(e.span()),
         })
+        .boxed()
 }
 
 fn vector<'t, 's: 't, I>() -> impl Parser<'t, I, Vector, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     number()
         .separated_by(ctrl(','))
@@ -149,11 +153,12 @@ where
             span: sp(e.span()),
         })
         .labelled("vector")
+        .boxed()
 }
 
 fn vector_quantity<'t, 's: 't, I>() -> impl Parser<'t, I, VectorQuantity, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     vector()
         .then(unit().or_not())
@@ -162,11 +167,12 @@ where
             unit,
             span: sp(e.span()),
         })
+        .boxed()
 }
 
 fn comparison<'t, 's: 't, I>() -> impl Parser<'t, I, Comparison, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     select! {
         Token::Op("<") => Comparison::Lt,
@@ -175,16 +181,18 @@ where
         Token::Op(">=") => Comparison::Ge,
     }
     .labelled("comparison")
+    .boxed()
 }
 
 fn direction<'t, 's: 't, I>() -> impl Parser<'t, I, Direction, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     vector()
         .map(Direction::Vector)
         .or(ident().map(Direction::Named))
         .labelled("direction")
+        .boxed()
 }
 
 /// Skips the tokens of a statement that did not parse: everything up to the
@@ -192,7 +200,7 @@ where
 /// groups skipped whole.
 fn skip_statement<'t, 's: 't, I>() -> impl Parser<'t, I, (), Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     let others = [
         (Token::Ctrl('['), Token::Ctrl(']')),
@@ -221,7 +229,7 @@ where
     let plain = any().and_is(ctrl('}').not()).ignored();
     let first = group.clone().or(plain.clone());
     let rest = group.or(plain.and_is(start.not()));
-    first.then(rest.repeated()).ignored()
+    first.then(rest.repeated()).ignored().boxed()
 }
 
 /// `{ item* }`, where an item that fails to parse becomes `error`.
@@ -230,7 +238,7 @@ fn block<'t, 's: 't, I, K: Clone + 't>(
     error: K,
 ) -> impl Parser<'t, I, Block<K>, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     let fallback = error.clone();
     item.recover_with(via_parser(skip_statement().map(move |_| error.clone())))
@@ -250,11 +258,12 @@ where
                 Block::new(vec![Item::new(fallback.clone(), sp(span))], sp(span))
             },
         )))
+        .boxed()
 }
 
 fn limit<'t, 's: 't, I>() -> impl Parser<'t, I, Limit, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     let signal = kw("force")
         .to(Signal::Force)
@@ -268,6 +277,7 @@ where
             threshold,
         })
         .labelled("limit (force or speed)")
+        .boxed()
 }
 
 fn comply<'t, 's: 't, I>() -> impl Parser<'t, I, Comply, Err<'t, 's>> + Clone + 't
@@ -338,11 +348,12 @@ where
         .ignore_then(frame)
         .then(block(item, ComplyItem::Error))
         .map(|(frame, body)| Comply { frame, body })
+        .boxed()
 }
 
 fn predicate<'t, 's: 't, I>() -> impl Parser<'t, I, Predicate, Err<'t, 's>> + Clone
 where
-    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan>,
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
     let signal = kw("force")
         .to(Signal::Force)
@@ -384,6 +395,7 @@ where
             span: sp(e.span()),
         })
         .labelled("predicate (force, velocity, distance, time or within)")
+        .boxed()
 }
 
 fn guarded<'t, 's: 't, I>() -> impl Parser<'t, I, Guarded, Err<'t, 's>> + Clone + 't
@@ -471,6 +483,7 @@ where
         .ignore_then(ident())
         .then(block(item, SubtaskItem::Error))
         .map(|(name, body)| Guarded { name, body })
+        .boxed()
 }
 
 fn task<'t, 's: 't, I>() -> impl Parser<'t, I, Task, Err<'t, 's>> + Clone + 't
@@ -513,6 +526,7 @@ where
             body,
             span: sp(e.span()),
         })
+        .boxed()
 }
 
 /// The whole file: one task, then nothing but comments.
