@@ -1,0 +1,484 @@
+//! The executor: runs a checked plan one control cycle at a time. Per
+//! subtask a state machine — approach (free motion) or comply (a `comply`
+//! block active), wait-for-termination (the motion has ended, a predicate
+//! has not yet held), then done or failed — with the `until` predicates and
+//! the `supervise` envelope evaluated every cycle on the latest robot state,
+//! and a watchdog on that state. It does no I/O: `receive` takes the bytes
+//! of a message, `cycle` returns the command and status to publish.
+
+pub mod command;
+pub mod motion;
+pub mod termination;
+
+use nalgebra::Vector3;
+use phd_compiler::plan::{Plan, Step, Subtask};
+
+use crate::messages::{
+    channels, ComplianceCommand, DecodeError, Message, RobotState, TaskState, TaskStatus,
+};
+use crate::safety::{check_envelope, StopReason, Watchdog};
+use command::Impedance;
+use motion::Trajectory;
+use termination::{first_holding, Measured, VelocityEstimate};
+
+/// Tuning of the executor; the defaults suit a 1 kHz loop.
+#[derive(Debug, Clone)]
+pub struct ExecutorConfig {
+    pub rate_hz: f64,
+    /// A robot state older than this many cycles is a safe stop.
+    pub watchdog_cycles: u64,
+    /// Cycles the robot gets to send its first state.
+    pub startup_cycles: u64,
+    /// Stiffness of free motion (no `comply` block), N/mm.
+    pub free_stiffness_n_per_mm: f64,
+    /// Speed of a subtask without `speed`.
+    pub default_speed_mm_s: f64,
+    /// A subtask still running after this long has failed.
+    pub subtask_timeout_s: f64,
+    /// A motion without `until` ends when the tool is this close to its end.
+    pub arrive_tolerance_mm: f64,
+    pub grip_timeout_s: f64,
+    pub velocity_time_constant_s: f64,
+    /// Status is published on every change and every this many cycles.
+    pub status_every_cycles: u64,
+}
+
+impl Default for ExecutorConfig {
+    fn default() -> Self {
+        ExecutorConfig {
+            rate_hz: 1000.0,
+            watchdog_cycles: 20,
+            startup_cycles: 2000,
+            free_stiffness_n_per_mm: 2.0,
+            default_speed_mm_s: 20.0,
+            subtask_timeout_s: 60.0,
+            arrive_tolerance_mm: 1.0,
+            grip_timeout_s: 5.0,
+            velocity_time_constant_s: 0.01,
+            status_every_cycles: 10,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    Done,
+    /// A subtask could not finish (no termination in time, a grip that
+    /// never closed).
+    Failed(String),
+    SafeStop(StopReason),
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Done => write!(f, "done"),
+            Outcome::Failed(why) => write!(f, "failed: {why}"),
+            Outcome::SafeStop(why) => write!(f, "safe stop: {why}"),
+        }
+    }
+}
+
+/// A subtask that ended, for the caller's record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    pub step_index: usize,
+    pub name: String,
+    /// Which `until` predicate held (None: the motion ended).
+    pub predicate: Option<usize>,
+    pub cycle: u64,
+    pub position_mm: Vector3<f64>,
+    pub force_n: Vector3<f64>,
+}
+
+/// What to publish after one cycle.
+#[derive(Debug, Clone)]
+pub struct CycleOutput {
+    /// None until the first robot state says where the robot is.
+    pub command: Option<ComplianceCommand>,
+    pub status: Option<TaskStatus>,
+    /// Set on the cycle the run ends (and every cycle after).
+    pub outcome: Option<Outcome>,
+}
+
+#[derive(Debug, Clone)]
+enum Active {
+    Subtask {
+        trajectory: Trajectory,
+        s_mm: f64,
+        speed_mm_s: f64,
+    },
+    Grip {
+        close: bool,
+    },
+}
+
+#[derive(Debug, Clone)]
+struct Running {
+    active: Active,
+    start_cycle: u64,
+    start_mm: Vector3<f64>,
+    state: TaskState,
+    reference_mm: Vector3<f64>,
+}
+
+/// The executor of one plan.
+#[derive(Debug)]
+pub struct Executor {
+    plan: Plan,
+    config: ExecutorConfig,
+    watchdog: Watchdog,
+    velocity: VelocityEstimate,
+    latest: Option<RobotState>,
+    step_index: usize,
+    running: Option<Running>,
+    cycle: u64,
+    command_sequence: i64,
+    status_sequence: i64,
+    last_status_key: Option<(usize, TaskState)>,
+    gripper_closed: bool,
+    impedance: Impedance,
+    ignored_malformed: i32,
+    ignored_wrong_fingerprint: i32,
+    last_ignored: Option<String>,
+    stop_requested: bool,
+    outcome: Option<Outcome>,
+    /// Subtasks that ended, in order.
+    pub ended: Vec<Ended>,
+}
+
+impl Executor {
+    pub fn new(plan: Plan, config: ExecutorConfig) -> Self {
+        Executor {
+            watchdog: Watchdog::new(config.watchdog_cycles, config.startup_cycles),
+            velocity: VelocityEstimate::new(config.velocity_time_constant_s),
+            impedance: Impedance::free(config.free_stiffness_n_per_mm),
+            plan,
+            config,
+            latest: None,
+            step_index: 0,
+            running: None,
+            cycle: 0,
+            command_sequence: 0,
+            status_sequence: 0,
+            last_status_key: None,
+            gripper_closed: false,
+            ignored_malformed: 0,
+            ignored_wrong_fingerprint: 0,
+            last_ignored: None,
+            stop_requested: false,
+            outcome: None,
+            ended: Vec::new(),
+        }
+    }
+
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    pub fn config(&self) -> &ExecutorConfig {
+        &self.config
+    }
+
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.outcome.as_ref()
+    }
+
+    /// The latest valid robot state.
+    pub fn latest_state(&self) -> Option<&RobotState> {
+        self.latest.as_ref()
+    }
+
+    /// (malformed, wrong fingerprint) messages ignored so far.
+    pub fn ignored(&self) -> (i32, i32) {
+        (self.ignored_malformed, self.ignored_wrong_fingerprint)
+    }
+
+    /// Asks for a safe stop at the next cycle (Ctrl-C).
+    pub fn request_stop(&mut self) {
+        self.stop_requested = true;
+    }
+
+    /// Takes one received message. Robot states are decoded; a malformed
+    /// one or one with the wrong fingerprint is ignored and counted. Other
+    /// channels are not the executor's.
+    pub fn receive(&mut self, channel: &str, data: &[u8]) {
+        if channel != channels::ROBOT_STATE {
+            return;
+        }
+        match RobotState::decode(data) {
+            Ok(state) => {
+                if self.watchdog.observe(state.sequence) {
+                    self.velocity.update(state.time_us, position(&state));
+                    self.latest = Some(state);
+                }
+            }
+            Err(e) => {
+                match e {
+                    DecodeError::WrongFingerprint { .. } => self.ignored_wrong_fingerprint += 1,
+                    _ => self.ignored_malformed += 1,
+                }
+                self.last_ignored = Some(format!("ignored on {channel}: {e}"));
+            }
+        }
+    }
+
+    /// One control cycle at `time_us` (the executor's clock).
+    pub fn cycle(&mut self, time_us: i64) -> CycleOutput {
+        self.cycle += 1;
+        if self.outcome.is_none() {
+            if let Some(reason) = self.check_safety() {
+                self.outcome = Some(Outcome::SafeStop(reason));
+            } else if self.latest.is_some() {
+                self.advance();
+            }
+        }
+        let command = self.latest.map(|state| {
+            let (reference, impedance) = match (&self.outcome, &self.running) {
+                // Stopped: hold where the robot is, push on nothing.
+                (Some(_), _) | (None, None) => (position(&state), self.impedance.relaxed()),
+                (None, Some(r)) => (r.reference_mm, self.impedance),
+            };
+            self.command_sequence += 1;
+            let origin = self.running.as_ref().map_or(reference, |r| r.start_mm);
+            command::command(
+                time_us,
+                self.command_sequence,
+                reference,
+                origin,
+                &impedance,
+                self.gripper_closed,
+            )
+        });
+        CycleOutput {
+            command,
+            status: self.status(time_us),
+            outcome: self.outcome.clone(),
+        }
+    }
+
+    fn check_safety(&mut self) -> Option<StopReason> {
+        if self.stop_requested {
+            return Some(StopReason::Interrupted);
+        }
+        if let Some(reason) = self.watchdog.tick() {
+            return Some(reason);
+        }
+        let state = self.latest?;
+        let force = Vector3::from(state.wrench.force_n).norm();
+        check_envelope(
+            &self.plan.supervision,
+            force,
+            self.velocity.velocity_mm_s().norm(),
+        )
+    }
+
+    /// Runs the current step for one cycle; starts the next when it ends
+    /// (in the same cycle, so no cycle goes without a set-point).
+    fn advance(&mut self) {
+        let Some(state) = self.latest else { return };
+        for _ in 0..=self.plan.steps.len() {
+            if self.running.is_none() {
+                let Some(step) = self.plan.steps.get(self.step_index) else {
+                    self.outcome = Some(Outcome::Done);
+                    return;
+                };
+                self.running = Some(self.start(step.clone(), &state));
+            }
+            match self.run_step(&state) {
+                StepProgress::Running => return,
+                StepProgress::Failed(why) => {
+                    self.outcome = Some(Outcome::Failed(why));
+                    return;
+                }
+                StepProgress::Ended(predicate) => {
+                    if let Some(Step::Subtask(s)) = self.plan.steps.get(self.step_index) {
+                        self.ended.push(Ended {
+                            step_index: self.step_index,
+                            name: s.name.clone(),
+                            predicate,
+                            cycle: self.cycle,
+                            position_mm: position(&state),
+                            force_n: Vector3::from(state.wrench.force_n),
+                        });
+                    }
+                    self.step_index += 1;
+                    self.running = None;
+                }
+            }
+        }
+    }
+
+    fn start(&mut self, step: Step, state: &RobotState) -> Running {
+        let start_mm = position(state);
+        let (active, state) = match step {
+            Step::Grip { close, .. } => {
+                self.gripper_closed = close;
+                (Active::Grip { close }, TaskState::WaitTermination)
+            }
+            Step::Subtask(s) => {
+                let impedance = match &s.compliance {
+                    Some(c) => Impedance::of(c),
+                    None => Impedance::free(self.config.free_stiffness_n_per_mm),
+                };
+                self.impedance = impedance;
+                let trajectory = Trajectory::new(
+                    &s.motion,
+                    start_mm,
+                    &impedance.rotation,
+                    !s.until.is_empty(),
+                );
+                let state = running_state(&s);
+                (
+                    Active::Subtask {
+                        trajectory,
+                        s_mm: 0.0,
+                        speed_mm_s: s.speed_mm_s.unwrap_or(self.config.default_speed_mm_s),
+                    },
+                    state,
+                )
+            }
+        };
+        Running {
+            active,
+            start_cycle: self.cycle,
+            start_mm,
+            state,
+            reference_mm: start_mm,
+        }
+    }
+
+    fn run_step(&mut self, state: &RobotState) -> StepProgress {
+        let dt = 1.0 / self.config.rate_hz;
+        let Some(running) = self.running.as_mut() else {
+            return StepProgress::Running;
+        };
+        let elapsed_s = (self.cycle - running.start_cycle) as f64 * dt;
+        let step = &self.plan.steps[self.step_index];
+        match (&mut running.active, step) {
+            (Active::Grip { close }, _) => {
+                if state.gripper_closed == *close {
+                    return StepProgress::Ended(None);
+                }
+                if elapsed_s > self.config.grip_timeout_s {
+                    let verb = if *close { "close" } else { "open" };
+                    return StepProgress::Failed(format!(
+                        "step {}: the gripper did not {verb} within {} s",
+                        self.step_index, self.config.grip_timeout_s
+                    ));
+                }
+            }
+            (
+                Active::Subtask {
+                    trajectory,
+                    s_mm,
+                    speed_mm_s,
+                    ..
+                },
+                Step::Subtask(subtask),
+            ) => {
+                let measured = Measured {
+                    position_mm: position(state),
+                    force_n: Vector3::from(state.wrench.force_n),
+                    velocity_mm_s: self.velocity.velocity_mm_s(),
+                    start_mm: running.start_mm,
+                    elapsed_s,
+                };
+                if let Some(i) = first_holding(&subtask.until, &measured) {
+                    return StepProgress::Ended(Some(i));
+                }
+                *s_mm += *speed_mm_s * dt;
+                let (reference, past_end) = trajectory.at(*s_mm);
+                running.reference_mm = reference;
+                if past_end && !trajectory.extends() {
+                    running.state = TaskState::WaitTermination;
+                    let arrived = (measured.position_mm - trajectory.end_mm()).norm()
+                        <= self.config.arrive_tolerance_mm;
+                    if subtask.until.is_empty() && arrived {
+                        return StepProgress::Ended(None);
+                    }
+                }
+                if elapsed_s > self.config.subtask_timeout_s {
+                    return StepProgress::Failed(format!(
+                        "subtask `{}` (line {}): no termination within {} s",
+                        subtask.name, subtask.source.line, self.config.subtask_timeout_s
+                    ));
+                }
+            }
+            (Active::Subtask { .. }, Step::Grip { .. }) => {
+                return StepProgress::Failed("executor: step and plan disagree".into())
+            }
+        }
+        StepProgress::Running
+    }
+
+    fn status(&mut self, time_us: i64) -> Option<TaskStatus> {
+        let (index, name) = self.current_step_name();
+        let state = match &self.outcome {
+            Some(Outcome::Done) => TaskState::Done,
+            Some(Outcome::Failed(_)) => TaskState::Failed,
+            Some(Outcome::SafeStop(_)) => TaskState::SafeStop,
+            None => self
+                .running
+                .as_ref()
+                .map_or(TaskState::Approach, |r| r.state),
+        };
+        let key = (index, state);
+        let changed = self.last_status_key != Some(key);
+        if !changed && self.cycle % self.config.status_every_cycles.max(1) != 0 {
+            return None;
+        }
+        self.last_status_key = Some(key);
+        self.status_sequence += 1;
+        let reason = match &self.outcome {
+            Some(Outcome::Done) | None => self.last_ignored.clone().unwrap_or_default(),
+            Some(o) => match &self.last_ignored {
+                Some(ignored) => format!("{o} (last {ignored})"),
+                None => o.to_string(),
+            },
+        };
+        Some(TaskStatus {
+            time_us,
+            sequence: self.status_sequence,
+            task: self.plan.task.clone(),
+            subtask_index: index as i32,
+            subtask: name,
+            state,
+            reason,
+            ignored_malformed: self.ignored_malformed,
+            ignored_wrong_fingerprint: self.ignored_wrong_fingerprint,
+        })
+    }
+
+    fn current_step_name(&self) -> (usize, String) {
+        let index = self.step_index.min(self.plan.steps.len().saturating_sub(1));
+        let name = match self.plan.steps.get(index) {
+            Some(Step::Subtask(s)) => s.name.clone(),
+            Some(Step::Grip { close: true, .. }) => "grip close".into(),
+            Some(Step::Grip { close: false, .. }) => "grip open".into(),
+            None => String::new(),
+        };
+        (index, name)
+    }
+}
+
+enum StepProgress {
+    Running,
+    Ended(Option<usize>),
+    Failed(String),
+}
+
+fn running_state(s: &Subtask) -> TaskState {
+    match s.compliance {
+        Some(_) => TaskState::Comply,
+        None => TaskState::Approach,
+    }
+}
+
+fn position(state: &RobotState) -> Vector3<f64> {
+    Vector3::from(state.pose.position_mm)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,173 @@
+//! `until` predicates (thesis §5.2: type 1, a new contact felt as a force or
+//! velocity component; type 2, a distance or target region) evaluated on the
+//! measured robot state, and the velocity estimate they need.
+
+use nalgebra::Vector3;
+use phd_compiler::plan::Termination;
+
+/// What the predicates look at, in world coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    pub position_mm: Vector3<f64>,
+    pub force_n: Vector3<f64>,
+    pub velocity_mm_s: Vector3<f64>,
+    /// Where the subtask started.
+    pub start_mm: Vector3<f64>,
+    /// Time since the subtask started.
+    pub elapsed_s: f64,
+}
+
+/// The value a predicate compares, in its unit.
+pub fn value_of(termination: &Termination, m: &Measured) -> f64 {
+    let along = |v: &Vector3<f64>, d: &Option<Vector3<f64>>| match d {
+        Some(d) => v.dot(d),
+        None => v.norm(),
+    };
+    match termination {
+        Termination::Force { direction, .. } => along(&m.force_n, direction),
+        Termination::Velocity { direction, .. } => along(&m.velocity_mm_s, direction),
+        // Straight-line distance from the start: robust to sensor noise,
+        // and equal to the travelled length on the straight moves it ends.
+        Termination::Distance { .. } => (m.position_mm - m.start_mm).norm(),
+        Termination::Time { .. } => m.elapsed_s,
+        Termination::Within { center_mm, .. } => (m.position_mm - center_mm).norm(),
+    }
+}
+
+/// Whether the predicate holds.
+pub fn holds(termination: &Termination, m: &Measured) -> bool {
+    let v = value_of(termination, m);
+    match termination {
+        Termination::Force {
+            comparison,
+            threshold_n,
+            ..
+        } => comparison.holds(v, *threshold_n),
+        Termination::Velocity {
+            comparison,
+            threshold_mm_s,
+            ..
+        } => comparison.holds(v, *threshold_mm_s),
+        Termination::Distance {
+            comparison,
+            threshold_mm,
+        } => comparison.holds(v, *threshold_mm),
+        Termination::Time {
+            comparison,
+            threshold_s,
+        } => comparison.holds(v, *threshold_s),
+        Termination::Within { radius_mm, .. } => v <= *radius_mm,
+    }
+}
+
+/// Index of the first predicate that holds (the first to hold ends the
+/// subtask; `or` is a list).
+pub fn first_holding(until: &[Termination], m: &Measured) -> Option<usize> {
+    until.iter().position(|t| holds(t, m))
+}
+
+/// A first-order low-pass on finite differences of position, over the
+/// robot's own clock: velocity predicates compare against a few mm/s, so
+/// one-cycle differences of a noisy position would trip them.
+#[derive(Debug, Clone)]
+pub struct VelocityEstimate {
+    time_constant_s: f64,
+    last: Option<(i64, Vector3<f64>)>,
+    velocity_mm_s: Vector3<f64>,
+}
+
+impl VelocityEstimate {
+    pub fn new(time_constant_s: f64) -> Self {
+        VelocityEstimate {
+            time_constant_s,
+            last: None,
+            velocity_mm_s: Vector3::zeros(),
+        }
+    }
+
+    /// Takes a position stamped with the robot's time (µs).
+    pub fn update(&mut self, time_us: i64, position_mm: Vector3<f64>) -> Vector3<f64> {
+        if let Some((t0, p0)) = self.last {
+            let dt = (time_us - t0) as f64 * 1e-6;
+            if dt > 0.0 {
+                let raw = (position_mm - p0) / dt;
+                let alpha = dt / (self.time_constant_s + dt);
+                self.velocity_mm_s += (raw - self.velocity_mm_s) * alpha;
+            }
+        }
+        self.last = Some((time_us, position_mm));
+        self.velocity_mm_s
+    }
+
+    pub fn velocity_mm_s(&self) -> Vector3<f64> {
+        self.velocity_mm_s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use phd_compiler::plan::Comparison;
+
+    fn measured() -> Measured {
+        Measured {
+            position_mm: Vector3::new(10.0, 0.0, 0.0),
+            force_n: Vector3::new(0.0, -1.5, -2.0),
+            velocity_mm_s: Vector3::new(-7.0, 0.0, 0.0),
+            start_mm: Vector3::new(4.0, 8.0, 0.0),
+            elapsed_s: 2.0,
+        }
+    }
+
+    #[test]
+    fn predicates_compare_the_components_they_name() {
+        let m = measured();
+        // Force along the ramp normal (0, -0.6, -0.8): 0.9 + 1.6 = 2.5 N.
+        let f = Termination::Force {
+            direction: Some(Vector3::new(0.0, -0.6, -0.8)),
+            comparison: Comparison::Above,
+            threshold_n: 2.4,
+        };
+        assert!((value_of(&f, &m) - 2.5).abs() < 1e-12 && holds(&f, &m));
+        // Magnitude: |(0, -1.5, -2)| = 2.5.
+        let f = Termination::Force {
+            direction: None,
+            comparison: Comparison::Above,
+            threshold_n: 2.6,
+        };
+        assert!(!holds(&f, &m));
+        let v = Termination::Velocity {
+            direction: Some(Vector3::new(-1.0, 0.0, 0.0)),
+            comparison: Comparison::Above,
+            threshold_mm_s: 6.0,
+        };
+        assert!(holds(&v, &m));
+        // Distance from (4, 8, 0) to (10, 0, 0) is 10 mm.
+        let d = |threshold_mm| Termination::Distance {
+            comparison: Comparison::AtLeast,
+            threshold_mm,
+        };
+        assert!(holds(&d(10.0), &m) && !holds(&d(10.01), &m));
+        let w = Termination::Within {
+            center_mm: Vector3::new(10.0, 3.0, 4.0),
+            radius_mm: 5.0,
+        };
+        assert!(holds(&w, &m));
+        let t = Termination::Time {
+            comparison: Comparison::Below,
+            threshold_s: 2.0,
+        };
+        assert!(!holds(&t, &m));
+        assert_eq!(first_holding(&[t, d(10.01), w], &m), Some(2));
+    }
+
+    #[test]
+    fn velocity_estimate_converges_to_a_constant_speed() {
+        let mut e = VelocityEstimate::new(0.01);
+        // 20 mm/s along y sampled at 1 kHz for 0.2 s = 20 time constants.
+        for k in 0..=200 {
+            e.update(k * 1000, Vector3::new(0.0, 0.02 * k as f64, 0.0));
+        }
+        assert!((e.velocity_mm_s() - Vector3::new(0.0, 20.0, 0.0)).norm() < 1e-6);
+    }
+}

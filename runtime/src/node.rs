@@ -1,0 +1,239 @@
+//! Running the executor and the simulated robot on a bus: in real time, one
+//! bus per node (`phd run`, `phd sim-robot`, across processes over udpm), or
+//! in lock-step on one shared bus with a simulated clock (tests: memq is
+//! one queue per LCM instance, so both nodes share it in one thread).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use crate::bus::{Bus, BusError};
+use crate::executor::{Executor, Outcome};
+use crate::messages::{channels, Message, RobotState, TaskState, TaskStatus};
+use crate::sim_robot::SimRobot;
+
+/// A flag set by Ctrl-C (SIGINT/SIGTERM). Installing a second handler in
+/// one process fails; the error says so.
+pub fn stop_on_ctrl_c() -> Result<Arc<AtomicBool>, String> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let set = Arc::clone(&flag);
+    ctrlc::set_handler(move || set.store(true, Ordering::SeqCst))
+        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    Ok(flag)
+}
+
+/// LCM's utime: microseconds since the Unix epoch.
+pub fn utime_now() -> i64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_micros() as i64)
+}
+
+/// Hands every queued message to `take`.
+fn drain(bus: &mut Bus, mut take: impl FnMut(&str, &[u8])) -> Result<(), BusError> {
+    bus.poll()?;
+    while let Some(event) = bus.try_recv() {
+        take(&event.channel, &event.data);
+    }
+    Ok(())
+}
+
+/// What the lock-step harness does with the robot's state this cycle (the
+/// fault tests use it to play a broken robot).
+#[derive(Debug, Clone)]
+pub enum Tamper {
+    Publish,
+    /// Publish this state instead.
+    Replace(RobotState),
+    /// Publish these bytes instead.
+    Bytes(Vec<u8>),
+    /// Publish nothing.
+    Drop,
+}
+
+/// How a lock-step run went.
+#[derive(Debug, Clone)]
+pub struct LockstepReport {
+    pub outcome: Option<Outcome>,
+    pub cycles: u64,
+    /// Every status the executor published.
+    pub statuses: Vec<TaskStatus>,
+}
+
+/// Runs executor and robot alternately on one bus, at the executor's rate
+/// on a simulated clock, until the run ends or `max_cycles`. The bus
+/// carries every message (so [`Bus::record`] logs the run).
+pub fn run_lockstep(
+    bus: &mut Bus,
+    executor: &mut Executor,
+    robot: &mut SimRobot,
+    max_cycles: u64,
+    mut tamper: impl FnMut(u64, &RobotState) -> Tamper,
+) -> Result<LockstepReport, BusError> {
+    let _state = bus.subscribe(channels::ROBOT_STATE)?;
+    let _command = bus.subscribe(channels::COMPLIANCE_COMMAND)?;
+    let dt_s = 1.0 / executor.config().rate_hz;
+    let mut statuses = Vec::new();
+    let mut cycles = 0;
+    while cycles < max_cycles {
+        cycles += 1;
+        let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
+        let state = robot.step(time_us, dt_s);
+        match tamper(cycles, &state) {
+            Tamper::Publish => bus.publish(channels::ROBOT_STATE, &state)?,
+            Tamper::Replace(other) => bus.publish(channels::ROBOT_STATE, &other)?,
+            Tamper::Bytes(bytes) => bus.publish_bytes(channels::ROBOT_STATE, &bytes)?,
+            Tamper::Drop => {}
+        }
+        drain(bus, |c, d| {
+            executor.receive(c, d);
+            robot.receive(c, d);
+        })?;
+        let out = executor.cycle(time_us);
+        if let Some(command) = &out.command {
+            bus.publish(channels::COMPLIANCE_COMMAND, command)?;
+        }
+        if let Some(status) = out.status {
+            bus.publish(channels::TASK_STATUS, &status)?;
+            statuses.push(status);
+        }
+        drain(bus, |c, d| {
+            executor.receive(c, d);
+            robot.receive(c, d);
+        })?;
+        if out.outcome.is_some() {
+            break;
+        }
+    }
+    Ok(LockstepReport {
+        outcome: executor.outcome().cloned(),
+        cycles,
+        statuses,
+    })
+}
+
+/// Timing of a real-time loop, µs.
+#[derive(Debug, Clone, Default)]
+pub struct LoopStats {
+    /// Per cycle: from waking to the command published.
+    pub work_us: Vec<f64>,
+    /// Per cycle: how late the cycle woke after its deadline.
+    pub lateness_us: Vec<f64>,
+    /// Cycles that ended after the next cycle's deadline.
+    pub missed_deadlines: u64,
+}
+
+/// Sleeps until `deadline`: the OS sleep overshoots by tens of µs, so the
+/// last stretch is spent polling the bus (which also keeps it drained).
+fn wait_until(
+    bus: &mut Bus,
+    deadline: Instant,
+    mut take: impl FnMut(&str, &[u8]),
+) -> Result<(), BusError> {
+    const SPIN: Duration = Duration::from_micros(200);
+    let now = Instant::now();
+    if deadline > now + SPIN {
+        std::thread::sleep(deadline - now - SPIN);
+    }
+    while Instant::now() < deadline {
+        drain(bus, &mut take)?;
+        std::hint::spin_loop();
+    }
+    Ok(())
+}
+
+/// Runs the executor in real time at its rate until the run ends or `stop`
+/// is set (then it stops safely: one last cycle publishes a hold command
+/// and the final status).
+pub fn run_executor(
+    bus: &mut Bus,
+    executor: &mut Executor,
+    stop: &AtomicBool,
+) -> Result<(Outcome, LoopStats), BusError> {
+    let _state = bus.subscribe(channels::ROBOT_STATE)?;
+    let period = Duration::from_secs_f64(1.0 / executor.config().rate_hz);
+    let mut stats = LoopStats::default();
+    let start = Instant::now();
+    let mut k: u32 = 0;
+    loop {
+        k += 1;
+        let deadline = start + period * k;
+        wait_until(bus, deadline, |c, d| executor.receive(c, d))?;
+        let woke = Instant::now();
+        drain(bus, |c, d| executor.receive(c, d))?;
+        if stop.load(Ordering::SeqCst) {
+            executor.request_stop();
+        }
+        let out = executor.cycle(utime_now());
+        if let Some(command) = &out.command {
+            bus.publish(channels::COMPLIANCE_COMMAND, command)?;
+        }
+        if let Some(status) = &out.status {
+            bus.publish(channels::TASK_STATUS, status)?;
+        }
+        let done = Instant::now();
+        stats.work_us.push((done - woke).as_secs_f64() * 1e6);
+        stats
+            .lateness_us
+            .push((woke - deadline).as_secs_f64() * 1e6);
+        if done > deadline + period {
+            stats.missed_deadlines += 1;
+        }
+        if let Some(outcome) = out.outcome {
+            // The final status again, for subscribers on a lossy transport.
+            if let Some(status) = out.status {
+                for _ in 0..3 {
+                    bus.publish(channels::TASK_STATUS, &status)?;
+                }
+            }
+            bus.poll()?;
+            return Ok((outcome, stats));
+        }
+    }
+}
+
+/// Runs the simulated robot in real time at `rate_hz` until `stop` is set,
+/// `max_duration` passes, or (with `until_task_ends`) a task status says the
+/// run ended. Returns the number of states published.
+pub fn run_sim_robot(
+    bus: &mut Bus,
+    robot: &mut SimRobot,
+    rate_hz: f64,
+    stop: &AtomicBool,
+    max_duration: Duration,
+    until_task_ends: bool,
+) -> Result<u64, BusError> {
+    let _command = bus.subscribe(channels::COMPLIANCE_COMMAND)?;
+    let _status = bus.subscribe(channels::TASK_STATUS)?;
+    let period = Duration::from_secs_f64(1.0 / rate_hz);
+    let dt_s = period.as_secs_f64();
+    let start = Instant::now();
+    let ended = std::cell::Cell::new(false);
+    let take = |robot: &mut SimRobot, c: &str, d: &[u8]| {
+        if c == channels::TASK_STATUS {
+            if let Ok(s) = TaskStatus::decode(d) {
+                ended.set(
+                    ended.get()
+                        | matches!(
+                            s.state,
+                            TaskState::Done | TaskState::Failed | TaskState::SafeStop
+                        ),
+                );
+            }
+        } else {
+            robot.receive(c, d);
+        }
+    };
+    let mut k: u32 = 0;
+    while !stop.load(Ordering::SeqCst) && start.elapsed() < max_duration {
+        k += 1;
+        wait_until(bus, start + period * k, |c, d| take(robot, c, d))?;
+        drain(bus, |c, d| take(robot, c, d))?;
+        if until_task_ends && ended.get() {
+            break;
+        }
+        let state = robot.step(utime_now(), dt_s);
+        bus.publish(channels::ROBOT_STATE, &state)?;
+    }
+    Ok(u64::from(k))
+}

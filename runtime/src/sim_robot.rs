@@ -1,0 +1,191 @@
+//! The simulated robot node: phd-sim's quasi-static compliant robot (thesis
+//! App. IV, f = K (x_ref − x) with Coulomb friction against the workpiece)
+//! driven by compliance commands, against a world whose workpiece is placed
+//! with a random misalignment. Like the executor it does no I/O: `receive`
+//! takes command bytes, `step` returns the state to publish.
+
+use nalgebra::{Matrix3, Vector3};
+use phd_demo::Misalignment;
+use phd_sim::{Compliance, CompliantRobot, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::executor::command::rotation_of;
+use crate::messages::{channels, ComplianceCommand, Message, Pose, RobotState, Wrench};
+
+/// How the simulated robot is set up.
+#[derive(Debug, Clone)]
+pub struct SimRobotConfig {
+    /// Seeds the misalignment (uniform in ± the world's ranges).
+    pub seed: u64,
+    /// Use this misalignment instead of a random one.
+    pub misalignment: Option<Misalignment>,
+    /// Where the world's origin lies in the robot base frame: the example
+    /// tasks are written in the RV-M1 base frame, the worlds in their own.
+    pub world_origin_mm: [f64; 3],
+    /// Start of the tool point, base frame; default: the world's task start.
+    pub start_mm: Option<[f64; 3]>,
+    /// The arm's speed limit: quasi-static settling jumps when a contact
+    /// releases, a real arm does not; the reported position follows the
+    /// settled one at most this fast.
+    pub max_speed_mm_s: f64,
+    /// Stiffness held before the first command, N/mm.
+    pub idle_stiffness_n_per_mm: f64,
+    pub gripper_open_mm: f64,
+    pub gripper_speed_mm_s: f64,
+}
+
+impl Default for SimRobotConfig {
+    fn default() -> Self {
+        SimRobotConfig {
+            seed: 0,
+            misalignment: None,
+            world_origin_mm: [0.0; 3],
+            start_mm: None,
+            max_speed_mm_s: 100.0,
+            idle_stiffness_n_per_mm: 2.0,
+            gripper_open_mm: 30.0,
+            gripper_speed_mm_s: 100.0,
+        }
+    }
+}
+
+/// The simulated robot.
+#[derive(Debug)]
+pub struct SimRobot {
+    robot: CompliantRobot,
+    origin_mm: Vector3<f64>,
+    misalignment: Misalignment,
+    config: SimRobotConfig,
+    command: Option<ComplianceCommand>,
+    /// Reported tool point, world frame (rate-limited settled position).
+    reported_mm: Vector3<f64>,
+    sequence: i64,
+    gripper_opening_mm: f64,
+    /// Commands that could not be decoded.
+    pub ignored: u32,
+}
+
+impl SimRobot {
+    pub fn new(world: &World, config: SimRobotConfig) -> Self {
+        let misalignment = config.misalignment.unwrap_or_else(|| {
+            let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+            let range = world.spec.workpiece.misalignment;
+            let mut symmetric = |r: f64| {
+                if r > 0.0 {
+                    rng.random_range(-r..=r)
+                } else {
+                    0.0
+                }
+            };
+            Misalignment {
+                translation_mm: range.translation_mm.map(&mut symmetric),
+                rotation_deg: range.rotation_deg.map(&mut symmetric),
+            }
+        });
+        let origin_mm = Vector3::from(config.world_origin_mm);
+        let start_world = match config.start_mm {
+            Some(p) => Vector3::from(p) - origin_mm,
+            None => Vector3::from(world.spec.task.start),
+        };
+        let robot = CompliantRobot::new(world.scene(&misalignment), start_world);
+        SimRobot {
+            robot,
+            origin_mm,
+            misalignment,
+            command: None,
+            reported_mm: start_world,
+            sequence: 0,
+            gripper_opening_mm: config.gripper_open_mm,
+            config,
+            ignored: 0,
+        }
+    }
+
+    /// The workpiece misalignment this robot's world was placed with.
+    pub fn misalignment(&self) -> Misalignment {
+        self.misalignment
+    }
+
+    /// Tool point, base frame.
+    pub fn position_mm(&self) -> Vector3<f64> {
+        self.reported_mm + self.origin_mm
+    }
+
+    /// Takes one received message; compliance commands are decoded (the
+    /// newest wins), undecodable ones counted.
+    pub fn receive(&mut self, channel: &str, data: &[u8]) {
+        if channel != channels::COMPLIANCE_COMMAND {
+            return;
+        }
+        match ComplianceCommand::decode(data) {
+            Ok(c) if self.command.is_none_or(|old| c.sequence > old.sequence) => {
+                self.command = Some(c)
+            }
+            Ok(_) => {}
+            Err(_) => self.ignored += 1,
+        }
+    }
+
+    /// Steps the robot `dt_s` on the latest command and returns its state.
+    pub fn step(&mut self, time_us: i64, dt_s: f64) -> RobotState {
+        let (reference_world, compliance, close) = match &self.command {
+            Some(c) => {
+                let r = rotation_of(&c.frame_pose);
+                let frame: Matrix3<f64> = *r.matrix();
+                let k = c.stiffness_n_per_mm.map(|k| k.max(1e-6));
+                // The robot's law is f = K (x_ref − x) + fⁿ (compliance_command_t):
+                // for a pure spring that is a reference shifted by K⁻¹ fⁿ.
+                let shift = frame
+                    * Vector3::new(
+                        c.nominal_force_n[0] / k[0],
+                        c.nominal_force_n[1] / k[1],
+                        c.nominal_force_n[2] / k[2],
+                    );
+                let reference = Vector3::from(c.reference.position_mm) - self.origin_mm + shift;
+                let compliance = Compliance {
+                    stiffness_n_per_mm: k,
+                    frame,
+                };
+                (reference, compliance, c.gripper_closed)
+            }
+            None => (
+                self.robot.position_mm(),
+                Compliance {
+                    stiffness_n_per_mm: [self.config.idle_stiffness_n_per_mm; 3],
+                    frame: Matrix3::identity(),
+                },
+                false,
+            ),
+        };
+        let state = self.robot.step(reference_world, &compliance);
+        let max_step = self.config.max_speed_mm_s * dt_s;
+        let gap = state.position_mm - self.reported_mm;
+        self.reported_mm += if gap.norm() > max_step {
+            gap * (max_step / gap.norm())
+        } else {
+            gap
+        };
+        let target = if close {
+            0.0
+        } else {
+            self.config.gripper_open_mm
+        };
+        let g_step = self.config.gripper_speed_mm_s * dt_s;
+        self.gripper_opening_mm += (target - self.gripper_opening_mm).clamp(-g_step, g_step);
+        self.sequence += 1;
+        let p = self.position_mm();
+        RobotState {
+            time_us,
+            sequence: self.sequence,
+            pose: Pose::at([p.x, p.y, p.z]),
+            // A gravity-compensated force sensor: the contact force only.
+            wrench: Wrench {
+                force_n: [state.force_n.x, state.force_n.y, state.force_n.z],
+                torque_n_mm: [0.0; 3],
+            },
+            gripper_opening_mm: self.gripper_opening_mm,
+            gripper_closed: close && self.gripper_opening_mm <= 1e-9,
+        }
+    }
+}
