@@ -1,0 +1,119 @@
+//! The command file: a header comment naming the source script and its
+//! hash, the immediate set-up (`NW`, `TL`, one `PD` per position), then the
+//! line-numbered program with one comment line per subtask. Lines starting
+//! with `;` are comments: the uploader never sends them. The same plan,
+//! script and profile always give the same bytes (no time, no paths, no
+//! hash-map order).
+
+use super::codes::MCode;
+use super::command::Command;
+use super::diagnostic::MDiagnostic;
+use super::fnv::fnv1a_64;
+use super::lower::{lower, Lowered, Op};
+use super::reach::Arm;
+use crate::profile::Profile;
+use phd_compiler::plan::Plan;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// Comment lines start with this.
+pub const COMMENT: char = ';';
+
+/// Assigns line numbers and resolves jumps: (line, command, comments before).
+fn number(lowered: &Lowered) -> (Vec<(u32, Command)>, BTreeMap<u32, Vec<String>>) {
+    let mut marks = BTreeMap::new();
+    let mut n = 0u32;
+    for op in &lowered.ops {
+        match op {
+            Op::Mark(label) => {
+                marks.insert(*label, n + 1);
+            }
+            Op::Comment(_) => {}
+            _ => n += 1,
+        }
+    }
+    let mut lines = Vec::new();
+    let mut comments: BTreeMap<u32, Vec<String>> = BTreeMap::new();
+    let mut n = 0u32;
+    for op in &lowered.ops {
+        let cmd = match op {
+            Op::Mark(_) => continue,
+            Op::Comment(c) => {
+                comments.entry(n + 1).or_default().push(c.clone());
+                continue;
+            }
+            Op::Cmd(c) => c.clone(),
+            Op::Test { on, bit, to } => Command::TestBit {
+                on: *on,
+                bit: *bit,
+                line: marks.get(to).copied().unwrap_or(0),
+            },
+            Op::Jump(to) => Command::Goto(marks.get(to).copied().unwrap_or(0)),
+        };
+        n += 1;
+        lines.push((n, cmd));
+    }
+    (lines, comments)
+}
+
+/// Builds the command file for a plan, or says what the robot cannot do.
+/// `script_name` is how the header names the script (a file name, not a
+/// path, so the bytes do not depend on where it was built).
+pub fn command_file(
+    plan: &Plan,
+    script_name: &str,
+    script_text: &str,
+    profile: &Profile,
+    arm: Option<&Arm>,
+) -> Result<String, Vec<MDiagnostic>> {
+    let lowered = lower(plan, profile, arm, script_name)?;
+    let (lines, comments) = number(&lowered);
+    let limit = profile
+        .memory
+        .program_lines
+        .min(profile.memory.max_line_number);
+    if lines.len() as u32 > limit {
+        return Err(vec![MDiagnostic::new(
+            MCode::TooManyLines,
+            None,
+            format!(
+                "the program needs {} lines; the controller stores {limit}",
+                lines.len()
+            ),
+        )
+        .with_help(
+            "lengthen `guarded.step_mm` or shorten `guarded.max_travel_mm` in the profile",
+        )]);
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{COMMENT} phd Movemaster command file; regenerate with `phd build`, do not edit"
+    );
+    let _ = writeln!(
+        out,
+        "{COMMENT} source: {script_name} (fnv1a-64 {:016x})",
+        fnv1a_64(script_text.as_bytes())
+    );
+    let _ = writeln!(
+        out,
+        "{COMMENT} task: {}; profile: {}; {} positions; {} program lines; run with `RN 1`",
+        plan.task,
+        profile.name,
+        lowered.positions.len(),
+        lines.len()
+    );
+    let _ = writeln!(out, "{}", Command::New);
+    let _ = writeln!(out, "{}", Command::ToolLength(lowered.tool_length_mm));
+    for (n, pose) in &lowered.positions {
+        let _ = writeln!(out, "{}", Command::PositionDefine(*n, *pose));
+    }
+    let _ = writeln!(out, "{COMMENT} program");
+    for (n, cmd) in &lines {
+        for c in comments.get(n).into_iter().flatten() {
+            let _ = writeln!(out, "{COMMENT} {c}");
+        }
+        let _ = writeln!(out, "{n} {cmd}");
+    }
+    Ok(out)
+}

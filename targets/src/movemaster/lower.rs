@@ -1,0 +1,449 @@
+//! Lowering a checked plan to Movemaster operations: absolute moves through
+//! defined positions (`PD` + `MS`), guarded moves as steps (`DW`) each
+//! followed by a test of a contact input bit (`TB`), compliance as the
+//! passive wrist pressed to its nominal force. What the robot cannot do is
+//! a diagnostic, never dropped.
+
+use super::codes::MCode;
+use super::command::{Command, Hand, Pose};
+use super::diagnostic::MDiagnostic;
+use super::reach::Arm;
+use super::termination::tests_for;
+use crate::profile::Profile;
+use nalgebra::Vector3;
+use phd_compiler::plan::{Motion, Plan, PointFrame, Source, Step, Subtask};
+
+/// A jump target before line numbers are assigned.
+pub type Label = usize;
+
+/// One operation of the program being built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Op {
+    Cmd(Command),
+    /// `TB ±bit, label`.
+    Test {
+        on: bool,
+        bit: u8,
+        to: Label,
+    },
+    /// `GT label`.
+    Jump(Label),
+    /// The next command's line.
+    Mark(Label),
+    Comment(String),
+}
+
+/// The lowered program: positions (immediate `PD`s) and operations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lowered {
+    pub tool_length_mm: i32,
+    pub positions: Vec<(u32, Pose)>,
+    pub ops: Vec<Op>,
+}
+
+pub(super) struct Lowering<'a> {
+    pub profile: &'a Profile,
+    pub arm: Option<&'a Arm>,
+    /// The script's file name, for the comment lines.
+    pub script_name: &'a str,
+    pub ops: Vec<Op>,
+    pub positions: Vec<(u32, Pose)>,
+    pub diagnostics: Vec<MDiagnostic>,
+    labels: usize,
+    hand: Hand,
+    speed: Option<u8>,
+    pub fail: Label,
+    fail_used: bool,
+}
+
+impl<'a> Lowering<'a> {
+    pub fn label(&mut self) -> Label {
+        self.labels += 1;
+        self.labels
+    }
+
+    pub fn cmd(&mut self, c: Command) {
+        self.ops.push(Op::Cmd(c));
+    }
+
+    /// Records that an unverified command is needed here.
+    pub fn need(&mut self, mnemonic: &str, source: Source) {
+        if !self.profile.allows(mnemonic)
+            && !self.diagnostics.iter().any(|d| {
+                d.code == MCode::UnverifiedCommand
+                    && d.source == Some(source)
+                    && d.message.contains(mnemonic)
+            })
+        {
+            self.diagnostics.push(
+                MDiagnostic::new(
+                    MCode::UnverifiedCommand,
+                    Some(source),
+                    format!("this subtask needs `{mnemonic}`, which the profile does not enable"),
+                )
+                .with_label("lowers to a test of a contact input")
+                .with_note("no real client was seen to send it (MOVEMASTER.md §2)")
+                .with_help(format!(
+                    "after checking it against the manual, add \"{mnemonic}\" to `commands.unverified` in the profile"
+                )),
+            );
+        }
+    }
+
+    fn pose(&self, p: &Vector3<f64>) -> Pose {
+        let c = &self.profile.coordinates;
+        [p.x, p.y, p.z, c.tool_pitch_deg, c.tool_roll_deg]
+    }
+
+    /// Defines a position for a world point (range- and reach-checked).
+    fn define(&mut self, p: &Vector3<f64>, source: Source) -> u32 {
+        let pose = self.pose(p);
+        let c = &self.profile.coordinates;
+        let ranges = [("x", c.x_mm), ("y", c.y_mm), ("z", c.z_mm)];
+        for (i, (axis, r)) in ranges.iter().enumerate() {
+            if pose[i] < r[0] || pose[i] > r[1] {
+                self.diagnostics.push(
+                    MDiagnostic::new(
+                        MCode::PositionOutOfRange,
+                        Some(source),
+                        format!(
+                            "{axis} = {:.1} mm is outside the controller's range {:.0}..{:.0} mm",
+                            pose[i], r[0], r[1]
+                        ),
+                    )
+                    .with_label("this point"),
+                );
+            }
+        }
+        if let Some(arm) = self.arm {
+            if let Err(why) = arm.joints_for(&pose, None) {
+                self.diagnostics.push(
+                    MDiagnostic::new(
+                        MCode::Unreachable,
+                        Some(source),
+                        format!("[{:.1}, {:.1}, {:.1}] mm is unreachable with the tool pointing down: {why}", p.x, p.y, p.z),
+                    )
+                    .with_label("this point"),
+                );
+            }
+        }
+        let n = self.positions.len() as u32 + 1;
+        if n == self.profile.memory.positions + 1 {
+            self.diagnostics.push(
+                MDiagnostic::new(
+                    MCode::TooManyPositions,
+                    Some(source),
+                    format!(
+                        "the program needs more than the controller's {} positions",
+                        self.profile.memory.positions
+                    ),
+                )
+                .with_label("position 1 past the limit"),
+            );
+        }
+        self.positions.push((n, pose));
+        n
+    }
+
+    fn set_speed(&mut self, speed_mm_s: Option<f64>) {
+        let level = speed_mm_s.map_or(self.speed.unwrap_or(0), |v| self.profile.speed_level(v));
+        if self.speed != Some(level) {
+            self.cmd(Command::Speed(level));
+            self.speed = Some(level);
+        }
+    }
+
+    /// A straight absolute move to a world point.
+    fn move_to(&mut self, from: Option<Vector3<f64>>, p: &Vector3<f64>, source: Source) {
+        let n = self.define(p, source);
+        // Interpolation points: one per 10 mm of a known straight segment.
+        let k = from.map_or(1, |f| {
+            ((p - f).norm() / 10.0).ceil().clamp(1.0, 99.0) as u32
+        });
+        self.cmd(Command::MoveStraight(n, k, self.hand));
+    }
+
+    /// Relative steps along `delta`, each at most `step_mm`, each followed
+    /// by the tests (jumping to `exit`).
+    pub fn steps(&mut self, delta: Vector3<f64>, step_mm: f64, tests: &[(bool, u8)], exit: Label) {
+        let n = (delta.norm() / step_mm - 1e-9).ceil().max(1.0) as usize;
+        let step = delta / n as f64;
+        // Rounding to the controller's 0.1 mm: carry the remainder.
+        let mut done = Vector3::zeros();
+        for i in 1..=n {
+            let target = step * i as f64;
+            let d = (target - done).map(|v| (v * 10.0).round() / 10.0);
+            done += d;
+            self.cmd(Command::Draw([d.x, d.y, d.z]));
+            for (on, bit) in tests {
+                self.ops.push(Op::Test {
+                    on: *on,
+                    bit: *bit,
+                    to: exit,
+                });
+            }
+        }
+    }
+
+    fn jump_fail(&mut self, source: Source) {
+        self.need("GT", source);
+        self.fail_used = true;
+        self.ops.push(Op::Jump(self.fail));
+    }
+
+    fn subtask(&mut self, s: &Subtask, at: &mut Option<Vector3<f64>>) {
+        let file_line = s.source.line;
+        let name = self.script_name;
+        self.ops.push(Op::Comment(format!(
+            "subtask {} ({name}:{file_line})",
+            s.name
+        )));
+        self.set_speed(s.speed_mm_s);
+        let Some(tests) = tests_for(self, s) else {
+            return;
+        };
+        let exit = self.label();
+        let guarded = !tests.bits.is_empty();
+        if guarded {
+            self.need("TB", s.source);
+        }
+        let step = self.profile.guarded.step_mm;
+        let travel = self.profile.guarded.max_travel_mm;
+        let free_step = self.profile.coordinates.max_step_mm;
+        let in_contact = s.compliance.is_some();
+        match &s.motion {
+            Motion::Hold => {
+                if let Some(t) = tests.time_s {
+                    self.need("TI", s.source);
+                    self.cmd(Command::Timer((t * 10.0).round() as u32));
+                }
+            }
+            Motion::To {
+                frame: PointFrame::World,
+                ..
+            }
+            | Motion::Path {
+                frame: PointFrame::World,
+                ..
+            } if !guarded => {
+                for p in &motion_points(&s.motion) {
+                    self.move_to(*at, p, s.source);
+                    *at = Some(*p);
+                }
+            }
+            Motion::Path {
+                frame: PointFrame::World,
+                points_mm,
+                ..
+            } => {
+                // Guarded: straight moves to all but the last point, then
+                // steps along the last segment and past its end.
+                let Some((last, head)) = points_mm.split_last() else {
+                    return self.unknown_direction(s);
+                };
+                for p in head {
+                    self.move_to(*at, p, s.source);
+                    *at = Some(*p);
+                }
+                let from = head.last().copied().or(*at);
+                match from {
+                    Some(f) if (last - f).norm() > 1e-9 => {
+                        let seg = last - f;
+                        let extra = seg.normalize() * travel;
+                        self.steps(seg + extra, step, &tests.bits, exit);
+                        *at = None;
+                        if !tests.ends_by_distance() {
+                            self.jump_fail(s.source);
+                        }
+                    }
+                    _ => self.unknown_direction(s),
+                }
+            }
+            Motion::To {
+                frame: PointFrame::World,
+                ..
+            } => self.unknown_direction(s),
+            Motion::Along { direction } => {
+                let length = tests
+                    .distance_mm
+                    .unwrap_or_else(|| s.evidence.get("d").copied().unwrap_or(0.0) + travel);
+                let st = if guarded || in_contact {
+                    step
+                } else {
+                    free_step
+                };
+                self.steps(direction * length, st, &tests.bits, exit);
+                *at = None;
+                if guarded && tests.distance_mm.is_none() {
+                    self.jump_fail(s.source);
+                }
+            }
+            Motion::Path {
+                frame: PointFrame::Constraint,
+                ..
+            }
+            | Motion::To {
+                frame: PointFrame::Constraint,
+                ..
+            } => {
+                let rot = s
+                    .compliance
+                    .as_ref()
+                    .map(|c| c.rotation.into_inner())
+                    .unwrap_or_else(nalgebra::Matrix3::identity);
+                let pts = motion_points(&s.motion);
+                let mut prev = Vector3::zeros();
+                let st = if guarded || in_contact {
+                    step
+                } else {
+                    free_step
+                };
+                for (i, p) in pts.iter().enumerate() {
+                    let mut seg = rot * (p - prev);
+                    if i + 1 == pts.len() && guarded && seg.norm() > 1e-9 {
+                        seg += seg.normalize() * travel;
+                    }
+                    if seg.norm() > 1e-9 {
+                        self.steps(seg, st, &tests.bits, exit);
+                    }
+                    prev = *p;
+                }
+                *at = None;
+                if guarded && !tests.ends_by_distance() {
+                    self.jump_fail(s.source);
+                }
+            }
+        }
+        self.ops.push(Op::Mark(exit));
+    }
+
+    fn unknown_direction(&mut self, s: &Subtask) {
+        self.diagnostics.push(
+            MDiagnostic::new(
+                MCode::UnsupportedTermination,
+                Some(s.source),
+                "a guarded move needs a known direction: a path of at least two points, or `move along`",
+            )
+            .with_label("the direction of this move is only known at run time"),
+        );
+    }
+}
+
+/// The points of a `to` or `path` motion (none for the others).
+fn motion_points(m: &Motion) -> Vec<Vector3<f64>> {
+    match m {
+        Motion::To { point_mm, .. } => vec![*point_mm],
+        Motion::Path { points_mm, .. } => points_mm.clone(),
+        Motion::Hold | Motion::Along { .. } => Vec::new(),
+    }
+}
+
+/// Lowers a plan. `arm` (the robot model with the tool) checks reach.
+pub fn lower(
+    plan: &Plan,
+    profile: &Profile,
+    arm: Option<&Arm>,
+    script_name: &str,
+) -> Result<Lowered, Vec<MDiagnostic>> {
+    let mut l = Lowering {
+        profile,
+        arm,
+        script_name,
+        ops: Vec::new(),
+        positions: Vec::new(),
+        diagnostics: Vec::new(),
+        labels: 0,
+        hand: Hand::Open,
+        speed: None,
+        fail: 0,
+        fail_used: false,
+    };
+    l.fail = l.label();
+    let first = plan.steps.first().map(|s| match s {
+        Step::Subtask(t) => t.source,
+        Step::Grip { source, .. } => *source,
+    });
+    if plan.robot.as_deref().is_some_and(|r| r != profile.robot) {
+        l.diagnostics.push(
+            MDiagnostic::new(
+                MCode::WrongRobot,
+                first,
+                format!(
+                    "the script is for `{}`, the profile `{}` for `{}`",
+                    plan.robot.as_deref().unwrap_or(""),
+                    profile.name,
+                    profile.robot
+                ),
+            )
+            .with_help(format!(
+                "write `robot {}` or choose another target",
+                profile.robot
+            )),
+        );
+    }
+    let t = plan.tool_offset_mm;
+    let tool_length_mm = t.z.round() as i32;
+    if t.x.abs() > 1e-9 || t.y.abs() > 1e-9 || (t.z - t.z.round()).abs() > 1e-9 {
+        l.diagnostics.push(
+            MDiagnostic::new(
+                MCode::ToolOffset,
+                first,
+                format!(
+                    "the tool offset [{}, {}, {}] mm is not a whole length along the tool axis",
+                    t.x, t.y, t.z
+                ),
+            )
+            .with_help("`TL` takes whole millimetres along the flange z axis: use [0, 0, L] mm"),
+        );
+    }
+    let g = &profile.grip;
+    l.cmd(Command::GripForce(
+        g.start_force,
+        g.retained_force,
+        g.start_time,
+    ));
+    let mut at = None;
+    for step in &plan.steps {
+        match step {
+            Step::Subtask(s) => l.subtask(s, &mut at),
+            Step::Grip { close, source } => {
+                let what = if *close { "close" } else { "open" };
+                l.ops.push(Op::Comment(format!(
+                    "grip {what} ({script_name}:{})",
+                    source.line
+                )));
+                l.hand = if *close { Hand::Closed } else { Hand::Open };
+                l.cmd(if *close {
+                    Command::GripClose
+                } else {
+                    Command::GripOpen
+                });
+            }
+        }
+    }
+    let end_source = first.unwrap_or(Source {
+        line: 1,
+        start: 0,
+        end: 0,
+    });
+    l.need("ED", end_source);
+    l.ops
+        .push(Op::Comment("end: the task ran to its end".into()));
+    l.cmd(Command::End);
+    if l.fail_used {
+        l.ops.push(Op::Comment(
+            "failure: a guarded move ran out before its event".into(),
+        ));
+        l.ops.push(Op::Mark(l.fail));
+        l.cmd(Command::End);
+    }
+    if l.diagnostics.is_empty() {
+        Ok(Lowered {
+            tool_length_mm,
+            positions: l.positions,
+            ops: l.ops,
+        })
+    } else {
+        Err(l.diagnostics)
+    }
+}

@@ -1,0 +1,19 @@
+//! The Movemaster backend (RV-M1 family): checked plans to line-numbered
+//! command files, and an emulator of the controller that rejects what the
+//! controller would reject and runs programs against a workcell.
+
+pub mod codes;
+pub mod command;
+pub mod diagnostic;
+pub mod file;
+pub mod fnv;
+pub mod lower;
+pub mod reach;
+mod termination;
+
+pub use codes::{MCode, MCodeInfo, MCODES};
+pub use command::{parse_command, Command, Hand, Pose};
+pub use diagnostic::{render, render_all, MDiagnostic};
+pub use file::command_file;
+pub use reach::Arm;
+pub use termination::Tests;

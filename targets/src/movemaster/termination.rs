@@ -1,0 +1,296 @@
+//! What ends a subtask on a robot that senses no force: contact input bits
+//! (for force predicates, and for a velocity predicate that can only mean
+//! the pressed contact was lost), distance travelled, a target region that
+//! the motion ends in, and time (`TI`). And the passive compliance: a
+//! `comply` block lowers only if the wrist's stiffness lies in its bounds,
+//! and its nominal force is reached by pressing into the contact.
+
+use super::codes::MCode;
+use super::diagnostic::MDiagnostic;
+use super::lower::{Lowering, Op};
+use crate::profile::ContactInput;
+use nalgebra::Vector3;
+use phd_compiler::plan::{Comparison, Motion, Subtask, Termination};
+
+/// A contact input and a plan direction match within this angle.
+const MATCH_DEG: f64 = 10.0;
+
+/// The tests that end one subtask.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Tests {
+    /// (on, bit): the subtask ends when input `bit` is on (or off).
+    pub bits: Vec<(bool, u8)>,
+    pub distance_mm: Option<f64>,
+    pub time_s: Option<f64>,
+}
+
+impl Tests {
+    pub fn ends_by_distance(&self) -> bool {
+        self.distance_mm.is_some()
+    }
+}
+
+/// The contact the wrist is pressed into during a `comply` block.
+struct Press {
+    direction: Vector3<f64>,
+    force_n: f64,
+    input: ContactInput,
+}
+
+fn axis_name(i: usize) -> &'static str {
+    ["x", "y", "z"][i]
+}
+
+/// Checks the stiffness bounds and presses to the nominal force.
+fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
+    let Some(c) = &s.compliance else {
+        return Ok(None);
+    };
+    let mut ok = true;
+    for i in 0..3 {
+        let axis = c.rotation.matrix().column(i).into_owned();
+        let k = l.profile.wrist_stiffness_along(&axis);
+        let range = c.stiffness[i];
+        if !range.contains(k) {
+            ok = false;
+            let bound = match (range.min_n_per_mm, range.max_n_per_mm) {
+                (Some(lo), Some(hi)) => format!("{lo}..{hi} N/mm"),
+                (Some(lo), None) => format!(">= {lo} N/mm"),
+                (None, Some(hi)) => format!("<= {hi} N/mm"),
+                (None, None) => "any".into(),
+            };
+            l.diagnostics.push(
+                MDiagnostic::new(
+                    MCode::StiffnessOutsideBounds,
+                    Some(s.source),
+                    format!("the passive wrist is {k:.2} N/mm along the frame's {}, outside {bound}", axis_name(i)),
+                )
+                .with_label("this subtask's comply block")
+                .with_note(format!("profile `{}`: wrist stiffness {:?} N/mm along world x, y, z", l.profile.name, l.profile.wrist.stiffness_n_per_mm))
+                .with_help("fit a wrist whose stiffness lies in the bounds, or re-derive the bounds from more demonstrations"),
+            );
+        }
+    }
+    if !ok {
+        return Err(());
+    }
+    let Some(f) = c.nominal_force_n.filter(|f| f.norm() > 1e-9) else {
+        return Ok(None);
+    };
+    let n = f.normalize();
+    let Some(input) = l
+        .profile
+        .contact_input_along(&n, MATCH_DEG.to_radians())
+        .cloned()
+    else {
+        l.diagnostics.push(no_input(s, &n, "the nominal force"));
+        return Err(());
+    };
+    if input.trip_force_n > f.norm() {
+        l.diagnostics.push(
+            MDiagnostic::new(
+                MCode::ContactThreshold,
+                Some(s.source),
+                format!("input bit {} trips at {} N, above the nominal force {:.1} N, so the contact cannot be confirmed", input.bit, input.trip_force_n, f.norm()),
+            )
+            .with_label("this subtask's nominal force"),
+        );
+        return Err(());
+    }
+    // Press: step along n until the bit trips (the contact), then on by
+    // (f − trip) / k so that the wrist holds f (f = K Δx, eq. 3.22).
+    let pressed = l.label();
+    l.need("TB", s.source);
+    l.ops.push(Op::Comment(format!(
+        "press {:.1} N along [{:.2}, {:.2}, {:.2}]",
+        f.norm(),
+        n.x,
+        n.y,
+        n.z
+    )));
+    l.ops.push(Op::Test {
+        on: true,
+        bit: input.bit,
+        to: pressed,
+    });
+    let travel = l.profile.guarded.max_travel_mm;
+    let step = l.profile.guarded.step_mm;
+    l.steps(n * travel, step, &[(true, input.bit)], pressed);
+    l.need("GT", s.source);
+    l.ops.push(Op::Jump(l.fail));
+    l.ops.push(Op::Mark(pressed));
+    let k = l.profile.wrist_stiffness_along(&n);
+    let extra = (f.norm() - input.trip_force_n) / k;
+    if extra >= 0.05 {
+        l.steps(n * extra, step, &[], pressed);
+    }
+    Ok(Some(Press {
+        direction: n,
+        force_n: f.norm(),
+        input,
+    }))
+}
+
+fn no_input(s: &Subtask, d: &Vector3<f64>, what: &str) -> MDiagnostic {
+    MDiagnostic::new(
+        MCode::NoContactInput,
+        Some(s.source),
+        format!("no contact input along [{:.2}, {:.2}, {:.2}] for {what}", d.x, d.y, d.z),
+    )
+    .with_label("this subtask")
+    .with_help(format!("wire a contact switch along it and map it under `[[contact_inputs]]` (within {MATCH_DEG}°)"))
+}
+
+fn unsupported(s: &Subtask, message: String) -> MDiagnostic {
+    MDiagnostic::new(MCode::UnsupportedTermination, Some(s.source), message)
+        .with_label("this subtask's `until`")
+}
+
+/// Presses for the compliance and turns the `until` into tests; `None`
+/// when a diagnostic was recorded.
+pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
+    let press = comply(l, s).ok()?;
+    let before = l.diagnostics.len();
+    let mut tests = Tests::default();
+    let last_point = match &s.motion {
+        Motion::To { point_mm, .. } => Some(*point_mm),
+        Motion::Path { points_mm, .. } => points_mm.last().copied(),
+        _ => None,
+    };
+    for t in &s.until {
+        match t {
+            Termination::Force {
+                direction: Some(d),
+                comparison,
+                threshold_n,
+            } => {
+                let Some(input) = l
+                    .profile
+                    .contact_input_along(d, MATCH_DEG.to_radians())
+                    .cloned()
+                else {
+                    l.diagnostics.push(no_input(s, d, "this force predicate"));
+                    continue;
+                };
+                let above = matches!(comparison, Comparison::Above | Comparison::AtLeast);
+                let steady = s.evidence.get("steady_max").copied().unwrap_or(0.0);
+                if input.trip_force_n > *threshold_n || (above && input.trip_force_n <= steady) {
+                    l.diagnostics.push(
+                        MDiagnostic::new(
+                            MCode::ContactThreshold,
+                            Some(s.source),
+                            format!("input bit {} trips at {} N; this predicate needs a switch above the steady-state {steady} N and at most {threshold_n} N", input.bit, input.trip_force_n),
+                        )
+                        .with_label("this subtask's `until`"),
+                    );
+                    continue;
+                }
+                tests.bits.push((above, input.bit));
+            }
+            Termination::Force {
+                direction: None, ..
+            } => {
+                l.diagnostics.push(unsupported(
+                    s,
+                    "a force magnitude cannot be tested with directional contact inputs".into(),
+                ));
+            }
+            Termination::Velocity {
+                direction: Some(d),
+                comparison: Comparison::Above | Comparison::AtLeast,
+                ..
+            } if press
+                .as_ref()
+                .is_some_and(|p| p.direction.dot(d) >= MATCH_DEG.to_radians().cos()) =>
+            {
+                // Pressed along d by the wrist with the reference beyond the
+                // contact, the tool gains velocity along d only when the
+                // constraint gives way (§5.2): the pressed contact is lost.
+                if let Some(p) = &press {
+                    if p.input.trip_force_n < p.force_n {
+                        tests.bits.push((false, p.input.bit));
+                    } else {
+                        l.diagnostics.push(unsupported(
+                            s,
+                            format!(
+                                "input bit {} would not be on while pressing {:.1} N",
+                                p.input.bit, p.force_n
+                            ),
+                        ));
+                    }
+                }
+            }
+            Termination::Velocity { .. } => {
+                l.diagnostics.push(unsupported(
+                    s,
+                    "a velocity predicate lowers only along the direction the wrist presses into a contact".into(),
+                ));
+            }
+            Termination::Distance {
+                comparison: Comparison::Above | Comparison::AtLeast,
+                threshold_mm,
+            } => {
+                tests.distance_mm = Some(*threshold_mm);
+            }
+            Termination::Distance { .. } => {
+                l.diagnostics.push(unsupported(
+                    s,
+                    "`distance <` cannot end a subtask: it holds from the start".into(),
+                ));
+            }
+            Termination::Time {
+                comparison: Comparison::Above | Comparison::AtLeast,
+                threshold_s,
+            } if matches!(s.motion, Motion::Hold) => {
+                tests.time_s = Some(*threshold_s);
+            }
+            Termination::Time { .. } => {
+                l.diagnostics.push(unsupported(
+                    s,
+                    "time ends only a subtask that holds still (`TI`)".into(),
+                ));
+            }
+            Termination::Within {
+                center_mm,
+                radius_mm,
+            } => {
+                let ends_inside = last_point.is_some_and(|p| (p - center_mm).norm() <= *radius_mm)
+                    && matches!(
+                        s.motion,
+                        Motion::To {
+                            frame: phd_compiler::plan::PointFrame::World,
+                            ..
+                        } | Motion::Path {
+                            frame: phd_compiler::plan::PointFrame::World,
+                            ..
+                        }
+                    );
+                if !ends_inside {
+                    l.diagnostics.push(unsupported(
+                        s,
+                        "a target region lowers only when the motion ends inside it".into(),
+                    ));
+                }
+            }
+        }
+    }
+    if matches!(s.motion, Motion::Hold) && tests.time_s.is_none() {
+        l.diagnostics.push(unsupported(
+            s,
+            "holding still ends only by time on this robot".into(),
+        ));
+    }
+    if matches!(s.motion, Motion::Along { .. })
+        && tests.bits.is_empty()
+        && tests.distance_mm.is_none()
+    {
+        l.diagnostics.push(unsupported(
+            s,
+            "`move along` needs a distance or a contact to end".into(),
+        ));
+    }
+    if l.diagnostics.len() > before {
+        return None;
+    }
+    Some(tests)
+}
