@@ -1,24 +1,29 @@
 //! Workpiece worlds, contact physics, the simulated human demonstrator and
 //! the simulated compliant robot.
 //!
+//! Code map: `geometry` (convex polyhedra, exact closest points), `contact`
+//! (quasi-static sphere contact with Coulomb friction), `world` and `task`
+//! (the TOML world format), `worlds` (the embedded example worlds), `human`,
+//! `path`, `phase` and `demonstrator` (the simulated human), `robot` (the
+//! compliant robot of App. IV), `plot` (SVG of demonstrations).
+//!
 //! Architecture invariant: depends on nothing of ours but the demonstration
 //! data types (phd-demo); does no file IO (worlds are parsed from strings).
 
 pub mod contact;
-pub mod geometry;
-
-pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
-pub use geometry::{ConvexPolyhedron, Vec3};
 pub mod demonstrator;
+pub mod geometry;
 pub mod human;
 pub mod path;
 mod phase;
+pub mod plot;
+pub mod robot;
 pub mod task;
 pub mod world;
 pub mod worlds;
 
+pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
 pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
+pub use geometry::{ConvexPolyhedron, Vec3};
 pub use robot::{Compliance, CompliantRobot, RobotState};
 pub use world::World;
-pub mod plot;
-pub mod robot;
