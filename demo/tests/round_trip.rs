@@ -84,7 +84,13 @@ fn ground_truth_round_trips() {
         labels: vec![0, 0, 1],
         contact_count: vec![0, 0, 1],
         true_position_mm: (0..300)
-            .map(|i| [awkward(i), awkward(i + 1) * 1e-3, (i as f64).sqrt() * 17.123456789])
+            .map(|i| {
+                [
+                    awkward(i),
+                    awkward(i + 1) * 1e-3,
+                    (i as f64).sqrt() * 17.123456789,
+                ]
+            })
             .collect(),
     };
     let back = phd_demo::GroundTruth::from_json(&gt.to_json(), "t.json").expect("parses");
