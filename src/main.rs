@@ -24,8 +24,11 @@ struct Cli {
 enum Command {
     /// Rewrite scripts in the canonical layout (or check that they are).
     Fmt(commands::fmt::Args),
-    /// Check scripts: names, units, directions, stiffness ranges.
+    /// Check scripts: names, units, directions, stiffness ranges, evidence;
+    /// with --robot, reachability and speeds; with --target, what it can sense.
     Check(commands::check::Args),
+    /// Build a checked script for a target: a Movemaster command file.
+    Build(commands::build::Args),
     /// Explain a diagnostic code (E0302), or list them all.
     Explain(commands::explain::Args),
     /// Simulate demonstrations of a world: CSV files plus ground truth.
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Build(args) => commands::build::run(&args),
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),

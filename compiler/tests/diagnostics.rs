@@ -1,14 +1,18 @@
 //! Every diagnostic code has bad scripts in tests/cases/<stage>/<CODE>[-what].phd.
-//! Each is parsed and checked; the report must carry the code its file is
-//! named after, and the rendered report is a snapshot beside the source.
+//! Each runs through the checks of its stage: `syntax` and `check` the
+//! robot-free ones, `robot` also against targets/robots/rv_m1.urdf (or the
+//! `<CODE>.urdf` beside the case), `target` also against the Movemaster's
+//! capabilities. The report must carry the code its file is named after,
+//! and the rendered report is a snapshot beside the source.
 
-use phd_compiler::diagnostics::{render_all, CODES};
+use phd_compiler::check::robot::{check_robot, check_target, load_chain, Capabilities};
+use phd_compiler::diagnostics::{has_errors, render_all, Diagnostic, CODES};
 use std::path::{Path, PathBuf};
 
 fn cases() -> Vec<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases");
     let mut files = Vec::new();
-    for stage in ["syntax", "check"] {
+    for stage in ["syntax", "check", "robot", "target"] {
         for entry in std::fs::read_dir(root.join(stage)).expect("cases folder") {
             let path = entry.expect("entry").path();
             if path.extension().is_some_and(|e| e == "phd") {
@@ -28,6 +32,55 @@ fn code_of(path: &Path) -> String {
     stem.split('-').next().unwrap_or_default().to_string()
 }
 
+/// The checks a case's stage folder calls for, in the order `phd check` runs them.
+fn run_stage(path: &Path, source: &str) -> Vec<Diagnostic> {
+    let stage = path
+        .parent()
+        .and_then(|p| p.file_name())
+        .and_then(|s| s.to_str())
+        .unwrap_or_default();
+    let parsed = phd_compiler::parse(source);
+    let mut diagnostics = parsed.diagnostics;
+    diagnostics.extend(phd_compiler::check::check(&parsed.file));
+    if has_errors(&diagnostics) {
+        return diagnostics;
+    }
+    let plan = phd_compiler::plan::lower(&parsed.file, source).expect("a clean check lowers");
+    diagnostics.extend(phd_compiler::check::evidence::check(&parsed.file, &plan));
+    match stage {
+        "robot" => {
+            let own = path.with_extension("urdf");
+            let urdf = if own.exists() {
+                own
+            } else {
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("../targets/robots/rv_m1.urdf")
+            };
+            let text = std::fs::read_to_string(&urdf).expect("urdf");
+            let origin = urdf
+                .file_name()
+                .and_then(|s| s.to_str())
+                .unwrap_or_default();
+            match load_chain(&text, origin, None, None, &parsed.file) {
+                Ok((chain, name)) => {
+                    diagnostics.extend(check_robot(&parsed.file, &plan, &chain, &name))
+                }
+                Err(d) => diagnostics.push(d),
+            }
+        }
+        "target" => {
+            let movemaster = Capabilities {
+                name: "movemaster".into(),
+                senses_force: false,
+                contact_input: true,
+                senses_velocity: false,
+            };
+            diagnostics.extend(check_target(&parsed.file, &plan, &movemaster));
+        }
+        _ => {}
+    }
+    diagnostics
+}
+
 #[test]
 fn every_code_has_a_bad_script() {
     let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
@@ -45,9 +98,7 @@ fn every_code_has_a_bad_script() {
 fn bad_scripts_report_their_code() {
     for path in cases() {
         let source = std::fs::read_to_string(&path).expect("readable case");
-        let parsed = phd_compiler::parse(&source);
-        let mut diagnostics = parsed.diagnostics;
-        diagnostics.extend(phd_compiler::check::check(&parsed.file));
+        let diagnostics = run_stage(&path, &source);
         let code = code_of(&path);
         let name = format!(
             "{}/{}",

@@ -268,7 +268,7 @@ fn task_item() -> impl Strategy<Value = TaskItem> {
         });
     let grip = prop_oneof![Just(GripAction::Open), Just(GripAction::Close)];
     prop_oneof![
-        ident().prop_map(TaskItem::Robot),
+        word().prop_map(TaskItem::Robot),
         (ident(), vector_quantity())
             .prop_map(|(name, offset)| TaskItem::Tool(Tool { name, offset })),
         block(limit, 3).prop_map(TaskItem::Supervise),

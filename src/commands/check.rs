@@ -1,7 +1,9 @@
-//! `phd check`: the checks that need no robot model (names, units,
-//! directions, stiffness ranges), with a report per problem.
+//! `phd check`: the robot-free checks (names, units, directions, stiffness
+//! ranges, agreement with evidence) and, with `--robot`, the checks against
+//! a URDF model and a target profile. One report per problem.
 
 use anyhow::{Context, Result};
+use phd_compiler::check::robot::{check_robot, check_target, load_chain, Capabilities};
 use phd_compiler::diagnostics::{has_errors, render_all, Diagnostic};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -12,15 +14,83 @@ pub struct Args {
     /// The scripts to check.
     #[arg(required = true)]
     files: Vec<PathBuf>,
+    #[command(flatten)]
+    robot: RobotArgs,
+}
+
+/// The robot model and target a script is checked against.
+#[derive(clap::Args, Clone, Default)]
+pub struct RobotArgs {
+    /// The robot model (URDF) to check reachability and speeds against.
+    #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// The chain's base link, when the URDF has several chains.
+    #[arg(long, requires = "robot")]
+    pub base: Option<String>,
+    /// The chain's tip link, when the URDF has several chains.
+    #[arg(long, requires = "robot")]
+    pub tip: Option<String>,
+    /// The target whose capabilities the script must fit.
+    #[arg(long, value_enum)]
+    pub target: Option<Target>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    Movemaster,
+    Lcm,
+}
+
+impl Target {
+    fn capabilities(self) -> Capabilities {
+        match self {
+            Target::Lcm => Capabilities::lcm(),
+            // The RV-M1 has no force sensor; its profile maps contact to input bits.
+            Target::Movemaster => Capabilities {
+                name: "movemaster".into(),
+                senses_force: false,
+                contact_input: true,
+                senses_velocity: false,
+            },
+        }
+    }
 }
 
 /// Parses and checks one script; returns its source and all diagnostics.
-pub fn check_file(path: &Path) -> Result<(String, Vec<Diagnostic>)> {
+pub fn check_file(path: &Path, robot: &RobotArgs) -> Result<(String, Vec<Diagnostic>)> {
     let source =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let parsed = phd_compiler::parse(&source);
     let mut diagnostics = parsed.diagnostics;
     diagnostics.extend(phd_compiler::check::check(&parsed.file));
+    if has_errors(&diagnostics) {
+        return Ok((source, diagnostics));
+    }
+    let plan = match phd_compiler::plan::lower(&parsed.file, &source) {
+        Ok(plan) => plan,
+        Err(_) => return Ok((source, diagnostics)),
+    };
+    diagnostics.extend(phd_compiler::check::evidence::check(&parsed.file, &plan));
+    if let Some(urdf) = &robot.robot {
+        let text =
+            std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
+        let origin = urdf.display().to_string();
+        match load_chain(
+            &text,
+            &origin,
+            robot.base.as_deref(),
+            robot.tip.as_deref(),
+            &parsed.file,
+        ) {
+            Ok((chain, name)) => {
+                diagnostics.extend(check_robot(&parsed.file, &plan, &chain, &name))
+            }
+            Err(d) => diagnostics.push(d),
+        }
+    }
+    if let Some(t) = robot.target {
+        diagnostics.extend(check_target(&parsed.file, &plan, &t.capabilities()));
+    }
     Ok((source, diagnostics))
 }
 
@@ -28,12 +98,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let color = std::io::stderr().is_terminal();
     let mut failed = 0;
     for path in &args.files {
-        let (source, diagnostics) = check_file(path)?;
+        let (source, diagnostics) = check_file(path, &args.robot)?;
         let name = path.display().to_string();
         eprint!("{}", render_all(&diagnostics, &name, &source, color));
-        if has_errors(&diagnostics) {
+        let errors = diagnostics
+            .iter()
+            .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
+            .count();
+        if errors > 0 {
             failed += 1;
-            eprintln!("{name}: {} error(s)", diagnostics.len());
+            eprintln!("{name}: {errors} error(s)");
         } else {
             eprintln!("{name}: ok");
         }

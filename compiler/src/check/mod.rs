@@ -3,7 +3,9 @@
 //! The robot-model and target checks build on these.
 
 mod comply;
+pub mod evidence;
 mod quantities;
+pub mod robot;
 
 pub use quantities::UNIT_VECTOR_TOLERANCE;
 

@@ -490,7 +490,8 @@ fn task<'t, 's: 't, I>() -> impl Parser<'t, I, Task, Err<'t, 's>> + Clone + 't
 where
     I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
 {
-    let robot = kw("robot").ignore_then(ident()).map(TaskItem::Robot);
+    // A robot is named as its URDF names it, keywords included (`robot robot`).
+    let robot = kw("robot").ignore_then(word()).map(TaskItem::Robot);
     let tool = kw("tool")
         .ignore_then(ident())
         .then_ignore(kw("at"))

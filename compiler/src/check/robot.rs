@@ -1,0 +1,332 @@
+//! Checks against a robot model (URDF chain) and a target profile: every
+//! point and straight move reachable within joint limits (E0401), the
+//! orientation a 5-axis arm drops (E0402, a warning), joint speeds (E0403),
+//! the robot named by the script (E0405), what the target can sense (E0501).
+
+use crate::diagnostics::{Code, Diagnostic, Severity};
+use crate::plan::{Motion, Plan, PointFrame, Step, Subtask, Termination};
+use crate::syntax::ast::{File, SubtaskItem, TaskItem};
+use crate::syntax::Span;
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use phd_kinematics::{Chain, IkOptions, IkOutcome, IkTarget, RobotModel};
+
+/// What a target can sense and do, from its profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Capabilities {
+    pub name: String,
+    pub senses_force: bool,
+    /// A binary contact input that a force predicate may stand for.
+    pub contact_input: bool,
+    pub senses_velocity: bool,
+}
+
+impl Capabilities {
+    /// The LCM runtime: a robot that reports its wrench and velocity.
+    pub fn lcm() -> Capabilities {
+        Capabilities {
+            name: "lcm".into(),
+            senses_force: true,
+            contact_input: false,
+            senses_velocity: true,
+        }
+    }
+}
+
+/// Loads the chain from URDF text (`origin` names it in messages); a model
+/// that gives no single chain is an E0404 report at the script's `robot`.
+pub fn load_chain(
+    urdf: &str,
+    origin: &str,
+    base: Option<&str>,
+    tip: Option<&str>,
+    file: &File,
+) -> Result<(Chain, String), Diagnostic> {
+    let model =
+        RobotModel::parse(urdf).and_then(|m| Ok((m.chain(base, tip)?, m.name().to_string())));
+    model.map_err(|e| {
+        let items = file.task.iter().flat_map(|t| &t.body.items);
+        let span = items
+            .filter(|i| matches!(i.kind, TaskItem::Robot(_)))
+            .map(|i| i.span)
+            .next()
+            .unwrap_or(Span::DETACHED);
+        Diagnostic::error(Code::RobotModel, format!("{origin}: {e}"))
+            .with_label(span, "checked against this model")
+            .with_help("name the chain with --base and --tip (the message lists the candidates)")
+    })
+}
+
+/// Sampling step along straight moves, mm.
+const STEP_MM: f64 = 5.0;
+/// An orientation error the arm may leave, rad (1°).
+const ORIENTATION_SLACK_RAD: f64 = 0.017_453_3;
+
+fn fmt_point(p: &Point3<f64>) -> String {
+    format!("[{:.1}, {:.1}, {:.1}] mm", p.x, p.y, p.z)
+}
+
+/// Compares the script's `robot` with the model's name, ignoring case and
+/// treating every other character than a letter or digit as `_` (a script
+/// name is an identifier; URDF names may hold `-` or `.`).
+pub fn same_robot(a: &str, b: &str) -> bool {
+    let norm = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    norm(a) == norm(b)
+}
+
+/// Runs the robot and target checks. `plan` is the lowering of `file`.
+pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let Some(task) = &file.task else { return out };
+    let chain = chain.clone().with_tool_offset_mm(plan.tool_offset_mm);
+    for item in &task.body.items {
+        if let TaskItem::Robot(r) = &item.kind {
+            if !same_robot(&r.name, model_name) {
+                out.push(
+                    Diagnostic::error(Code::RobotMismatch, format!("the script is for `{}`, the model is `{model_name}`", r.name))
+                        .with_label(r.span, format!("written for `{}`", r.name))
+                        .with_help("check against the script's robot, or re-analyse the demonstrations for this one"),
+                );
+            }
+        }
+    }
+    let guarded = task.body.items.iter().filter_map(|i| match &i.kind {
+        TaskItem::Guarded(g) => Some(g),
+        _ => None,
+    });
+    let mut cursor: Option<Point3<f64>> = None;
+    let mut seed: Option<Vec<f64>> = None;
+    for (g, s) in guarded.zip(subtasks(plan)) {
+        let span = |want: fn(&SubtaskItem) -> bool| {
+            g.body.items.iter().find(|i| want(&i.kind)).map(|i| i.span)
+        };
+        let motion_span = span(|k| matches!(k, SubtaskItem::Path(_) | SubtaskItem::Move(_)))
+            .unwrap_or(g.name.span);
+        let comply_span = span(|k| matches!(k, SubtaskItem::Comply(_))).unwrap_or(g.name.span);
+        let points = world_points(s, cursor);
+        let mut sub = SubtaskCheck {
+            chain: &chain,
+            out: &mut out,
+            seed: seed.clone(),
+            name: &s.name,
+            span: motion_span,
+        };
+        sub.reach(&points, s.speed_mm_s);
+        if let (Some(c), Some(first)) = (&s.compliance, points.first()) {
+            sub.orientation(first, c.rotation * Vector3::y(), comply_span);
+        }
+        seed = sub.seed.take();
+        cursor = end_of(s, cursor, &points);
+    }
+    out
+}
+
+/// Checks that the target can sense what every predicate needs.
+pub fn check_target(file: &File, plan: &Plan, target: &Capabilities) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let Some(task) = &file.task else { return out };
+    let guarded = task.body.items.iter().filter_map(|i| match &i.kind {
+        TaskItem::Guarded(g) => Some(g),
+        _ => None,
+    });
+    for (g, s) in guarded.zip(subtasks(plan)) {
+        let until = g
+            .body
+            .items
+            .iter()
+            .find(|i| matches!(i.kind, SubtaskItem::Until(_)));
+        sensing(&mut out, s, target, until.map_or(g.name.span, |i| i.span));
+    }
+    out
+}
+
+fn subtasks(plan: &Plan) -> impl Iterator<Item = &Subtask> {
+    plan.steps.iter().filter_map(|s| match s {
+        Step::Subtask(s) => Some(s),
+        _ => None,
+    })
+}
+
+/// The subtask's motion as world points (with the start when known).
+fn world_points(s: &Subtask, cursor: Option<Point3<f64>>) -> Vec<Point3<f64>> {
+    let rotation = s.compliance.as_ref().map(|c| c.rotation);
+    let place = |frame: PointFrame, p: &Vector3<f64>| match (frame, cursor, rotation) {
+        (PointFrame::World, _, _) => Some(Point3::from(*p)),
+        (PointFrame::Constraint, Some(c), Some(r)) => Some(c + r * p),
+        // Relative to a start we cannot know before run time.
+        _ => None,
+    };
+    let mut points: Vec<Point3<f64>> = cursor.into_iter().collect();
+    match &s.motion {
+        Motion::Path {
+            frame, points_mm, ..
+        } => points.extend(points_mm.iter().filter_map(|p| place(*frame, p))),
+        Motion::To { frame, point_mm } => points.extend(place(*frame, point_mm)),
+        Motion::Along { .. } | Motion::Hold => {}
+    }
+    points
+}
+
+/// Where the subtask leaves the tool, when it can be known before running.
+fn end_of(s: &Subtask, cursor: Option<Point3<f64>>, points: &[Point3<f64>]) -> Option<Point3<f64>> {
+    match &s.motion {
+        Motion::Along { direction } => {
+            let d = s.until.iter().find_map(|t| match t {
+                Termination::Distance { threshold_mm, .. } => Some(*threshold_mm),
+                _ => None,
+            })?;
+            cursor.map(|c| c + direction * d)
+        }
+        Motion::Hold => cursor,
+        _ => points.last().copied().or(cursor),
+    }
+}
+
+struct SubtaskCheck<'a> {
+    chain: &'a Chain,
+    out: &'a mut Vec<Diagnostic>,
+    seed: Option<Vec<f64>>,
+    name: &'a str,
+    span: Span,
+}
+
+impl SubtaskCheck<'_> {
+    fn options(&self) -> IkOptions {
+        IkOptions {
+            seed: self.seed.clone(),
+            ..IkOptions::default()
+        }
+    }
+
+    fn reach(&mut self, points: &[Point3<f64>], speed_mm_s: Option<f64>) {
+        if let [only] = points {
+            match self
+                .chain
+                .inverse_kinematics(&IkTarget::position_mm(*only), &self.options())
+            {
+                IkOutcome::Reachable(sol) => self.seed = Some(sol.joints),
+                IkOutcome::Unreachable(why) => self.unreachable(only, &why.to_string(), None),
+            }
+            return;
+        }
+        for pair in points.windows(2) {
+            match self
+                .chain
+                .straight_move(pair[0], pair[1], None, STEP_MM, &self.options())
+            {
+                Ok(mv) => {
+                    if let Some(v) = speed_mm_s {
+                        let direction = (pair[1] - pair[0])
+                            .try_normalize(1e-9)
+                            .unwrap_or_else(Vector3::zeros);
+                        for sample in &mv.samples {
+                            let speeds =
+                                self.chain
+                                    .joint_speeds_for(&sample.joints, direction * v, None);
+                            if let Some(w) = speeds.worst {
+                                self.too_fast(&sample.position_mm, v, &w.to_string());
+                                return;
+                            }
+                        }
+                    }
+                    self.seed = mv.samples.last().map(|s| s.joints.clone());
+                }
+                Err(failure) => {
+                    let along =
+                        (failure.fraction > 0.0).then_some((pair[0], pair[1], failure.fraction));
+                    self.unreachable(&failure.position_mm, &failure.reason.to_string(), along);
+                    return;
+                }
+            }
+        }
+    }
+
+    fn unreachable(
+        &mut self,
+        p: &Point3<f64>,
+        why: &str,
+        along: Option<(Point3<f64>, Point3<f64>, f64)>,
+    ) {
+        let mut d = Diagnostic::error(
+            Code::Unreachable,
+            format!("subtask `{}`: {} is unreachable", self.name, fmt_point(p)),
+        )
+        .with_label(self.span, why.to_string());
+        if let Some((a, b, f)) = along {
+            d = d.with_note(format!(
+                "{:.0} % of the way from {} to {}",
+                f * 100.0,
+                fmt_point(&a),
+                fmt_point(&b)
+            ));
+        }
+        self.out.push(d.with_help(
+            "move the points inside the arm's workspace, or check the tool offset and the URDF",
+        ));
+    }
+
+    fn too_fast(&mut self, p: &Point3<f64>, v: f64, why: &str) {
+        self.out.push(
+            Diagnostic::error(
+                Code::JointSpeed,
+                format!(
+                    "subtask `{}`: {v} mm/s needs a joint beyond its limit",
+                    self.name
+                ),
+            )
+            .with_label(self.span, format!("at {}: {why}", fmt_point(p)))
+            .with_help("lower the subtask's `speed`"),
+        );
+    }
+
+    /// The tool should press along the constraint's normal; a 5-axis arm
+    /// may not manage that at this point.
+    fn orientation(&mut self, p: &Point3<f64>, approach: Vector3<f64>, span: Span) {
+        let Some(rotation) = UnitQuaternion::rotation_between(&Vector3::z(), &approach) else {
+            return;
+        };
+        let target = IkTarget {
+            position_mm: *p,
+            orientation: Some(rotation),
+        };
+        if let IkOutcome::Reachable(sol) = self.chain.inverse_kinematics(&target, &self.options()) {
+            if let Some(dropped) = sol.dropped.filter(|d| d.angle_rad > ORIENTATION_SLACK_RAD) {
+                let mut d = Diagnostic::error(
+                    Code::DroppedOrientation,
+                    format!("subtask `{}`: the arm cannot point the tool along the constraint normal", self.name),
+                )
+                .with_label(span, dropped.to_string())
+                .with_note(format!("the chain has {} joints; six are needed for an arbitrary orientation", self.chain.dof()))
+                .with_help("the compliance must absorb the tilt, or the workpiece be turned towards the arm");
+                d.severity = Severity::Warning;
+                self.out.push(d);
+            }
+        }
+    }
+}
+
+fn sensing(out: &mut Vec<Diagnostic>, s: &Subtask, t: &Capabilities, span: Span) {
+    for term in &s.until {
+        let missing = match term {
+            Termination::Force { .. } if !t.senses_force && !t.contact_input => Some("force"),
+            Termination::Velocity { .. } if !t.senses_velocity => Some("velocity"),
+            _ => None,
+        };
+        if let Some(what) = missing {
+            out.push(
+                Diagnostic::error(Code::TargetCannotSense, format!("target `{}` cannot sense {what}", t.name))
+                    .with_label(span, format!("subtask `{}` ends on a {what} predicate", s.name))
+                    .with_help(format!("use a distance, time or target-region predicate, or a target that senses {what}")),
+            );
+        }
+    }
+}
