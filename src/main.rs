@@ -29,8 +29,6 @@ enum Command {
     Check(commands::check::Args),
     /// Build a checked script for a target: a Movemaster command file.
     Build(commands::build::Args),
-    /// Build a checked script for a target: a Movemaster command file.
-    Build(commands::build::Args),
     /// Explain a diagnostic code (E0302), or list them all.
     Explain(commands::explain::Args),
     /// Simulate demonstrations of a world: CSV files plus ground truth.
@@ -44,7 +42,6 @@ fn main() -> ExitCode {
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
         Command::Check(args) => commands::check::run(&args),
-        Command::Build(args) => commands::build::run(&args),
         Command::Build(args) => commands::build::run(&args),
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
