@@ -100,21 +100,23 @@ impl Watchdog {
 
     /// Advances one control cycle; the reason to stop if the state is too old.
     pub fn tick(&mut self) -> Option<StopReason> {
+        // Age of the newest state: 0 in the cycle it arrived.
+        let age = self.cycles_since_fresh;
         self.cycles_since_fresh += 1;
         let limit = match self.last_sequence {
             None => self.startup_cycles,
             Some(_) => self.limit_cycles,
         };
-        if self.cycles_since_fresh <= limit {
+        if age <= limit {
             return None;
         }
         Some(match self.last_sequence {
             Some(sequence) if self.repeats_since_fresh > 0 => StopReason::StaleState {
-                cycles: self.cycles_since_fresh,
+                cycles: age,
                 sequence,
             },
             last => StopReason::NoState {
-                cycles: self.cycles_since_fresh,
+                cycles: age,
                 ever_received: last.is_some(),
             },
         })
@@ -150,8 +152,8 @@ mod tests {
     #[test]
     fn watchdog_fires_one_cycle_after_its_limit_and_names_the_cause() {
         let mut w = Watchdog::new(3, 10);
-        // Startup: 10 cycles of grace, the 11th stops.
-        for _ in 0..10 {
+        // Startup: ages 0..=10 are within the grace, age 11 stops.
+        for _ in 0..=10 {
             assert_eq!(w.tick(), None);
         }
         assert!(matches!(
@@ -163,7 +165,7 @@ mod tests {
         ));
         let mut w = Watchdog::new(3, 10);
         assert!(w.observe(5));
-        for _ in 0..3 {
+        for _ in 0..=3 {
             assert_eq!(w.tick(), None);
         }
         assert!(matches!(
@@ -178,8 +180,9 @@ mod tests {
         assert!(w.observe(7));
         assert!(!w.observe(7));
         assert!(!w.observe(6));
-        w.tick();
-        w.tick();
+        for _ in 0..=2 {
+            w.tick();
+        }
         assert_eq!(
             w.tick(),
             Some(StopReason::StaleState {

@@ -125,10 +125,11 @@ fn a_robot_that_stops_publishing_trips_the_watchdog_and_commands_a_hold() {
         ..RobotState::default()
     };
     ex.receive(channels::ROBOT_STATE, &state.encode());
-    for k in 1..=5 {
+    // The state is 0 cycles old in cycle 1, 5 in cycle 6, 6 in cycle 7.
+    for k in 1..=6 {
         assert_eq!(ex.cycle(k).outcome, None, "cycle {k}");
     }
-    let out = ex.cycle(6);
+    let out = ex.cycle(7);
     assert!(matches!(
         out.outcome,
         Some(Outcome::SafeStop(StopReason::NoState {

@@ -1,0 +1,67 @@
+//! Shared by the in-process tests: example tasks and worlds, lowered and
+//! built, and the placement of the corner world under the corner task.
+#![allow(dead_code)] // each test binary uses a part
+
+use nalgebra::Vector3;
+use phd_compiler::plan::Plan;
+use phd_demo::Misalignment;
+use phd_runtime::executor::{Executor, ExecutorConfig};
+use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use phd_sim::World;
+
+/// The corner task is written in the RV-M1 base frame, the corner world in
+/// its own: the world's origin lies here in the base frame. Worked out by
+/// hand from the approach: the task's mean ramp contact (10 mm before the
+/// path's end [230, −156, 82] along (0, −0.6, −0.8)) is [230, −150, 74]; in
+/// the world the sphere (r 12.5) meets the ramp plane 0.6 y + 0.8 z = −36
+/// coming from the demonstrator's via [−60, −106, 126] at [−60, −142.4, 77.4].
+pub const CORNER_ORIGIN_MM: [f64; 3] = [290.0, -8.0, -3.0];
+
+pub fn example(name: &str) -> String {
+    let path = format!(
+        "{}/../examples/tasks/{name}.phd",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+pub fn lower(src: &str) -> Plan {
+    let parsed = phd_compiler::parse(src);
+    phd_compiler::plan::lower(&parsed.file, src).unwrap_or_else(|e| panic!("does not lower: {e}"))
+}
+
+pub fn world(name: &str) -> World {
+    phd_sim::worlds::builtin(name).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn executor(plan: Plan) -> Executor {
+    Executor::new(plan, ExecutorConfig::default())
+}
+
+pub fn robot(
+    world: &World,
+    origin: [f64; 3],
+    misalignment: Option<Misalignment>,
+    seed: u64,
+) -> SimRobot {
+    SimRobot::new(
+        world,
+        SimRobotConfig {
+            world_origin_mm: origin,
+            misalignment,
+            seed,
+            ..SimRobotConfig::default()
+        },
+    )
+}
+
+/// A base-frame point in the (misaligned) workpiece frame.
+pub fn in_workpiece(
+    world: &World,
+    robot: &SimRobot,
+    origin: [f64; 3],
+    p: Vector3<f64>,
+) -> Vector3<f64> {
+    let pose = world.workpiece_pose(&robot.misalignment());
+    pose.rotation.transpose() * (p - Vector3::from(origin) - pose.translation)
+}
