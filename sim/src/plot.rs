@@ -83,7 +83,17 @@ pub fn svg(demos: &[Drawn], world: Option<&World>) -> String {
             hi[i] += pad;
         }
         let scale = PANEL / (hi[0] - lo[0]).max(hi[1] - lo[1]);
-        let map = |u: f64, v: f64| (x0 + (u - lo[0]) * scale, y0 + PANEL - (v - lo[1]) * scale);
+        // Equal scales on both axes; the shorter extent is centred.
+        let pad = [
+            (PANEL - (hi[0] - lo[0]) * scale) / 2.0,
+            (PANEL - (hi[1] - lo[1]) * scale) / 2.0,
+        ];
+        let map = |u: f64, v: f64| {
+            (
+                x0 + pad[0] + (u - lo[0]) * scale,
+                y0 + PANEL - pad[1] - (v - lo[1]) * scale,
+            )
+        };
         let _ = writeln!(
             out,
             r#"<g><rect x="{x0}" y="{y0}" width="{PANEL}" height="{PANEL}" fill="none" stroke="black"/><text x="{x0}" y="{}">{title}, mm</text>"#,
