@@ -5,6 +5,8 @@
 pub mod codes;
 pub mod command;
 pub mod diagnostic;
+pub mod emulator;
+pub mod execute;
 pub mod file;
 pub mod fnv;
 pub mod lower;
