@@ -62,7 +62,8 @@ pub struct DemoConfigurationTest {
     pub force_samples: usize,
     /// This demonstration alone passes the mean-angle test.
     pub force_constant: bool,
-    /// v̄_i: direction of the least-squares line, oriented start → end.
+    /// v̄_i: direction of the least-squares line through the samples within
+    /// 3σ_n of the first fit, oriented start → end.
     pub line_direction: Vector3<f64>,
     /// Sum of squared distances of the samples to that line, mm².
     pub line_error_mm2: f64,
@@ -104,8 +105,30 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
     });
     let force_constant = mean_beta_rad.is_some_and(|b| b < opts.mean_angle_threshold_rad);
 
-    let points: Vec<Vector3<f64>> = samples.iter().map(|s| s.position_mm).collect();
+    // The line through the samples in contact: a bounce at the first
+    // contact lifts off the constraint and would tilt a short line.
+    let points: Vec<Vector3<f64>> = if in_contact.len() >= 3 {
+        in_contact.iter().map(|s| s.position_mm).collect()
+    } else {
+        samples.iter().map(|s| s.position_mm).collect()
+    };
     let line = fit_line(&points);
+    // The direction from the samples near the line: the part settling into
+    // an edge at the start of the state moves across it, not along it.
+    let sigma = opts.position_noise_sigma_mm.max(1e-9);
+    let near: Vec<Vector3<f64>> = points
+        .iter()
+        .copied()
+        .filter(|p| {
+            let d = p - line.centroid_mm;
+            (d - d.dot(&line.direction) * line.direction).norm() <= 3.0 * sigma
+        })
+        .collect();
+    let direction = if near.len() >= points.len() / 2 && near.len() >= 3 {
+        fit_line(&near).direction
+    } else {
+        line.direction
+    };
     let n = 2.0 * points.len() as f64;
     let line_threshold_mm2 = opts.position_noise_sigma_mm.powi(2) * (n + 2.0 * (2.0 * n).sqrt());
     DemoConfigurationTest {
@@ -114,7 +137,7 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
         mean_beta_rad,
         force_samples: units.len(),
         force_constant,
-        line_direction: line.direction,
+        line_direction: direction,
         line_error_mm2: line.error_mm2,
         line_threshold_mm2,
         line_samples: points.len(),
