@@ -170,6 +170,10 @@ impl IkOutcome {
     }
 }
 
+/// Converged descents compared, under six joints, for the branch that drops
+/// the least orientation.
+const PROJECTED_BRANCHES: usize = 8;
+
 /// Random configurations drawn per restart seed (see `sampled_seed`).
 const SEED_SAMPLES: usize = 8;
 
@@ -258,6 +262,7 @@ impl Chain {
 
         // Phase 1: within limits.
         let mut best: Option<Attempt> = None;
+        let mut converged_count = 0;
         for k in 0..options.attempts.max(1) {
             let seed = if k == 0 {
                 first.clone()
@@ -268,8 +273,10 @@ impl Chain {
             if attempt.converged {
                 // Under six joints a converged descent may still sit on a
                 // branch that drops more orientation than another would.
+                converged_count += 1;
                 let done = mode != Mode::ProjectedPose
-                    || attempt.orientation_error_rad <= options.orientation_tolerance_rad;
+                    || attempt.orientation_error_rad <= options.orientation_tolerance_rad
+                    || converged_count >= PROJECTED_BRANCHES;
                 let better = best.as_ref().is_none_or(|b| {
                     !b.converged || attempt.orientation_error_rad < b.orientation_error_rad
                 });
@@ -287,74 +294,107 @@ impl Chain {
             }
         }
         let best = match best {
-            Some(b) if b.converged => return IkOutcome::Reachable(self.solution(b)),
-            Some(b) => b,
-            None => descend(&mut problem, &first),
+            Some(b) if b.converged => b,
+            Some(b) => {
+                // Phase 2: without limits, to say which joint is in the way.
+                return self
+                    .explain(&mut problem, &b.q, &mut rng, options)
+                    .unwrap_or(IkOutcome::Unreachable(Unreachable::OutOfWorkspace {
+                        position_error_mm: b.position_error_mm,
+                        orientation_error_rad: b.orientation_error_rad,
+                        closest: b.q,
+                    }));
+            }
+            None => {
+                return IkOutcome::Unreachable(Unreachable::OutOfWorkspace {
+                    position_error_mm: f64::INFINITY,
+                    orientation_error_rad: f64::INFINITY,
+                    closest: first,
+                })
+            }
         };
+        if mode == Mode::ProjectedPose
+            && best.orientation_error_rad > options.orientation_tolerance_rad
+        {
+            // Some orientation is dropped within the limits. If the full pose
+            // is reachable beyond them, the orientation was honourable and a
+            // joint limit is the real reason.
+            problem.mode = Mode::Pose;
+            if let Some(outcome) = self.explain(&mut problem, &best.q, &mut rng, options) {
+                return outcome;
+            }
+            problem.mode = Mode::ProjectedPose;
+        }
+        IkOutcome::Reachable(self.solution(&problem, best))
+    }
 
-        // Phase 2: without limits, to say which joint is in the way.
+    /// Descents without limits. `Some(Reachable)` when one lands inside the
+    /// limits after all, `Some(Unreachable::JointLimit)` naming the worst
+    /// joint of the least-violating solution, `None` when none converges.
+    fn explain(
+        &self,
+        problem: &mut Problem<'_>,
+        start: &[f64],
+        rng: &mut SplitMix,
+        options: &IkOptions,
+    ) -> Option<IkOutcome> {
         problem.limited = false;
         let mut explained: Option<(f64, Vec<f64>)> = None;
         for k in 0..options.relaxed_attempts {
             let seed = if k == 0 {
-                best.q.clone()
+                start.to_vec()
             } else {
-                self.random_configuration(&mut rng)
+                self.random_configuration(rng)
             };
-            let attempt = descend(&mut problem, &seed);
+            let attempt = descend(problem, &seed);
             if !attempt.converged {
                 continue;
             }
             let mut q = attempt.q.clone();
             self.wrap_into_limits(&mut q);
-            if self.worst_violation(&q).is_some() {
-                // A solution just outside the limits may have a neighbour
-                // inside them: descend again within limits from its clamp.
-                let mut clamped = q.clone();
-                self.clamp_to_limits(&mut clamped);
+            let Some((_, total)) = self.worst_violation(&q) else {
                 problem.limited = true;
-                let polished = descend(&mut problem, &clamped);
-                problem.limited = false;
-                if polished.converged {
-                    return IkOutcome::Reachable(self.solution(polished));
-                }
+                let within = Attempt { q, ..attempt };
+                return Some(IkOutcome::Reachable(self.solution(problem, within)));
+            };
+            // A solution just outside the limits may have a neighbour inside
+            // them: descend again within limits from its clamp.
+            let mut clamped = q.clone();
+            self.clamp_to_limits(&mut clamped);
+            problem.limited = true;
+            let polished = descend(problem, &clamped);
+            problem.limited = false;
+            if polished.converged {
+                problem.limited = true;
+                return Some(IkOutcome::Reachable(self.solution(problem, polished)));
             }
-            match self.worst_violation(&q) {
-                // The relaxed descent found a solution inside the limits.
-                None => {
-                    let within = Attempt { q, ..attempt };
-                    return IkOutcome::Reachable(self.solution(within));
-                }
-                Some((_, total)) => {
-                    if explained.as_ref().is_none_or(|(t, _)| total < *t) {
-                        explained = Some((total, q));
-                    }
-                }
+            if explained.as_ref().is_none_or(|(t, _)| total < *t) {
+                explained = Some((total, q));
             }
         }
-        match explained.and_then(|(_, q)| self.worst_violation(&q).map(|(w, _)| (w, q))) {
-            Some((violation, q)) => IkOutcome::Unreachable(Unreachable::JointLimit {
-                violation,
-                all: self.limit_violations(&q),
-                joints: q,
-            }),
-            None => IkOutcome::Unreachable(Unreachable::OutOfWorkspace {
-                position_error_mm: best.position_error_mm,
-                orientation_error_rad: best.orientation_error_rad,
-                closest: best.q,
-            }),
-        }
+        problem.limited = true;
+        let (_, q) = explained?;
+        let (violation, _) = self.worst_violation(&q)?;
+        Some(IkOutcome::Unreachable(Unreachable::JointLimit {
+            violation,
+            all: self.limit_violations(&q),
+            joints: q,
+        }))
     }
 
-    fn solution(&self, attempt: Attempt) -> IkSolution {
+    fn solution(&self, problem: &Problem<'_>, attempt: Attempt) -> IkSolution {
         let pose = self.tool_pose_mm(&attempt.q);
-        let dropped = (!attempt.dropped_axes.is_empty()).then(|| DroppedOrientation {
-            axes_tool: attempt
-                .dropped_axes
+        let axes = if attempt.dropped_axes.is_empty() {
+            problem.dropped_axes_at(&attempt.q)
+        } else {
+            attempt.dropped_axes.clone()
+        };
+        let dropped = (!axes.is_empty()).then(|| DroppedOrientation {
+            axes_tool: axes
                 .iter()
                 .map(|a| Unit::new_normalize(pose.rotation.inverse() * a.into_inner()))
                 .collect(),
-            axes_base: attempt.dropped_axes.clone(),
+            axes_base: axes,
             angle_rad: attempt.orientation_error_rad,
         });
         IkSolution {
@@ -377,8 +417,28 @@ fn descend(problem: &mut Problem<'_>, seed: &[f64]) -> Attempt {
     let full = problem.descend(seed);
     problem.mode = Mode::ProjectedPose;
     // From a converged full pose this returns at once, with the dropped axes.
-    problem.descend(&full.q)
+    // Otherwise the full-pose descent ended at a compromise that gives up
+    // position; start the projected descent from the seed instead.
+    let projected = problem.descend(if full.converged { &full.q } else { seed });
+    if projected.converged || projected.position_error_mm > POLISH_WITHIN_MM {
+        return projected;
+    }
+    // Stalled just short of the position (a joint on its limit): put the
+    // tool point back with a position-only descent, then settle again.
+    problem.mode = Mode::Position;
+    let placed = problem.descend(&projected.q);
+    problem.mode = Mode::ProjectedPose;
+    // Evaluate there without descending (which could trade back a little
+    // position for orientation).
+    let iterations = problem.max_iterations;
+    problem.max_iterations = 0;
+    let settled = problem.descend(&placed.q);
+    problem.max_iterations = iterations;
+    settled
 }
+
+/// A projected descent that stalls this close to the position is polished.
+const POLISH_WITHIN_MM: f64 = 1.0;
 
 /// Ranks unconverged attempts: position first, orientation as 1° ≈ 1 mm.
 fn score(a: &Attempt) -> f64 {

@@ -21,6 +21,9 @@ const STALL_FRACTION: f64 = 0.999;
 /// Steps of little gain in a row after which a descent gives up.
 const STALL_STEPS: usize = 4;
 
+/// Relative weight of orientation in `ProjectedPose` mode (see `scale`).
+const PROJECTED_ORIENTATION_WEIGHT: f64 = 1e-3;
+
 /// What the target constrains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Mode {
@@ -88,7 +91,7 @@ impl Problem<'_> {
                 (projected, e.norm())
             }
         };
-        let s = self.orientation_scale_mm;
+        let s = self.scale();
         let task = Vector6::new(e_p.x, e_p.y, e_p.z, s * e_o.x, s * e_o.y, s * e_o.z);
         Residual {
             cost: task.norm_squared(),
@@ -99,11 +102,20 @@ impl Problem<'_> {
         }
     }
 
-    fn scaled_columns(&self, columns: &[Vector6<f64>]) -> Vec<Vector6<f64>> {
-        let s = match self.mode {
+    /// Weight of the orientation rows. Projected, the orientation is second
+    /// to the position: with the dropped axes depending on the configuration,
+    /// an equal weight would let the descent trade position for a smaller
+    /// projected orientation error.
+    fn scale(&self) -> f64 {
+        match self.mode {
             Mode::Position => 0.0,
-            Mode::Pose | Mode::ProjectedPose => self.orientation_scale_mm,
-        };
+            Mode::Pose => self.orientation_scale_mm,
+            Mode::ProjectedPose => self.orientation_scale_mm * PROJECTED_ORIENTATION_WEIGHT,
+        }
+    }
+
+    fn scaled_columns(&self, columns: &[Vector6<f64>]) -> Vec<Vector6<f64>> {
+        let s = self.scale();
         columns
             .iter()
             .map(|c| Vector6::new(c[0], c[1], c[2], s * c[3], s * c[4], s * c[5]))
@@ -135,6 +147,20 @@ impl Problem<'_> {
             }
         }
         axes
+    }
+
+    /// The dropped rotation axes at `q` when an orientation is asked of a
+    /// chain with under six joints (empty otherwise).
+    pub fn dropped_axes_at(&self, q: &[f64]) -> Vec<Unit<Vector3<f64>>> {
+        if self.mode == Mode::Position || self.chain.dof() >= 6 {
+            return Vec::new();
+        }
+        let projected = Problem {
+            mode: Mode::ProjectedPose,
+            ..self.clone()
+        };
+        let (_, columns) = self.chain.jacobian(q);
+        projected.dropped_axes(&projected.scaled_columns(&columns))
     }
 
     fn converged(&self, r: &Residual) -> bool {
@@ -224,6 +250,13 @@ impl Problem<'_> {
             } else {
                 stalled = 0;
             }
+        }
+        // Projected, the orientation error at the best reachable orientation
+        // is not exactly along the dropped axes (the rotation-vector error is
+        // nonlinear), so it never reaches the tolerance: a descent that has
+        // the position and can gain no more has converged.
+        if self.mode == Mode::ProjectedPose && r.position_mm <= self.position_tolerance_mm {
+            converged = true;
         }
         Attempt {
             q,

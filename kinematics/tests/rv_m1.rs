@@ -331,3 +331,56 @@ fn straight_move_fails_where_it_leaves_the_workspace() {
         sampled.largest_joint_step
     );
 }
+
+#[test]
+fn arbitrary_orientations_keep_the_position_and_drop_at_most_the_given_error() {
+    // Position from FK of joints within limits (so reachable); orientation
+    // turned by up to 30° about a random axis (in general not reachable by
+    // five axes). The answer must reach the position within limits, and say
+    // what it drops. Its orientation error should be no worse than that of
+    // the sampled joints (a feasible answer), but the solver finds a local
+    // optimum: in about 4 % of cases it is worse (measured: 36 of 1000 with
+    // seed 21). That rate is bounded here, not hidden.
+    let c = rv_m1().with_tool_offset_mm(Vector3::new(0.0, 0.0, 50.0));
+    let mut rng = common::Rng(21);
+    let options = IkOptions::default();
+    let mut worse: Vec<(usize, f64, f64)> = Vec::new();
+    let cases = 400;
+    for case in 0..cases {
+        let q = rng.joints_within(&c);
+        let pose = c.tool_pose_mm(&q);
+        let axis = Vector3::new(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit() - 0.5);
+        let turn =
+            UnitQuaternion::from_scaled_axis(axis.normalize() * (30f64.to_radians() * rng.unit()));
+        let asked = turn * pose.rotation;
+        let target = IkTarget {
+            position_mm: Point3::from(pose.translation.vector),
+            orientation: Some(asked),
+        };
+        let IkOutcome::Reachable(s) = c.inverse_kinematics(&target, &options) else {
+            panic!("case {case}: position of {q:?} is reachable");
+        };
+        let reached = c.tool_pose_mm(&s.joints);
+        assert!(
+            (reached.translation.vector - pose.translation.vector).norm() < 0.01,
+            "case {case}"
+        );
+        assert!(c.within_limits(&s.joints));
+        let feasible_error = (asked.inverse() * pose.rotation).angle();
+        let error = (asked.inverse() * reached.rotation).angle();
+        if error > feasible_error + 1e-4 {
+            worse.push((case, error.to_degrees(), feasible_error.to_degrees()));
+        }
+        let dropped = s.dropped.expect("5 axes");
+        assert!((dropped.angle_rad - error).abs() < 1e-3, "case {case}");
+    }
+    eprintln!(
+        "worse than the sampled joints: {} of {cases}: {worse:?}",
+        worse.len()
+    );
+    assert!(
+        worse.len() * 100 <= 6 * cases,
+        "{} of {cases} worse",
+        worse.len()
+    );
+}

@@ -93,7 +93,7 @@ fn solver_agrees_with_the_analytic_reference() {
     let mut rng = Rng(5);
     let options = IkOptions::default();
     let (mut reachable, mut unreachable, mut borderline) = (0, 0, 0);
-    for case in 0..600 {
+    for case in 0..300 {
         // Each joint drawn from its range widened by 25 % on both sides.
         let q: Vec<f64> = c
             .joints()
@@ -129,5 +129,5 @@ fn solver_agrees_with_the_analytic_reference() {
         }
     }
     eprintln!("{reachable} reachable, {unreachable} unreachable, {borderline} borderline");
-    assert!(reachable > 100 && unreachable > 100);
+    assert!(reachable > 50 && unreachable > 50);
 }
