@@ -339,7 +339,7 @@ fn arbitrary_orientations_keep_the_position_and_drop_at_most_the_given_error() {
     // five axes). The answer must reach the position within limits, and say
     // what it drops. Its orientation error should be no worse than that of
     // the sampled joints (a feasible answer), but the solver finds a local
-    // optimum: in about 4 % of cases it is worse (measured: 36 of 1000 with
+    // optimum: in about 1 % of cases it is worse (measured: 3 of 400 with
     // seed 21). That rate is bounded here, not hidden.
     let c = rv_m1().with_tool_offset_mm(Vector3::new(0.0, 0.0, 50.0));
     let mut rng = common::Rng(21);
@@ -379,7 +379,7 @@ fn arbitrary_orientations_keep_the_position_and_drop_at_most_the_given_error() {
         worse.len()
     );
     assert!(
-        worse.len() * 100 <= 6 * cases,
+        worse.len() * 100 <= 3 * cases,
         "{} of {cases} worse",
         worse.len()
     );
