@@ -124,13 +124,16 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
             (d - d.dot(&line.direction) * line.direction).norm() <= 3.0 * sigma
         })
         .collect();
-    let direction = if near.len() >= points.len() / 2 && near.len() >= 3 {
+    let n = 2.0 * points.len() as f64;
+    let line_threshold_mm2 = opts.position_noise_sigma_mm.powi(2) * (n + 2.0 * (2.0 * n).sqrt());
+    // Only for a straight motion: on a curved path the points near the
+    // line are a few clusters, and the whole path fixes its plane better.
+    let straight = line.error_mm2 <= line_threshold_mm2;
+    let direction = if straight && near.len() >= points.len() / 2 && near.len() >= 3 {
         fit_line(&near).direction
     } else {
         line.direction
     };
-    let n = 2.0 * points.len() as f64;
-    let line_threshold_mm2 = opts.position_noise_sigma_mm.powi(2) * (n + 2.0 * (2.0 * n).sqrt());
     DemoConfigurationTest {
         contact_fraction,
         mean_force_direction,
@@ -141,7 +144,7 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
         line_error_mm2: line.error_mm2,
         line_threshold_mm2,
         line_samples: points.len(),
-        motion_straight: line.error_mm2 <= line_threshold_mm2,
+        motion_straight: straight,
     }
 }
 
