@@ -35,6 +35,11 @@ enum Command {
     Demonstrate(commands::demonstrate::Args),
     /// Draw demonstrations over their world, and force against time (SVG).
     Plot(commands::plot::Args),
+    /// Run a checked script against a robot over LCM (compliance commands,
+    /// robot state, task status); Ctrl-C stops safely.
+    Run(commands::run::Args),
+    /// A simulated compliant robot on LCM, against a misaligned world.
+    SimRobot(commands::sim_robot::Args),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +51,8 @@ fn main() -> ExitCode {
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Run(args) => commands::run::run(&args),
+        Command::SimRobot(args) => commands::sim_robot::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -121,6 +121,32 @@ pub struct LoopStats {
     pub lateness_us: Vec<f64>,
     /// Cycles that ended after the next cycle's deadline.
     pub missed_deadlines: u64,
+    /// Cycle slots skipped to catch up after an overrun.
+    pub skipped_cycles: u64,
+}
+
+impl LoopStats {
+    /// Records one cycle; returns the next deadline (slots already past
+    /// are skipped rather than run in a burst).
+    fn record(
+        &mut self,
+        deadline: Instant,
+        woke: Instant,
+        done: Instant,
+        period: Duration,
+    ) -> Instant {
+        self.work_us.push((done - woke).as_secs_f64() * 1e6);
+        self.lateness_us.push((woke - deadline).as_secs_f64() * 1e6);
+        let mut next = deadline + period;
+        if done > next {
+            self.missed_deadlines += 1;
+        }
+        while next + period < done {
+            next += period;
+            self.skipped_cycles += 1;
+        }
+        next
+    }
 }
 
 /// Sleeps until `deadline`: the OS sleep overshoots by tens of µs, so the
@@ -153,11 +179,8 @@ pub fn run_executor(
     let _state = bus.subscribe(channels::ROBOT_STATE)?;
     let period = Duration::from_secs_f64(1.0 / executor.config().rate_hz);
     let mut stats = LoopStats::default();
-    let start = Instant::now();
-    let mut k: u32 = 0;
+    let mut deadline = Instant::now() + period;
     loop {
-        k += 1;
-        let deadline = start + period * k;
         wait_until(bus, deadline, |c, d| executor.receive(c, d))?;
         let woke = Instant::now();
         drain(bus, |c, d| executor.receive(c, d))?;
@@ -172,13 +195,8 @@ pub fn run_executor(
             bus.publish(channels::TASK_STATUS, status)?;
         }
         let done = Instant::now();
-        stats.work_us.push((done - woke).as_secs_f64() * 1e6);
-        stats
-            .lateness_us
-            .push((woke - deadline).as_secs_f64() * 1e6);
-        if done > deadline + period {
-            stats.missed_deadlines += 1;
-        }
+        let this = deadline;
+        deadline = stats.record(this, woke, done, period);
         if let Some(outcome) = out.outcome {
             // The final status again, for subscribers on a lossy transport.
             if let Some(status) = out.status {
@@ -194,7 +212,7 @@ pub fn run_executor(
 
 /// Runs the simulated robot in real time at `rate_hz` until `stop` is set,
 /// `max_duration` passes, or (with `until_task_ends`) a task status says the
-/// run ended. Returns the number of states published.
+/// run ended. Returns its timing (one entry per state published).
 pub fn run_sim_robot(
     bus: &mut Bus,
     robot: &mut SimRobot,
@@ -202,7 +220,7 @@ pub fn run_sim_robot(
     stop: &AtomicBool,
     max_duration: Duration,
     until_task_ends: bool,
-) -> Result<u64, BusError> {
+) -> Result<LoopStats, BusError> {
     let _command = bus.subscribe(channels::COMPLIANCE_COMMAND)?;
     let _status = bus.subscribe(channels::TASK_STATUS)?;
     let period = Duration::from_secs_f64(1.0 / rate_hz);
@@ -224,16 +242,18 @@ pub fn run_sim_robot(
             robot.receive(c, d);
         }
     };
-    let mut k: u32 = 0;
+    let mut stats = LoopStats::default();
+    let mut deadline = start + period;
     while !stop.load(Ordering::SeqCst) && start.elapsed() < max_duration {
-        k += 1;
-        wait_until(bus, start + period * k, |c, d| take(robot, c, d))?;
+        wait_until(bus, deadline, |c, d| take(robot, c, d))?;
+        let woke = Instant::now();
         drain(bus, |c, d| take(robot, c, d))?;
         if until_task_ends && ended.get() {
             break;
         }
         let state = robot.step(utime_now(), dt_s);
         bus.publish(channels::ROBOT_STATE, &state)?;
+        deadline = stats.record(deadline, woke, Instant::now(), period);
     }
-    Ok(u64::from(k))
+    Ok(stats)
 }

@@ -5,10 +5,12 @@
 //! Python peer with a robot state built from it; the peer measures the
 //! round trip. Every step is bounded by `timeout`.
 
+#[path = "peer_support/netns.rs"]
+mod netns;
 #[path = "peer_support/peer.rs"]
 mod peer;
 
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use phd_runtime::bus::Bus;
@@ -18,58 +20,6 @@ use serde_json::Value;
 const URL: &str = "udpm://239.255.76.67:7667?ttl=0";
 const ROUND_TRIPS: usize = 200;
 const CHILD_ENV: &str = "PHD_UDPM_ECHO_CHILD";
-
-/// A network namespace with only a multicast-capable loopback; deleted on drop.
-struct Netns {
-    name: String,
-}
-
-fn ip(args: &[&str]) -> Result<(), String> {
-    let out = Command::new("timeout")
-        .arg("10")
-        .arg("ip")
-        .args(args)
-        .output()
-        .map_err(|e| format!("ip {args:?}: {e}"))?;
-    if out.status.success() {
-        Ok(())
-    } else {
-        Err(format!(
-            "ip {args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        ))
-    }
-}
-
-impl Netns {
-    fn create() -> Result<Self, String> {
-        let name = format!("phd-lcm-{}", std::process::id());
-        ip(&["netns", "add", &name])?;
-        let ns = Netns { name };
-        ip(&["-n", &ns.name, "link", "set", "lo", "up"])?;
-        ip(&["-n", &ns.name, "link", "set", "lo", "multicast", "on"])?;
-        ip(&["-n", &ns.name, "route", "add", "224.0.0.0/4", "dev", "lo"])?;
-        Ok(ns)
-    }
-
-    /// `cmd` run inside the namespace, at most `seconds` long.
-    fn command(&self, seconds: u32, program: &std::path::Path) -> Command {
-        let mut cmd = Command::new("timeout");
-        cmd.arg(seconds.to_string())
-            .args(["ip", "netns", "exec", &self.name])
-            .arg(program)
-            .env("LCM_DEFAULT_URL", URL);
-        cmd
-    }
-}
-
-impl Drop for Netns {
-    fn drop(&mut self) {
-        if let Err(e) = ip(&["netns", "del", &self.name]) {
-            eprintln!("udpm_netns: could not delete namespace {}: {e}", self.name);
-        }
-    }
-}
 
 /// What the echo node answers to `command`; the peer's command for sequence
 /// `s` has reference x = s, nominal force z = s/2, gripper closed if s even.
@@ -127,7 +77,7 @@ fn multicast_round_trips_between_processes_in_a_namespace() -> Result<(), Box<dy
     }
     let peer = peer::peer();
     let (_, gen_dir) = &peer.generated[0];
-    let ns = Netns::create()?;
+    let ns = netns::Netns::create("lcm", URL)?;
 
     let exe = std::env::current_exe()?;
     let mut echo = ns

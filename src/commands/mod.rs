@@ -6,3 +6,5 @@ pub mod demonstrate;
 pub mod explain;
 pub mod fmt;
 pub mod plot;
+pub mod run;
+pub mod sim_robot;

@@ -1,0 +1,104 @@
+//! `phd run`: executes a checked script against a robot that speaks LCM
+//! (or `phd sim-robot`): compliance commands out, robot state in, task
+//! status out, at the control rate, until the task is done, fails or stops
+//! safely (Ctrl-C is a safe stop). `--record` writes the run as an LCM
+//! event log.
+
+use super::check::{check_file, RobotArgs, Target};
+use anyhow::{anyhow, Context, Result};
+use phd_compiler::diagnostics::{has_errors, render_all};
+use phd_runtime::bus::Bus;
+use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
+use phd_runtime::node::{run_executor, stop_on_ctrl_c};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The script to run.
+    file: PathBuf,
+    /// The robot model (URDF) the script is checked against first.
+    #[arg(long)]
+    robot: PathBuf,
+    /// The chain's base link, when the URDF has several chains.
+    #[arg(long)]
+    base: Option<String>,
+    /// The chain's tip link, when the URDF has several chains.
+    #[arg(long)]
+    tip: Option<String>,
+    /// LCM provider URL, e.g. `udpm://239.255.76.67:7667?ttl=0` or `memq://`.
+    #[arg(long)]
+    lcm: String,
+    /// Write every message of the run to this LCM event log.
+    #[arg(long)]
+    record: Option<PathBuf>,
+    /// Control rate, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    rate_hz: f64,
+    /// A robot state older than this many cycles is a safe stop.
+    #[arg(long, default_value_t = 20)]
+    watchdog_cycles: u64,
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let robot = RobotArgs {
+        robot: Some(args.robot.clone()),
+        base: args.base.clone(),
+        tip: args.tip.clone(),
+        target: Some(Target::Lcm),
+    };
+    let (source, diagnostics) = check_file(&args.file, &robot)?;
+    let name = args.file.display().to_string();
+    if has_errors(&diagnostics) {
+        let color = std::io::stderr().is_terminal();
+        eprint!("{}", render_all(&diagnostics, &name, &source, color));
+        eprintln!("{name}: not run");
+        return Ok(ExitCode::from(1));
+    }
+    let parsed = phd_compiler::parse(&source);
+    let plan =
+        phd_compiler::plan::lower(&parsed.file, &source).map_err(|e| anyhow!("{name}: {e}"))?;
+    if !(args.rate_hz.is_finite() && args.rate_hz > 0.0) {
+        return Err(anyhow!(
+            "--rate-hz must be a positive number, not {}",
+            args.rate_hz
+        ));
+    }
+    let config = ExecutorConfig {
+        rate_hz: args.rate_hz,
+        watchdog_cycles: args.watchdog_cycles,
+        ..ExecutorConfig::default()
+    };
+    let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
+    let mut bus = Bus::new(&args.lcm)?;
+    if let Some(log) = &args.record {
+        bus.record(log)
+            .with_context(|| format!("recording to {}", log.display()))?;
+    }
+    let mut executor = Executor::new(plan, config);
+    eprintln!(
+        "{name}: running task `{}` on {} at {} Hz",
+        executor.plan().task,
+        args.lcm,
+        args.rate_hz
+    );
+    let (outcome, stats) = run_executor(&mut bus, &mut executor, &stop)?;
+    for e in &executor.ended {
+        let p = e.position_mm;
+        eprintln!(
+            "  {}: ended after cycle {} at [{:.1}, {:.1}, {:.1}] mm",
+            e.name, e.cycle, p.x, p.y, p.z
+        );
+    }
+    let (malformed, foreign) = executor.ignored();
+    eprintln!(
+        "{name}: {outcome} ({} cycles, {} missed deadlines, ignored {malformed} malformed and {foreign} wrong-fingerprint messages)",
+        stats.work_us.len(),
+        stats.missed_deadlines
+    );
+    Ok(match outcome {
+        Outcome::Done => ExitCode::SUCCESS,
+        Outcome::Failed(_) | Outcome::SafeStop(_) => ExitCode::from(1),
+    })
+}

@@ -1,0 +1,91 @@
+//! `phd sim-robot`: a simulated compliant robot (thesis App. IV) on LCM.
+//! It follows compliance commands against a world whose workpiece is placed
+//! with a random misalignment and publishes its state at the control rate,
+//! until Ctrl-C, `--duration-s`, or (with `--until-task-ends`) the end of
+//! the executor's task.
+
+use anyhow::{anyhow, Result};
+use phd_runtime::bus::Bus;
+use phd_runtime::node::{run_sim_robot, stop_on_ctrl_c};
+use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use std::process::ExitCode;
+use std::time::Duration;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A built-in world (obstacles2d, obstacles3d, corner, lid_on_box) or a
+    /// world file (TOML).
+    #[arg(long)]
+    world: String,
+    /// LCM provider URL, e.g. `udpm://239.255.76.67:7667?ttl=0`.
+    #[arg(long)]
+    lcm: String,
+    /// Seed of the workpiece misalignment.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Where the world's origin lies in the robot base frame, mm (the
+    /// corner example task needs 290,-8,-3).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [0.0, 0.0, 0.0])]
+    world_origin_mm: Vec<f64>,
+    /// Start of the tool point in the base frame, mm; default: the world's.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    start_mm: Option<Vec<f64>>,
+    /// State publication rate, Hz.
+    #[arg(long, default_value_t = 1000.0)]
+    rate_hz: f64,
+    /// Stop after this long.
+    #[arg(long, default_value_t = 3600.0)]
+    duration_s: f64,
+    /// Stop when a task status says the task ended.
+    #[arg(long)]
+    until_task_ends: bool,
+}
+
+fn point(v: &[f64]) -> Result<[f64; 3]> {
+    <[f64; 3]>::try_from(v).map_err(|_| anyhow!("a point needs 3 coordinates, not {v:?}"))
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let (world, _) = phd_sim::worlds::resolve(&args.world, |p| {
+        std::path::Path::new(p)
+            .is_file()
+            .then(|| std::fs::read_to_string(p).map_err(|e| e.to_string()))
+    })
+    .map_err(|e| anyhow!(e))?;
+    if !(args.rate_hz.is_finite() && args.rate_hz > 0.0 && args.duration_s >= 0.0) {
+        return Err(anyhow!(
+            "--rate-hz must be positive and --duration-s not negative"
+        ));
+    }
+    let config = SimRobotConfig {
+        seed: args.seed,
+        world_origin_mm: point(&args.world_origin_mm)?,
+        start_mm: args.start_mm.as_deref().map(point).transpose()?,
+        ..SimRobotConfig::default()
+    };
+    let mut robot = SimRobot::new(&world, config);
+    let m = robot.misalignment();
+    let p = robot.position_mm();
+    eprintln!(
+        "sim-robot `{}` on {}: misalignment {:?} mm, {:?} deg; tool at [{:.1}, {:.1}, {:.1}] mm",
+        world.spec.name, args.lcm, m.translation_mm, m.rotation_deg, p.x, p.y, p.z
+    );
+    let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
+    let mut bus = Bus::new(&args.lcm)?;
+    let stats = run_sim_robot(
+        &mut bus,
+        &mut robot,
+        args.rate_hz,
+        &stop,
+        Duration::from_secs_f64(args.duration_s),
+        args.until_task_ends,
+    )?;
+    eprintln!(
+        "sim-robot: {} states published, {} missed deadlines, {} cycles skipped, {} commands ignored",
+        stats.work_us.len(),
+        stats.missed_deadlines,
+        stats.skipped_cycles,
+        robot.ignored
+    );
+    Ok(ExitCode::SUCCESS)
+}
