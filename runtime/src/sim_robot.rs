@@ -4,7 +4,7 @@
 //! with a random misalignment. Like the executor it does no I/O: `receive`
 //! takes command bytes, `step` returns the state to publish.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use phd_demo::Misalignment;
 use phd_sim::{Compliance, CompliantRobot, World};
 use rand::{Rng, SeedableRng};
@@ -23,6 +23,9 @@ pub struct SimRobotConfig {
     /// Where the world's origin lies in the robot base frame: the example
     /// tasks are written in the RV-M1 base frame, the worlds in their own.
     pub world_origin_mm: [f64; 3],
+    /// The world's rotation about the base z axis, degrees (applied before
+    /// `world_origin_mm`): x_base = Rz · x_world + origin.
+    pub world_yaw_deg: f64,
     /// Start of the tool point, base frame; default: the world's task start.
     pub start_mm: Option<[f64; 3]>,
     /// The arm's speed limit: quasi-static settling jumps when a contact
@@ -41,6 +44,7 @@ impl Default for SimRobotConfig {
             seed: 0,
             misalignment: None,
             world_origin_mm: [0.0; 3],
+            world_yaw_deg: 0.0,
             start_mm: None,
             max_speed_mm_s: 100.0,
             idle_stiffness_n_per_mm: 2.0,
@@ -55,6 +59,8 @@ impl Default for SimRobotConfig {
 pub struct SimRobot {
     robot: CompliantRobot,
     origin_mm: Vector3<f64>,
+    /// Base from world rotation.
+    yaw: Matrix3<f64>,
     misalignment: Misalignment,
     config: SimRobotConfig,
     command: Option<ComplianceCommand>,
@@ -84,14 +90,18 @@ impl SimRobot {
             }
         });
         let origin_mm = Vector3::from(config.world_origin_mm);
+        let yaw =
+            *Rotation3::from_axis_angle(&Vector3::z_axis(), config.world_yaw_deg.to_radians())
+                .matrix();
         let start_world = match config.start_mm {
-            Some(p) => Vector3::from(p) - origin_mm,
+            Some(p) => yaw.transpose() * (Vector3::from(p) - origin_mm),
             None => Vector3::from(world.spec.task.start),
         };
         let robot = CompliantRobot::new(world.scene(&misalignment), start_world);
         SimRobot {
             robot,
             origin_mm,
+            yaw,
             misalignment,
             command: None,
             reported_mm: start_world,
@@ -109,7 +119,12 @@ impl SimRobot {
 
     /// Tool point, base frame.
     pub fn position_mm(&self) -> Vector3<f64> {
-        self.reported_mm + self.origin_mm
+        self.yaw * self.reported_mm + self.origin_mm
+    }
+
+    /// A base-frame point in the world frame.
+    pub fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
+        self.yaw.transpose() * (base_mm - self.origin_mm)
     }
 
     /// Takes one received message; compliance commands are decoded (the
@@ -132,7 +147,7 @@ impl SimRobot {
         let (reference_world, compliance, close) = match &self.command {
             Some(c) => {
                 let r = rotation_of(&c.frame_pose);
-                let frame: Matrix3<f64> = *r.matrix();
+                let frame: Matrix3<f64> = self.yaw.transpose() * r.matrix();
                 let k = c.stiffness_n_per_mm.map(|k| k.max(1e-6));
                 // The robot's law is f = K (x_ref − x) + fⁿ (compliance_command_t):
                 // for a pure spring that is a reference shifted by K⁻¹ fⁿ.
@@ -142,7 +157,7 @@ impl SimRobot {
                         c.nominal_force_n[1] / k[1],
                         c.nominal_force_n[2] / k[2],
                     );
-                let reference = Vector3::from(c.reference.position_mm) - self.origin_mm + shift;
+                let reference = self.to_world(Vector3::from(c.reference.position_mm)) + shift;
                 let compliance = Compliance {
                     stiffness_n_per_mm: k,
                     frame,
@@ -175,13 +190,14 @@ impl SimRobot {
         self.gripper_opening_mm += (target - self.gripper_opening_mm).clamp(-g_step, g_step);
         self.sequence += 1;
         let p = self.position_mm();
+        let f = self.yaw * state.force_n;
         RobotState {
             time_us,
             sequence: self.sequence,
             pose: Pose::at([p.x, p.y, p.z]),
             // A gravity-compensated force sensor: the contact force only.
             wrench: Wrench {
-                force_n: [state.force_n.x, state.force_n.y, state.force_n.z],
+                force_n: [f.x, f.y, f.z],
                 torque_n_mm: [0.0; 3],
             },
             gripper_opening_mm: self.gripper_opening_mm,

@@ -214,12 +214,7 @@ fn corner_task_runs_across_processes_over_udpm_in_a_namespace() {
     let world = world("corner");
     let twin = robot_with_seed(&world);
     let p: Vec<f64> = serde_json::from_value(ended[0]["position_mm"].clone()).expect("position");
-    let w = in_workpiece(
-        &world,
-        &twin,
-        CORNER_ORIGIN_MM,
-        nalgebra::Vector3::new(p[0], p[1], p[2]),
-    );
+    let w = in_workpiece(&world, &twin, nalgebra::Vector3::new(p[0], p[1], p[2]));
     assert!((0.6 * w.y + 0.8 * w.z + 23.5).abs() < 0.5, "{w}");
     eprintln!("executor: {}\nrobot: {robot}", executor["stats"]);
 }

@@ -9,8 +9,9 @@ mod support;
 use nalgebra::Vector3;
 use phd_demo::Misalignment;
 use phd_runtime::bus::Bus;
-use phd_runtime::executor::Outcome;
+use phd_runtime::executor::{Executor, Outcome};
 use phd_runtime::node::{run_lockstep, Tamper};
+use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
 use support::*;
 
 const MAX_CYCLES: u64 = 120_000;
@@ -23,14 +24,15 @@ fn run(
     origin: [f64; 3],
     misalignment: Option<Misalignment>,
     seed: u64,
-) -> (
-    phd_runtime::executor::Executor,
-    phd_runtime::sim_robot::SimRobot,
-    phd_sim::World,
-    f64,
-) {
+) -> Run {
     let world = world(world_name);
-    let mut robot = robot(&world, origin, misalignment, seed);
+    let robot = robot(&world, origin, misalignment, seed);
+    run_with(task, world, robot)
+}
+
+type Run = (Executor, SimRobot, phd_sim::World, f64);
+
+fn run_with(task: &str, world: phd_sim::World, mut robot: SimRobot) -> Run {
     let mut executor = executor(lower(&example(task)));
     let mut bus = Bus::new("memq://").expect("memq bus");
     let mut max_force: f64 = 0.0;
@@ -82,7 +84,7 @@ fn corner_contact_states_end_on_the_world_surfaces_they_name() {
             let e = executor.ended.iter().find(|e| e.name == name);
             let e = e.unwrap_or_else(|| panic!("{name} did not end"));
             assert_eq!(e.predicate, Some(0), "{name} ended by its first predicate");
-            in_workpiece(&world, &robot, CORNER_ORIGIN_MM, e.position_mm)
+            in_workpiece(&world, &robot, e.position_mm)
         };
         let m = robot.misalignment();
         let ramp = at("approach");
@@ -125,9 +127,67 @@ fn corner_ends_at_the_world_goal() {
     let end = executor
         .latest_state()
         .map(|s| Vector3::from(s.pose.position_mm));
-    let end = in_workpiece(&world, &robot, CORNER_ORIGIN_MM, end.expect("a state"));
+    let end = in_workpiece(&world, &robot, end.expect("a state"));
     assert!(
         (end - Vector3::new(27.5, 137.5, 12.5)).norm() <= 3.0,
         "{end}"
     );
+}
+
+/// The lid task approaches the box from +x and slides along its top towards
+/// −x; the lid_on_box world has the box's side at x = 0 facing −x and its
+/// stop at the +x end: the world, turned 180° about z with its origin at
+/// the task's nominal side (x = 325 mm: the path ends 10 mm past contact,
+/// lid radius 10 mm), lies under the task. Checked against the box (x 0..120,
+/// top z = 80) in the workpiece frame, radius 10 mm.
+fn lid_run(seed: u64) -> Run {
+    let world = world("lid_on_box");
+    let robot = SimRobot::new(
+        &world,
+        SimRobotConfig {
+            world_origin_mm: [325.0, 0.0, 0.0],
+            world_yaw_deg: 180.0,
+            seed,
+            ..Default::default()
+        },
+    );
+    run_with("lid_on_box", world, robot)
+}
+
+fn ended_at(
+    executor: &Executor,
+    robot: &SimRobot,
+    world: &phd_sim::World,
+    name: &str,
+) -> Vector3<f64> {
+    let e = executor.ended.iter().find(|e| e.name == name);
+    let e = e.unwrap_or_else(|| panic!("{name} did not end"));
+    in_workpiece(world, robot, e.position_mm)
+}
+
+#[test]
+fn lid_on_box_touches_the_side_and_slides_up_to_the_edge() {
+    for seed in [0, 1, 2] {
+        let (executor, robot, world, max_force) = lid_run(seed);
+        let side = ended_at(&executor, &robot, &world, "to_side");
+        assert!((side.x + 10.0).abs() < 0.5 && side.z < 80.0, "{side}");
+        let up = ended_at(&executor, &robot, &world, "up_side");
+        assert!((up.x + 10.0).abs() < 0.5 && up.z > 80.0, "{up}");
+        assert!(max_force < 14.0);
+        assert_eq!(executor.ended.len(), 6);
+    }
+}
+
+/// MISMATCH (reported, not bent): `up_side` ends on its velocity predicate
+/// as soon as the held sphere starts to roll around the box's edge (about
+/// 2 mm above it), so `onto_top` presses against the edge and ends beside
+/// the box instead of on its top (z = 80 + 10 mm); `along_top` then ends at
+/// once on the side force. The script's thresholds were written for the
+/// thesis's lid, not a 10 mm sphere.
+#[test]
+#[ignore = "task/world mismatch: lid_on_box.phd onto_top ends beside the box in lid_on_box.toml"]
+fn lid_on_box_lands_on_the_top() {
+    let (executor, robot, world, _) = lid_run(0);
+    let top = ended_at(&executor, &robot, &world, "onto_top");
+    assert!((top.z - 90.0).abs() < 0.5 && top.x > 0.0, "{top}");
 }

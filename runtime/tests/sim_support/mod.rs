@@ -56,12 +56,7 @@ pub fn robot(
 }
 
 /// A base-frame point in the (misaligned) workpiece frame.
-pub fn in_workpiece(
-    world: &World,
-    robot: &SimRobot,
-    origin: [f64; 3],
-    p: Vector3<f64>,
-) -> Vector3<f64> {
+pub fn in_workpiece(world: &World, robot: &SimRobot, p: Vector3<f64>) -> Vector3<f64> {
     let pose = world.workpiece_pose(&robot.misalignment());
-    pose.rotation.transpose() * (p - Vector3::from(origin) - pose.translation)
+    pose.rotation.transpose() * (robot.to_world(p) - pose.translation)
 }
