@@ -117,6 +117,9 @@ pub struct ContactInput {
 pub struct Guarded {
     pub step_mm: f64,
     pub max_travel_mm: f64,
+    /// How far the tool moves on along the press direction after a pressed
+    /// contact gives way.
+    pub follow_through_mm: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -253,15 +256,23 @@ impl Profile {
         k[0] * d.x * d.x + k[1] * d.y * d.y + k[2] * d.z * d.z
     }
 
-    /// The contact input whose direction is within `max_angle_rad` of `d`.
+    /// The contact inputs whose direction is within `max_angle_rad` of `d`.
+    pub fn contact_inputs_along(&self, d: &Vector3<f64>, max_angle_rad: f64) -> Vec<&ContactInput> {
+        self.contact_inputs
+            .iter()
+            .filter(|c| Vector3::from(c.direction).dot(d) >= max_angle_rad.cos() * d.norm())
+            .collect()
+    }
+
+    /// Of those, the most sensitive (lowest trip force).
     pub fn contact_input_along(
         &self,
         d: &Vector3<f64>,
         max_angle_rad: f64,
     ) -> Option<&ContactInput> {
-        self.contact_inputs
-            .iter()
-            .find(|c| Vector3::from(c.direction).dot(d) >= max_angle_rad.cos() * d.norm())
+        self.contact_inputs_along(d, max_angle_rad)
+            .into_iter()
+            .min_by(|a, b| a.trip_force_n.total_cmp(&b.trip_force_n))
     }
 
     /// The fastest level not faster than `speed_mm_s` (the slowest if all are).

@@ -315,6 +315,12 @@ impl<'a> Lowering<'a> {
             }
         }
         self.ops.push(Op::Mark(exit));
+        if let Some(d) = tests.follow_through_mm.filter(|d| d.norm() > 0.0) {
+            self.ops.push(Op::Comment(
+                "the pressed contact gave way: follow through".into(),
+            ));
+            self.steps(d, step, &[], exit);
+        }
     }
 
     fn unknown_direction(&mut self, s: &Subtask) {

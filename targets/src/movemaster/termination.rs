@@ -22,6 +22,8 @@ pub struct Tests {
     pub bits: Vec<(bool, u8)>,
     pub distance_mm: Option<f64>,
     pub time_s: Option<f64>,
+    /// Moved on after the subtask's event: a lost press, along its direction.
+    pub follow_through_mm: Option<Vector3<f64>>,
 }
 
 impl Tests {
@@ -97,10 +99,15 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
         );
         return Err(());
     }
-    // Press: step along n until the bit trips (the contact), then on by
-    // (f − trip) / k so that the wrist holds f (f = K Δx, eq. 3.22).
+    // Press: back off along −n until the bit is off (it may be on at any
+    // force), step along n until it trips (force ≈ trip, to one step), then
+    // on by (f − trip) / k so that the wrist holds f (f = K Δx, eq. 3.22).
+    let off = l.label();
     let pressed = l.label();
+    let travel = l.profile.guarded.max_travel_mm;
+    let step = l.profile.guarded.step_mm;
     l.need("TB", s.source);
+    l.need("GT", s.source);
     l.ops.push(Op::Comment(format!(
         "press {:.1} N along [{:.2}, {:.2}, {:.2}]",
         f.norm(),
@@ -109,14 +116,14 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
         n.z
     )));
     l.ops.push(Op::Test {
-        on: true,
+        on: false,
         bit: input.bit,
-        to: pressed,
+        to: off,
     });
-    let travel = l.profile.guarded.max_travel_mm;
-    let step = l.profile.guarded.step_mm;
+    l.steps(-n * (travel / 4.0), step, &[(false, input.bit)], off);
+    l.ops.push(Op::Jump(l.fail));
+    l.ops.push(Op::Mark(off));
     l.steps(n * travel, step, &[(true, input.bit)], pressed);
-    l.need("GT", s.source);
     l.ops.push(Op::Jump(l.fail));
     l.ops.push(Op::Mark(pressed));
     let k = l.profile.wrist_stiffness_along(&n);
@@ -164,27 +171,40 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                 comparison,
                 threshold_n,
             } => {
-                let Some(input) = l
-                    .profile
-                    .contact_input_along(d, MATCH_DEG.to_radians())
-                    .cloned()
-                else {
+                let candidates = l.profile.contact_inputs_along(d, MATCH_DEG.to_radians());
+                if candidates.is_empty() {
                     l.diagnostics.push(no_input(s, d, "this force predicate"));
                     continue;
-                };
+                }
                 let above = matches!(comparison, Comparison::Above | Comparison::AtLeast);
                 let steady = s.evidence.get("steady_max").copied().unwrap_or(0.0);
-                if input.trip_force_n > *threshold_n || (above && input.trip_force_n <= steady) {
+                // The switch must fire no later than the predicate (trip <=
+                // threshold) and not in the steady state before it (trip >
+                // steady maximum, §5.2); of those, the one farthest from the
+                // steady state.
+                let fits = |c: &&&ContactInput| {
+                    c.trip_force_n <= *threshold_n && (!above || c.trip_force_n > steady)
+                };
+                let best = candidates
+                    .iter()
+                    .filter(fits)
+                    .max_by(|a, b| a.trip_force_n.total_cmp(&b.trip_force_n))
+                    .map(|c| (*c).clone());
+                let Some(input) = best else {
+                    let trips: Vec<String> = candidates
+                        .iter()
+                        .map(|c| format!("bit {} at {} N", c.bit, c.trip_force_n))
+                        .collect();
                     l.diagnostics.push(
                         MDiagnostic::new(
                             MCode::ContactThreshold,
                             Some(s.source),
-                            format!("input bit {} trips at {} N; this predicate needs a switch above the steady-state {steady} N and at most {threshold_n} N", input.bit, input.trip_force_n),
+                            format!("no contact input trips above the steady-state {steady} N and at most {threshold_n} N ({})", trips.join(", ")),
                         )
                         .with_label("this subtask's `until`"),
                     );
                     continue;
-                }
+                };
                 tests.bits.push((above, input.bit));
             }
             Termination::Force {
@@ -209,6 +229,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                 if let Some(p) = &press {
                     if p.input.trip_force_n < p.force_n {
                         tests.bits.push((false, p.input.bit));
+                        tests.follow_through_mm =
+                            Some(p.direction * l.profile.guarded.follow_through_mm);
                     } else {
                         l.diagnostics.push(unsupported(
                             s,

@@ -1,6 +1,8 @@
 //! Shared by the target tests: example scripts, the RV-M1 model, building.
 #![allow(dead_code)]
 
+pub mod sim_cell;
+
 use phd_kinematics::RobotModel;
 use phd_targets::movemaster::{command_file, render_all, Arm, MDiagnostic};
 use phd_targets::Profile;
