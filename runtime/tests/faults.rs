@@ -165,7 +165,7 @@ fn the_run_is_recorded_as_an_event_log_that_lcm_logplayer_replays() {
         report.cycles
     );
     assert_eq!(on(channels::TASK_STATUS).count(), report.statuses.len());
-    let last = on(channels::TASK_STATUS).last().expect("a status");
+    let last = on(channels::TASK_STATUS).next_back().expect("a status");
     let last = TaskStatus::decode(&last.data).expect("decodes");
     assert_eq!(
         (last.state, last.task.as_str()),

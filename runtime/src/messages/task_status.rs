@@ -50,7 +50,8 @@ pub struct TaskStatus {
     pub subtask_index: i32,
     pub subtask: String,
     pub state: TaskState,
-    /// Empty while running; why the task ended otherwise.
+    /// Why the task ended; while running, empty or why the last ignored
+    /// message was ignored.
     pub reason: String,
     pub ignored_malformed: i32,
     pub ignored_wrong_fingerprint: i32,
