@@ -19,12 +19,32 @@ enum Truth {
     Surface(Vector3<f64>),
     /// An edge along this direction.
     Edge(Vector3<f64>),
-    /// Straight motion along `direction` with a constant push into the
-    /// surface of outward `normal`: ambiguous (§3.4.2).
-    Ambiguous {
-        normal: Vector3<f64>,
-        direction: Vector3<f64>,
-    },
+    /// A surface of outward `normal` walked straight with a constant push:
+    /// ambiguous (§3.4.2). The direction walked is the human's choice.
+    Ambiguous { normal: Vector3<f64> },
+    /// No contact.
+    Free,
+}
+
+/// `lid_on_box` (thesis App. I, translation only): up the side of the box,
+/// over the edge, along the top to the stop. Both contacts are one surface
+/// walked straight with a constant push.
+fn lid_states() -> Vec<(u8, Truth)> {
+    vec![
+        (
+            1,
+            Truth::Ambiguous {
+                normal: -Vector3::x(),
+            },
+        ),
+        (2, Truth::Free),
+        (
+            3,
+            Truth::Ambiguous {
+                normal: Vector3::z(),
+            },
+        ),
+    ]
 }
 
 fn corner_states() -> Vec<(u8, Truth)> {
@@ -33,7 +53,6 @@ fn corner_states() -> Vec<(u8, Truth)> {
             1,
             Truth::Ambiguous {
                 normal: Vector3::new(0.0, 0.6, 0.8),
-                direction: Vector3::new(0.0, 0.8, -0.6),
             },
         ),
         (2, Truth::Edge(Vector3::x())),
@@ -127,7 +146,7 @@ fn check_state(
     use Configuration::*;
     let (exact, consistent) = match (truth, a.configuration) {
         (Truth::Surface(_), OneSurface) | (Truth::Edge(_), TwoSurfaces) => (true, true),
-        (Truth::Ambiguous { .. }, Ambiguous | OneSurface) => (true, true),
+        (Truth::Ambiguous { .. }, Ambiguous | OneSurface) | (Truth::Free, Free) => (true, true),
         (Truth::Edge(_), Ambiguous) => (false, true),
         _ => (false, false),
     };
@@ -150,9 +169,10 @@ fn check_state(
         let true_dirs: Vec<_> = rotations.iter().map(|r| -(r * n)).collect();
         all.extend(errors(&detected, &true_dirs));
     }
-    if let (Some(v), Truth::Edge(e) | Truth::Ambiguous { direction: e, .. }) =
-        (&a.two_surfaces, truth)
-    {
+    // The direction of a surface walked straight is the human's choice
+    // (the simulated human turns it by up to 1° about the normal), not the
+    // workpiece's: only the normal of an `Ambiguous` truth is compared.
+    if let (Some(v), Truth::Edge(e)) = (&a.two_surfaces, truth) {
         let detected: Vec<_> = v
             .misalignments
             .iter()
@@ -180,8 +200,12 @@ fn check_state(
     entry.3.extend(all);
 }
 
-fn run_seeds(seeds: std::ops::Range<u64>) -> Tally {
-    let world = worlds::builtin("corner").expect("built-in world");
+fn run_seeds(
+    name: &str,
+    states_of: fn() -> Vec<(u8, Truth)>,
+    seeds: std::ops::Range<u64>,
+) -> Tally {
+    let world = worlds::builtin(name).expect("built-in world");
     let mut tally = Tally::default();
     for seed in seeds {
         let demos = demonstrate(&world, 10, seed);
@@ -198,7 +222,7 @@ fn run_seeds(seeds: std::ops::Range<u64>) -> Tally {
             .iter()
             .map(|(_, t)| pose_rotation(&world, t))
             .collect();
-        for (label, truth) in corner_states() {
+        for (label, truth) in states_of() {
             let states: Vec<StateSamples<'_>> = demos
                 .iter()
                 .map(|(d, t)| StateSamples {
@@ -241,7 +265,7 @@ fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
 /// medians to the noise limit and reports the tail.
 #[test]
 fn corner_configuration_and_misalignment_over_50_seeds() {
-    let tally = run_seeds(0..50);
+    let tally = run_seeds("corner", corner_states, 0..50);
     let share = |n: usize| 100.0 * n as f64 / tally.subtasks as f64;
     eprintln!(
         "corner, 50 seeds x 10 demonstrations, {} contact subtasks: configuration exact {:.1} %, consistent {:.1} %",
@@ -293,6 +317,45 @@ fn corner_configuration_and_misalignment_over_50_seeds() {
         assert!(
             m < bound && pm < bound,
             "state {label}: median direction error {m:.3} deg, phi_i {pm:.3} deg"
+        );
+    }
+}
+
+#[test]
+fn lid_on_box_configuration_and_misalignment_over_50_seeds() {
+    let tally = run_seeds("lid_on_box", lid_states, 0..50);
+    let share = |n: usize| 100.0 * n as f64 / tally.subtasks as f64;
+    eprintln!(
+        "lid_on_box, 50 seeds x 10 demonstrations, {} subtasks: configuration exact {:.1} %",
+        tally.subtasks,
+        share(tally.exact)
+    );
+    for (label, (n, exact, _, errs)) in &tally.per_state {
+        let dir: Vec<f64> = errs.iter().map(|e| e.0).collect();
+        eprintln!(
+            "  state {label}: {exact}/{n} exact; direction error median {:.3}, 95 % {:.3}, max {:.3} deg",
+            quantile(dir.clone(), 0.5),
+            quantile(dir.clone(), 0.95),
+            quantile(dir, 1.0)
+        );
+    }
+    for w in tally.wrong.iter().take(10) {
+        eprintln!("  {w}");
+    }
+    assert!(
+        share(tally.exact) >= 95.0,
+        "configuration right for only {:.1} %",
+        share(tally.exact)
+    );
+    for (label, (_, _, _, errs)) in &tally.per_state {
+        let median = quantile(errs.iter().map(|e| e.0).collect(), 0.5);
+        // State 1 climbs ~45 mm of the side in ~1.5 s: few samples carry a
+        // full velocity window (eq. 3.5 needs v̂), so its normal is known to
+        // about a degree (measured median 1.15°). The top is longer.
+        let bound = if *label == 1 { 2.0 } else { 0.5 };
+        assert!(
+            errs.is_empty() || median < bound,
+            "state {label}: median direction error {median:.3} deg"
         );
     }
 }

@@ -233,15 +233,28 @@ pub fn constraint_force_max(samples: &[&[ContactSample]]) -> f64 {
 /// summed constraint forces of the moving samples. Summing the vectors
 /// (rather than averaging unit vectors, as eq. 3.8's f̄_c does) weights each
 /// sample by its load: the sensor noise is fixed in newtons, so a sample
-/// at 9 N knows the direction three times better than one at 3 N.
-pub fn surface_normal(
-    samples: &[ContactSample],
-    min_constraint_force_n: f64,
-) -> Option<Vector3<f64>> {
-    samples
+/// at 9 N knows the direction three times better than one at 3 N. Samples
+/// more than 3 median deviations (at least 2°) off the first estimate are
+/// left out.
+pub fn surface_normal(samples: &[ContactSample], min_constraint_force_n: f64) -> Option<Vector3<f64>> {
+    let loaded: Vec<Vector3<f64>> = samples
         .iter()
         .filter(|s| s.moving && s.constraint_n.norm() >= min_constraint_force_n)
         .map(|s| s.constraint_n)
+        .collect();
+    let first = loaded.iter().sum::<Vector3<f64>>().try_normalize(1e-12)?;
+    // Trim the samples far from the first estimate: a state that the labels
+    // end late (the sphere rolling over the edge of the surface) turns f̂_c
+    // through tens of degrees in a few samples.
+    let angle = |f: &Vector3<f64>| (f.dot(&first) / f.norm()).clamp(-1.0, 1.0).acos();
+    let mut angles: Vec<f64> = loaded.iter().map(angle).collect();
+    angles.sort_by(f64::total_cmp);
+    let median = angles[angles.len() / 2];
+    let limit = (3.0 * median).max(2f64.to_radians());
+    loaded
+        .iter()
+        .filter(|f| angle(f) <= limit)
         .sum::<Vector3<f64>>()
         .try_normalize(1e-12)
+        .or(Some(first))
 }
