@@ -4,6 +4,7 @@
 
 pub mod codes;
 pub mod command;
+pub mod controller;
 pub mod diagnostic;
 pub mod emulator;
 pub mod execute;
@@ -11,7 +12,9 @@ pub mod file;
 pub mod fnv;
 pub mod lower;
 pub mod reach;
+pub mod serial;
 mod termination;
+pub mod upload;
 
 pub use codes::{MCode, MCodeInfo, MCODES};
 pub use command::{parse_command, Command, Hand, Pose};
