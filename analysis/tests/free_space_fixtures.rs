@@ -75,7 +75,7 @@ fn densify(way: &[P3], step: f64) -> Vec<P3> {
 /// A prolate-cycloid loop (it crosses itself) starting at `q`, heading +x,
 /// bulging towards +y·`side`.
 fn cycloid_loop(q: P3, side: f64) -> Vec<P3> {
-    let (a, r) = (2.0, 8.0);
+    let (a, r) = (3.0, 15.0);
     (1..=60)
         .map(|k| {
             let th = std::f64::consts::TAU * k as f64 / 60.0;

@@ -2,31 +2,34 @@
 //! region shrunk by `b`, joined with two small zones around start and target
 //! where the region narrows to zero width and the buffer is waived.
 //!
-//! The shrunk region is `R_F` minus a capsule of radius `b` around every
-//! boundary edge. Each capsule is replaced by a polygon that contains it
-//! (circumscribed caps), and the zone discs by inscribed polygons, so every
-//! point of the buffered polygon outside the true zone discs is at least
-//! `b` from the boundary of `R_F`, exactly and not only approximately.
+//! The shrunk region is `R_F` offset inwards by `b`: edges move in by `b`
+//! and the region's reflex corners become arcs of radius `b`. The arcs are
+//! approximated by chords lying outside the true arcs, and the zone discs
+//! by inscribed polygons, so every point of the buffered polygon outside
+//! the true zone discs is at least `b` from the boundary of `R_F`, exactly
+//! and not only approximately (the clearance tests measure it).
 
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
-use i_overlay::float::simplify::SimplifyShape;
-use i_overlay::float::single::SingleFloatOverlay;
 
 use super::error::FreeSpaceError;
+use i_overlay::mesh::float::outline::offset::OutlineOffset;
+use i_overlay::mesh::float::style::{LineJoin, OutlineStyle};
+
 use super::geometry::{
     add2, dist2, distance_to_contour, dot2, point_in_polygon, scale2, segment_segment_distance,
     signed_area, sub2, P2,
 };
+use super::polygons::{overlay, simplify, Shapes};
 use super::region2d::ObstacleFreeRegion2d;
 
-/// Vertices of each capsule cap polygon (a multiple of 4).
-const CAP_VERTICES: usize = 16;
+/// Angle subtended by each chord of a rounded corner of the shrunk region.
+const ARC_STEP_RAD: f64 = 0.1;
 /// Vertices of each zone disc polygon.
 const ZONE_VERTICES: usize = 64;
-/// Extra width added to the buffer so that float rounding in the polygon
-/// engine never brings the buffered boundary closer than `b`.
-pub const BUFFER_MARGIN_MM: f64 = 1e-6;
+/// Extra width added to the buffer so that snapping to the polygon grid
+/// (0.1 µm, `polygons`) never brings the buffered boundary closer than `b`.
+pub const BUFFER_MARGIN_MM: f64 = 1e-3;
 
 /// The region the robot path may use.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,25 +43,21 @@ pub struct BufferedRegion2d {
     pub target_zone_mm: f64,
 }
 
-/// A polygon containing the capsule of radius `r` around segment `ab`.
-fn capsule(a: P2, b: P2, r: f64) -> Vec<P2> {
-    let dir = sub2(b, a)[1].atan2(sub2(b, a)[0]);
-    let k = CAP_VERTICES;
-    let step = std::f64::consts::TAU / k as f64;
-    // Circumscribed k-gon: its edges are tangent to the circle of radius r.
-    let rr = r / (step / 2.0).cos();
-    let vertex = |j: usize| {
-        let ang = dir - std::f64::consts::FRAC_PI_2 + step / 2.0 + step * j as f64;
-        [rr * ang.cos(), rr * ang.sin()]
-    };
-    let mut out = Vec::with_capacity(k);
-    for j in 0..k / 2 {
-        out.push(add2(b, vertex(j)));
+/// Distance within which grid snapping may move a point.
+const SNAP_MM: f64 = 1e-3;
+
+/// Puts start and target back exactly on the polygon vertex the grid
+/// snapped them to, so the path's ends are vertices of it.
+fn pin_ends(polygon: &mut [P2], region: &ObstacleFreeRegion2d) {
+    for end in [region.start, region.target] {
+        if let Some(v) = polygon
+            .iter_mut()
+            .filter(|v| dist2(**v, end) <= SNAP_MM)
+            .min_by(|a, b| dist2(**a, end).total_cmp(&dist2(**b, end)))
+        {
+            *v = end;
+        }
     }
-    for j in k / 2..k {
-        out.push(add2(a, vertex(j)));
-    }
-    out
 }
 
 /// A regular polygon inscribed in the disc of radius `r` around `c`.
@@ -82,76 +81,84 @@ pub fn buffered_region(
     zone_mm: Option<f64>,
 ) -> Result<BufferedRegion2d, FreeSpaceError> {
     if buffer_mm <= 0.0 {
+        let mut polygon = region.boundary.clone();
+        pin_ends(&mut polygon, region);
         return Ok(BufferedRegion2d {
-            polygon: region.boundary.clone(),
+            polygon,
             buffer_mm: 0.0,
             start_zone_mm: 0.0,
             target_zone_mm: 0.0,
         });
     }
-    let r = buffer_mm + BUFFER_MARGIN_MM;
-    let n = region.boundary.len();
-    let capsules: Vec<Vec<P2>> = (0..n)
-        .map(|i| (region.boundary[i], region.boundary[(i + 1) % n]))
-        .filter(|(a, b)| dist2(*a, *b) > 0.0)
-        .map(|(a, b)| capsule(a, b, r))
-        .collect();
+    // Round joins approximate each arc by chords with vertices on it; a
+    // radius enlarged by 1/cos(δ/2) keeps every chord at least b + margin
+    // from the corner, so the shrunk polygon lies inside the true shrunk
+    // region.
+    let step = ARC_STEP_RAD;
+    let r = (buffer_mm + BUFFER_MARGIN_MM) / (step / 2.0).cos();
     let subject = vec![region.boundary.clone()];
-    let shrunk = subject.overlay_as::<i64>(&capsules, OverlayRule::Difference, FillRule::NonZero);
+    let style = OutlineStyle::new(-r).line_join(LineJoin::Round(step));
+    let shrunk: Shapes = subject.outline(&style);
     let too_wide = |detail: String| FreeSpaceError::BufferTooWide { buffer_mm, detail };
     if shrunk.is_empty() {
         return Err(too_wide(
             "nothing of the region is that far from its boundary".into(),
         ));
     }
-    // The piece nearest the start must also be the one nearest the target.
-    let nearest = |p: P2| {
-        shrunk
-            .iter()
-            .enumerate()
-            .map(|(k, s)| (k, distance_to_contour(p, &s[0])))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(k, d)| (k, d))
-    };
-    let (ks, ds) = nearest(region.start).ok_or_else(|| too_wide("no piece".into()))?;
-    let (kt, dt) = nearest(region.target).ok_or_else(|| too_wide("no piece".into()))?;
-    if ks != kt {
-        return Err(too_wide(format!(
-            "the region narrows below {:.2} mm between start and target, splitting the buffered region into {} pieces",
-            2.0 * buffer_mm,
-            shrunk.len()
-        )));
-    }
-    let start_zone_mm = zone_mm.unwrap_or(ds + buffer_mm);
-    let target_zone_mm = zone_mm.unwrap_or(dt + buffer_mm);
-    let discs = vec![
-        inscribed_disc(region.start, start_zone_mm),
-        inscribed_disc(region.target, target_zone_mm),
-    ];
-    let zones = discs.overlay_as::<i64>(&subject, OverlayRule::Intersect, FillRule::NonZero);
-    let mut contours: Vec<Vec<P2>> = shrunk[ks].clone();
-    for z in zones {
-        contours.extend(z);
-    }
-    let joined = contours.simplify_shape_as::<i64>(FillRule::NonZero);
-    let on = |p: P2, c: &Vec<P2>| point_in_polygon(p, c) || distance_to_contour(p, c) <= 1e-6;
-    let shape = joined
-        .iter()
-        .find(|s| on(region.start, &s[0]) && on(region.target, &s[0]))
-        .ok_or_else(|| {
-            too_wide(format!(
+    // The piece the path uses: nearest to start and target together (small
+    // pieces in the fan round the start can lie nearer the start alone).
+    let dist_to = |p: P2, k: usize| distance_to_contour(p, &shrunk[k][0]);
+    let ks = (0..shrunk.len())
+        .min_by(|&a, &b| {
+            (dist_to(region.start, a) + dist_to(region.target, a))
+                .total_cmp(&(dist_to(region.start, b) + dist_to(region.target, b)))
+        })
+        .ok_or_else(|| too_wide("no piece".into()))?;
+    let (ds, dt) = (dist_to(region.start, ks), dist_to(region.target, ks));
+    let (mut start_zone_mm, mut target_zone_mm) = (
+        zone_mm.unwrap_or(ds + buffer_mm),
+        zone_mm.unwrap_or(dt + buffer_mm),
+    );
+    let on = |p: P2, c: &Vec<P2>| point_in_polygon(p, c) || distance_to_contour(p, c) <= SNAP_MM;
+    // The least zones that join start and target to the shrunk piece:
+    // widen them until one shape holds both (a fixed `zone_mm` gets one try).
+    let mut attempts = if zone_mm.is_some() { 1 } else { 12 };
+    let shape = loop {
+        let discs = vec![
+            inscribed_disc(region.start, start_zone_mm),
+            inscribed_disc(region.target, target_zone_mm),
+        ];
+        let zones = overlay(&discs, &subject, OverlayRule::Intersect, FillRule::NonZero)?;
+        let mut contours: Vec<Vec<P2>> = shrunk[ks].clone();
+        for z in zones {
+            contours.extend(z);
+        }
+        let joined = simplify(&contours, FillRule::NonZero)?;
+        if let Some(shape) = joined
+            .into_iter()
+            .find(|s| on(region.start, &s[0]) && on(region.target, &s[0]))
+        {
+            break shape;
+        }
+        attempts -= 1;
+        if attempts == 0 {
+            return Err(too_wide(format!(
                 "start and target zones ({start_zone_mm:.2} and {target_zone_mm:.2} mm) do not join the buffered region"
-            ))
-        })?;
+            )));
+        }
+        start_zone_mm *= 1.5;
+        target_zone_mm *= 1.5;
+    };
     if shape.len() > 1 {
         return Err(FreeSpaceError::RegionNotSimple {
             detail: "the buffered region encloses a hole".into(),
         });
     }
-    let mut polygon = shape[0].clone();
+    let mut polygon = super::region2d::without_spikes(&shape[0]);
     if signed_area(&polygon) < 0.0 {
         polygon.reverse();
     }
+    pin_ends(&mut polygon, region);
     Ok(BufferedRegion2d {
         polygon,
         buffer_mm,

@@ -20,6 +20,7 @@ pub mod fit;
 pub mod geometry;
 pub mod loops;
 mod planar;
+pub mod polygons;
 pub mod quadrant;
 pub mod region2d;
 pub mod region3d;

@@ -10,12 +10,12 @@
 //! thesis's incremental left/right boundary walk.
 
 use i_overlay::core::fill_rule::FillRule;
-use i_overlay::float::simplify::SimplifyShape;
 
 use super::error::FreeSpaceError;
 use super::geometry::{
     distance_to_contour, point_in_polygon, point_segment_distance, signed_area, P2,
 };
+use super::polygons::simplify;
 
 /// The obstacle-free region `R_F` as one counter-clockwise polygon.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +41,7 @@ pub fn obstacle_free_region(
     demos: &[Vec<P2>],
     start: P2,
     target: P2,
+    max_hole_radius_mm: f64,
 ) -> Result<ObstacleFreeRegion2d, FreeSpaceError> {
     if demos.len() < 2 {
         return Err(FreeSpaceError::TooFewDemonstrations { found: demos.len() });
@@ -61,49 +62,132 @@ pub fn obstacle_free_region(
         if contour.len() < 3 {
             continue;
         }
-        for shape in contour.simplify_shape_as::<i64>(FillRule::EvenOdd) {
+        for shape in simplify(&[contour], FillRule::EvenOdd)? {
             pieces.extend(shape);
         }
     }
     // Fills come back with outer contours counter-clockwise and holes
     // clockwise, so a non-zero fill of all of them is their union.
-    let union = pieces.simplify_shape_as::<i64>(FillRule::NonZero);
-    match union.len() {
-        0 => {
-            return Err(FreeSpaceError::RegionNotSimple {
-                detail: "the demonstrations enclose no area (they coincide)".into(),
-            })
-        }
-        1 => {}
-        n => {
+    let union = simplify(&pieces, FillRule::NonZero)?;
+    // Pieces that touch the rest only at a point (a lens between two
+    // demonstrations that cross twice on the outside) are free space the
+    // path cannot reach; keep the piece joining start and target.
+    let touches = |p: P2, c: &Vec<P2>| point_in_polygon(p, c) || distance_to_contour(p, c) <= 1e-3;
+    let Some(shape) = union
+        .iter()
+        .find(|s| touches(start, &s[0]) && touches(target, &s[0]))
+    else {
+        return Err(FreeSpaceError::RegionNotSimple {
+            detail: if union.is_empty() {
+                "the demonstrations enclose no area (they coincide)".into()
+            } else {
+                format!(
+                    "start and target lie in different pieces of it ({} pieces, touching where all demonstrations \
+                     cross at one point); record more demonstrations or vary them more",
+                    union.len()
+                )
+            },
+        });
+    };
+    // The thesis bounds R_F by its outermost left and right boundaries
+    // (§2.2.3), which fills any hole the pairwise union leaves. Such holes
+    // come from demonstrations crossing within the noise; a hole that could
+    // hold something (clear radius above the same-side limit) is refused.
+    for hole in &shape[1..] {
+        let clear = clear_radius(hole);
+        if clear > max_hole_radius_mm {
+            let c = centroid(hole);
             return Err(FreeSpaceError::RegionNotSimple {
                 detail: format!(
-                    "it falls apart into {n} pieces that touch where all demonstrations cross at one point; \
-                     record more demonstrations or vary them more"
+                    "it encloses a hole near ({:.1}, {:.1}) mm, clear radius {clear:.1} mm: a demonstration re-enters \
+                     a region it already bounded (assumption 6)",
+                    c[0], c[1]
                 ),
-            })
+            });
         }
     }
-    let shape = &union[0];
-    if shape.len() > 1 {
-        let hole = &shape[1];
-        let c = centroid(hole);
-        return Err(FreeSpaceError::RegionNotSimple {
-            detail: format!(
-                "it encloses a hole near ({:.1}, {:.1}) mm: a demonstration re-enters a region it already bounded (assumption 6)",
-                c[0], c[1]
-            ),
-        });
-    }
-    let mut boundary = shape[0].clone();
+    let mut boundary = without_spikes(&shape[0]);
     if signed_area(&boundary) < 0.0 {
         boundary.reverse();
+    }
+    // Start and target back exactly where the grid snapped them.
+    for end in [start, target] {
+        if let Some(v) = boundary.iter_mut().min_by(|a, b| {
+            let da = (a[0] - end[0]).hypot(a[1] - end[1]);
+            let db = (b[0] - end[0]).hypot(b[1] - end[1]);
+            da.total_cmp(&db)
+        }) {
+            if (v[0] - end[0]).hypot(v[1] - end[1]) <= 1e-3 {
+                *v = end;
+            }
+        }
     }
     Ok(ObstacleFreeRegion2d {
         boundary,
         start,
         target,
     })
+}
+
+/// The contour without repeated vertices and zero-width spikes (a vertex
+/// whose neighbours coincide), which the union leaves where a hole touched
+/// the boundary at a point.
+pub fn without_spikes(contour: &[P2]) -> Vec<P2> {
+    let same = |a: P2, b: P2| (a[0] - b[0]).abs() <= 1e-9 && (a[1] - b[1]).abs() <= 1e-9;
+    let mut out: Vec<P2> = Vec::with_capacity(contour.len());
+    for &p in contour {
+        out.push(p);
+        loop {
+            let n = out.len();
+            if n >= 2 && same(out[n - 1], out[n - 2]) {
+                out.pop();
+            } else if n >= 3 && same(out[n - 1], out[n - 3]) {
+                // a → b → a: drop the excursion to b.
+                out.truncate(n - 2);
+            } else {
+                break;
+            }
+        }
+    }
+    // The same across the seam where the contour closes.
+    loop {
+        let n = out.len();
+        if n >= 2 && same(out[0], out[n - 1]) {
+            out.pop();
+        } else if n >= 3 && same(out[1], out[n - 1]) {
+            out.pop();
+            out.remove(0);
+        } else if n >= 3 && same(out[0], out[n - 2]) {
+            out.pop();
+        } else {
+            break;
+        }
+    }
+    out
+}
+
+/// Radius of the largest disc inside a contour, to a 1/40 of its size.
+fn clear_radius(contour: &[P2]) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in contour {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let mut best: f64 = 0.0;
+    for i in 0..=40 {
+        for j in 0..=40 {
+            let p = [
+                lo[0] + (hi[0] - lo[0]) * i as f64 / 40.0,
+                lo[1] + (hi[1] - lo[1]) * j as f64 / 40.0,
+            ];
+            if point_in_polygon(p, contour) {
+                best = best.max(distance_to_contour(p, contour));
+            }
+        }
+    }
+    best
 }
 
 fn centroid(points: &[P2]) -> P2 {

@@ -24,6 +24,31 @@ fn triangle_contains(t: [P2; 3], p: P2) -> bool {
     orient(t[0], t[1], p) >= tol && orient(t[1], t[2], p) >= tol && orient(t[2], t[0], p) >= tol
 }
 
+/// Distance from `p` to triangle `t` (0 inside).
+fn triangle_distance(t: [P2; 3], p: P2) -> f64 {
+    if triangle_contains(t, p) {
+        return 0.0;
+    }
+    (0..3)
+        .map(|e| super::geometry::point_segment_distance(p, t[e], t[(e + 1) % 3]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The triangle holding `p`, or the nearest within the triangulation's
+/// snapping (the point may be a polygon vertex moved by a fraction of a µm).
+fn locate(tris: &[[usize; 3]], corners: &dyn Fn(&[usize; 3]) -> [P2; 3], p: P2) -> Option<usize> {
+    tris.iter()
+        .position(|t| triangle_contains(corners(t), p))
+        .or_else(|| {
+            tris.iter()
+                .enumerate()
+                .map(|(k, t)| (k, triangle_distance(corners(t), p)))
+                .filter(|&(_, d)| d <= 1e-3)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(k, _)| k)
+        })
+}
+
 /// Shortest path from `start` to `target` inside the closed simple
 /// `polygon` (both points inside it or on its boundary).
 pub fn shortest_path_in_polygon(
@@ -35,7 +60,7 @@ pub fn shortest_path_in_polygon(
         detail: detail.to_string(),
     };
     let tri = vec![polygon.to_vec()]
-        .triangulate_as::<i64>()
+        .triangulate_as::<i32>()
         .to_triangulation::<u32>();
     let pts = &tri.points;
     let mut tris: Vec<[usize; 3]> = tri
@@ -64,11 +89,11 @@ pub fn shortest_path_in_polygon(
             }
         }
     }
-    let first = tris
-        .iter()
-        .position(|t| triangle_contains(corners(t), start))
+    let first = locate(&tris, &corners, start)
         .ok_or_else(|| no_path("the start is outside the buffered region"))?;
-    let is_target = |k: usize| triangle_contains(corners(&tris[k]), target);
+    let target_tri = locate(&tris, &corners, target)
+        .ok_or_else(|| no_path("the target is outside the buffered region"))?;
+    let is_target = |k: usize| k == target_tri || triangle_contains(corners(&tris[k]), target);
     // Breadth-first search of the dual tree.
     let mut parent = vec![usize::MAX; tris.len()];
     parent[first] = first;
