@@ -7,6 +7,10 @@
 //! (the nominal position is xⁿ = (dⁿ, 0, 0), AIV.8), nominal constraint force
 //! along y (f_cⁿ = (0, fⁿ, 0), AIV.9), origin at the first contact.
 //!
+//! Friction is μ|f_c| (AIV.22) as in the thesis. That is exact on one
+//! surface; in an edge each face rubs with μλ_j, so the true friction is
+//! μΣλ_j (about 20 % more in a 90° groove; tests/contact_model_vs_sim.rs).
+//!
 //! Contacts are bilateral here: a constraint force that turns negative along
 //! the nominal direction means the real (unilateral) contact is lost, which
 //! §3.5 excludes with eq. 3.28.
