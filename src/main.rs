@@ -29,6 +29,8 @@ enum Command {
     Check(commands::check::Args),
     /// Build a checked script for a target: a Movemaster command file.
     Build(commands::build::Args),
+    /// Upload a Movemaster command file over a serial line and run it.
+    Send(commands::send::Args),
     /// Explain a diagnostic code (E0302), or list them all.
     Explain(commands::explain::Args),
     /// Simulate demonstrations of a world: CSV files plus ground truth.
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Build(args) => commands::build::run(&args),
+        Command::Send(args) => commands::send::run(&args),
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),

@@ -7,4 +7,5 @@ pub mod explain;
 pub mod fmt;
 pub mod plot;
 pub mod run;
+pub mod send;
 pub mod sim_robot;
