@@ -155,6 +155,7 @@ fn run_pair(
     executor_role: &str,
     rate_hz: f64,
     seconds: u32,
+    prefix: &[&str],
 ) -> (Value, Value) {
     let ns = netns::Netns::create(tag, URL).expect("namespace");
     let exe = std::env::current_exe().expect("test binary");
@@ -165,7 +166,7 @@ fn run_pair(
         "--test-threads=1",
     ];
     let robot = ns
-        .command(seconds + 10, &exe)
+        .command_with(seconds + 10, prefix, &exe)
         .args(args)
         .env(ROLE, robot_role)
         .env(RATE_ENV, rate_hz.to_string())
@@ -174,7 +175,7 @@ fn run_pair(
         .spawn()
         .expect("robot child");
     let executor = ns
-        .command(seconds, &exe)
+        .command_with(seconds, prefix, &exe)
         .args(args)
         .env(ROLE, executor_role)
         .env(RATE_ENV, rate_hz.to_string())
@@ -193,7 +194,7 @@ fn corner_task_runs_across_processes_over_udpm_in_a_namespace() {
     }
     // 250 Hz: the machine is shared (2 cores); the loop itself is timed at
     // 1 kHz by the benchmark below.
-    let (executor, robot) = run_pair("exec", "robot", "executor", 250.0, 90);
+    let (executor, robot) = run_pair("exec", "robot", "executor", 250.0, 90, &[]);
     assert_eq!(executor["outcome"], Outcome::Done.to_string(), "{executor}");
     let ended = executor["ended"].as_array().expect("ended");
     let names: Vec<&str> = ended.iter().filter_map(|e| e["name"].as_str()).collect();
@@ -223,19 +224,31 @@ fn robot_with_seed(world: &phd_sim::World) -> SimRobot {
     robot(world, CORNER_ORIGIN_MM, None, SEED)
 }
 
+/// Both nodes at 1 kHz for 60 s, first with the default scheduler, then
+/// under SCHED_FIFO (`chrt -f 50`, root): the machine is shared, so the
+/// default-scheduler figures include other processes' load.
 #[test]
-#[ignore = "benchmark: 60 s of real time at 1 kHz"]
+#[ignore = "benchmark: 2 × 60 s of real time at 1 kHz"]
 fn control_loop_1khz_for_60_s_in_a_namespace() {
     if std::env::var(ROLE).is_ok() {
         return;
     }
-    let (executor, robot) = run_pair("bench", "robot-hold", "executor-hold", 1000.0, 100);
-    eprintln!("executor loop at 1 kHz over 60 s: {}", executor["stats"]);
-    eprintln!("sim robot loop at 1 kHz: {robot}");
-    assert_eq!(executor["outcome"], Outcome::Done.to_string(), "{executor}");
-    let stats = &executor["stats"];
-    assert!(
-        stats["cycles"].as_u64().is_some_and(|c| c >= 59_000),
-        "{stats}"
-    );
+    for (label, prefix) in [
+        ("default scheduler", &[][..]),
+        ("SCHED_FIFO 50", &["chrt", "-f", "50"][..]),
+    ] {
+        let (executor, robot) =
+            run_pair("bench", "robot-hold", "executor-hold", 1000.0, 100, prefix);
+        eprintln!(
+            "{label}: executor loop at 1 kHz over 60 s: {}",
+            executor["stats"]
+        );
+        eprintln!("{label}: sim robot loop at 1 kHz: {robot}");
+        assert_eq!(executor["outcome"], Outcome::Done.to_string(), "{executor}");
+        let stats = &executor["stats"];
+        assert!(
+            stats["cycles"].as_u64().is_some_and(|c| c >= 59_000),
+            "{stats}"
+        );
+    }
 }

@@ -45,8 +45,19 @@ impl Netns {
 
     /// `program` run inside the namespace, at most `seconds` long.
     pub fn command(&self, seconds: u32, program: &std::path::Path) -> Command {
+        self.command_with(seconds, &[], program)
+    }
+
+    /// The same under a scheduling policy, e.g. `chrt -f 50` (SCHED_FIFO).
+    pub fn command_with(
+        &self,
+        seconds: u32,
+        prefix: &[&str],
+        program: &std::path::Path,
+    ) -> Command {
         let mut cmd = Command::new("timeout");
         cmd.arg(seconds.to_string())
+            .args(prefix)
             .args(["ip", "netns", "exec", &self.name])
             .arg(program)
             .env("LCM_DEFAULT_URL", &self.url);
