@@ -81,7 +81,12 @@ impl<'a> Lowering<'a> {
                     Some(source),
                     format!("this subtask needs `{mnemonic}`, which the profile does not enable"),
                 )
-                .with_label("lowers to a test of a contact input")
+                .with_label(match mnemonic {
+                    "TB" => "a guarded move tests a contact input after each step",
+                    "GT" => "a guarded move that runs out jumps to the failure end",
+                    "TI" => "holding still lowers to a timer",
+                    _ => "this subtask",
+                })
                 .with_note("no real client was seen to send it (MOVEMASTER.md §2)")
                 .with_help(format!(
                     "after checking it against the manual, add \"{mnemonic}\" to `commands.unverified` in the profile"
@@ -100,6 +105,7 @@ impl<'a> Lowering<'a> {
         let pose = self.pose(p);
         let c = &self.profile.coordinates;
         let ranges = [("x", c.x_mm), ("y", c.y_mm), ("z", c.z_mm)];
+        let before = self.diagnostics.len();
         for (i, (axis, r)) in ranges.iter().enumerate() {
             if pose[i] < r[0] || pose[i] > r[1] {
                 self.diagnostics.push(
@@ -115,7 +121,8 @@ impl<'a> Lowering<'a> {
                 );
             }
         }
-        if let Some(arm) = self.arm {
+        // Out of the controller's range is the first error; reach after.
+        if let Some(arm) = self.arm.filter(|_| self.diagnostics.len() == before) {
             if let Err(why) = arm.joints_for(&pose, None) {
                 self.diagnostics.push(
                     MDiagnostic::new(
@@ -375,7 +382,7 @@ pub fn lower(
                 MCode::WrongRobot,
                 first,
                 format!(
-                    "the script is for `{}`, the profile `{}` for `{}`",
+                    "the script is for `{}`; profile `{}` is for robot `{}`",
                     plan.robot.as_deref().unwrap_or(""),
                     profile.name,
                     profile.robot

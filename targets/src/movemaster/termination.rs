@@ -302,7 +302,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             "holding still ends only by time on this robot".into(),
         ));
     }
-    if matches!(s.motion, Motion::Along { .. })
+    if l.diagnostics.len() == before
+        && matches!(s.motion, Motion::Along { .. })
         && tests.bits.is_empty()
         && tests.distance_mm.is_none()
     {
