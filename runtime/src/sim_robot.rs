@@ -205,3 +205,52 @@ impl SimRobot {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::messages::ComplianceFrame;
+
+    /// Resting on the top of the obstacles3d block (z = 130, r = 10) with
+    /// the reference at the contact point, the robot's law f = K (x_ref −
+    /// x) + fⁿ leaves exactly fⁿ: the contact force is the nominal force.
+    #[test]
+    fn the_nominal_force_is_what_the_robot_presses_with() {
+        let world = phd_sim::worlds::builtin("obstacles3d").expect("built-in world");
+        // Origins that put the base point (0, 0, 140) over the block's
+        // centre (210, −10, 140) in the world: origin = −Rz · (210, −10, 0).
+        for (yaw, origin) in [(0.0, [-210.0, 10.0, 0.0]), (90.0, [-10.0, -210.0, 0.0])] {
+            let mut robot = SimRobot::new(
+                &world,
+                SimRobotConfig {
+                    start_mm: Some([0.0, 0.0, 140.0]),
+                    world_origin_mm: origin,
+                    world_yaw_deg: yaw,
+                    ..SimRobotConfig::default()
+                },
+            );
+            let over = robot.to_world(Vector3::new(0.0, 0.0, 140.0));
+            assert!((over - Vector3::new(210.0, -10.0, 140.0)).norm() < 1e-9);
+            let command = ComplianceCommand {
+                sequence: 1,
+                reference: Pose::at([0.0, 0.0, 140.0]),
+                frame: ComplianceFrame::Base,
+                stiffness_n_per_mm: [0.5, 0.5, 0.8],
+                nominal_force_n: [0.0, 0.0, -6.0],
+                ..ComplianceCommand::default()
+            };
+            robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
+            let mut state = robot.step(1000, 0.001);
+            for k in 2..50 {
+                state = robot.step(k * 1000, 0.001);
+            }
+            let f = Vector3::from(state.wrench.force_n);
+            assert!(
+                (f - Vector3::new(0.0, 0.0, -6.0)).norm() < 1e-6,
+                "yaw {yaw}: {f}"
+            );
+            assert!((state.pose.position_mm[2] - 140.0).abs() < 1e-6);
+            assert_eq!(state.sequence, 49);
+        }
+    }
+}

@@ -194,3 +194,33 @@ fn the_run_is_recorded_as_an_event_log_that_lcm_logplayer_replays() {
     assert_eq!(again.len(), want.len());
     assert!(again == want, "the replayed log differs");
 }
+
+#[test]
+fn the_ctrl_c_flag_stops_the_real_time_loop_safely() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let stop = Arc::new(AtomicBool::new(false));
+    let set = Arc::clone(&stop);
+    let setter = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        set.store(true, Ordering::SeqCst);
+    });
+    // No robot: without the flag the startup watchdog would stop it after 2 s.
+    let mut bus = Bus::new("memq://").expect("memq bus");
+    let _status = bus.subscribe(channels::TASK_STATUS).expect("subscribe");
+    let mut executor = executor(lower(&example("obstacles2d")));
+    let started = std::time::Instant::now();
+    let (outcome, _) =
+        phd_runtime::node::run_executor(&mut bus, &mut executor, &stop).expect("bus");
+    assert_eq!(outcome, Outcome::SafeStop(StopReason::Interrupted));
+    assert!(started.elapsed() < std::time::Duration::from_millis(1500));
+    setter.join().expect("setter thread");
+    // The final status went out on the bus.
+    let mut last = None;
+    while let Some(event) = bus.try_recv() {
+        last = TaskStatus::decode(&event.data).ok();
+    }
+    let last = last.expect("a status on the bus");
+    assert_eq!(last.state, TaskState::SafeStop);
+    assert!(last.reason.contains("interrupted"), "{}", last.reason);
+}
