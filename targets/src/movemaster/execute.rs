@@ -92,11 +92,7 @@ pub fn execute(
                     break;
                 }
             }
-            Command::MovePose(p) => {
-                if !arm_state.go(*p, *line, cell, &mut outcome) {
-                    break;
-                }
-            }
+            Command::MovePose(p) if !arm_state.go(*p, *line, cell, &mut outcome) => break,
             Command::Draw(d) => {
                 let p = arm_state.pose;
                 let t = [p[0] + d[0], p[1] + d[1], p[2] + d[2], p[3], p[4]];
@@ -106,11 +102,7 @@ pub fn execute(
             }
             Command::GripOpen => cell.grip(false),
             Command::GripClose => cell.grip(true),
-            Command::TestBit { on, bit, line: to } => {
-                if cell.input(*bit) == *on {
-                    next = Some(*to);
-                }
-            }
+            Command::TestBit { on, bit, line: to } if cell.input(*bit) == *on => next = Some(*to),
             Command::Goto(to) => next = Some(*to),
             Command::End => {
                 outcome.ended_at = Some(n);

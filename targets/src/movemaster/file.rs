@@ -19,8 +19,11 @@ use std::fmt::Write;
 /// Comment lines start with this.
 pub const COMMENT: char = ';';
 
-/// Assigns line numbers and resolves jumps: (line, command, comments before).
-fn number(lowered: &Lowered) -> (Vec<(u32, Command)>, BTreeMap<u32, Vec<String>>) {
+/// Comment lines to print before a program line, by line number.
+type Comments = BTreeMap<u32, Vec<String>>;
+
+/// Assigns line numbers and resolves jumps: (line, command), and comments.
+fn number(lowered: &Lowered) -> (Vec<(u32, Command)>, Comments) {
     let mut marks = BTreeMap::new();
     let mut n = 0u32;
     for op in &lowered.ops {
@@ -33,7 +36,7 @@ fn number(lowered: &Lowered) -> (Vec<(u32, Command)>, BTreeMap<u32, Vec<String>>
         }
     }
     let mut lines = Vec::new();
-    let mut comments: BTreeMap<u32, Vec<String>> = BTreeMap::new();
+    let mut comments = Comments::new();
     let mut n = 0u32;
     for op in &lowered.ops {
         let cmd = match op {
