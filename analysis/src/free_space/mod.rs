@@ -58,7 +58,7 @@ pub struct FreeMotionConfig {
     /// different sides before the analysis refuses them (2D).
     pub max_unvisited_radius_mm: f64,
     /// Radius of the start and target zones where the buffer is waived;
-    /// `None` picks the least that works (2D) or ten buffers plus the
+    /// `None` picks the least that works (2D) or twenty buffers plus the
     /// spread of the demonstrations' ends (3D).
     pub zone_mm: Option<f64>,
     /// 3D loop removal: a return this close to an earlier position.

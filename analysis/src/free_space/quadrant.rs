@@ -56,6 +56,9 @@ impl SegmentFrame {
 /// radius)`.
 pub type Zones = [(P3, f64); 2];
 
+/// Radius round a proposed line within which demonstrations count for it.
+pub const LOCAL_RADIUS_MM: f64 = 60.0;
+
 /// The four buffered quadrants of eq. AIII.5 as `(sign y, sign z)`:
 /// 1 = (−, +), 2 = (+, +), 3 = (+, −), 4 = (−, −).
 const QUADRANTS: [(f64, f64); 4] = [(-1.0, 1.0), (1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)];
@@ -86,15 +89,15 @@ pub fn valid_length(
     zones: &Zones,
 ) -> (f64, usize) {
     let mut covered: [Vec<(f64, f64)>; 4] = Default::default();
-    // The zones count as covered for every quadrant.
+    // Inside the zones the buffer is waived (§2.2.5): there a demonstration
+    // on the right side of the line at all counts.
+    let mut zone_x: Vec<(f64, f64)> = Vec::new();
     for &(c, r) in zones {
         let lc = frame.local(c);
         let perp2 = lc[1] * lc[1] + lc[2] * lc[2];
         if r * r > perp2 {
             let h = (r * r - perp2).sqrt();
-            for q in &mut covered {
-                q.push((lc[0] - h, lc[0] + h));
-            }
+            zone_x.push((lc[0] - h, lc[0] + h));
         }
     }
     for demo in demos {
@@ -104,13 +107,35 @@ pub fn valid_length(
             if p[0].max(q[0]) < 0.0 || p[0].min(q[0]) > length {
                 continue;
             }
+            // Only demonstrations near the line bound it: a cross-section
+            // plane also cuts far legs of every demonstration (a steep line's
+            // near-horizontal plane cuts the approach and departure), which
+            // would certify lines straight through the obstacle.
+            if p[1].hypot(p[2]).min(q[1].hypot(q[2])) > LOCAL_RADIUS_MM {
+                continue;
+            }
             for (k, &(sy, sz)) in QUADRANTS.iter().enumerate() {
-                let t = clip_half(sy * p[1], sy * q[1], buffer_mm, (0.0, 1.0))
-                    .and_then(|t| clip_half(sz * p[2], sz * q[2], buffer_mm, t));
-                if let Some((t0, t1)) = t {
-                    let x0 = p[0] + t0 * (q[0] - p[0]);
-                    let x1 = p[0] + t1 * (q[0] - p[0]);
-                    covered[k].push((x0.min(x1), x0.max(x1)));
+                let mut piece = |b: f64| {
+                    clip_half(sy * p[1], sy * q[1], b, (0.0, 1.0))
+                        .and_then(|t| clip_half(sz * p[2], sz * q[2], b, t))
+                        .map(|(t0, t1)| {
+                            let x0 = p[0] + t0 * (q[0] - p[0]);
+                            let x1 = p[0] + t1 * (q[0] - p[0]);
+                            (x0.min(x1), x0.max(x1))
+                        })
+                };
+                if let Some(iv) = piece(buffer_mm) {
+                    covered[k].push(iv);
+                }
+                if !zone_x.is_empty() {
+                    if let Some((a, b)) = piece(0.0) {
+                        for &(za, zb) in &zone_x {
+                            let (lo, hi) = (a.max(za), b.min(zb));
+                            if lo <= hi {
+                                covered[k].push((lo, hi));
+                            }
+                        }
+                    }
                 }
             }
         }
@@ -168,6 +193,9 @@ pub fn quadrant_path(
     const MIN_STEP: f64 = 1e-4;
     let mut path = vec![start];
     let mut p = start;
+    // The previous segment's direction: from 80 % along it, it is still
+    // certified for the remaining 20 %, so it always makes progress.
+    let mut previous: Option<P3> = None;
     for _ in 0..MAX_SEGMENTS {
         let to_target = sub3(target, p);
         let dist = norm3(to_target);
@@ -228,20 +256,59 @@ pub fn quadrant_path(
         // The converged direction; if it advanced less than the best
         // direction tried, take the best (the thesis takes the shorter of
         // the two limiting lines, which is the converged one).
-        let (x, du, dv) = if last.0 >= 1e-3 { (last.0, u, v) } else { best };
+        // The thesis takes the converged direction; where the region is thin
+        // it converges on a direction that barely advances, so the longest
+        // certified direction tried is taken when it goes further.
+        let (mut x, du, dv) = if last.0 >= best.0 {
+            (last.0, u, v)
+        } else {
+            best
+        };
+        let mut d = direction(du, dv);
+        if x < 1.0 {
+            // Diagonal steps can trap the search on one diagonal where the
+            // region is thin: fall back to a grid of directions.
+            for i in -20..=20 {
+                for j in -20..=20 {
+                    let (gu, gv) = (f64::from(i) * 0.1, f64::from(j) * 0.1);
+                    let (xg, _) = eval(gu, gv);
+                    if xg > x {
+                        x = xg;
+                        d = direction(gu, gv);
+                    }
+                }
+            }
+        }
+        if x < 1e-3 {
+            if let Some(prev) = previous {
+                let (xp, _) = valid_length(
+                    demos,
+                    &SegmentFrame::new(p, prev, 0.0),
+                    dist * 4.0,
+                    buffer_mm,
+                    zones,
+                );
+                if xp > x {
+                    x = xp;
+                    d = prev;
+                }
+            }
+        }
         if x < 1e-3 {
             return Err(FreeSpaceError::NoPath {
                 detail: format!(
                     "the quadrant method cannot advance from ({:.1}, {:.1}, {:.1}) mm: no direction keeps a demonstration \
-                     in all four quadrants beyond the {buffer_mm} mm buffer",
-                    p[0], p[1], p[2]
+                     in all four quadrants beyond the {buffer_mm} mm buffer (after {} segments){}",
+                    p[0], p[1], p[2], path.len() - 1,
+                    if std::env::var("PHD_DEBUG_QUADRANT").is_ok() { format!(" {path:?}") } else { String::new() }
                 ),
             });
         }
-        let d = direction(du, dv);
         let d = scale3(d, 1.0 / norm3(d));
-        // Stop a hair short of the boundary so the next segment starts inside.
-        let step_len = (x - 1e-6).min(x * (1.0 - 1e-9)).min(dist);
+        previous = Some(d);
+        // Stop short of the boundary (at 80 %) so the next segment starts
+        // inside, where its turned cross-section still finds every quadrant.
+        let step_len = (0.8 * x).min(dist);
         p = add3(p, scale3(d, step_len));
         path.push(p);
     }

@@ -124,7 +124,8 @@ pub fn cross_section(demos: &[Vec<P3>], frame: &SegmentFrame) -> Vec<P2> {
     for demo in demos {
         for w in demo.windows(2) {
             let (p, q) = (frame.local(w[0]), frame.local(w[1]));
-            if (p[0] <= 0.0 && q[0] > 0.0) || (p[0] > 0.0 && q[0] <= 0.0) {
+            let local = p[1].hypot(p[2]).min(q[1].hypot(q[2])) <= super::quadrant::LOCAL_RADIUS_MM;
+            if local && ((p[0] <= 0.0 && q[0] > 0.0) || (p[0] > 0.0 && q[0] <= 0.0)) {
                 let t = p[0] / (p[0] - q[0]);
                 out.push([p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])]);
             }

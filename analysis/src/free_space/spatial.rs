@@ -79,13 +79,13 @@ pub fn analyse_spatial(
             start,
             config
                 .zone_mm
-                .unwrap_or(10.0 * b + spread(start, |f| f.first())),
+                .unwrap_or(20.0 * b + spread(start, |f| f.first())),
         ),
         (
             target,
             config
                 .zone_mm
-                .unwrap_or(10.0 * b + spread(target, |f| f.last())),
+                .unwrap_or(20.0 * b + spread(target, |f| f.last())),
         ),
     ];
     let baseline = quadrant_path(&loop_free, start, target, b, &zones)?;
