@@ -15,14 +15,18 @@ fn build(c: &mut Criterion) {
 
 fn emulate(c: &mut Criterion) {
     let file = common::build_example("lid_on_box").expect("builds");
-    let world = common::sim_cell::lid_on_box_world();
+    let world = common::sim_cell::lid_on_box_world(0.0);
     let profile = common::profile();
     let m = Misalignment {
         translation_mm: [3.0, -2.0, 1.0],
         rotation_deg: [0.5, -0.5, 1.0],
     };
     c.bench_function("movemaster_emulate_lid_on_box", |b| {
-        b.iter(|| common::sim_cell::run(&file, &world, &m, &profile, 110.0).trace.len())
+        b.iter(|| {
+            common::sim_cell::run(&file, &world, &m, &profile, 110.0)
+                .trace
+                .len()
+        })
     });
 }
 

@@ -25,7 +25,7 @@ fn misalignment(seed: u64, world: &phd_sim::World) -> Misalignment {
 /// at least 50 mm past the side, and the failures.
 pub fn trials(seeds: u64) -> (u64, u64, Vec<String>) {
     let file = common::build_example("lid_on_box").expect("builds");
-    let world = lid_on_box_world();
+    let world = lid_on_box_world(0.0);
     let profile = common::profile();
     let mut failures = Vec::new();
     let (mut ok, mut on_top) = (0, 0);
@@ -53,7 +53,7 @@ fn slid_along_the_top(t: &common::sim_cell::Trial) -> bool {
 #[test]
 fn lid_on_box_gets_over_the_edge_and_along_the_top_on_the_nominal_box() {
     let file = common::build_example("lid_on_box").expect("builds");
-    let world = lid_on_box_world();
+    let world = lid_on_box_world(0.0);
     let nominal = Misalignment {
         translation_mm: [0.0; 3],
         rotation_deg: [0.0; 3],
@@ -70,7 +70,7 @@ fn lid_on_box_fails_without_the_box() {
     // With the box moved out of the way the guarded move runs out and the
     // program ends at its failure `ED`.
     let file = common::build_example("lid_on_box").expect("builds");
-    let world = lid_on_box_world();
+    let world = lid_on_box_world(0.0);
     let away = Misalignment {
         translation_mm: [0.0, 400.0, 0.0],
         rotation_deg: [0.0; 3],
@@ -87,6 +87,51 @@ fn lid_on_box_on_100_misaligned_boxes() {
     // Every misaligned box within the demonstrated range gets the lid over
     // the edge and along the top (the contact sequence works).
     assert_eq!(on_top, seeds, "{}", failures.join("\n"));
+}
+
+/// The same task moved 120 mm along +y, where the stop is within reach:
+/// successes over `seeds` misaligned boxes.
+pub fn moved_trials(seeds: u64) -> (u64, Vec<String>) {
+    let text = common::read("targets/tests/cases/lid_on_box_y120.phd");
+    let file =
+        common::build_text("lid_on_box_y120.phd", &text, &common::profile()).expect("builds");
+    let world = lid_on_box_world(120.0);
+    let profile = common::profile();
+    let mut failures = Vec::new();
+    let mut ok = 0;
+    for seed in 0..seeds {
+        let m = misalignment(seed, &world);
+        let t = run(&file, &world, &m, &profile, 110.0);
+        if t.success {
+            ok += 1;
+        } else {
+            failures.push(format!("seed {seed}: {}", t.why));
+        }
+    }
+    (ok, failures)
+}
+
+#[test]
+fn moved_lid_on_box_succeeds_on_the_nominal_box() {
+    let (ok, failures) = moved_trials(1);
+    assert_eq!(ok, 1, "{}", failures.join("\n"));
+}
+
+#[test]
+fn moved_lid_on_box_on_100_misaligned_boxes() {
+    let (ok, failures) = moved_trials(100);
+    println!("lid_on_box moved +120 mm in y: {ok}/100 succeed");
+    assert!(ok >= 95, "{ok}/100:\n{}", failures.join("\n"));
+}
+
+#[test]
+#[ignore = "1,000 seeds: run with --ignored --nocapture for the success rate"]
+fn moved_lid_on_box_success_rate_over_1000_seeds() {
+    let (ok, failures) = moved_trials(1000);
+    println!("lid_on_box moved +120 mm in y: {ok}/1000 succeed");
+    for f in failures.iter().take(5) {
+        println!("{f}");
+    }
 }
 
 #[test]

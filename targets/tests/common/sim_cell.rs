@@ -11,6 +11,7 @@ use phd_sim::world::{Pose, PoseSpec};
 use phd_sim::{Compliance, CompliantRobot, RobotState, World};
 use phd_targets::movemaster::emulator::load;
 use phd_targets::movemaster::execute::{execute, Workcell};
+use phd_targets::movemaster::Command;
 use phd_targets::profile::ContactInput;
 use phd_targets::Profile;
 
@@ -54,10 +55,11 @@ impl Workcell for SimCell {
 /// The lid-on-box world placed in the RV-M1's base frame the way
 /// examples/tasks/lid_on_box.phd expects it: the box's near side (world
 /// x = 0) at robot x = 325 mm, approached along −x, so turned 180° about z.
-pub fn lid_on_box_world() -> World {
+/// `y_mm` moves it along y (for a script moved the same way).
+pub fn lid_on_box_world(y_mm: f64) -> World {
     let mut world = phd_sim::worlds::builtin("lid_on_box").expect("built-in world");
     world.spec.workpiece.pose = PoseSpec {
-        translation_mm: [325.0, 0.0, 0.0],
+        translation_mm: [325.0, y_mm, 0.0],
         rotation_deg: [0.0, 0.0, 180.0],
     };
     world
