@@ -83,13 +83,14 @@ pub fn run(
     let arm = super::arm(tool_mm);
     let loaded = load(file, profile, Some(&arm)).unwrap_or_else(|r| panic!("rejected: {r:?}"));
     let pose: Pose = world.workpiece_pose(misalignment);
-    let start = [
-        330.0,
-        -200.0,
-        120.0,
-        profile.coordinates.tool_pitch_deg,
-        profile.coordinates.tool_roll_deg,
-    ];
+    // Start 120 mm high above the first defined position, clear of the box.
+    let first = loaded.immediate.iter().find_map(|(_, c)| match c {
+        Command::PositionDefine(_, p) => Some(*p),
+        _ => None,
+    });
+    let start = first.map_or([300.0, 0.0, 120.0, -90.0, 0.0], |p| {
+        [p[0], p[1], 120.0, p[3], p[4]]
+    });
     let mut cell = SimCell {
         robot: CompliantRobot::new(
             world.scene(misalignment),
