@@ -68,7 +68,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Err(e) => {
-            eprintln!("{name}:{e}");
+            eprintln!("{name}: {e}");
             Ok(ExitCode::from(1))
         }
     }
