@@ -115,7 +115,7 @@ pub fn valid_length(
                 continue;
             }
             for (k, &(sy, sz)) in QUADRANTS.iter().enumerate() {
-                let mut piece = |b: f64| {
+                let piece = |b: f64| {
                     clip_half(sy * p[1], sy * q[1], b, (0.0, 1.0))
                         .and_then(|t| clip_half(sz * p[2], sz * q[2], b, t))
                         .map(|(t0, t1)| {
@@ -298,9 +298,8 @@ pub fn quadrant_path(
             return Err(FreeSpaceError::NoPath {
                 detail: format!(
                     "the quadrant method cannot advance from ({:.1}, {:.1}, {:.1}) mm: no direction keeps a demonstration \
-                     in all four quadrants beyond the {buffer_mm} mm buffer (after {} segments){}",
+                     in all four quadrants beyond the {buffer_mm} mm buffer (after {} segments)",
                     p[0], p[1], p[2], path.len() - 1,
-                    if std::env::var("PHD_DEBUG_QUADRANT").is_ok() { format!(" {path:?}") } else { String::new() }
                 ),
             });
         }

@@ -59,7 +59,7 @@ pub fn shortest_path_in_polygon(
     let no_path = |detail: &str| FreeSpaceError::NoPath {
         detail: detail.to_string(),
     };
-    let tri = vec![polygon.to_vec()]
+    let tri = [polygon.to_vec()]
         .triangulate_as::<i32>()
         .to_triangulation::<u32>();
     let pts = &tri.points;
