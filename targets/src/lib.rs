@@ -2,7 +2,7 @@
 //!
 //! Architecture invariant: consumes only the compiler's checked plan and
 //! the robot model; knows nothing of the simulator (the emulator runs
-//! against a [`movemaster::emulator::Workcell`] that tests back with phd-sim).
+//! against a [`movemaster::execute::Workcell`] that tests back with phd-sim).
 
 pub mod movemaster;
 pub mod profile;
