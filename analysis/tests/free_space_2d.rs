@@ -405,3 +405,56 @@ fn one_demonstration_is_not_enough() {
     let err = analyse_planar(&f.demos, &config(2.5)).expect_err("one demo");
     assert_eq!(err, FreeSpaceError::TooFewDemonstrations { found: 1 });
 }
+
+#[test]
+fn plan_prints_as_a_guarded_subtask_that_parses_back() {
+    use phd_analysis::free_space::guarded_subtask;
+    use phd_compiler::syntax::ast::{Block, File, Item, SubtaskItem, Task, TaskItem};
+    use phd_compiler::Span;
+    let (_, a) = analysis(2.5);
+    let guarded = guarded_subtask(&a.plan, "approach");
+    let file = File {
+        leading: Vec::new(),
+        task: Some(Task {
+            name: phd_compiler::syntax::ast::Ident {
+                name: "free_motion".into(),
+                span: Span::DETACHED,
+            },
+            body: Block::new(
+                vec![Item::new(
+                    TaskItem::Guarded(guarded.clone()),
+                    Span::DETACHED,
+                )],
+                Span::DETACHED,
+            ),
+            span: Span::DETACHED,
+        }),
+        trailing: Vec::new(),
+        span: Span::DETACHED,
+    };
+    let text = phd_compiler::printer::print(&file);
+    assert!(
+        text.contains("buffer 2.5 mm") && text.contains("path_length"),
+        "{text}"
+    );
+    let parsed = phd_compiler::parse(&text);
+    assert!(
+        parsed.diagnostics.is_empty(),
+        "{:?}\n{text}",
+        parsed.diagnostics
+    );
+    assert_eq!(
+        parsed.file.task.as_ref().map(|t| &t.body.items[0].kind),
+        Some(&TaskItem::Guarded(guarded.clone()))
+    );
+    // The path's points are the plan's, to the micrometre.
+    let SubtaskItem::Path(path) = &guarded.body.items[0].kind else {
+        panic!("first item is the path")
+    };
+    assert_eq!(path.points.len(), a.plan.path_mm.len());
+    for (v, p) in path.points.iter().zip(&a.plan.path_mm) {
+        for k in 0..3 {
+            assert!((v.components[k] - p[k]).abs() <= 0.0005 + 1e-12);
+        }
+    }
+}

@@ -26,11 +26,13 @@ pub mod region2d;
 pub mod region3d;
 pub mod shortest_path;
 mod spatial;
+pub mod subtask;
 
 pub use error::FreeSpaceError;
 pub use fit::NoiseModel;
 pub use planar::{analyse_planar, PlanarAnalysis};
 pub use spatial::{analyse_spatial, SpatialAnalysis};
+pub use subtask::guarded_subtask;
 
 use phd_demo::Demonstration;
 
