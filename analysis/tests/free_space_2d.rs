@@ -453,8 +453,8 @@ fn plan_prints_as_a_guarded_subtask_that_parses_back() {
     };
     assert_eq!(path.points.len(), a.plan.path_mm.len());
     for (v, p) in path.points.iter().zip(&a.plan.path_mm) {
-        for k in 0..3 {
-            assert!((v.components[k] - p[k]).abs() <= 0.0005 + 1e-12);
+        for (c, q) in v.components.iter().zip(p) {
+            assert!((c - q).abs() <= 0.0005 + 1e-12);
         }
     }
 }
