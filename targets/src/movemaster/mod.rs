@@ -11,6 +11,7 @@ pub mod execute;
 pub mod file;
 pub mod fnv;
 pub mod lower;
+mod motion;
 pub mod reach;
 pub mod serial;
 mod termination;

@@ -1,0 +1,166 @@
+//! Lowering one subtask's motion: absolute straight moves through defined
+//! positions for free motion, relative steps each followed by the contact
+//! tests for guarded motion, relative steps in the constraint frame for
+//! paths given relative to the subtask's start.
+
+use super::codes::MCode;
+use super::command::Command;
+use super::diagnostic::MDiagnostic;
+use super::lower::{Lowering, Op};
+use super::termination::tests_for;
+use nalgebra::Vector3;
+use phd_compiler::plan::{Motion, PointFrame, Subtask};
+
+impl Lowering<'_> {
+    pub(super) fn subtask(&mut self, s: &Subtask, at: &mut Option<Vector3<f64>>) {
+        let file_line = s.source.line;
+        let name = self.script_name;
+        self.ops.push(Op::Comment(format!(
+            "subtask {} ({name}:{file_line})",
+            s.name
+        )));
+        self.set_speed(s.speed_mm_s);
+        let Some(tests) = tests_for(self, s) else {
+            return;
+        };
+        let exit = self.label();
+        let guarded = !tests.bits.is_empty();
+        if guarded {
+            self.need("TB", s.source);
+        }
+        let step = self.profile.guarded.step_mm;
+        let travel = self.profile.guarded.max_travel_mm;
+        let free_step = self.profile.coordinates.max_step_mm;
+        let in_contact = s.compliance.is_some();
+        match &s.motion {
+            Motion::Hold => {
+                if let Some(t) = tests.time_s {
+                    self.need("TI", s.source);
+                    self.cmd(Command::Timer((t * 10.0).round() as u32));
+                }
+            }
+            Motion::To {
+                frame: PointFrame::World,
+                ..
+            }
+            | Motion::Path {
+                frame: PointFrame::World,
+                ..
+            } if !guarded => {
+                for p in &motion_points(&s.motion) {
+                    self.move_to(*at, p, s.source);
+                    *at = Some(*p);
+                }
+            }
+            Motion::Path {
+                frame: PointFrame::World,
+                points_mm,
+                ..
+            } => {
+                // Guarded: straight moves to all but the last point, then
+                // steps along the last segment and past its end.
+                let Some((last, head)) = points_mm.split_last() else {
+                    return self.unknown_direction(s);
+                };
+                for p in head {
+                    self.move_to(*at, p, s.source);
+                    *at = Some(*p);
+                }
+                let from = head.last().copied().or(*at);
+                match from {
+                    Some(f) if (last - f).norm() > 1e-9 => {
+                        let seg = last - f;
+                        let extra = seg.normalize() * travel;
+                        self.steps(seg + extra, step, &tests.bits, exit);
+                        *at = None;
+                        if !tests.ends_by_distance() {
+                            self.jump_fail(s.source);
+                        }
+                    }
+                    _ => self.unknown_direction(s),
+                }
+            }
+            Motion::To {
+                frame: PointFrame::World,
+                ..
+            } => self.unknown_direction(s),
+            Motion::Along { direction } => {
+                let length = tests
+                    .distance_mm
+                    .unwrap_or_else(|| s.evidence.get("d").copied().unwrap_or(0.0) + travel);
+                let st = if guarded || in_contact {
+                    step
+                } else {
+                    free_step
+                };
+                self.steps(direction * length, st, &tests.bits, exit);
+                *at = None;
+                if guarded && tests.distance_mm.is_none() {
+                    self.jump_fail(s.source);
+                }
+            }
+            Motion::Path {
+                frame: PointFrame::Constraint,
+                ..
+            }
+            | Motion::To {
+                frame: PointFrame::Constraint,
+                ..
+            } => {
+                let rot = s
+                    .compliance
+                    .as_ref()
+                    .map(|c| c.rotation.into_inner())
+                    .unwrap_or_else(nalgebra::Matrix3::identity);
+                let pts = motion_points(&s.motion);
+                let mut prev = Vector3::zeros();
+                let st = if guarded || in_contact {
+                    step
+                } else {
+                    free_step
+                };
+                for (i, p) in pts.iter().enumerate() {
+                    let mut seg = rot * (p - prev);
+                    if i + 1 == pts.len() && guarded && seg.norm() > 1e-9 {
+                        seg += seg.normalize() * travel;
+                    }
+                    if seg.norm() > 1e-9 {
+                        self.steps(seg, st, &tests.bits, exit);
+                    }
+                    prev = *p;
+                }
+                *at = None;
+                if guarded && !tests.ends_by_distance() {
+                    self.jump_fail(s.source);
+                }
+            }
+        }
+        self.ops.push(Op::Mark(exit));
+        if let Some(d) = tests.follow_through_mm.filter(|d| d.norm() > 0.0) {
+            self.ops.push(Op::Comment(
+                "the pressed contact gave way: follow through".into(),
+            ));
+            self.steps(d, step, &[], exit);
+        }
+    }
+
+    fn unknown_direction(&mut self, s: &Subtask) {
+        self.diagnostics.push(
+            MDiagnostic::new(
+                MCode::UnsupportedTermination,
+                Some(s.source),
+                "a guarded move needs a known direction: a path of at least two points, or `move along`",
+            )
+            .with_label("the direction of this move is only known at run time"),
+        );
+    }
+}
+
+/// The points of a `to` or `path` motion (none for the others).
+fn motion_points(m: &Motion) -> Vec<Vector3<f64>> {
+    match m {
+        Motion::To { point_mm, .. } => vec![*point_mm],
+        Motion::Path { points_mm, .. } => points_mm.clone(),
+        Motion::Hold | Motion::Along { .. } => Vec::new(),
+    }
+}
