@@ -99,10 +99,11 @@ fn attach_block<K>(
     let line_after = |end: u32| lines.of(end.saturating_sub(1));
     let mut within: Vec<Vec<Comment>> = block.items.iter().map(|_| Vec::new()).collect();
     for c in comments {
-        let next = block
+        // Items are in source order: the first one that ends after the comment.
+        let first = block
             .items
-            .iter()
-            .position(|item| item.span.end > c.span.start);
+            .partition_point(|item| item.span.end <= c.span.start);
+        let next = (first < block.items.len()).then_some(first);
         if let Some(i) = next.filter(|&i| block.items[i].span.start <= c.span.start) {
             within[i].push(c);
             continue;
