@@ -52,7 +52,10 @@ enum Lexeme<'src> {
     Text(&'src str),
 }
 
-type LexErr<'src> = extra::Err<Rich<'src, char, SimpleSpan>>;
+// `Simple` errors carry only a span: the lexer words its own message, and
+// building `Rich` expected-sets on every failed alternative cost most of the
+// lexing time.
+type LexErr<'src> = extra::Err<Simple<'src, char, SimpleSpan>>;
 
 fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<(Lexeme<'src>, SimpleSpan)>, LexErr<'src>> {
     let digits = text::digits(10);
@@ -69,15 +72,7 @@ fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<(Lexeme<'src>, SimpleSpan)>
         .to_slice()
         .map(|s: &str| Lexeme::Text(s));
 
-    let word = any()
-        .filter(|c: &char| c.is_ascii_alphabetic() || *c == '_')
-        .then(
-            any()
-                .filter(|c: &char| c.is_ascii_alphanumeric() || *c == '_')
-                .repeated(),
-        )
-        .to_slice()
-        .map(|w: &str| Lexeme::Token(Token::Word(w)));
+    let word = text::ascii::ident().map(|w: &str| Lexeme::Token(Token::Word(w)));
 
     let op = choice((just("<="), just(">="), just("<"), just(">"), just("=")))
         .map(|o: &str| Lexeme::Token(Token::Op(o)));
@@ -92,7 +87,8 @@ fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<(Lexeme<'src>, SimpleSpan)>
 
     let ctrl = one_of("{}[](),/").map(|c| Lexeme::Token(Token::Ctrl(c)));
 
-    let lexeme = choice((line_comment, block_comment, number, word, op, ctrl));
+    // Most frequent first; comments before `/`.
+    let lexeme = choice((word, number, line_comment, block_comment, op, ctrl));
 
     lexeme
         .map_with(|l, e| (l, e.span()))
