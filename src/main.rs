@@ -24,6 +24,8 @@ struct Cli {
 enum Command {
     /// Rewrite scripts in the canonical layout (or check that they are).
     Fmt(commands::fmt::Args),
+    /// Analyse demonstrations into a task script (free motion, thesis ch. 2).
+    Analyze(commands::analyze::Args),
     /// Check scripts: names, units, directions, stiffness ranges, evidence;
     /// with --robot, reachability and speeds; with --target, what it can sense.
     Check(commands::check::Args),
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
+        Command::Analyze(args) => commands::analyze::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Build(args) => commands::build::run(&args),
         Command::Send(args) => commands::send::run(&args),
