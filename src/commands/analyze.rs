@@ -2,7 +2,7 @@
 //! free-motion analysis (thesis ch. 2): the shortest path with a buffer
 //! inside the region the demonstrations sweep. Contact states follow.
 
-use anyhow::{bail, Context, Result};
+use anyhow::Result;
 use phd_analysis::free_space::{guarded_subtask, plan_free_motion, FreeMotionConfig};
 use phd_compiler::syntax::ast::{Block, Comment, CommentKind, File, Ident, Item, Task, TaskItem};
 use phd_compiler::Span;
@@ -46,21 +46,10 @@ fn task_name(dir: &std::path::Path) -> String {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&args.dir)
-        .with_context(|| format!("cannot read directory {}", args.dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+    let demos: Vec<_> = super::demo_dir::read(&args.dir)?
+        .into_iter()
+        .map(|f| f.demonstration)
         .collect();
-    paths.sort();
-    if paths.is_empty() {
-        bail!("no .csv demonstrations in {}", args.dir.display());
-    }
-    let mut demos = Vec::new();
-    for p in &paths {
-        let shown = p.display().to_string();
-        let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
-        demos.push(phd_demo::read_csv_from(file, &shown)?.demonstration);
-    }
     let config = FreeMotionConfig {
         buffer_mm: args.buffer_mm,
         ..FreeMotionConfig::default()

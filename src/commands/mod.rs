@@ -3,6 +3,7 @@
 pub mod analyze;
 pub mod build;
 pub mod check;
+mod demo_dir;
 pub mod demonstrate;
 pub mod explain;
 pub mod fmt;

@@ -2,7 +2,7 @@
 //! `*.csv`, and `world.toml` if present) drawn over their world, with the
 //! force magnitude against time.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,20 +16,8 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&args.dir)
-        .with_context(|| format!("cannot read directory {}", args.dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
-        .collect();
-    paths.sort();
-    if paths.is_empty() {
-        bail!("no .csv demonstrations in {}", args.dir.display());
-    }
     let mut files = Vec::new();
-    for p in &paths {
-        let shown = p.display().to_string();
-        let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
-        let demo = phd_demo::read_csv_from(file, &shown)?;
+    for demo in super::demo_dir::read(&args.dir)? {
         let mass: f64 = demo
             .metadata
             .get("tool_mass_kg")

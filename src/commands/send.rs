@@ -32,10 +32,12 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let file = std::fs::read_to_string(&args.file).with_context(|| format!("reading {}", args.file.display()))?;
+    let file = std::fs::read_to_string(&args.file)
+        .with_context(|| format!("reading {}", args.file.display()))?;
     let profile = match &args.profile {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             Profile::from_toml_str(&text, &p.display().to_string())?
         }
         None => Profile::rv_m1(),
@@ -60,7 +62,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let Some(port) = &args.port else {
         bail!("`--port DEVICE` is needed unless `--dry-run`");
     };
-    let mut link = serial::open(port, &profile, Duration::from_millis(args.timeout_ms)).map_err(anyhow::Error::msg)?;
+    let mut link = serial::open(port, &profile, Duration::from_millis(args.timeout_ms))
+        .map_err(anyhow::Error::msg)?;
     match upload::upload(&file, &mut link, !args.no_run) {
         Ok(n) => {
             let ran = if args.no_run { "" } else { " and started it" };
