@@ -236,7 +236,10 @@ pub fn constraint_force_max(samples: &[&[ContactSample]]) -> f64 {
 /// at 9 N knows the direction three times better than one at 3 N. Samples
 /// more than 3 median deviations (at least 2°) off the first estimate are
 /// left out.
-pub fn surface_normal(samples: &[ContactSample], min_constraint_force_n: f64) -> Option<Vector3<f64>> {
+pub fn surface_normal(
+    samples: &[ContactSample],
+    min_constraint_force_n: f64,
+) -> Option<Vector3<f64>> {
     let loaded: Vec<Vector3<f64>> = samples
         .iter()
         .filter(|s| s.moving && s.constraint_n.norm() >= min_constraint_force_n)
