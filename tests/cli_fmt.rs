@@ -101,3 +101,14 @@ fn explain_gives_the_code_table_entry() {
         Some(2)
     );
 }
+
+#[test]
+fn explain_knows_the_movemaster_codes() {
+    let out = phd().args(["explain", "M0001"]).output().expect("run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("M0001: "));
+}
