@@ -1,10 +1,12 @@
 //! Characters to tokens. Comments are kept aside (the printer needs them);
 //! the lexer never fails: bad characters become diagnostics and are skipped.
+//! logos does the matching: chumsky's character parsers cost ten times more.
 
 use super::ast::CommentKind;
 use super::span::Span;
 use crate::diagnostics::{Code, Diagnostic};
-use chumsky::prelude::*;
+use chumsky::span::SimpleSpan;
+use logos::Logos;
 use std::fmt;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,89 +47,65 @@ pub struct Lexed<'src> {
     pub diagnostics: Vec<Diagnostic>,
 }
 
-#[derive(Clone)]
-enum Lexeme<'src> {
-    Token(Token<'src>),
-    Comment(CommentKind, bool),
-    Text(&'src str),
-}
-
-// `Simple` errors carry only a span: the lexer words its own message, and
-// building `Rich` expected-sets on every failed alternative cost most of the
-// lexing time.
-type LexErr<'src> = extra::Err<Simple<'src, char, SimpleSpan>>;
-
-fn lexer<'src>() -> impl Parser<'src, &'src str, Vec<(Lexeme<'src>, SimpleSpan)>, LexErr<'src>> {
-    let digits = text::digits(10);
-    let number = just('-')
-        .or_not()
-        .then(digits)
-        .then(just('.').then(digits).or_not())
-        .then(
-            one_of("eE")
-                .then(one_of("+-").or_not())
-                .then(digits)
-                .or_not(),
-        )
-        .to_slice()
-        .map(|s: &str| Lexeme::Text(s));
-
-    let word = text::ascii::ident().map(|w: &str| Lexeme::Token(Token::Word(w)));
-
-    let op = choice((just("<="), just(">="), just("<"), just(">"), just("=")))
-        .map(|o: &str| Lexeme::Token(Token::Op(o)));
-
-    let line_comment = just("//")
-        .then(any().and_is(just('\n').not()).repeated())
-        .to(Lexeme::Comment(CommentKind::Line, true));
-    let block_comment = just("/*")
-        .then(any().and_is(just("*/").not()).repeated())
-        .then(just("*/").or_not())
-        .map(|(_, close)| Lexeme::Comment(CommentKind::Block, close.is_some()));
-
-    let ctrl = one_of("{}[](),/").map(|c| Lexeme::Token(Token::Ctrl(c)));
-
-    // Most frequent first; comments before `/`.
-    let lexeme = choice((word, number, line_comment, block_comment, op, ctrl));
-
-    lexeme
-        .map_with(|l, e| (l, e.span()))
-        .padded()
-        .recover_with(skip_then_retry_until(any().ignored(), end()))
-        .repeated()
-        .collect()
-        .padded()
-        .then_ignore(end())
+/// The lexemes, as logos recognises them (longest match wins, so a closed
+/// block comment beats a bare `/*`, and `<=` beats `<`).
+#[derive(Logos, Debug, Clone, Copy, PartialEq)]
+#[logos(skip r"\s+")]
+enum Lexeme {
+    #[regex(r"[A-Za-z_][A-Za-z0-9_]*")]
+    Word,
+    #[regex(r"-?[0-9]+(\.[0-9]+)?([eE][+-]?[0-9]+)?")]
+    Number,
+    #[regex(r"//[^\n]*", allow_greedy = true)] // a line comment ends at its newline
+    LineComment,
+    #[regex(r"/\*([^*]|\*+[^*/])*\*+/")]
+    BlockComment,
+    /// `/*` with no `*/` after it: the rest of the file is comment.
+    #[token("/*")]
+    UnterminatedComment,
+    #[regex(r"<=|>=|<|>|=")]
+    Op,
+    #[regex(r"[{}\[\](),/]")]
+    Ctrl,
 }
 
 /// Splits `source` into tokens and comments.
 pub fn lex(source: &str) -> Lexed<'_> {
-    let (lexemes, errors) = lexer().parse(source).into_output_errors();
     let mut out = Lexed::default();
-    for e in errors {
-        let span = Span::from(*e.span());
-        let found = source.get(span.range()).unwrap_or("").chars().next();
-        let message = match found {
-            Some(c) => format!("invalid character `{}`", c.escape_debug()),
-            None => "unexpected end of input".to_string(),
+    let mut lexer = Lexeme::lexer(source);
+    // Consecutive bad characters make one report.
+    let mut bad: Option<std::ops::Range<usize>> = None;
+    while let Some(lexeme) = lexer.next() {
+        let range = lexer.span();
+        let Ok(lexeme) = lexeme else {
+            bad = Some(match bad.take() {
+                Some(b) if b.end == range.start => b.start..range.end,
+                Some(b) => {
+                    out.diagnostics.push(invalid(source, b));
+                    range
+                }
+                None => range,
+            });
+            continue;
         };
-        out.diagnostics.push(
-            Diagnostic::error(Code::InvalidCharacter, message)
-                .with_label(span, "not part of any token")
-                .with_help("a script is made of words, numbers, `{ } [ ] ( ) , /`, comparisons and comments"),
-        );
-    }
-    for (lexeme, span) in lexemes.unwrap_or_default() {
-        let text = &source[span.into_range()];
+        if let Some(b) = bad.take() {
+            out.diagnostics.push(invalid(source, b));
+        }
+        let text = &source[range.clone()];
+        let span = SimpleSpan::from(range.clone());
         match lexeme {
-            Lexeme::Token(t) => out.tokens.push((t, span)),
-            Lexeme::Text(t) => match t.parse::<f64>() {
+            Lexeme::Word => out.tokens.push((Token::Word(text), span)),
+            Lexeme::Op => out.tokens.push((Token::Op(text), span)),
+            Lexeme::Ctrl => out
+                .tokens
+                .push((Token::Ctrl(text.chars().next().unwrap_or('?')), span)),
+            Lexeme::Number => match text.parse::<f64>() {
                 Ok(v) if v.is_finite() => out.tokens.push((Token::Number(v), span)),
                 _ => {
                     out.diagnostics.push(
                         Diagnostic::error(
                             Code::InvalidNumber,
-                            format!("number `{t}` is out of range"),
+                            format!("number `{text}` is out of range"),
                         )
                         .with_label(span.into(), "not a finite 64-bit number")
                         .with_help("write a number between about -1.8e308 and 1.8e308"),
@@ -135,25 +113,41 @@ pub fn lex(source: &str) -> Lexed<'_> {
                     out.tokens.push((Token::Number(0.0), span));
                 }
             },
-            Lexeme::Comment(kind, terminated) => {
-                if !terminated {
-                    out.diagnostics.push(
-                        Diagnostic::error(
-                            Code::UnterminatedComment,
-                            "block comment is never closed",
-                        )
-                        .with_label(Span::new(span.start..span.start + 2), "opened here")
+            Lexeme::LineComment => out.comments.push(RawComment {
+                kind: CommentKind::Line,
+                text: text.trim_end(),
+                span: span.into(),
+            }),
+            Lexeme::BlockComment => out.comments.push(RawComment {
+                kind: CommentKind::Block,
+                text,
+                span: span.into(),
+            }),
+            Lexeme::UnterminatedComment => {
+                out.diagnostics.push(
+                    Diagnostic::error(Code::UnterminatedComment, "block comment is never closed")
+                        .with_label(Span::new(range.start..range.start + 2), "opened here")
                         .with_help("close it with `*/`; block comments do not nest"),
-                    );
-                    continue;
-                }
-                out.comments.push(RawComment {
-                    kind,
-                    text: text.trim_end(),
-                    span: span.into(),
-                });
+                );
+                return out;
             }
         }
     }
+    if let Some(b) = bad {
+        out.diagnostics.push(invalid(source, b));
+    }
     out
+}
+
+fn invalid(source: &str, range: std::ops::Range<usize>) -> Diagnostic {
+    let found = source.get(range.clone()).and_then(|s| s.chars().next());
+    let message = match found {
+        Some(c) => format!("invalid character `{}`", c.escape_debug()),
+        None => "invalid character".to_string(),
+    };
+    Diagnostic::error(Code::InvalidCharacter, message)
+        .with_label(Span::new(range), "not part of any token")
+        .with_help(
+            "a script is made of words, numbers, `{ } [ ] ( ) , /`, comparisons and comments",
+        )
 }
