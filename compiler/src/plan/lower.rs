@@ -139,11 +139,10 @@ pub fn lower(file: &ast::File, source: &str) -> Result<Plan, LowerError> {
         return Err(LowerError::NotChecked(problems));
     }
     let task = file.task.as_ref().ok_or(LowerError::NoTask)?;
-    let line_of = |offset: u32| {
-        source
-            .get(..offset as usize)
-            .map_or(1, |s| s.matches('\n').count() as u32 + 1)
-    };
+    let line_starts: Vec<u32> = std::iter::once(0)
+        .chain(source.match_indices('\n').map(|(i, _)| i as u32 + 1))
+        .collect();
+    let line_of = |offset: u32| line_starts.partition_point(|&s| s <= offset) as u32;
     let src = |span: crate::Span| Source {
         line: line_of(span.start),
         start: span.start,
