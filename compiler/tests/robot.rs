@@ -73,3 +73,35 @@ fn joint_speed_bound() {
         .any(|d| d.code == Code::JointSpeed));
     assert!(run(&script(20)).iter().all(|d| d.code != Code::JointSpeed));
 }
+
+/// A contact input stands for a rising velocity along the press (the
+/// pressed contact gave way), not for any other velocity predicate.
+#[test]
+fn movemaster_reads_contact_loss_from_its_inputs() {
+    use phd_compiler::check::robot::{check_target, Capabilities};
+    let movemaster = Capabilities {
+        name: "movemaster".into(),
+        senses_force: false,
+        contact_input: true,
+        senses_velocity: false,
+    };
+    let script = |comply: &str| {
+        format!("task t {{\n  guarded side {{\n{comply}    move along [0, 0, 1]\n    speed 10 mm/s\n    until velocity along [-1, 0, 0] > 6 mm/s\n  }}\n}}\n")
+    };
+    let run = |src: &str| {
+        let parsed = phd_compiler::parse(src);
+        let plan = phd_compiler::plan::lower(&parsed.file, src).expect("lowers");
+        check_target(&parsed.file, &plan, &movemaster)
+    };
+    let pressing =
+        script("    comply in surface(normal [-1, 0, 0]) {\n      force 4 N along normal\n    }\n");
+    assert!(run(&pressing).is_empty());
+    let sideways =
+        script("    comply in surface(normal [0, -1, 0]) {\n      force 4 N along normal\n    }\n");
+    assert!(run(&sideways)
+        .iter()
+        .any(|d| d.code == Code::TargetCannotSense));
+    assert!(run(&script(""))
+        .iter()
+        .any(|d| d.code == Code::TargetCannotSense));
+}

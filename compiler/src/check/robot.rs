@@ -314,11 +314,39 @@ impl SubtaskCheck<'_> {
     }
 }
 
+/// A rising velocity along the direction the compliance presses means the
+/// pressed contact gave way (§5.2): a contact input can tell that, as the
+/// Movemaster backend lowers it (within 10° of the press).
+fn contact_loss(s: &Subtask, term: &Termination) -> bool {
+    let Termination::Velocity {
+        direction: Some(d),
+        comparison,
+        ..
+    } = term
+    else {
+        return false;
+    };
+    let rising = matches!(
+        comparison,
+        crate::plan::Comparison::Above | crate::plan::Comparison::AtLeast
+    );
+    let press = s
+        .compliance
+        .as_ref()
+        .and_then(|c| c.nominal_force_n)
+        .and_then(|f| f.try_normalize(1e-9));
+    rising && press.is_some_and(|p| p.dot(d) >= 10f64.to_radians().cos())
+}
+
 fn sensing(out: &mut Vec<Diagnostic>, s: &Subtask, t: &Capabilities, span: Span) {
     for term in &s.until {
         let missing = match term {
             Termination::Force { .. } if !t.senses_force && !t.contact_input => Some("force"),
-            Termination::Velocity { .. } if !t.senses_velocity => Some("velocity"),
+            Termination::Velocity { .. }
+                if !t.senses_velocity && !(t.contact_input && contact_loss(s, term)) =>
+            {
+                Some("velocity")
+            }
             _ => None,
         };
         if let Some(what) = missing {
