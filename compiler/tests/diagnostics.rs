@@ -5,8 +5,9 @@
 //! capabilities. The report must carry the code its file is named after,
 //! and the rendered report is a snapshot beside the source.
 
-use phd_compiler::check::robot::{check_robot, check_target, load_chain, Capabilities};
-use phd_compiler::diagnostics::{has_errors, render_all, Diagnostic, CODES};
+use phd_compiler::check::robot::Capabilities;
+use phd_compiler::check::{check_all, Against};
+use phd_compiler::diagnostics::{render_all, Diagnostic, CODES};
 use std::path::{Path, PathBuf};
 
 fn cases() -> Vec<PathBuf> {
@@ -39,46 +40,23 @@ fn run_stage(path: &Path, source: &str) -> Vec<Diagnostic> {
         .and_then(|p| p.file_name())
         .and_then(|s| s.to_str())
         .unwrap_or_default();
-    let parsed = phd_compiler::parse(source);
-    let mut diagnostics = parsed.diagnostics;
-    diagnostics.extend(phd_compiler::check::check(&parsed.file));
-    if has_errors(&diagnostics) {
-        return diagnostics;
-    }
-    let plan = phd_compiler::plan::lower(&parsed.file, source).expect("a clean check lowers");
-    diagnostics.extend(phd_compiler::check::evidence::check(&parsed.file, &plan));
-    match stage {
-        "robot" => {
-            let own = path.with_extension("urdf");
-            let urdf = if own.exists() {
-                own
-            } else {
-                Path::new(env!("CARGO_MANIFEST_DIR")).join("../targets/robots/rv_m1.urdf")
-            };
-            let text = std::fs::read_to_string(&urdf).expect("urdf");
-            let origin = urdf
-                .file_name()
-                .and_then(|s| s.to_str())
-                .unwrap_or_default();
-            match load_chain(&text, origin, None, None, &parsed.file) {
-                Ok((chain, name)) => {
-                    diagnostics.extend(check_robot(&parsed.file, &plan, &chain, &name))
-                }
-                Err(d) => diagnostics.push(d),
-            }
-        }
-        "target" => {
-            let movemaster = Capabilities {
-                name: "movemaster".into(),
-                senses_force: false,
-                contact_input: true,
-                senses_velocity: false,
-            };
-            diagnostics.extend(check_target(&parsed.file, &plan, &movemaster));
-        }
-        _ => {}
-    }
-    diagnostics
+    let own = path.with_extension("urdf");
+    let urdf_path = if own.exists() {
+        own
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../targets/robots/rv_m1.urdf")
+    };
+    let urdf = std::fs::read_to_string(&urdf_path).expect("urdf");
+    let origin = urdf_path
+        .file_name()
+        .and_then(|s| s.to_str())
+        .unwrap_or_default();
+    let movemaster = Capabilities::contact_inputs_only("movemaster");
+    let against = Against {
+        urdf: (stage == "robot").then_some((urdf.as_str(), origin, None, None)),
+        target: (stage == "target").then_some(&movemaster),
+    };
+    check_all(source, &against)
 }
 
 #[test]

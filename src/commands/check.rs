@@ -3,8 +3,9 @@
 //! a URDF model and a target profile. One report per problem.
 
 use anyhow::{Context, Result};
-use phd_compiler::check::robot::{check_robot, check_target, load_chain, Capabilities};
-use phd_compiler::diagnostics::{has_errors, render_all, Diagnostic};
+use phd_compiler::check::robot::Capabilities;
+use phd_compiler::check::{check_all, Against};
+use phd_compiler::diagnostics::{render_all, Diagnostic};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -46,12 +47,7 @@ impl Target {
         match self {
             Target::Lcm => Capabilities::lcm(),
             // The RV-M1 has no force sensor; its profile maps contact to input bits.
-            Target::Movemaster => Capabilities {
-                name: "movemaster".into(),
-                senses_force: false,
-                contact_input: true,
-                senses_velocity: false,
-            },
+            Target::Movemaster => Capabilities::contact_inputs_only("movemaster"),
         }
     }
 }
@@ -60,37 +56,26 @@ impl Target {
 pub fn check_file(path: &Path, robot: &RobotArgs) -> Result<(String, Vec<Diagnostic>)> {
     let source =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let parsed = phd_compiler::parse(&source);
-    let mut diagnostics = parsed.diagnostics;
-    diagnostics.extend(phd_compiler::check::check(&parsed.file));
-    if has_errors(&diagnostics) {
-        return Ok((source, diagnostics));
-    }
-    let plan = match phd_compiler::plan::lower(&parsed.file, &source) {
-        Ok(plan) => plan,
-        Err(_) => return Ok((source, diagnostics)),
+    let urdf = match &robot.robot {
+        Some(p) => Some((
+            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+            p.display().to_string(),
+        )),
+        None => None,
     };
-    diagnostics.extend(phd_compiler::check::evidence::check(&parsed.file, &plan));
-    if let Some(urdf) = &robot.robot {
-        let text =
-            std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
-        let origin = urdf.display().to_string();
-        match load_chain(
-            &text,
-            &origin,
-            robot.base.as_deref(),
-            robot.tip.as_deref(),
-            &parsed.file,
-        ) {
-            Ok((chain, name)) => {
-                diagnostics.extend(check_robot(&parsed.file, &plan, &chain, &name))
-            }
-            Err(d) => diagnostics.push(d),
-        }
-    }
-    if let Some(t) = robot.target {
-        diagnostics.extend(check_target(&parsed.file, &plan, &t.capabilities()));
-    }
+    let target = robot.target.map(Target::capabilities);
+    let against = Against {
+        urdf: urdf.as_ref().map(|(text, origin)| {
+            (
+                text.as_str(),
+                origin.as_str(),
+                robot.base.as_deref(),
+                robot.tip.as_deref(),
+            )
+        }),
+        target: target.as_ref(),
+    };
+    let diagnostics = check_all(&source, &against);
     Ok((source, diagnostics))
 }
 

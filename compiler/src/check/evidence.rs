@@ -3,9 +3,10 @@
 //! thresholds above the steady-state maximum (E0307). These catch a hand
 //! edit that gives up what the analysis guaranteed.
 
+use super::span_of;
 use crate::diagnostics::{Code, Diagnostic};
-use crate::plan::{Comparison, Compliance, FrameKind, Plan, Step, Termination};
-use crate::syntax::ast::{File, SubtaskItem, TaskItem};
+use crate::plan::{Comparison, Compliance, FrameKind, Plan, Termination};
+use crate::syntax::ast::{File, SubtaskItem};
 use crate::syntax::Span;
 
 /// Scripts print bounds rounded (the thesis gives 0.8 N/mm where eq. 3.26
@@ -88,23 +89,10 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// Runs the evidence checks over a lowered plan, labelling the tree's spans.
 pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
     let mut out = Vec::new();
-    let Some(task) = &file.task else { return out };
-    let guarded = task.body.items.iter().filter_map(|i| match &i.kind {
-        TaskItem::Guarded(g) => Some(g),
-        _ => None,
-    });
-    let subtasks = plan.steps.iter().filter_map(|s| match s {
-        Step::Subtask(s) => Some(s),
-        _ => None,
-    });
-    for (g, s) in guarded.zip(subtasks) {
-        let span_of = |want: fn(&SubtaskItem) -> bool| {
-            g.body.items.iter().find(|i| want(&i.kind)).map(|i| i.span)
-        };
-        let comply_span = span_of(|k| matches!(k, SubtaskItem::Comply(_))).unwrap_or(g.name.span);
-        let until_span = span_of(|k| matches!(k, SubtaskItem::Until(_))).unwrap_or(g.name.span);
-        let evidence_span =
-            span_of(|k| matches!(k, SubtaskItem::Evidence(_))).unwrap_or(g.name.span);
+    for (g, s) in super::subtasks(file, plan) {
+        let comply_span = span_of(g, |k| matches!(k, SubtaskItem::Comply(_)));
+        let until_span = span_of(g, |k| matches!(k, SubtaskItem::Until(_)));
+        let evidence_span = span_of(g, |k| matches!(k, SubtaskItem::Evidence(_)));
         if let Some(c) = &s.compliance {
             let ambiguous = g.body.items.iter().any(|i| match &i.kind {
                 SubtaskItem::Comply(c) => c.frame.args.len() > 1,

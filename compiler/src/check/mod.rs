@@ -36,6 +36,41 @@ pub const EVIDENCE_KEYS: &[(&str, Expect)] = &[
     ("duration", TIME),
 ];
 
+/// What a script is checked against besides itself.
+#[derive(Debug, Default)]
+pub struct Against<'a> {
+    /// URDF text, its name for messages, and the chain's base and tip links.
+    pub urdf: Option<(&'a str, &'a str, Option<&'a str>, Option<&'a str>)>,
+    pub target: Option<&'a robot::Capabilities>,
+}
+
+/// Every check, in order: syntax, the robot-free checks, and (when those
+/// pass, so the script lowers) the evidence, robot-model and target checks.
+pub fn check_all(source: &str, against: &Against<'_>) -> Vec<Diagnostic> {
+    let parsed = crate::parse(source);
+    let mut diagnostics = parsed.diagnostics;
+    diagnostics.extend(check(&parsed.file));
+    if crate::diagnostics::has_errors(&diagnostics) {
+        return diagnostics;
+    }
+    let Ok(plan) = crate::plan::lower(&parsed.file, source) else {
+        return diagnostics;
+    };
+    diagnostics.extend(evidence::check(&parsed.file, &plan));
+    if let Some((urdf, origin, base, tip)) = against.urdf {
+        match robot::load_chain(urdf, origin, base, tip, &parsed.file) {
+            Ok((chain, name)) => {
+                diagnostics.extend(robot::check_robot(&parsed.file, &plan, &chain, &name))
+            }
+            Err(d) => diagnostics.push(d),
+        }
+    }
+    if let Some(t) = against.target {
+        diagnostics.extend(robot::check_target(&parsed.file, &plan, t));
+    }
+    diagnostics
+}
+
 /// Runs the robot-free checks on a parsed file.
 pub fn check(file: &File) -> Vec<Diagnostic> {
     let mut checker = Checker::default();
@@ -56,6 +91,35 @@ pub(crate) struct FrameScope {
     kind: Option<String>,
     has_normal: bool,
     has_direction: bool,
+}
+
+/// The script's subtasks beside their lowering: lowering keeps their order.
+pub(crate) fn subtasks<'a>(
+    file: &'a File,
+    plan: &'a crate::plan::Plan,
+) -> impl Iterator<Item = (&'a Guarded, &'a crate::plan::Subtask)> {
+    let guarded = file
+        .task
+        .iter()
+        .flat_map(|t| &t.body.items)
+        .filter_map(|i| match &i.kind {
+            TaskItem::Guarded(g) => Some(g),
+            _ => None,
+        });
+    let lowered = plan.steps.iter().filter_map(|s| match s {
+        crate::plan::Step::Subtask(s) => Some(s),
+        _ => None,
+    });
+    guarded.zip(lowered)
+}
+
+/// The span of a subtask's first statement of a kind, or its name's.
+pub(crate) fn span_of(g: &Guarded, want: fn(&SubtaskItem) -> bool) -> Span {
+    g.body
+        .items
+        .iter()
+        .find(|i| want(&i.kind))
+        .map_or(g.name.span, |i| i.span)
 }
 
 fn known_list(names: &[&str]) -> String {

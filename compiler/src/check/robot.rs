@@ -3,8 +3,9 @@
 //! orientation a 5-axis arm drops (E0402, a warning), joint speeds (E0403),
 //! the robot named by the script (E0405), what the target can sense (E0501).
 
+use super::span_of;
 use crate::diagnostics::{Code, Diagnostic, Severity};
-use crate::plan::{Motion, Plan, PointFrame, Step, Subtask, Termination};
+use crate::plan::{Motion, Plan, PointFrame, Subtask, Termination};
 use crate::syntax::ast::{File, SubtaskItem, TaskItem};
 use crate::syntax::Span;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
@@ -21,6 +22,17 @@ pub struct Capabilities {
 }
 
 impl Capabilities {
+    /// A position-controlled robot whose only senses are binary contact
+    /// inputs (the Movemaster with its wrist switches).
+    pub fn contact_inputs_only(name: &str) -> Capabilities {
+        Capabilities {
+            name: name.into(),
+            senses_force: false,
+            contact_input: true,
+            senses_velocity: false,
+        }
+    }
+
     /// The LCM runtime: a robot that reports its wrench and velocity.
     pub fn lcm() -> Capabilities {
         Capabilities {
@@ -99,19 +111,13 @@ pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) ->
             }
         }
     }
-    let guarded = task.body.items.iter().filter_map(|i| match &i.kind {
-        TaskItem::Guarded(g) => Some(g),
-        _ => None,
-    });
     let mut cursor: Option<Point3<f64>> = None;
     let mut seed: Option<Vec<f64>> = None;
-    for (g, s) in guarded.zip(subtasks(plan)) {
-        let span = |want: fn(&SubtaskItem) -> bool| {
-            g.body.items.iter().find(|i| want(&i.kind)).map(|i| i.span)
-        };
-        let motion_span = span(|k| matches!(k, SubtaskItem::Path(_) | SubtaskItem::Move(_)))
-            .unwrap_or(g.name.span);
-        let comply_span = span(|k| matches!(k, SubtaskItem::Comply(_))).unwrap_or(g.name.span);
+    for (g, s) in super::subtasks(file, plan) {
+        let motion_span = span_of(g, |k| {
+            matches!(k, SubtaskItem::Path(_) | SubtaskItem::Move(_))
+        });
+        let comply_span = span_of(g, |k| matches!(k, SubtaskItem::Comply(_)));
         let points = world_points(s, cursor);
         let mut sub = SubtaskCheck {
             chain: &chain,
@@ -133,27 +139,15 @@ pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) ->
 /// Checks that the target can sense what every predicate needs.
 pub fn check_target(file: &File, plan: &Plan, target: &Capabilities) -> Vec<Diagnostic> {
     let mut out = Vec::new();
-    let Some(task) = &file.task else { return out };
-    let guarded = task.body.items.iter().filter_map(|i| match &i.kind {
-        TaskItem::Guarded(g) => Some(g),
-        _ => None,
-    });
-    for (g, s) in guarded.zip(subtasks(plan)) {
-        let until = g
-            .body
-            .items
-            .iter()
-            .find(|i| matches!(i.kind, SubtaskItem::Until(_)));
-        sensing(&mut out, s, target, until.map_or(g.name.span, |i| i.span));
+    for (g, s) in super::subtasks(file, plan) {
+        sensing(
+            &mut out,
+            s,
+            target,
+            span_of(g, |k| matches!(k, SubtaskItem::Until(_))),
+        );
     }
     out
-}
-
-fn subtasks(plan: &Plan) -> impl Iterator<Item = &Subtask> {
-    plan.steps.iter().filter_map(|s| match s {
-        Step::Subtask(s) => Some(s),
-        _ => None,
-    })
 }
 
 /// The subtask's motion as world points (with the start when known).
