@@ -23,14 +23,14 @@ pub struct Args {
     /// Seed of the workpiece misalignment.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Where the world's origin lies in the robot base frame, mm (the
-    /// corner example task needs 290,-8,-3).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [0.0, 0.0, 0.0])]
-    world_origin_mm: Vec<f64>,
+    /// Where the world's origin lies in the robot base frame, mm; default:
+    /// the world's `[placement]`.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    world_origin_mm: Option<Vec<f64>>,
     /// The world's rotation about the base z axis, degrees, before the
-    /// origin (the lid_on_box example task needs 180 with origin 325,0,0).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    world_yaw_deg: f64,
+    /// origin; default: the world's `[placement]`.
+    #[arg(long, allow_negative_numbers = true)]
+    world_yaw_deg: Option<f64>,
     /// Start of the tool point in the base frame, mm; default: the world's.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     start_mm: Option<Vec<f64>>,
@@ -63,8 +63,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let config = SimRobotConfig {
         seed: args.seed,
-        world_origin_mm: point(&args.world_origin_mm)?,
-        world_yaw_deg: args.world_yaw_deg,
+        world_origin_mm: match &args.world_origin_mm {
+            Some(v) => point(v)?,
+            None => world.spec.placement.origin_mm,
+        },
+        world_yaw_deg: args
+            .world_yaw_deg
+            .unwrap_or(world.spec.placement.yaw_deg),
         start_mm: args.start_mm.as_deref().map(point).transpose()?,
         ..SimRobotConfig::default()
     };
