@@ -1,6 +1,7 @@
 //! Text to AST: lexer, parser, comment attachment.
 
 pub mod ast;
+pub mod build;
 mod comments;
 mod lexer;
 mod parser;
