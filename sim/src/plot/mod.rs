@@ -1,7 +1,10 @@
 //! An SVG picture of demonstrations over their world: a top view (x–y) for
 //! planar demonstrations, top and side (x–z) views otherwise, and the force
 //! magnitude against time. Hand-written SVG, no dependencies; the caller
-//! reads and writes the files.
+//! reads and writes the files. [`chart`] is the general chart (axes with
+//! units and ticks) that `phd report` draws with.
+
+pub mod chart;
 
 use crate::geometry::Vec3;
 use crate::world::World;
@@ -202,6 +205,23 @@ fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+/// Outlines of the world's pieces at their nominal pose (no misalignment),
+/// projected on the axes `a` and `b` (0 = x, 1 = y, 2 = z): the convex hull
+/// of each piece's projected vertices, world frame, mm.
+pub fn piece_outlines(world: &World, a: usize, b: usize) -> Vec<Vec<[f64; 2]>> {
+    let pose = world.workpiece_pose(&phd_demo::Misalignment::default());
+    world
+        .placed_pieces(&pose)
+        .into_iter()
+        .map(|p| {
+            hull_2d(p.vertices.iter().map(|v| (v[a], v[b])).collect())
+                .into_iter()
+                .map(|(u, v)| [u, v])
+                .collect()
+        })
+        .collect()
 }
 
 /// Convex hull of projected vertices (monotone chain), counter-clockwise.
