@@ -5,3 +5,4 @@
 
 pub mod contact;
 pub mod free_space;
+pub mod termination;

@@ -1,0 +1,287 @@
+//! Termination conditions of a subtask (thesis Chapter 5, Appendix V): how
+//! the robot knows that a subtask is over. Type 1: a sensed change (a force
+//! or velocity component crossing a threshold), found by the detectability
+//! criterion (eq. 5.1) within a termination region that respects causality
+//! (§5.3, eq. AV.1–AV.9). Type 2, when no signal qualifies: a distance
+//! along the motion, from the demonstrations' end positions.
+//!
+//! The lead calls [`learn_termination`] per subtask with every
+//! demonstration's samples and that subtask's range, and turns the result
+//! into AST nodes with [`until_clause`] and [`evidence_entries`].
+
+pub mod causality;
+pub mod clause;
+pub mod detectability;
+pub mod signals;
+pub mod target;
+
+use nalgebra::{Matrix3, Vector3};
+use phd_compiler::syntax::ast::Signal;
+use std::fmt;
+use std::ops::Range;
+
+use crate::contact::GravityLoad;
+pub use causality::{HumanComplianceFit, RegionOptions, TerminationRegion};
+pub use clause::{evidence_entries, until_clause};
+pub use detectability::{Candidate, Detectability, Extremes};
+use signals::Signals;
+
+/// One demonstration's view of one subtask.
+#[derive(Debug, Clone)]
+pub struct SubtaskSamples<'a> {
+    pub demo: &'a str,
+    /// The whole demonstration.
+    pub samples: &'a [phd_demo::Sample],
+    /// This subtask within `samples`; samples after `range.end` belong to
+    /// the next subtask (the termination region reaches into them).
+    pub range: Range<usize>,
+}
+
+/// Parameters of the termination analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TerminationOptions {
+    /// Weight of the tool on the force sensor, removed from every sample.
+    pub gravity: GravityLoad,
+    /// Backward window of the velocity estimate, s.
+    pub velocity_window_s: f64,
+    /// δd_tr (§5.3): the termination region starts this far before the
+    /// segment end, mm. A few times the position noise, so that noise alone
+    /// does not start it early.
+    pub lead_in_mm: f64,
+    /// Noise of the force sensor (σ), N.
+    pub force_noise_n: f64,
+    /// Noise of the position measurement (σ_n), mm; thesis §4.4: 1.0 mm.
+    pub position_noise_mm: f64,
+    /// Arm stiffness through which position noise enters the AV.9
+    /// residual, N/mm (the human arm is about 1 N/mm in slow motion).
+    pub hand_stiffness_n_per_mm: f64,
+    /// The termination region ends at most this long after the segment end, s.
+    pub max_after_end_s: f64,
+    /// The direction of motion at the end of the subtask is the net motion
+    /// over this last distance, mm.
+    pub motion_direction_mm: f64,
+    /// Add force and velocity along the direction of motion at the end of
+    /// the subtask to the frame's axes as candidates.
+    pub motion_candidate: bool,
+}
+
+impl Default for TerminationOptions {
+    fn default() -> Self {
+        TerminationOptions {
+            gravity: GravityLoad::NONE,
+            velocity_window_s: 0.25,
+            lead_in_mm: 5.0,
+            force_noise_n: 0.2,
+            position_noise_mm: 1.0,
+            hand_stiffness_n_per_mm: 1.0,
+            max_after_end_s: 1.5,
+            motion_direction_mm: 20.0,
+            motion_candidate: true,
+        }
+    }
+}
+
+/// A learned termination condition.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Termination {
+    /// Type 1: the component of `signal` along `direction_world` reaches
+    /// `threshold` (N or mm/s). `rising` is false when `direction_world` is
+    /// a frame axis negated (that axis's component falls below
+    /// −threshold). `steady_max` and `transition_min` are along
+    /// `direction_world`, in the threshold's unit.
+    Condition {
+        signal: Signal,
+        direction_world: Vector3<f64>,
+        rising: bool,
+        threshold: f64,
+        detectability: f64,
+        steady_max: f64,
+        transition_min: f64,
+    },
+    /// Type 2: the part has moved `distance_mm` along `direction_world`
+    /// from where the subtask started; the demonstrations' distances spread
+    /// over `end_spread_mm`.
+    Distance {
+        direction_world: Vector3<f64>,
+        distance_mm: f64,
+        end_spread_mm: f64,
+    },
+}
+
+/// Why no termination could be learned.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TerminationError {
+    NoDemonstrations,
+    /// The subtask range of a demonstration is empty or outside its samples.
+    BadRange {
+        demo: String,
+        range: Range<usize>,
+        samples: usize,
+    },
+    /// No candidate is valid and the part does not move, so no distance.
+    NoMotion,
+}
+
+impl fmt::Display for TerminationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TerminationError::NoDemonstrations => write!(f, "no demonstrations of the subtask"),
+            TerminationError::BadRange {
+                demo,
+                range,
+                samples,
+            } => write!(
+                f,
+                "{demo}: subtask samples {}..{} are empty or outside its {samples} samples",
+                range.start, range.end
+            ),
+            TerminationError::NoMotion => write!(
+                f,
+                "no signal ends the subtask and the part does not move: no distance target"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for TerminationError {}
+
+/// Everything the analysis measured, for reports and tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TerminationAnalysis {
+    pub termination: Termination,
+    /// Every candidate with eq. 5.1 over the demonstrations, best first.
+    pub candidates: Vec<(Candidate, Detectability)>,
+    /// The termination region of each demonstration (indices into its
+    /// samples), in the order given.
+    pub regions: Vec<TerminationRegion>,
+    /// The direction of motion at the end of the subtask, when it moves.
+    pub motion_end: Option<Vector3<f64>>,
+}
+
+/// The termination condition of one subtask over its demonstrations.
+/// `frame` has the subtask frame's x, y, z (world coordinates) as columns;
+/// the identity for free motion.
+pub fn learn_termination(
+    subtask: &[SubtaskSamples<'_>],
+    frame: &Matrix3<f64>,
+    opts: &TerminationOptions,
+) -> Result<Termination, TerminationError> {
+    analyze_termination(subtask, frame, opts).map(|a| a.termination)
+}
+
+/// [`learn_termination`] with the measurements behind it.
+pub fn analyze_termination(
+    subtask: &[SubtaskSamples<'_>],
+    frame: &Matrix3<f64>,
+    opts: &TerminationOptions,
+) -> Result<TerminationAnalysis, TerminationError> {
+    if subtask.is_empty() {
+        return Err(TerminationError::NoDemonstrations);
+    }
+    for s in subtask {
+        if s.range.is_empty() || s.range.end > s.samples.len() {
+            return Err(TerminationError::BadRange {
+                demo: s.demo.to_string(),
+                range: s.range.clone(),
+                samples: s.samples.len(),
+            });
+        }
+    }
+    let signals: Vec<Signals> = subtask
+        .iter()
+        .map(|s| Signals::of(s.samples, &opts.gravity, opts.velocity_window_s))
+        .collect();
+    let region_opts = RegionOptions {
+        lead_in_mm: opts.lead_in_mm,
+        equation_sigma_n: (opts.force_noise_n.powi(2)
+            + (opts.hand_stiffness_n_per_mm * opts.position_noise_mm).powi(2))
+        .sqrt(),
+        max_after_end_s: opts.max_after_end_s,
+    };
+    let regions: Vec<TerminationRegion> = subtask
+        .iter()
+        .zip(&signals)
+        .map(|(s, sig)| {
+            causality::termination_region(
+                &sig.position_mm,
+                &sig.force_n,
+                &sig.t_s,
+                s.range.clone(),
+                &region_opts,
+            )
+        })
+        .collect();
+    let motion_end = motion_at_end(subtask, &signals, opts.motion_direction_mm);
+    let mut candidates: Vec<(Candidate, Detectability)> =
+        detectability::candidates(frame, motion_end.filter(|_| opts.motion_candidate))
+            .into_iter()
+            .filter_map(|c| {
+                let per_demo: Option<Vec<Extremes>> = subtask
+                    .iter()
+                    .zip(&signals)
+                    .zip(&regions)
+                    .map(|((s, sig), r)| {
+                        let values: Vec<Option<f64>> =
+                            (0..r.end).map(|k| c.value(sig, k)).collect();
+                        detectability::extremes(&values, s.range.start..r.start, r.start..r.end)
+                    })
+                    .collect();
+                Some((c, detectability::detectability(&per_demo?)?))
+            })
+            .collect();
+    candidates.sort_by(|a, b| b.1.value.total_cmp(&a.1.value));
+    let termination = match candidates.first() {
+        Some((c, d)) if d.value > 0.0 => Termination::Condition {
+            signal: c.signal,
+            direction_world: c.direction_world,
+            rising: c.rising,
+            threshold: d.transition_min,
+            detectability: d.value,
+            steady_max: d.steady_max,
+            transition_min: d.transition_min,
+        },
+        _ => {
+            let demos: Vec<(&Signals, Range<usize>)> = signals
+                .iter()
+                .zip(subtask)
+                .map(|(sig, s)| (sig, s.range.clone()))
+                .collect();
+            let t = target::distance_target(&demos, opts.velocity_window_s)
+                .ok_or(TerminationError::NoMotion)?;
+            Termination::Distance {
+                direction_world: t.direction_world,
+                distance_mm: t.distance_mm,
+                end_spread_mm: t.end_spread_mm,
+            }
+        }
+    };
+    Ok(TerminationAnalysis {
+        termination,
+        candidates,
+        regions,
+        motion_end,
+    })
+}
+
+/// The direction of motion at the end of the subtask: per demonstration the
+/// net motion over its last `distance_mm`, averaged as unit vectors.
+fn motion_at_end(
+    subtask: &[SubtaskSamples<'_>],
+    signals: &[Signals],
+    distance_mm: f64,
+) -> Option<Vector3<f64>> {
+    subtask
+        .iter()
+        .zip(signals)
+        .filter_map(|(s, sig)| {
+            let end = sig.position_mm[s.range.end - 1];
+            let from = s
+                .range
+                .clone()
+                .rev()
+                .find(|&k| (sig.position_mm[k] - end).norm() >= distance_mm)?;
+            (end - sig.position_mm[from]).try_normalize(1e-9)
+        })
+        .sum::<Vector3<f64>>()
+        .try_normalize(1e-9)
+}
