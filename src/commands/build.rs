@@ -15,15 +15,15 @@ use std::process::ExitCode;
 #[derive(clap::Args)]
 pub struct Args {
     /// The script to build.
-    file: PathBuf,
+    pub file: PathBuf,
     #[command(flatten)]
-    robot: RobotArgs,
+    pub robot: RobotArgs,
     /// The target profile (TOML); default: the RV-M1 profile shipped with phd.
     #[arg(long)]
-    profile: Option<PathBuf>,
+    pub profile: Option<PathBuf>,
     /// Where to write the program; default: the script with `.mvm`.
     #[arg(short, long)]
-    output: Option<PathBuf>,
+    pub output: Option<PathBuf>,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {

@@ -34,30 +34,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if args.count == 0 {
         bail!("--count must be at least 1");
     }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    write(&args.out.join("world.toml"), &text)?;
-    let mut failed = 0;
-    let mut lengths = Vec::new();
-    for index in 0..args.count {
-        let sim = phd_sim::simulate(&world, args.seed, index);
-        let name = &sim.demonstration.name;
-        let csv = phd_demo::write_csv(&sim.demonstration, &phd_sim::csv_metadata(&sim.truth));
-        write(&args.out.join(format!("{name}.csv")), &csv)?;
-        write(
-            &args.out.join(format!("{name}.truth.json")),
-            &sim.truth.to_json(),
-        )?;
-        lengths.push(path_length(&sim.truth.true_position_mm));
-        if !sim.reached_goal {
-            failed += 1;
-            let why = sim
-                .failure
-                .clone()
-                .unwrap_or_else(|| format!("ended {:.1} mm from the goal", sim.goal_error_mm));
-            eprintln!("warning: {name}: {why}");
-        }
-    }
+    let written = write_demonstrations(&world, &text, args.count, args.seed, &args.out)?;
+    let lengths = written.lengths_mm;
+    let failed = written.failed;
     let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
     let min = lengths.iter().copied().fold(f64::INFINITY, f64::min);
     println!(
@@ -72,6 +51,54 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What [`write_demonstrations`] wrote.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// Noise-free path length of every demonstration, mm.
+    pub lengths_mm: Vec<f64>,
+    /// Demonstrations that did not reach the goal (each warned about).
+    pub failed: usize,
+}
+
+/// Simulates `count` demonstrations of `world` (its TOML `text` is copied as
+/// `world.toml`) into `out`: one CSV and one ground-truth sidecar each.
+pub fn write_demonstrations(
+    world: &phd_sim::World,
+    text: &str,
+    count: usize,
+    seed: u64,
+    out: &Path,
+) -> Result<Written> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create {}", out.display()))?;
+    write(&out.join("world.toml"), text)?;
+    let mut failed = 0;
+    let mut lengths = Vec::new();
+    for index in 0..count {
+        let sim = phd_sim::simulate(world, seed, index);
+        let name = &sim.demonstration.name;
+        let csv = phd_demo::write_csv(&sim.demonstration, &phd_sim::csv_metadata(&sim.truth));
+        write(&out.join(format!("{name}.csv")), &csv)?;
+        write(
+            &out.join(format!("{name}.truth.json")),
+            &sim.truth.to_json(),
+        )?;
+        lengths.push(path_length(&sim.truth.true_position_mm));
+        if !sim.reached_goal {
+            failed += 1;
+            let why = sim
+                .failure
+                .clone()
+                .unwrap_or_else(|| format!("ended {:.1} mm from the goal", sim.goal_error_mm));
+            eprintln!("warning: {name}: {why}");
+        }
+    }
+    Ok(Written {
+        lengths_mm: lengths,
+        failed,
+    })
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
