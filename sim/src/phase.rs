@@ -124,6 +124,9 @@ impl Run<'_> {
         let mut direction = p
             .direction
             .map(|d| frame.rotation * Vec3::from(d).normalize());
+        let sweep = direction
+            .filter(|_| p.push_sweep_deg > 0.0)
+            .map(|axis| Sweep::draw(&mut self.chance, axis, p.push_sweep_deg));
         if let (Some(d), Some(n)) = (direction, push_axis) {
             // A small turn of the intended direction about the push axis:
             // inconsistency that no misalignment explains.
@@ -163,7 +166,8 @@ impl Run<'_> {
         loop {
             let since = self.t - start_t;
             let ramp = (since / hesitate).min(1.0);
-            let push_now = push * self.character.force_at(self.t) / k;
+            let push_t = sweep.as_ref().map_or(push, |w| w.at(since) * push);
+            let push_now = push_t * self.character.force_at(self.t) / k;
             let offset = offset0 * (1.0 - ramp) + push_now * ramp;
             if ramp >= 1.0 {
                 let paused = pause_at.is_some_and(|a| moving_t >= a && moving_t < a + pause_len);
@@ -212,6 +216,36 @@ impl Run<'_> {
                 return Err("timed out".into());
             }
         }
+    }
+}
+
+/// The swing of the push direction inside an edge's constraint cone (thesis
+/// Fig. 3.13): the constraint holds the motion on the edge whatever the
+/// push, so the demonstrator's force direction wanders while v̂ stays
+/// constant, which is what tells two constraints from one (§3.4.2).
+struct Sweep {
+    axis: nalgebra::Unit<Vec3>,
+    amplitude_rad: f64,
+    period_s: f64,
+    phase: f64,
+}
+
+impl Sweep {
+    fn draw(chance: &mut crate::human::Chance, axis: Vec3, max_deg: f64) -> Sweep {
+        Sweep {
+            axis: nalgebra::Unit::new_normalize(axis),
+            amplitude_rad: (max_deg * chance.uniform(0.75, 1.0)).to_radians(),
+            // Shorter than the shortest edge state (about 1.3 s), so every
+            // demonstration swings through most of its range.
+            period_s: chance.uniform(0.8, 1.5),
+            phase: chance.uniform(0.0, std::f64::consts::TAU),
+        }
+    }
+
+    /// The rotation of the push `since_s` into the phase.
+    fn at(&self, since_s: f64) -> nalgebra::Rotation3<f64> {
+        let w = std::f64::consts::TAU * since_s / self.period_s + self.phase;
+        nalgebra::Rotation3::from_axis_angle(&self.axis, self.amplitude_rad * w.sin())
     }
 }
 

@@ -58,6 +58,12 @@ pub struct PhaseSpec {
     /// Force the hand pushes with during a `move`, N.
     #[serde(default)]
     pub push_n: [f64; 3],
+    /// In a two-constraint state the demonstrator's force direction wanders
+    /// inside the constraint cone while the motion stays on the edge (thesis
+    /// Fig. 3.13, §3.4.2): the push swings about `direction` by up to ± this,
+    /// degrees. 0 keeps the push direction fixed (a one-constraint state).
+    #[serde(default)]
+    pub push_sweep_deg: f64,
     /// Peak (path) or nominal (move) speed, mm/s.
     pub speed_mm_per_s: f64,
     /// `contact`, `distance`, `release` or `end`.
@@ -105,6 +111,14 @@ impl TaskSpec {
                 }
                 "path" | "move" => {}
                 other => return Err(format!("{at}: kind must be path or move, not `{other}`")),
+            }
+            if !(0.0..90.0).contains(&p.push_sweep_deg) {
+                return Err(format!("{at}: push_sweep_deg must be in [0, 90)"));
+            }
+            if p.push_sweep_deg > 0.0 && (p.kind != "move" || p.direction.is_none()) {
+                return Err(format!(
+                    "{at}: push_sweep_deg swings the push about a `move`'s `direction`: give one"
+                ));
             }
             if p.speed_mm_per_s.is_nan() || p.speed_mm_per_s <= 0.0 {
                 return Err(format!("{at}: speed_mm_per_s must be positive"));
