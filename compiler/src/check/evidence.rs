@@ -13,75 +13,53 @@ use crate::syntax::Span;
 /// yields 0.823): a bound within this fraction of the derived one agrees.
 pub const ROUNDING_TOLERANCE: f64 = 0.05;
 
-/// Stiffness bounds implied by the evidence, N/mm, per frame axis x, y, z.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DerivedBounds {
-    pub min: [Option<f64>; 3],
-    pub max: [Option<f64>; 3],
-    /// Which equation gave each axis's bound, for messages.
-    pub equation: [&'static str; 3],
-}
+mod bounds;
 
-/// One constraint (thesis §3.5.2.1): eq. 3.26 k_xz ≥ f_max (φ_max + μ) / b and
-/// eq. 3.29 k_y ≤ f_max / (2 φ_max d). Angles in rad, lengths in mm.
-pub fn one_constraint(
-    phi_max_rad: f64,
-    mu: f64,
-    buffer_mm: f64,
-    d_mm: f64,
-    f_max_n: f64,
-) -> DerivedBounds {
-    let k_xz = f_max_n * (phi_max_rad + mu) / buffer_mm;
-    let k_y = f_max_n / (2.0 * phi_max_rad * d_mm);
-    DerivedBounds {
-        min: [Some(k_xz), None, Some(k_xz)],
-        max: [None, Some(k_y), None],
-        equation: ["eq. 3.26", "eq. 3.29", "eq. 3.26"],
+pub use bounds::{
+    derive_bounds, intersect, Axis, AxisRange, Bound, ComplianceError, ComplianceEvidence,
+    StiffnessBounds, PRINT_RESOLUTION_N_PER_MM,
+};
+
+/// The evidence a compliance's frame calls for, from a subtask's evidence
+/// map (canonical units: rad, mm, N), when it carries every number the
+/// configuration's inequalities need.
+pub fn compliance_evidence(
+    compliance: &Compliance,
+    ambiguous: bool,
+    evidence: &std::collections::BTreeMap<String, f64>,
+) -> Option<ComplianceEvidence> {
+    let e = |k: &str| evidence.get(k).copied();
+    match compliance.frame {
+        // The ambiguous case is a two-stage controller (eq. 3.34–3.36) from
+        // the rotations about each frame axis, which the evidence keys do
+        // not carry: not re-derived here.
+        FrameKind::Surface if !ambiguous => Some(ComplianceEvidence::OneSurface {
+            misalignment_deg: e("misalignment")?.to_degrees(),
+            buffer_mm: e("buffer")?,
+            d_start_mm: e("d_start").unwrap_or(0.0),
+            d_mm: e("d")?,
+            f_max_n: e("f_max")?,
+            mu: e("mu")?,
+        }),
+        FrameKind::Edge => Some(ComplianceEvidence::TwoSurfaces {
+            misalignment_deg: e("misalignment")?.to_degrees(),
+            buffer_angle_deg: e("theta_b")?.to_degrees(),
+            d_mm: e("d")?,
+            f_max_n: e("f_max")?,
+        }),
+        _ => None,
     }
 }
 
-/// Two constraints (thesis §3.5.2.2): eq. 3.33
-/// k_yz ≤ f_max sin θ_b / (φ_max d (1 + sin θ_b)).
-pub fn two_constraints(
-    phi_max_rad: f64,
-    theta_b_rad: f64,
-    d_mm: f64,
-    f_max_n: f64,
-) -> DerivedBounds {
-    let s = theta_b_rad.sin();
-    let k_yz = f_max_n * s / (phi_max_rad * d_mm * (1.0 + s));
-    DerivedBounds {
-        min: [None; 3],
-        max: [None, Some(k_yz), Some(k_yz)],
-        equation: ["", "eq. 3.33", "eq. 3.33"],
-    }
-}
-
-/// The bounds the evidence implies for a compliance, when it carries all
-/// the numbers the configuration's inequalities need.
+/// The bounds the evidence implies for a compliance (eq. 3.26/3.29 for a
+/// surface, 3.33 for an edge); `None` when the evidence is incomplete or
+/// unusable (b = 0, θ_b ≥ 90°: the value checks report those).
 pub fn derive(
     compliance: &Compliance,
     ambiguous: bool,
     evidence: &std::collections::BTreeMap<String, f64>,
-) -> Option<DerivedBounds> {
-    let e = |k: &str| evidence.get(k).copied();
-    match compliance.frame {
-        // The ambiguous case is a two-stage controller (eq. 3.34–3.36): not re-derived here.
-        FrameKind::Surface if !ambiguous => Some(one_constraint(
-            e("misalignment")?,
-            e("mu")?,
-            e("buffer")?,
-            e("d")?,
-            e("f_max")?,
-        )),
-        FrameKind::Edge => Some(two_constraints(
-            e("misalignment")?,
-            e("theta_b")?,
-            e("d")?,
-            e("f_max")?,
-        )),
-        _ => None,
-    }
+) -> Option<StiffnessBounds> {
+    derive_bounds(&compliance_evidence(compliance, ambiguous, evidence)?).ok()
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -133,13 +111,17 @@ fn stiffness(
     out: &mut Vec<Diagnostic>,
     name: &str,
     c: &Compliance,
-    b: &DerivedBounds,
+    b: &StiffnessBounds,
     comply: Span,
     evidence: Span,
 ) {
-    for axis in 0..3 {
+    for (axis, derived) in [b.x, b.y, b.z].iter().enumerate() {
         let range = c.stiffness[axis];
-        if let Some(lo) = b.min[axis] {
+        if let Some(Bound {
+            stiffness_n_per_mm: lo,
+            equation,
+        }) = derived.at_least
+        {
             let ok = range
                 .min_n_per_mm
                 .is_some_and(|m| m >= lo * (1.0 - ROUNDING_TOLERANCE));
@@ -152,7 +134,7 @@ fn stiffness(
                 out.push(mismatch(
                     name,
                     AXES[axis],
-                    b.equation[axis],
+                    &format!("eq. {equation}"),
                     format!("k ≥ {lo:.3} N/mm"),
                     given,
                     comply,
@@ -160,7 +142,11 @@ fn stiffness(
                 ));
             }
         }
-        if let Some(hi) = b.max[axis] {
+        if let Some(Bound {
+            stiffness_n_per_mm: hi,
+            equation,
+        }) = derived.at_most
+        {
             let ok = range
                 .max_n_per_mm
                 .is_some_and(|m| m <= hi * (1.0 + ROUNDING_TOLERANCE));
@@ -173,7 +159,7 @@ fn stiffness(
                 out.push(mismatch(
                     name,
                     AXES[axis],
-                    b.equation[axis],
+                    &format!("eq. {equation}"),
                     format!("k ≤ {hi:.3} N/mm"),
                     given,
                     comply,
@@ -205,14 +191,34 @@ fn mismatch(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::StiffnessRange;
 
-    /// The thesis's fifth contact state (§3.6): φ = 1.5°, b = 10 mm,
-    /// d = 189 mm, f_max = 12 N, μ = 0.66 give k_xz ≥ 0.8 and k_y ≤ 1.2 N/mm
-    /// as the thesis rounds them.
+    /// The thesis's fifth state as a script's evidence map (canonical units,
+    /// angles in rad) re-derives eq. 3.37/3.38 through the one
+    /// implementation: 0.823 and 1.213 N/mm, printed 0.8 and 1.2.
     #[test]
-    fn reproduces_the_thesis_fifth_state() {
-        let b = one_constraint(1.5f64.to_radians(), 0.66, 10.0, 189.0, 12.0);
-        assert_eq!((b.min[0].unwrap_or_default() * 10.0).round() / 10.0, 0.8);
-        assert_eq!((b.max[1].unwrap_or_default() * 10.0).round() / 10.0, 1.2);
+    fn the_evidence_map_of_the_fifth_state_gives_the_thesis_bounds() {
+        let map: std::collections::BTreeMap<String, f64> = [
+            ("misalignment", 1.5f64.to_radians()),
+            ("buffer", 10.0),
+            ("d_start", 15.0),
+            ("d", 189.0),
+            ("f_max", 12.0),
+            ("mu", 0.66),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+        let c = Compliance {
+            frame: FrameKind::Surface,
+            rotation: nalgebra::Rotation3::identity(),
+            stiffness: [StiffnessRange::default(); 3],
+            nominal_force_n: None,
+        };
+        let b = derive(&c, false, &map).expect("complete evidence");
+        let round = |v: Option<Bound>| v.map(|b| (b.stiffness_n_per_mm * 10.0).round() / 10.0);
+        assert_eq!(round(b.x.at_least), Some(0.8));
+        assert_eq!(round(b.z.at_least), Some(0.8));
+        assert_eq!(round(b.y.at_most), Some(1.2));
     }
 }
