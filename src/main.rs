@@ -44,6 +44,9 @@ enum Command {
     Run(commands::run::Args),
     /// A simulated compliant robot on LCM, against a misaligned world.
     SimRobot(commands::sim_robot::Args),
+    /// Monte Carlo evaluation of a script on misaligned workpieces, beside
+    /// a replay of the best demonstration.
+    Sim(commands::sim::Args),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +62,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => commands::plot::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::SimRobot(args) => commands::sim_robot::run(&args),
+        Command::Sim(args) => commands::sim::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -8,6 +8,7 @@
 //! real time on one bus each, or in lock-step on one shared bus.
 
 pub mod bus;
+pub mod evaluation;
 pub mod executor;
 pub mod messages;
 pub mod node;

@@ -10,4 +10,5 @@ pub mod fmt;
 pub mod plot;
 pub mod run;
 pub mod send;
+pub mod sim;
 pub mod sim_robot;

@@ -1,0 +1,295 @@
+//! Monte Carlo evaluation of a task (`phd sim`): the lowered plan runs
+//! through the executor against the simulated robot once per trial, each
+//! trial on a workpiece misaligned uniformly within the world's ranges from
+//! seed `S + trial index`, beside a baseline that replays the best
+//! demonstration by position against the same misaligned workpieces
+//! ([`replay`]). No I/O: the caller reads the script, world and demos.
+//!
+//! **Success of a trial** (task and baseline alike) means all three of:
+//! 1. the run ends normally: the executor reports `done` (no safe stop, no
+//!    failed subtask); the replay plays to its end without tripping the
+//!    script's `supervise` force limit (its speed limit is the script's,
+//!    not the human's, so the replay is not held to it);
+//! 2. the sphere centre ends within the world's `goal_tolerance_mm` of the
+//!    world's `goal` (a `goal_frame = "workpiece"` goal moves with the
+//!    trial's misalignment);
+//! 3. the peak contact force magnitude over the run stays ≤ f_max: the
+//!    largest `f_max` evidence of the script (the largest constraint force
+//!    the demonstrations needed, thesis §3.5), else its `supervise` force
+//!    limit, else unbounded.
+//!
+//! The executor and robot are called in lock step exactly as
+//! [`crate::node::run_lockstep`] calls them over a memq bus (robot steps,
+//! its encoded state goes to the executor, the executor's encoded command
+//! goes to the robot), without the bus: the codecs stay in the loop, and
+//! trials run on several threads (a bus is one per thread).
+
+pub mod replay;
+pub mod statistics;
+
+use nalgebra::Vector3;
+use phd_compiler::plan::{Plan, Step};
+use phd_demo::Misalignment;
+use phd_sim::world::PlacementSpec;
+use phd_sim::World;
+
+use crate::executor::{Executor, ExecutorConfig, Outcome};
+use crate::messages::{channels, Message};
+use crate::sim_robot::{SimRobot, SimRobotConfig};
+
+/// The work cell: a world and where it lies in the robot base frame.
+#[derive(Debug, Clone)]
+pub struct Cell {
+    pub world: World,
+    pub placement: PlacementSpec,
+}
+
+impl Cell {
+    /// The world at its own `[placement]`.
+    pub fn of(world: World) -> Cell {
+        let placement = world.spec.placement;
+        Cell { world, placement }
+    }
+
+    /// A simulated robot in this cell on a workpiece with `misalignment`.
+    pub fn robot(&self, misalignment: Misalignment) -> SimRobot {
+        SimRobot::new(
+            &self.world,
+            SimRobotConfig {
+                misalignment: Some(misalignment),
+                world_origin_mm: self.placement.origin_mm,
+                world_yaw_deg: self.placement.yaw_deg,
+                ..SimRobotConfig::default()
+            },
+        )
+    }
+
+    /// The misalignment of trial seed `seed`: uniform in ± the world's
+    /// ranges, drawn exactly as `phd sim-robot --seed` draws it.
+    pub fn misalignment(&self, seed: u64) -> Misalignment {
+        SimRobot::new(
+            &self.world,
+            SimRobotConfig {
+                seed,
+                ..SimRobotConfig::default()
+            },
+        )
+        .misalignment()
+    }
+
+    /// The goal of the sphere centre, world frame, for a misalignment.
+    pub fn goal_world_mm(&self, misalignment: &Misalignment) -> Vector3<f64> {
+        let task = &self.world.spec.task;
+        let goal = Vector3::from(task.goal);
+        if task.goal_frame == "workpiece" {
+            self.world.workpiece_pose(misalignment).apply(&goal)
+        } else {
+            goal
+        }
+    }
+}
+
+/// The success criteria of one evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Criteria {
+    pub goal_tolerance_mm: f64,
+    /// Peak contact force allowed, N (None: unbounded).
+    pub f_max_n: Option<f64>,
+}
+
+impl Criteria {
+    /// The criteria of a plan in a cell: the world's goal tolerance and
+    /// [`f_max_n`] of the plan.
+    pub fn of(plan: &Plan, cell: &Cell) -> Criteria {
+        Criteria {
+            goal_tolerance_mm: cell.world.spec.task.goal_tolerance_mm,
+            f_max_n: f_max_n(plan),
+        }
+    }
+}
+
+/// The largest `f_max` evidence of the plan's subtasks, else its
+/// `supervise` force limit.
+pub fn f_max_n(plan: &Plan) -> Option<f64> {
+    let evidence = plan
+        .steps
+        .iter()
+        .filter_map(|s| match s {
+            Step::Subtask(s) => s.evidence.get("f_max").copied(),
+            Step::Grip { .. } => None,
+        })
+        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))));
+    evidence.or(plan.supervision.max_force_n)
+}
+
+/// One trial of one method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialRecord {
+    pub index: usize,
+    pub seed: u64,
+    pub misalignment: Misalignment,
+    /// |translation| of the misalignment, mm.
+    pub translation_mm: f64,
+    /// Angle of the misalignment rotation (Rz·Ry·Rx), degrees.
+    pub rotation_deg: f64,
+    pub success: bool,
+    /// How the run ended (`done`, `safe stop: …`, `failed: …`).
+    pub outcome: String,
+    /// Distance of the final sphere centre from the goal, mm.
+    pub goal_error_mm: f64,
+    pub peak_force_n: f64,
+    /// Simulated time of the run, s.
+    pub time_s: f64,
+    pub cycles: u64,
+}
+
+impl TrialRecord {
+    /// A record with the magnitudes of `misalignment` and the success
+    /// decided by `criteria`.
+    #[allow(clippy::too_many_arguments)]
+    fn judged(
+        index: usize,
+        seed: u64,
+        misalignment: Misalignment,
+        ended_normally: bool,
+        outcome: String,
+        goal_error_mm: f64,
+        peak_force_n: f64,
+        cycles: u64,
+        rate_hz: f64,
+        criteria: &Criteria,
+    ) -> TrialRecord {
+        let success = ended_normally
+            && goal_error_mm <= criteria.goal_tolerance_mm
+            && criteria.f_max_n.is_none_or(|f| peak_force_n <= f);
+        let r = phd_sim::geometry::rotation_xyz_deg(misalignment.rotation_deg);
+        let cos = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
+        TrialRecord {
+            index,
+            seed,
+            misalignment,
+            translation_mm: Vector3::from(misalignment.translation_mm).norm(),
+            rotation_deg: cos.acos().to_degrees(),
+            success,
+            outcome,
+            goal_error_mm,
+            peak_force_n,
+            time_s: cycles as f64 / rate_hz,
+            cycles,
+        }
+    }
+}
+
+/// How trials are run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrialConfig {
+    /// The simulated control rate (executor and robot), Hz.
+    pub rate_hz: f64,
+    /// Seed of trial 0; trial i uses `seed + i`.
+    pub seed: u64,
+}
+
+impl Default for TrialConfig {
+    fn default() -> Self {
+        TrialConfig {
+            rate_hz: 1000.0,
+            seed: 0,
+        }
+    }
+}
+
+/// Runs the plan once in the cell on a workpiece with `misalignment`.
+pub fn task_trial(
+    plan: &Plan,
+    cell: &Cell,
+    criteria: &Criteria,
+    config: &TrialConfig,
+    index: usize,
+    misalignment: Misalignment,
+) -> TrialRecord {
+    let executor_config = ExecutorConfig {
+        rate_hz: config.rate_hz,
+        ..ExecutorConfig::default()
+    };
+    // A backstop only: every subtask fails by itself at its timeout.
+    let max_s = executor_config.startup_cycles as f64 / config.rate_hz
+        + (plan.steps.len() as f64 + 1.0)
+            * (executor_config.subtask_timeout_s + executor_config.grip_timeout_s);
+    let max_cycles = (max_s * config.rate_hz).ceil() as u64;
+    let mut executor = Executor::new(plan.clone(), executor_config);
+    let mut robot = cell.robot(misalignment);
+    let dt_s = 1.0 / config.rate_hz;
+    let mut peak_force_n: f64 = 0.0;
+    let mut cycles = 0;
+    while cycles < max_cycles {
+        cycles += 1;
+        let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
+        let state = robot.step(time_us, dt_s);
+        peak_force_n = peak_force_n.max(Vector3::from(state.wrench.force_n).norm());
+        executor.receive(channels::ROBOT_STATE, &state.encode());
+        let out = executor.cycle(time_us);
+        if let Some(command) = &out.command {
+            robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
+        }
+        if out.outcome.is_some() {
+            break;
+        }
+    }
+    let outcome = executor.outcome().cloned();
+    let end_world = robot.to_world(robot.position_mm());
+    let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
+    TrialRecord::judged(
+        index,
+        config.seed.wrapping_add(index as u64),
+        misalignment,
+        outcome == Some(Outcome::Done),
+        outcome.map_or_else(
+            || format!("no end within {max_cycles} cycles"),
+            |o| o.to_string(),
+        ),
+        goal_error_mm,
+        peak_force_n,
+        cycles,
+        config.rate_hz,
+        criteria,
+    )
+}
+
+/// Runs `trial(index, misalignment)` for trials `0..trials` (trial i on the
+/// misalignment of seed `seed + i`) on `threads` threads; `progress` is
+/// called once per finished trial. Records come back in trial order.
+pub fn run_trials(
+    cell: &Cell,
+    trials: usize,
+    seed: u64,
+    threads: usize,
+    trial: &(dyn Fn(usize, Misalignment) -> TrialRecord + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Vec<TrialRecord> {
+    let threads = threads.clamp(1, trials.max(1));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut records: Vec<TrialRecord> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= trials {
+                            return mine;
+                        }
+                        let m = cell.misalignment(seed.wrapping_add(i as u64));
+                        mine.push(trial(i, m));
+                        progress();
+                    }
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    records.sort_by_key(|r| r.index);
+    records
+}

@@ -1,0 +1,227 @@
+//! The replay baseline: what walk-through programming does (thesis §1.2:
+//! "the robot can only play back the specified trajectory"). The single best
+//! demonstration — the shortest successful one — is played back by position:
+//! a stiff position-controlled robot follows the recorded sphere positions
+//! (world frame, placed in the base frame by the cell's placement) at the
+//! recorded times, against the trial's misaligned workpiece. It adapts to
+//! nothing: a workpiece moved by the misalignment is pushed into with the
+//! stiffness times the penetration.
+
+use nalgebra::Vector3;
+use phd_compiler::plan::Supervision;
+use phd_demo::{Demonstration, Misalignment};
+
+use super::{Cell, Criteria, TrialConfig, TrialRecord};
+use crate::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
+use crate::safety::check_envelope;
+
+/// How the demonstration is played back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplayConfig {
+    /// Isotropic stiffness of the position-controlled robot, N/mm: an order
+    /// of magnitude above the task's compliance (≈ 1 N/mm) and the RV-M1's
+    /// passive wrist (1.5 N/mm); a bare industrial arm is stiffer still.
+    pub stiffness_n_per_mm: f64,
+    /// Centred moving average over this many samples (odd): the recorded
+    /// positions carry sensor noise (±2 mm in the obstacle worlds) that a
+    /// stiff robot would otherwise press into the surfaces.
+    pub smoothing_samples: usize,
+    /// Time the last position is held after the playback, s (the simulated
+    /// arm's reported position follows at ≤ 100 mm/s).
+    pub hold_s: f64,
+}
+
+impl Default for ReplayConfig {
+    fn default() -> Self {
+        ReplayConfig {
+            stiffness_n_per_mm: 20.0,
+            smoothing_samples: 5,
+            hold_s: 1.0,
+        }
+    }
+}
+
+/// A demonstration prepared for playback.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    pub name: String,
+    /// Length of the smoothed path, mm.
+    pub path_length_mm: f64,
+    pub duration_s: f64,
+    times_s: Vec<f64>,
+    /// Smoothed sphere positions, world frame.
+    positions_mm: Vec<Vector3<f64>>,
+    grip_closed: Vec<bool>,
+}
+
+impl Replay {
+    /// Smooths a demonstration for playback; None for fewer than 2 samples.
+    pub fn of(demo: &Demonstration, smoothing_samples: usize) -> Option<Replay> {
+        let n = demo.samples.len();
+        if n < 2 {
+            return None;
+        }
+        let raw: Vec<Vector3<f64>> = demo
+            .samples
+            .iter()
+            .map(|s| Vector3::from(s.position_mm))
+            .collect();
+        let half = smoothing_samples / 2;
+        // The window shrinks at the ends so the end points stay centred.
+        let positions_mm: Vec<Vector3<f64>> = (0..n)
+            .map(|i| {
+                let h = half.min(i).min(n - 1 - i);
+                let window = &raw[i - h..=i + h];
+                window.iter().sum::<Vector3<f64>>() / window.len() as f64
+            })
+            .collect();
+        let path_length_mm = positions_mm.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+        let t0 = demo.samples[0].t_s;
+        let times_s: Vec<f64> = demo.samples.iter().map(|s| s.t_s - t0).collect();
+        Some(Replay {
+            name: demo.name.clone(),
+            path_length_mm,
+            duration_s: times_s[n - 1],
+            times_s,
+            positions_mm,
+            grip_closed: demo.samples.iter().map(|s| s.grip_closed).collect(),
+        })
+    }
+
+    /// The world-frame reference and gripper at time `t_s` after the start
+    /// (linear between samples, the last one held after the end).
+    pub fn at(&self, t_s: f64) -> (Vector3<f64>, bool) {
+        let i = self.times_s.partition_point(|&t| t <= t_s);
+        if i == 0 {
+            return (self.positions_mm[0], self.grip_closed[0]);
+        }
+        if i >= self.times_s.len() {
+            let last = self.times_s.len() - 1;
+            return (self.positions_mm[last], self.grip_closed[last]);
+        }
+        let (t_a, t_b) = (self.times_s[i - 1], self.times_s[i]);
+        let u = if t_b > t_a {
+            (t_s - t_a) / (t_b - t_a)
+        } else {
+            1.0
+        };
+        let (a, b) = (self.positions_mm[i - 1], self.positions_mm[i]);
+        (a + (b - a) * u, self.grip_closed[i - 1])
+    }
+
+    /// The final position, world frame.
+    pub fn end_mm(&self) -> Vector3<f64> {
+        self.positions_mm[self.positions_mm.len() - 1]
+    }
+}
+
+/// The demonstration chosen for the baseline, and how it was chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    pub replay: Replay,
+    /// Demonstrations that ended within the goal tolerance.
+    pub successful: usize,
+    pub candidates: usize,
+}
+
+/// The shortest (smoothed path length) demonstration whose smoothed end
+/// lies within the world's goal tolerance of the goal for that
+/// demonstration's misalignment (None: a real demonstration without ground
+/// truth, judged against the nominal workpiece).
+pub fn best_demonstration(
+    demos: &[(Demonstration, Option<Misalignment>)],
+    cell: &Cell,
+    config: &ReplayConfig,
+) -> Result<Choice, String> {
+    let tolerance_mm = cell.world.spec.task.goal_tolerance_mm;
+    let successful: Vec<Replay> = demos
+        .iter()
+        .filter_map(|(demo, misalignment)| {
+            let replay = Replay::of(demo, config.smoothing_samples)?;
+            let goal = cell.goal_world_mm(&misalignment.unwrap_or_default());
+            ((replay.end_mm() - goal).norm() <= tolerance_mm).then_some(replay)
+        })
+        .collect();
+    let count = successful.len();
+    let best = successful
+        .into_iter()
+        .min_by(|a, b| a.path_length_mm.total_cmp(&b.path_length_mm))
+        .ok_or_else(|| {
+            format!(
+                "none of the {} demonstrations ends within {tolerance_mm} mm of the goal of world `{}`",
+                demos.len(),
+                cell.world.spec.name
+            )
+        })?;
+    Ok(Choice {
+        replay: best,
+        successful: count,
+        candidates: demos.len(),
+    })
+}
+
+/// Plays the replay back once in the cell on a workpiece with
+/// `misalignment`. `supervision`'s force limit stops it (a safe stop).
+#[allow(clippy::too_many_arguments)]
+pub fn replay_trial(
+    replay: &Replay,
+    replay_config: &ReplayConfig,
+    supervision: &Supervision,
+    cell: &Cell,
+    criteria: &Criteria,
+    config: &TrialConfig,
+    index: usize,
+    misalignment: Misalignment,
+) -> TrialRecord {
+    let force_only = Supervision {
+        max_force_n: supervision.max_force_n,
+        max_speed_mm_s: None,
+    };
+    let mut robot = cell.robot(misalignment);
+    let dt_s = 1.0 / config.rate_hz;
+    let end_s = replay.duration_s + replay_config.hold_s;
+    let max_cycles = (end_s * config.rate_hz).ceil() as u64;
+    let mut peak_force_n: f64 = 0.0;
+    let mut stop = None;
+    let mut cycles = 0;
+    while cycles < max_cycles {
+        cycles += 1;
+        let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
+        let (reference_world, grip) = replay.at(cycles as f64 * dt_s);
+        let command = ComplianceCommand {
+            time_us,
+            sequence: cycles as i64,
+            reference: Pose::at(cell.placement.to_base(reference_world.into())),
+            frame: ComplianceFrame::Base,
+            stiffness_n_per_mm: [replay_config.stiffness_n_per_mm; 3],
+            gripper_closed: grip,
+            ..ComplianceCommand::default()
+        };
+        robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
+        let state = robot.step(time_us, dt_s);
+        let force_n = Vector3::from(state.wrench.force_n).norm();
+        peak_force_n = peak_force_n.max(force_n);
+        if let Some(reason) = check_envelope(&force_only, force_n, 0.0) {
+            stop = Some(reason);
+            break;
+        }
+    }
+    let end_world = robot.to_world(robot.position_mm());
+    let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
+    let outcome = match &stop {
+        Some(reason) => format!("safe stop: {reason}"),
+        None => "done".to_string(),
+    };
+    TrialRecord::judged(
+        index,
+        config.seed.wrapping_add(index as u64),
+        misalignment,
+        stop.is_none(),
+        outcome,
+        goal_error_mm,
+        peak_force_n,
+        cycles,
+        config.rate_hz,
+        criteria,
+    )
+}
