@@ -5,6 +5,7 @@
 //! a `run` function.
 
 mod commands;
+mod report;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -44,6 +45,9 @@ enum Command {
     Run(commands::run::Args),
     /// A simulated compliant robot on LCM, against a misaligned world.
     SimRobot(commands::sim_robot::Args),
+    /// A self-contained HTML report of an artefact folder: demonstrations,
+    /// region and path, force profiles, success against misalignment.
+    Report(commands::report::Args),
     /// Monte Carlo evaluation of a script on misaligned workpieces, beside
     /// a replay of the best demonstration.
     Sim(commands::sim::Args),
@@ -62,6 +66,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => commands::plot::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::SimRobot(args) => commands::sim_robot::run(&args),
+        Command::Report(args) => commands::report::run(&args),
         Command::Sim(args) => commands::sim::run(&args),
     };
     match result {

@@ -8,6 +8,7 @@ pub mod demonstrate;
 pub mod explain;
 pub mod fmt;
 pub mod plot;
+pub mod report;
 pub mod run;
 pub mod send;
 pub mod sim;

@@ -90,7 +90,6 @@ pub struct Chart {
 
 const LEFT: f64 = 62.0;
 const RIGHT: f64 = 16.0;
-const TOP: f64 = 44.0;
 const BOTTOM: f64 = 44.0;
 
 impl Chart {
@@ -200,7 +199,10 @@ impl Chart {
     /// The SVG text (a complete `<svg>` element).
     pub fn svg(&self) -> String {
         let (w, h) = (self.width_px, self.height_px);
-        let (pw, ph) = (w - LEFT - RIGHT, h - TOP - BOTTOM);
+        // The legend's rows push the plot area down.
+        let (legend, legend_bottom) = self.legend(w);
+        let top = legend_bottom + 10.0;
+        let (pw, ph) = (w - LEFT - RIGHT, h - top - BOTTOM);
         let mut b = self.bounds();
         if self.equal_aspect {
             // Widen the tighter axis so one data unit has one length.
@@ -214,7 +216,7 @@ impl Chart {
         let sx = pw / (b[1] - b[0]);
         let sy = ph / (b[3] - b[2]);
         let px = |x: f64| LEFT + (x - b[0]) * sx;
-        let py = |y: f64| TOP + ph - (y - b[2]) * sy;
+        let py = |y: f64| top + ph - (y - b[2]) * sy;
         let pts = |p: &[[f64; 2]]| {
             p.iter()
                 .map(|q| format!("{:.2},{:.2}", px(q[0]), py(q[1])))
@@ -233,8 +235,8 @@ impl Chart {
             r#"<text x="{LEFT}" y="16" font-size="13" font-weight="bold">{}</text>"#,
             escape(&self.title)
         );
-        self.legend(&mut out, w);
-        self.axes(&mut out, &b, (pw, ph), (sx, sy));
+        out.push_str(&legend);
+        self.axes(&mut out, &b, top, (pw, ph), (sx, sy));
         for layer in &self.layers {
             match layer {
                 Layer::Polygon(p, s, fill) => {
@@ -288,14 +290,14 @@ impl Chart {
                     let xx = px(*x);
                     let _ = writeln!(
                         out,
-                        r#"<line{} x1="{xx:.2}" y1="{TOP}" x2="{xx:.2}" y2="{:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" font-size="9">{}</text>"#,
+                        r#"<line{} x1="{xx:.2}" y1="{top}" x2="{xx:.2}" y2="{:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" font-size="9">{}</text>"#,
                         class_attr(s),
-                        TOP + ph,
+                        top + ph,
                         escape(&s.colour),
                         s.width_px,
                         dash_attr(s),
                         xx + 2.0,
-                        TOP + 9.0,
+                        top + 9.0,
                         escape(&s.colour),
                         escape(label)
                     );
@@ -322,7 +324,9 @@ impl Chart {
         out
     }
 
-    fn legend(&self, out: &mut String, w: f64) {
+    /// The legend's SVG and the baseline of its last row.
+    fn legend(&self, w: f64) -> (String, f64) {
+        let mut out = String::new();
         let entries: Vec<&Style> = self
             .layers
             .iter()
@@ -344,7 +348,7 @@ impl Chart {
                 y += 12.0;
             }
             let _ = writeln!(
-                out,
+                &mut out,
                 r#"<g class="legend"><line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-width="3"/><text x="{:.1}" y="{y:.1}" font-size="10">{}</text></g>"#,
                 y - 4.0,
                 x + 16.0,
@@ -355,26 +359,34 @@ impl Chart {
             );
             x += width;
         }
+        (out, y)
     }
 
-    fn axes(&self, out: &mut String, b: &[f64; 4], (pw, ph): (f64, f64), (sx, sy): (f64, f64)) {
+    fn axes(
+        &self,
+        out: &mut String,
+        b: &[f64; 4],
+        top: f64,
+        (pw, ph): (f64, f64),
+        (sx, sy): (f64, f64),
+    ) {
         let _ = writeln!(
             out,
-            r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
+            r##"<rect x="{LEFT}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
         );
         for v in nice_ticks(b[0], b[1], (pw / 80.0).max(2.0) as usize) {
             let x = LEFT + (v - b[0]) * sx;
             let _ = writeln!(
                 out,
                 r##"<g class="tick" data-axis="x"><line x1="{x:.2}" y1="{:.2}" x2="{x:.2}" y2="{:.2}" stroke="#444"/><text x="{x:.2}" y="{:.2}" text-anchor="middle">{}</text></g>"##,
-                TOP + ph,
-                TOP + ph + 4.0,
-                TOP + ph + 15.0,
+                top + ph,
+                top + ph + 4.0,
+                top + ph + 15.0,
                 tick_label(v)
             );
         }
         for v in nice_ticks(b[2], b[3], (ph / 50.0).max(2.0) as usize) {
-            let y = TOP + ph - (v - b[2]) * sy;
+            let y = top + ph - (v - b[2]) * sy;
             let _ = writeln!(
                 out,
                 r##"<g class="tick" data-axis="y"><line x1="{:.2}" y1="{y:.2}" x2="{LEFT}" y2="{y:.2}" stroke="#444"/><text x="{:.2}" y="{:.2}" text-anchor="end">{}</text></g>"##,
@@ -388,10 +400,10 @@ impl Chart {
             out,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
             LEFT + pw / 2.0,
-            TOP + ph + 34.0,
+            top + ph + 34.0,
             escape(&self.x_label)
         );
-        let (lx, ly) = (14.0, TOP + ph / 2.0);
+        let (lx, ly) = (14.0, top + ph / 2.0);
         let _ = writeln!(
             out,
             r#"<text x="{lx}" y="{ly:.1}" text-anchor="middle" transform="rotate(-90 {lx} {ly:.1})">{}</text>"#,

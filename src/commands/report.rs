@@ -1,0 +1,139 @@
+//! `phd report DIR --out report.html`: one self-contained HTML page of an
+//! artefact folder as `phd demo` writes it: `DIR/demos/` (demonstration
+//! CSVs, `.truth.json` sidecars, `world.toml`), `DIR/task.phd` (the analysed
+//! script, robot base frame) and, if present, `DIR/sim.json` (the Monte
+//! Carlo result of `phd sim`). This module reads the files; `crate::report`
+//! draws.
+
+use crate::report::{Artefacts, Demo};
+use anyhow::{bail, Context, Result};
+use phd_compiler::plan::{lower, LowerError};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The artefact folder (demos/, task.phd, optionally sim.json).
+    dir: PathBuf,
+    /// The HTML file to write.
+    #[arg(long, default_value = "report.html")]
+    out: PathBuf,
+}
+
+/// 1-based line of a byte offset.
+fn line_of(source: &str, offset: u32) -> usize {
+    let end = (offset as usize).min(source.len());
+    source.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+fn read_plan(path: &Path) -> Result<phd_compiler::plan::Plan> {
+    let shown = path.display();
+    if !path.is_file() {
+        bail!("{shown}: no such file: the report needs the analysed script (run `phd demo` or `phd analyze`)");
+    }
+    let source = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let parsed = phd_compiler::parse(&source);
+    let first_problem = |d: &[phd_compiler::Diagnostic]| {
+        d.first().map(|d| {
+            format!(
+                "{shown}:{}: {} {}",
+                line_of(&source, d.primary_span().start),
+                d.code.id(),
+                d.message
+            )
+        })
+    };
+    if let Some(problem) = first_problem(&parsed.diagnostics) {
+        bail!("{problem} (run `phd check {shown}`)");
+    }
+    match lower(&parsed.file, &source) {
+        Ok(plan) => Ok(plan),
+        Err(LowerError::NotChecked(d)) => bail!(
+            "{} (run `phd check {shown}`)",
+            first_problem(&d).unwrap_or_else(|| format!("{shown}: does not check"))
+        ),
+        Err(LowerError::NoTask) => bail!("{shown}: the file holds no task"),
+    }
+}
+
+fn read_demos(dir: &Path) -> Result<Vec<Demo>> {
+    let files = super::demo_dir::read(dir)?;
+    files
+        .into_iter()
+        .map(|file| {
+            let truth_path = dir.join(format!("{}.truth.json", file.demonstration.name));
+            let truth = if truth_path.is_file() {
+                let shown = truth_path.display().to_string();
+                let text = std::fs::read_to_string(&truth_path)
+                    .with_context(|| format!("cannot read {shown}"))?;
+                Some(phd_demo::GroundTruth::from_json(&text, &shown)?)
+            } else {
+                None
+            };
+            Ok(Demo { file, truth })
+        })
+        .collect()
+}
+
+/// Reads the folder.
+pub fn artefacts(dir: &Path) -> Result<Artefacts> {
+    let demos_dir = dir.join("demos");
+    if !demos_dir.is_dir() {
+        bail!(
+            "{}: no such directory: the report needs the demonstrations",
+            demos_dir.display()
+        );
+    }
+    let plan = read_plan(&dir.join("task.phd"))?;
+    let demos = read_demos(&demos_dir)?;
+    let world_path = demos_dir.join("world.toml");
+    let world = if world_path.is_file() {
+        let shown = world_path.display().to_string();
+        let text =
+            std::fs::read_to_string(&world_path).with_context(|| format!("cannot read {shown}"))?;
+        Some(phd_sim::World::from_toml_str(&text, &shown).map_err(anyhow::Error::msg)?)
+    } else {
+        None
+    };
+    let sim_path = dir.join("sim.json");
+    let sim = if sim_path.is_file() {
+        let shown = sim_path.display().to_string();
+        let text =
+            std::fs::read_to_string(&sim_path).with_context(|| format!("cannot read {shown}"))?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?;
+        Some((shown, value))
+    } else {
+        None
+    };
+    Ok(Artefacts {
+        dir: dir.display().to_string(),
+        demos,
+        world,
+        task_file: dir.join("task.phd").display().to_string(),
+        plan,
+        sim,
+    })
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let artefacts = artefacts(&args.dir)?;
+    let html = crate::report::render(&artefacts);
+    super::fmt::write_atomically(&args.out, &html)?;
+    println!(
+        "{}: {} demonstrations, {} subtasks{}",
+        args.out.display(),
+        artefacts.demos.len(),
+        artefacts.subtasks().len(),
+        if artefacts.sim.is_some() {
+            ", success curve from sim.json"
+        } else {
+            ""
+        }
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,212 @@
+//! `phd report`: one self-contained HTML page (inline SVG, no scripts, no
+//! external resources) for a person to look at what the analysis did with an
+//! artefact folder: the demonstrations over the world, the obstacle-free
+//! region and the planned path with its buffer (thesis ch. 2), force
+//! profiles against the script's termination thresholds (§5.2), the
+//! success-versus-misalignment curve of the task against the replay
+//! baseline, and a summary table.
+//!
+//! The command reads the files (`commands/report.rs`); this module only
+//! computes and draws from what it is handed.
+
+mod forces;
+mod html;
+mod success;
+mod views;
+
+use phd_analysis::contact::GravityLoad;
+use phd_analysis::free_space::{
+    analyse_planar, plan_free_motion, FreeMotionConfig, FreeMotionPlan,
+};
+use phd_compiler::plan::{Plan, Step, Subtask};
+use phd_demo::{DemoFile, Demonstration, GroundTruth};
+use phd_sim::world::PlacementSpec;
+use phd_sim::World;
+
+/// One demonstration of the folder, with its ground truth if it has one.
+#[derive(Debug, Clone)]
+pub struct Demo {
+    pub file: DemoFile,
+    pub truth: Option<GroundTruth>,
+}
+
+impl Demo {
+    pub fn name(&self) -> &str {
+        &self.file.demonstration.name
+    }
+
+    /// The tool weight to remove from the forces: from the ground truth, else
+    /// the CSV's `tool_mass_kg` / `gravity_m_per_s2` metadata, else none.
+    pub fn gravity(&self) -> GravityLoad {
+        if let Some(t) = &self.truth {
+            return GravityLoad {
+                tool_mass_kg: t.tool_mass_kg,
+                gravity_m_per_s2: t.gravity_m_per_s2,
+            };
+        }
+        let meta = &self.file.metadata;
+        let mass = meta.get("tool_mass_kg").and_then(|m| m.parse().ok());
+        let g = meta.get("gravity_m_per_s2").and_then(|g| {
+            let v: Vec<f64> = g.split(',').filter_map(|c| c.trim().parse().ok()).collect();
+            (v.len() == 3).then(|| [v[0], v[1], v[2]])
+        });
+        GravityLoad {
+            tool_mass_kg: mass.unwrap_or(0.0),
+            gravity_m_per_s2: g.unwrap_or(GravityLoad::NONE.gravity_m_per_s2),
+        }
+    }
+
+    /// The samples of the first contact state (free motion) when the truth
+    /// labels them, else the whole demonstration.
+    pub fn free_motion_part(&self) -> Demonstration {
+        let d = &self.file.demonstration;
+        let end = self
+            .truth
+            .as_ref()
+            .filter(|t| t.labels.len() == d.samples.len())
+            .and_then(|t| t.labels.iter().position(|&l| l != t.labels[0]))
+            .unwrap_or(d.samples.len());
+        Demonstration {
+            name: d.name.clone(),
+            samples: d.samples[..end].to_vec(),
+        }
+    }
+}
+
+/// Everything `phd report` draws from.
+#[derive(Debug, Clone)]
+pub struct Artefacts {
+    /// The folder, as the user named it.
+    pub dir: String,
+    pub demos: Vec<Demo>,
+    pub world: Option<World>,
+    /// `task.phd` as shown in messages, and its lowered plan.
+    pub task_file: String,
+    pub plan: Plan,
+    /// `sim.json` as shown, and its contents (read loosely).
+    pub sim: Option<(String, serde_json::Value)>,
+}
+
+impl Artefacts {
+    /// The world's placement in the robot base frame (identity without a
+    /// world).
+    pub fn placement(&self) -> PlacementSpec {
+        self.world
+            .as_ref()
+            .map(|w| w.spec.placement)
+            .unwrap_or_default()
+    }
+
+    pub fn subtasks(&self) -> Vec<&Subtask> {
+        self.plan
+            .steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Subtask(s) => Some(s),
+                Step::Grip { .. } => None,
+            })
+            .collect()
+    }
+}
+
+/// A base-frame point in the world frame (inverse of
+/// [`PlacementSpec::to_base`]).
+pub fn base_to_world(placement: &PlacementSpec, base_mm: [f64; 3]) -> [f64; 3] {
+    let (s, c) = placement.yaw_deg.to_radians().sin_cos();
+    let d = [
+        base_mm[0] - placement.origin_mm[0],
+        base_mm[1] - placement.origin_mm[1],
+        base_mm[2] - placement.origin_mm[2],
+    ];
+    [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]
+}
+
+/// The free-motion analysis recomputed from the demonstrations' free-motion
+/// parts: the plan, and in the plane the region polygon and its buffered
+/// interior. `error` says why there is no plan.
+#[derive(Debug, Clone, Default)]
+pub struct FreeMotion {
+    pub plan: Option<FreeMotionPlan>,
+    pub region: Option<Vec<[f64; 2]>>,
+    pub buffered: Option<Vec<[f64; 2]>>,
+    pub error: Option<String>,
+}
+
+/// Reruns the free-motion analysis with the buffer the script states (the
+/// first world-frame `path`'s), else the thesis default.
+pub fn free_motion(a: &Artefacts) -> FreeMotion {
+    let demos: Vec<Demonstration> = a.demos.iter().map(Demo::free_motion_part).collect();
+    let mut config = FreeMotionConfig::default();
+    if let Some(b) = a.subtasks().iter().find_map(|s| match &s.motion {
+        phd_compiler::plan::Motion::Path { buffer_mm, .. } => Some(*buffer_mm),
+        _ => None,
+    }) {
+        config.buffer_mm = b;
+    }
+    match plan_free_motion(&demos, &config) {
+        Ok(plan) => {
+            let (region, buffered) = if plan.planar {
+                match analyse_planar(&demos, &config) {
+                    Ok(p) => (Some(p.region.boundary), Some(p.buffered.polygon)),
+                    Err(_) => (None, None),
+                }
+            } else {
+                (None, None)
+            };
+            FreeMotion {
+                plan: Some(plan),
+                region,
+                buffered,
+                error: None,
+            }
+        }
+        Err(e) => FreeMotion {
+            error: Some(format!("free-motion analysis of {}: {e}", a.dir)),
+            ..FreeMotion::default()
+        },
+    }
+}
+
+/// Length of a polyline, mm.
+pub fn polyline_mm(points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            (0..3)
+                .map(|i| (w[1][i] - w[0][i]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
+
+/// The whole page.
+pub fn render(a: &Artefacts) -> String {
+    let fm = free_motion(a);
+    html::page(a, &fm)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base_to_world_inverts_to_base() {
+        let p = PlacementSpec {
+            origin_mm: [325.0, 120.0, 5.0],
+            yaw_deg: 180.0,
+        };
+        let w = [12.0, -40.0, 50.0];
+        let back = base_to_world(&p, p.to_base(w));
+        for k in 0..3 {
+            assert!((back[k] - w[k]).abs() < 1e-9, "{back:?}");
+        }
+        let p = PlacementSpec {
+            origin_mm: [0.0, 0.0, 0.0],
+            yaw_deg: 90.0,
+        };
+        // A quarter turn: world x is base y.
+        let b = p.to_base([1.0, 0.0, 0.0]);
+        assert!((b[1] - 1.0).abs() < 1e-12 && b[0].abs() < 1e-12);
+    }
+}

@@ -1,0 +1,212 @@
+//! The success-versus-misalignment curve of `sim.json` (the Monte Carlo
+//! result of `phd sim`): per method (task, replay baseline), the success
+//! rate in bins of the misalignment's rotation magnitude, with the number of
+//! trials in each bin.
+//!
+//! `sim.json` is read loosely: every array of objects that carry a boolean
+//! `success` and a numeric `rotation_deg` is one method's trials, named by
+//! the nearest enclosing key that is not a generic container name. So the
+//! report keeps working while the evaluation's format settles.
+
+use phd_sim::plot::chart::{nice_ticks, Chart, Style};
+use serde_json::Value;
+
+/// One method's trials: (rotation magnitude in degrees, success).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trials {
+    pub method: String,
+    pub trials: Vec<(f64, bool)>,
+}
+
+/// One bin of the curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bin {
+    pub lo_deg: f64,
+    pub hi_deg: f64,
+    pub trials: usize,
+    pub successes: usize,
+}
+
+impl Bin {
+    pub fn rate(&self) -> Option<f64> {
+        (self.trials > 0).then(|| self.successes as f64 / self.trials as f64)
+    }
+}
+
+const GENERIC: [&str; 5] = ["trials", "records", "results", "runs", "methods"];
+
+/// Every trial list in `value`.
+pub fn trials(value: &Value) -> Vec<Trials> {
+    let mut out = Vec::new();
+    collect(value, &mut Vec::new(), &mut out);
+    // The task first, then the others by name, whatever the key order.
+    out.sort_by(|a, b| (a.method != "task", &a.method).cmp(&(b.method != "task", &b.method)));
+    out
+}
+
+fn as_trial(v: &Value) -> Option<(f64, bool)> {
+    let o = v.as_object()?;
+    Some((
+        o.get("rotation_deg")?.as_f64()?,
+        o.get("success")?.as_bool()?,
+    ))
+}
+
+fn collect(value: &Value, path: &mut Vec<String>, out: &mut Vec<Trials>) {
+    match value {
+        Value::Array(items) => {
+            let parsed: Vec<(f64, bool)> = items.iter().filter_map(as_trial).collect();
+            if !parsed.is_empty() && parsed.len() == items.len() {
+                let method = path
+                    .iter()
+                    .rev()
+                    .find(|k| !GENERIC.contains(&k.as_str()) && k.parse::<usize>().is_err())
+                    .cloned()
+                    .unwrap_or_else(|| format!("method {}", out.len() + 1));
+                out.push(Trials {
+                    method,
+                    trials: parsed,
+                });
+                return;
+            }
+            for (i, item) in items.iter().enumerate() {
+                // A list of methods may name each in a `method`/`name` field.
+                let name = item
+                    .get("method")
+                    .or_else(|| item.get("name"))
+                    .and_then(Value::as_str)
+                    .map_or_else(|| i.to_string(), str::to_string);
+                path.push(name);
+                collect(item, path, out);
+                path.pop();
+            }
+        }
+        Value::Object(map) => {
+            for (k, v) in map {
+                path.push(k.clone());
+                collect(v, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Bin edges shared by all methods: round steps from 0 to past the largest
+/// rotation, about `target` bins.
+pub fn edges(all: &[Trials], target: usize) -> Vec<f64> {
+    let max = all
+        .iter()
+        .flat_map(|t| t.trials.iter().map(|p| p.0))
+        .fold(0.0, f64::max);
+    if max <= 0.0 {
+        return vec![0.0, 1.0];
+    }
+    let ticks = nice_ticks(0.0, max, target);
+    let step = if ticks.len() >= 2 {
+        ticks[1] - ticks[0]
+    } else {
+        max
+    };
+    let n = (max / step).floor() as usize + 1;
+    (0..=n).map(|k| k as f64 * step).collect()
+}
+
+/// The bins of one method; a rotation on an edge goes to the upper bin.
+pub fn bins(t: &Trials, edges: &[f64]) -> Vec<Bin> {
+    let mut out: Vec<Bin> = edges
+        .windows(2)
+        .map(|w| Bin {
+            lo_deg: w[0],
+            hi_deg: w[1],
+            trials: 0,
+            successes: 0,
+        })
+        .collect();
+    for &(r, ok) in &t.trials {
+        if let Some(b) = out.iter_mut().find(|b| r >= b.lo_deg && r < b.hi_deg) {
+            b.trials += 1;
+            b.successes += usize::from(ok);
+        }
+    }
+    out
+}
+
+const COLOURS: [&str; 4] = ["#1f5fd0", "#d62728", "#2ca02c", "#9467bd"];
+
+/// The chart: success rate (%) against the bin centres.
+pub fn chart(all: &[Trials], edges: &[f64]) -> Chart {
+    let mut c = Chart::new(
+        "success-vs-misalignment",
+        "success rate against misalignment (sim.json)",
+        "misalignment rotation magnitude (deg)",
+        "success rate (%)",
+    );
+    c.height_px = 360.0;
+    c.y_include = vec![0.0, 100.0];
+    if let (Some(lo), Some(hi)) = (edges.first(), edges.last()) {
+        c.x_include = vec![*lo, *hi];
+    }
+    for (k, t) in all.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let total: usize = t.trials.len();
+        let ok = t.trials.iter().filter(|p| p.1).count();
+        let points: Vec<([f64; 2], String)> = bins(t, edges)
+            .iter()
+            .filter_map(|b| {
+                let rate = b.rate()?;
+                Some((
+                    [(b.lo_deg + b.hi_deg) / 2.0, 100.0 * rate],
+                    format!("{}/{}", b.successes, b.trials),
+                ))
+            })
+            .collect();
+        c.line(
+            points.iter().map(|p| p.0).collect(),
+            Style::new(colour)
+                .width(1.5)
+                .class("success-curve")
+                .legend(format!("{}: {ok}/{total} succeeded", t.method)),
+        );
+        c.markers(points, Style::new(colour).class("success-bin"));
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_methods_and_bins_them() {
+        let v: Value = serde_json::from_str(
+            r#"{"world": "corner",
+                "task": {"summary": {"trials": 4}, "trials": [
+                    {"rotation_deg": 0.5, "success": true},
+                    {"rotation_deg": 1.5, "success": true},
+                    {"rotation_deg": 2.5, "success": false},
+                    {"rotation_deg": 2.0, "success": true}]},
+                "baseline": {"trials": [
+                    {"rotation_deg": 0.5, "success": true},
+                    {"rotation_deg": 2.5, "success": false}]}}"#,
+        )
+        .expect("json");
+        let t = trials(&v);
+        let names: Vec<&str> = t.iter().map(|t| t.method.as_str()).collect();
+        assert_eq!(names, ["task", "baseline"]);
+        let e = edges(&t, 5);
+        assert_eq!(e, vec![0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
+        let b = bins(&t[0], &e);
+        // 0.5 → [0.5, 1), 1.5 → [1.5, 2), 2.0 and 2.5 in their own bins.
+        let counts: Vec<usize> = b.iter().map(|b| b.trials).collect();
+        assert_eq!(counts, [0, 1, 0, 1, 1, 1]);
+        assert_eq!(b[5].rate(), Some(0.0));
+        assert_eq!(b[4].rate(), Some(1.0));
+    }
+
+    #[test]
+    fn nothing_without_trials() {
+        let v: Value = serde_json::from_str(r#"{"task": {"success_rate": 1.0}}"#).expect("json");
+        assert!(trials(&v).is_empty());
+    }
+}
