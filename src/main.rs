@@ -25,11 +25,17 @@ struct Cli {
 enum Command {
     /// Rewrite scripts in the canonical layout (or check that they are).
     Fmt(commands::fmt::Args),
-    /// Analyse demonstrations into a task script (free motion, thesis ch. 2).
+    /// The whole pipeline on a simulated task: demonstrations, analysis,
+    /// check, Movemaster file, LCM run; artefacts in one folder.
+    Demo(commands::demo::Args),
+    /// Analyse demonstrations into a task script (thesis ch. 2-5).
     Analyze(commands::analyze::Args),
     /// Check scripts: names, units, directions, stiffness ranges, evidence;
     /// with --robot, reachability and speeds; with --target, what it can sense.
     Check(commands::check::Args),
+    /// Semantic diff of two scripts for review: subtasks, values with units
+    /// normalised, diagnostics the edit introduces; exit 1 when they differ.
+    Diff(commands::diff::Args),
     /// Build a checked script for a target: a Movemaster command file.
     Build(commands::build::Args),
     /// Upload a Movemaster command file over a serial line and run it.
@@ -57,8 +63,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
+        Command::Demo(args) => commands::demo::run(&args),
         Command::Analyze(args) => commands::analyze::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Diff(args) => commands::diff::run(&args),
         Command::Build(args) => commands::build::run(&args),
         Command::Send(args) => commands::send::run(&args),
         Command::Explain(args) => commands::explain::run(&args),

@@ -5,4 +5,6 @@
 
 pub mod contact;
 pub mod free_space;
+pub mod segmentation;
+pub mod task;
 pub mod termination;

@@ -3,8 +3,10 @@
 pub mod analyze;
 pub mod build;
 pub mod check;
+pub mod demo;
 mod demo_dir;
 pub mod demonstrate;
+pub mod diff;
 pub mod explain;
 pub mod fmt;
 pub mod plot;

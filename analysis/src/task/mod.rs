@@ -1,0 +1,213 @@
+//! The whole task from demonstrations (thesis ch. 2–5 together): segment
+//! every demonstration at its contact-state transitions (ch. 4), analyse
+//! each subtask as free motion (ch. 2) or contact (ch. 3), learn how it
+//! ends (ch. 5), and build the task AST: `supervise` from the demonstrated
+//! maxima, then one `guarded` subtask per contact state, with `grip`
+//! statements where the demonstrator opened or closed the gripper.
+//!
+//! Analysis does no IO: the caller reads the demonstrations, hands a
+//! progress callback, and prints the returned tree.
+
+mod envelope;
+mod placement;
+mod subtask;
+
+pub use envelope::{envelope, windowed_speeds, Envelope};
+pub use placement::Placement;
+pub use subtask::{SubtaskKind, SubtaskSummary};
+
+use std::fmt;
+
+use phd_compiler::syntax::ast::Grip;
+use phd_compiler::syntax::ast::{File, GripAction, Task, TaskItem, Tool};
+use phd_compiler::syntax::build::{block, comment_lines, ident, item, vector_quantity};
+use phd_compiler::Span;
+use phd_demo::Demonstration;
+
+use crate::contact::{ContactOptions, GravityLoad};
+use crate::free_space::FreeMotionConfig;
+use crate::segmentation::{segment, SegmentationError, SegmentationOptions};
+use crate::termination::TerminationOptions;
+
+/// Everything the task analysis can be told.
+#[derive(Debug, Clone)]
+pub struct TaskOptions {
+    /// The task's name in the script.
+    pub name: String,
+    /// `robot NAME`, when the script is for one.
+    pub robot: Option<String>,
+    /// `tool NAME at [x, y, z] mm`: the tool point in the flange frame.
+    pub tool: Option<(String, [f64; 3])>,
+    /// The tool's weight on the force sensor (from the demonstrations).
+    pub gravity: GravityLoad,
+    pub free_motion: FreeMotionConfig,
+    pub contact: ContactOptions,
+    pub segmentation: SegmentationOptions,
+    pub termination: TerminationOptions,
+    /// A sentence or two for the script's opening comment.
+    pub provenance: String,
+}
+
+/// Where the analysis is, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Segmentation done: this many subtasks.
+    Segmented { subtasks: usize },
+    /// Subtask `index` (from 0) analysed.
+    Subtask { index: usize },
+}
+
+/// The task script and what it was built from.
+#[derive(Debug, Clone)]
+pub struct TaskAnalysis {
+    pub file: File,
+    pub envelope: Envelope,
+    pub subtasks: Vec<SubtaskSummary>,
+}
+
+#[derive(Debug, Clone)]
+pub enum TaskError {
+    NoDemonstrations,
+    Segmentation(SegmentationError),
+    /// Subtask `index` (named `name`) could not be analysed.
+    Subtask {
+        index: usize,
+        name: String,
+        reason: String,
+    },
+}
+
+impl fmt::Display for TaskError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TaskError::NoDemonstrations => write!(f, "no demonstrations to analyse"),
+            TaskError::Segmentation(e) => write!(f, "segmentation: {e}"),
+            TaskError::Subtask {
+                index,
+                name,
+                reason,
+            } => write!(f, "subtask {} (`{name}`): {reason}", index + 1),
+        }
+    }
+}
+
+impl std::error::Error for TaskError {}
+
+/// Analyses the demonstrations of one task into a script.
+pub fn analyze_task(
+    demos: &[Demonstration],
+    opts: &TaskOptions,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<TaskAnalysis, TaskError> {
+    if demos.is_empty() {
+        return Err(TaskError::NoDemonstrations);
+    }
+    let mut seg_opts = opts.segmentation;
+    seg_opts.gravity = opts.gravity;
+    let segmentation = segment(demos, &seg_opts).map_err(TaskError::Segmentation)?;
+    let count = segmentation.segments.first().map_or(0, Vec::len);
+    progress(Stage::Segmented { subtasks: count });
+    let mut items = Vec::new();
+    if let Some(robot) = &opts.robot {
+        items.push(item(TaskItem::Robot(ident(robot))));
+    }
+    if let Some((name, offset)) = &opts.tool {
+        items.push(item(TaskItem::Tool(Tool {
+            name: ident(name),
+            offset: vector_quantity(offset, "mm"),
+        })));
+    }
+    let envelope = envelope::envelope(demos, &opts.gravity);
+    let mut guarded = Vec::new();
+    let mut summaries = Vec::new();
+    // The robot is not assumed to hold anything at the start.
+    let mut gripping = false;
+    for index in 0..count {
+        let closed = grip_state_at(demos, &segmentation, index, true);
+        if closed != gripping {
+            guarded.push(item(TaskItem::Grip(grip(closed))));
+            gripping = closed;
+        }
+        let built = subtask::build(demos, &segmentation, index, count, opts).map_err(|reason| {
+            TaskError::Subtask {
+                index,
+                name: subtask::name_of(&segmentation, index, count),
+                reason,
+            }
+        })?;
+        // A segment without motion (the gripper closing at the start) is
+        // only its grip statement.
+        if let Some(built) = built {
+            guarded.push(built.item);
+            summaries.push(built.summary);
+        }
+        progress(Stage::Subtask { index });
+    }
+    // The gripper as it was when the demonstrations ended.
+    let closed = grip_state_at(demos, &segmentation, count.saturating_sub(1), false);
+    if count > 0 && closed != gripping {
+        guarded.push(item(TaskItem::Grip(grip(closed))));
+    }
+    let floor_force = summaries
+        .iter()
+        .map(|s| s.force_floor_n)
+        .fold(0.0, f64::max);
+    let floor_speed = summaries.iter().map(|s| s.speed_mm_s).fold(0.0, f64::max);
+    items.push(item(TaskItem::Supervise(envelope::supervise_block(
+        &envelope,
+        floor_force,
+        floor_speed,
+    ))));
+    items.extend(guarded);
+    let file = File {
+        leading: comment_lines(&opts.provenance),
+        task: Some(Task {
+            name: ident(&opts.name),
+            body: block(items),
+            span: Span::DETACHED,
+        }),
+        trailing: Vec::new(),
+        span: Span::DETACHED,
+    };
+    Ok(TaskAnalysis {
+        file,
+        envelope,
+        subtasks: summaries,
+    })
+}
+
+fn grip(closed: bool) -> Grip {
+    Grip {
+        action: if closed {
+            GripAction::Close
+        } else {
+            GripAction::Open
+        },
+        span: Span::DETACHED,
+    }
+}
+
+/// Whether most demonstrations hold the gripper closed at the start (or end)
+/// of subtask `index`.
+fn grip_state_at(
+    demos: &[Demonstration],
+    segmentation: &crate::segmentation::Segmentation,
+    index: usize,
+    at_start: bool,
+) -> bool {
+    let closed = demos
+        .iter()
+        .zip(&segmentation.segments)
+        .filter(|(d, segs)| {
+            segs.get(index).is_some_and(|s| {
+                let i = if at_start {
+                    s.start
+                } else {
+                    s.end.saturating_sub(1)
+                };
+                d.samples.get(i).is_some_and(|x| x.grip_closed)
+            })
+        })
+        .count();
+    2 * closed > demos.len()
+}
