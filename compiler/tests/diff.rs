@@ -404,3 +404,60 @@ fn comments_alone_are_no_change() {
         }
     }
 }
+
+/// Subtasks swapped, deleted or renamed in the tree: the diff names the
+/// structural edit and nothing else about the subtask.
+#[test]
+fn structural_edits_are_named() {
+    use phd_compiler::syntax::ast::TaskItem;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/tasks");
+    for name in ["corner", "lid_on_box", "obstacles2d", "obstacles3d"] {
+        let a = read(&root.join(format!("{name}.phd")));
+        let file = phd_compiler::parse(&a).file;
+        let Some(task) = &file.task else {
+            panic!("{name}: no task")
+        };
+        let guarded: Vec<usize> = (0..task.body.items.len())
+            .filter(|&k| matches!(task.body.items[k].kind, TaskItem::Guarded(_)))
+            .collect();
+        let edited = |edit: &dyn Fn(&mut Vec<phd_compiler::syntax::ast::Item<TaskItem>>)| {
+            let mut f = file.clone();
+            if let Some(t) = &mut f.task {
+                edit(&mut t.body.items);
+            }
+            let b = phd_compiler::printer::print(&f);
+            diff(&a, &b).unwrap_or_else(|e| panic!("{name}: {e:?}"))
+        };
+        for (x, &i) in guarded.iter().enumerate() {
+            for &j in &guarded[x + 1..] {
+                let d = edited(&|items| items.swap(i, j));
+                assert!(
+                    d.subtasks.iter().any(|s| s.moved.is_some()),
+                    "{name}: swap {i} {j}: {d:#?}"
+                );
+                assert!(
+                    d.subtasks.iter().all(|s| s.status == Status::Matched
+                        && s.changes.is_empty()
+                        && s.renamed_from.is_none()),
+                    "{name}: swap {i} {j}: {d:#?}"
+                );
+            }
+            let d = edited(&|items| {
+                items.remove(i);
+            });
+            assert_eq!(d.subtasks.len(), 1, "{name}: remove {i}: {d:#?}");
+            assert_eq!(d.subtasks[0].status, Status::Removed);
+            let d = edited(&|items| {
+                if let TaskItem::Guarded(g) = &mut items[i].kind {
+                    g.name.name = format!("{}_renamed", g.name.name);
+                }
+            });
+            assert_eq!(d.subtasks.len(), 1, "{name}: rename {i}: {d:#?}");
+            let s = &d.subtasks[0];
+            assert!(
+                s.renamed_from.is_some() && s.changes.is_empty() && s.moved.is_none(),
+                "{name}: rename {i}: {d:#?}"
+            );
+        }
+    }
+}
