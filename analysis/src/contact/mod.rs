@@ -2,9 +2,9 @@
 //! one contact state in every demonstration, which constraint it is, how
 //! misaligned the workpiece was in each demonstration, which motion and
 //! forces are acceptable, and which compliance succeeds despite the
-//! misalignment. The lead turns a [`ContactAnalysis`] into a `comply` block
-//! with its `evidence`; the checker re-derives the bounds with
-//! [`derive_bounds`] and [`check_stated`].
+//! misalignment. [`comply_block`], [`evidence_entries`] and [`motion`] turn
+//! a [`ContactAnalysis`] into the AST of its `guarded` subtask; the checker
+//! re-derives the bounds with the same [`derive_bounds`] (the compiler's).
 
 pub mod compliance;
 pub mod configuration;
@@ -13,6 +13,7 @@ pub mod forces;
 pub mod hand_edit;
 pub mod misalignment;
 pub mod state;
+pub mod subtask;
 pub mod views;
 
 pub use compliance::{
@@ -26,4 +27,5 @@ pub use state::{
     analyze_contact_state, ComplianceResult, ContactAnalysis, ContactError, ContactOptions,
     StateSamples,
 };
+pub use subtask::{comply_block, evidence_entries, motion};
 pub use views::{ForceBand, OneSurfaceView, SurfacePath, TwoSurfaceView};
