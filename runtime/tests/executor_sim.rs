@@ -1,6 +1,7 @@
 //! The executor and the simulated robot in one process over `memq://`
-//! (lock-step on one bus): the example tasks against the example worlds.
-//! What is checked comes from the world's geometry (planes, walls, target),
+//! (lock-step on one bus): the example tasks against the example worlds,
+//! each world where its `[placement]` table puts it in the RV-M1 base frame.
+//! What is checked comes from the world's geometry (planes, walls, goal),
 //! not from a previous run.
 
 #[path = "sim_support/mod.rs"]
@@ -11,28 +12,20 @@ use phd_demo::Misalignment;
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, Outcome};
 use phd_runtime::node::{run_lockstep, Tamper};
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use phd_runtime::sim_robot::SimRobot;
 use support::*;
 
 const MAX_CYCLES: u64 = 120_000;
 
-/// Runs `task` on `world_name`; returns the executor, robot, world and the
-/// largest force magnitude the robot felt.
-fn run(
-    task: &str,
-    world_name: &str,
-    origin: [f64; 3],
-    misalignment: Option<Misalignment>,
-    seed: u64,
-) -> Run {
-    let world = world(world_name);
-    let robot = robot(&world, origin, misalignment, seed);
-    run_with(task, world, robot)
-}
-
+/// The executor, the robot, the world and the largest force magnitude the
+/// robot felt.
 type Run = (Executor, SimRobot, phd_sim::World, f64);
 
-fn run_with(task: &str, world: phd_sim::World, mut robot: SimRobot) -> Run {
+/// Runs the example `task` against the world of the same name, placed by
+/// its `[placement]`; `Err` unless the task ends `Done`.
+fn try_run(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Result<Run, String> {
+    let world = world(task);
+    let mut robot = placed_robot(&world, misalignment, seed);
     let mut executor = executor(lower(&example(task)));
     let mut bus = Bus::new("memq://").expect("memq bus");
     let mut max_force: f64 = 0.0;
@@ -41,45 +34,96 @@ fn run_with(task: &str, world: phd_sim::World, mut robot: SimRobot) -> Run {
         Tamper::Publish
     })
     .expect("bus");
-    assert_eq!(
-        report.outcome,
-        Some(Outcome::Done),
-        "{task}: {:?}",
-        report.statuses.last()
-    );
-    (executor, robot, world, max_force)
-}
-
-#[test]
-fn obstacle_courses_end_in_their_target_region_without_touching_anything() {
-    for (task, target, radius) in [
-        ("obstacles2d", [262.0, 204.0, 120.0], 4.0),
-        ("obstacles3d", [320.0, 185.0, 40.0], 5.0),
-    ] {
-        let (executor, _, _, max_force) = run(task, task, [0.0; 3], None, 1);
-        let end = executor
-            .latest_state()
-            .map(|s| Vector3::from(s.pose.position_mm));
-        let end = end.expect("a state");
-        assert!(
-            (end - Vector3::from(target)).norm() <= radius,
-            "{task}: {end}"
-        );
-        // Free motion throughout: any force would be a collision.
-        assert!(max_force < 1e-9, "{task}: {max_force} N");
+    match report.outcome {
+        Some(Outcome::Done) => Ok((executor, robot, world, max_force)),
+        other => Err(format!("{task}: {other:?}, {:?}", report.statuses.last())),
     }
 }
 
-/// The corner task's first four contact states, checked against the corner
-/// world's surfaces (workpiece frame, sphere radius 12.5 mm): the ramp plane
-/// 0.6 y + 0.8 z = −36, the floor z = 0, the side wall x = 40.
+fn run(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Run {
+    try_run(task, misalignment, seed).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Where subtask `name` ended: base frame.
+fn ended_in_base(executor: &Executor, name: &str) -> Vector3<f64> {
+    let e = executor.ended.iter().find(|e| e.name == name);
+    e.unwrap_or_else(|| panic!("{name} did not end"))
+        .position_mm
+}
+
+/// Where subtask `name` ended, in the (misaligned) workpiece frame.
+fn ended_at(
+    executor: &Executor,
+    robot: &SimRobot,
+    world: &phd_sim::World,
+    name: &str,
+) -> Vector3<f64> {
+    in_workpiece(world, robot, ended_in_base(executor, name))
+}
+
+/// The subtask at whose end each example has done its work (the part is
+/// let go after it, or the task ends): there the tool must be within the
+/// world's goal tolerance of its goal.
+const FINAL_SUBTASK: [(&str, &str); 4] = [
+    ("obstacles2d", "course"),
+    ("obstacles3d", "over_obstacle"),
+    ("corner", "to_stop"),
+    ("lid_on_box", "along_top"),
+];
+
+/// Success as the world defines it: the task done, the final subtask's end
+/// within the goal tolerance of the world's goal (in the workpiece frame
+/// when the goal is given there), the force below the task's `supervise`
+/// limit (any force at all in the obstacle courses: free motion).
+fn success(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Result<(), String> {
+    let (executor, robot, world, max_force) = try_run(task, misalignment, seed)?;
+    let (_, last) = FINAL_SUBTASK
+        .iter()
+        .find(|(t, _)| *t == task)
+        .expect("a task of the table");
+    let spec = &world.spec.task;
+    let error = if world.spec.workpiece.pieces.is_empty() {
+        (ended_in_base(&executor, last) - in_base(&world, spec.goal)).norm()
+    } else {
+        (ended_at(&executor, &robot, &world, last) - Vector3::from(spec.goal)).norm()
+    };
+    let force_limit = match task {
+        "obstacles2d" | "obstacles3d" => 1e-9,
+        "corner" => 16.0,
+        _ => 14.0,
+    };
+    if error > spec.goal_tolerance_mm || max_force >= force_limit {
+        return Err(format!(
+            "{task} seed {seed} {:?}: {error:.1} mm from the goal, {max_force:.2} N",
+            robot.misalignment()
+        ));
+    }
+    Ok(())
+}
+
+#[test]
+fn obstacle_courses_end_at_the_world_goal_without_touching_anything() {
+    for task in ["obstacles2d", "obstacles3d"] {
+        success(task, None, 1).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn the_hand_placed_corner_origin_is_the_world_placement() {
+    let placement = world("corner").spec.placement;
+    assert_eq!(placement.origin_mm, CORNER_ORIGIN_MM);
+    assert_eq!(placement.yaw_deg, 0.0);
+}
+
+/// The corner task's contact states, checked against the corner world's
+/// surfaces (workpiece frame, sphere radius 12.5 mm): the ramp plane
+/// 0.6 y + 0.8 z = −36, the floor z = 0, the side wall x = 40, the back
+/// wall y = 150, and the goal, the corner of side and back walls.
 #[test]
 fn corner_contact_states_end_on_the_world_surfaces_they_name() {
     let aligned = Some(Misalignment::default());
-    let random = None;
-    for (misalignment, seed) in [(aligned, 0), (random, 1), (random, 2), (random, 3)] {
-        let (executor, robot, world, max_force) =
-            run("corner", "corner", CORNER_ORIGIN_MM, misalignment, seed);
+    for (misalignment, seed) in [(aligned, 0), (None, 1), (None, 2), (None, 3)] {
+        let (executor, robot, world, max_force) = run("corner", misalignment, seed);
         let at = |name: &str| {
             let e = executor.ended.iter().find(|e| e.name == name);
             let e = e.unwrap_or_else(|| panic!("{name} did not end"));
@@ -102,6 +146,17 @@ fn corner_contact_states_end_on_the_world_surfaces_they_name() {
         assert!((wall.x - 27.5).abs() < 0.5, "{m:?}: side wall {wall}");
         let wall_end = at("along_wall");
         assert!((wall_end.x - 27.5).abs() < 0.5 && (wall_end.y - wall.y - 41.0).abs() < 2.0);
+        // Across the floor, not into hole A, to the back wall.
+        let back = at("across_floor");
+        assert!(
+            (back.y - 137.5).abs() < 0.5 && (back.z - 12.5).abs() < 0.5,
+            "{m:?}: back wall {back}"
+        );
+        let goal = at("to_stop");
+        assert!(
+            (goal - Vector3::new(27.5, 137.5, 12.5)).norm() <= world.spec.task.goal_tolerance_mm,
+            "{m:?}: goal {goal}"
+        );
         assert!(
             max_force < 16.0,
             "{m:?}: supervised force exceeded: {max_force}"
@@ -110,84 +165,64 @@ fn corner_contact_states_end_on_the_world_surfaces_they_name() {
     }
 }
 
-/// MISMATCH (reported, not bent): the corner task's `across_floor` path was
-/// written against the thesis's floor; in examples/worlds/corner.toml it
-/// crosses triangular hole A, so the run ends without reaching the world's
-/// goal (the back-wall corner, workpiece [27.5, 137.5, 12.5], ± 3 mm).
-#[test]
-#[ignore = "task/world mismatch: corner.phd across_floor crosses hole A of corner.toml"]
-fn corner_ends_at_the_world_goal() {
-    let (executor, robot, world, _) = run(
-        "corner",
-        "corner",
-        CORNER_ORIGIN_MM,
-        Some(Misalignment::default()),
-        0,
-    );
-    let end = executor
-        .latest_state()
-        .map(|s| Vector3::from(s.pose.position_mm));
-    let end = in_workpiece(&world, &robot, end.expect("a state"));
-    assert!(
-        (end - Vector3::new(27.5, 137.5, 12.5)).norm() <= 3.0,
-        "{end}"
-    );
-}
-
 /// The lid task approaches the box from +x and slides along its top towards
-/// −x; the lid_on_box world has the box's side at x = 0 facing −x and its
-/// stop at the +x end: the world, turned 180° about z with its origin at
-/// the task's nominal side (x = 325 mm: the path ends 10 mm past contact,
-/// lid radius 10 mm), lies under the task. Checked against the box (x 0..120,
-/// top z = 80) in the workpiece frame, radius 10 mm.
-fn lid_run(seed: u64) -> Run {
-    let world = world("lid_on_box");
-    let robot = SimRobot::new(
-        &world,
-        SimRobotConfig {
-            world_origin_mm: [325.0, 0.0, 0.0],
-            world_yaw_deg: 180.0,
-            seed,
-            ..Default::default()
-        },
-    );
-    run_with("lid_on_box", world, robot)
-}
-
-fn ended_at(
-    executor: &Executor,
-    robot: &SimRobot,
-    world: &phd_sim::World,
-    name: &str,
-) -> Vector3<f64> {
-    let e = executor.ended.iter().find(|e| e.name == name);
-    let e = e.unwrap_or_else(|| panic!("{name} did not end"));
-    in_workpiece(world, robot, e.position_mm)
-}
-
+/// −x; lid_on_box.toml places the box turned 180° about z with its side
+/// (world x = 0) at base x = 325 mm. Checked against the box (x 0…120, top
+/// z = 80, the stop's face x = 100) in the workpiece frame, radius 10 mm.
 #[test]
-fn lid_on_box_touches_the_side_and_slides_up_to_the_edge() {
+fn lid_on_box_goes_up_the_side_over_the_edge_onto_the_top_to_the_stop() {
     for seed in [0, 1, 2] {
-        let (executor, robot, world, max_force) = lid_run(seed);
-        let side = ended_at(&executor, &robot, &world, "to_side");
+        let (executor, robot, world, max_force) = run("lid_on_box", None, seed);
+        let at = |name: &str| ended_at(&executor, &robot, &world, name);
+        let side = at("to_side");
         assert!((side.x + 10.0).abs() < 0.5 && side.z < 80.0, "{side}");
-        let up = ended_at(&executor, &robot, &world, "up_side");
+        let up = at("up_side");
         assert!((up.x + 10.0).abs() < 0.5 && up.z > 80.0, "{up}");
-        assert!(max_force < 14.0);
-        assert_eq!(executor.ended.len(), 6);
+        // Clear of the edge (distance > radius) before moving over the top.
+        let clear = at("clear_edge");
+        assert!(
+            (clear - Vector3::new(0.0, clear.y, 80.0)).norm() > 10.0,
+            "{clear}"
+        );
+        let top = at("onto_top");
+        assert!((top.z - 90.0).abs() < 0.5 && top.x > 0.0, "{top}");
+        let stop = at("along_top");
+        assert!(
+            (stop.x - 90.0).abs() < 0.5 && (stop.z - 90.0).abs() < 0.5,
+            "{stop}"
+        );
+        assert!(max_force < 14.0, "{max_force} N");
+        assert_eq!(executor.ended.len(), 8);
     }
 }
 
-/// MISMATCH (reported, not bent): `up_side` ends on its velocity predicate
-/// as soon as the held sphere starts to roll around the box's edge (about
-/// 2 mm above it), so `onto_top` presses against the edge and ends beside
-/// the box instead of on its top (z = 80 + 10 mm); `along_top` then ends at
-/// once on the side force. The script's thresholds were written for the
-/// thesis's lid, not a 10 mm sphere.
+/// The success rate of every example over `seeds` misaligned workpieces.
+fn success_rates(seeds: u64) -> Vec<(&'static str, u64, Vec<String>)> {
+    FINAL_SUBTASK
+        .iter()
+        .map(|(task, _)| {
+            let failures: Vec<String> = (0..seeds)
+                .filter_map(|seed| success(task, None, seed).err())
+                .collect();
+            (*task, seeds - failures.len() as u64, failures)
+        })
+        .collect()
+}
+
 #[test]
-#[ignore = "task/world mismatch: lid_on_box.phd onto_top ends beside the box in lid_on_box.toml"]
-fn lid_on_box_lands_on_the_top() {
-    let (executor, robot, world, _) = lid_run(0);
-    let top = ended_at(&executor, &robot, &world, "onto_top");
-    assert!((top.z - 90.0).abs() < 0.5 && top.x > 0.0, "{top}");
+fn every_example_succeeds_on_a_few_misaligned_workpieces() {
+    for (task, ok, failures) in success_rates(3) {
+        assert_eq!(ok, 3, "{task}: {}", failures.join("\n"));
+    }
+}
+
+#[test]
+#[ignore = "100 seeds per example: run with --ignored --nocapture for the success rates"]
+fn success_rate_of_every_example_over_100_seeds() {
+    for (task, ok, failures) in success_rates(100) {
+        println!("{task}: {ok}/100 succeed");
+        for f in failures.iter().take(3) {
+            println!("  {f}");
+        }
+    }
 }

@@ -1,13 +1,15 @@
 //! A phd-sim world as the emulator's workcell: the held sphere on the
 //! passive wrist (stiffness from the profile), quasi-static contact with
 //! Coulomb friction (thesis App. IV), contact input bits from the force the
-//! wrist exerts. Lives in the tests so that phd-targets does not depend on
+//! wrist exerts. The world stands where its `[placement]` table puts it in
+//! the RV-M1 base frame (x_base = Rz(yaw) x_world + origin), as for
+//! `phd sim-robot`. Lives in the tests so that phd-targets does not depend on
 //! the simulator (DESIGN: sim depends on nothing of ours; targets only on
 //! the plan).
 
 use nalgebra::{Matrix3, Vector3};
 use phd_demo::Misalignment;
-use phd_sim::world::{Pose, PoseSpec};
+use phd_sim::world::{PlacementSpec, Pose};
 use phd_sim::{Compliance, CompliantRobot, RobotState, World};
 use phd_targets::movemaster::emulator::load;
 use phd_targets::movemaster::execute::{execute, Workcell};
@@ -16,20 +18,48 @@ use phd_targets::profile::ContactInput;
 use phd_targets::Profile;
 
 pub struct SimCell {
+    /// In the world frame; the emulator speaks the base frame.
     robot: CompliantRobot,
+    placement: PlacementSpec,
     compliance: Compliance,
     inputs: Vec<ContactInput>,
     last: Option<RobotState>,
     closed: bool,
-    /// Where the sphere was when the hand opened after holding it.
+    /// Where the sphere was when the hand opened after holding it (base).
     pub released_at: Option<Vector3<f64>>,
-    /// Sphere position and wrist force after every move.
+    /// Sphere position and wrist force after every move (base frame).
     pub trace: Vec<(Vector3<f64>, Vector3<f64>)>,
+}
+
+impl SimCell {
+    fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
+        yaw(&self.placement).transpose() * (base_mm - Vector3::from(self.placement.origin_mm))
+    }
+
+    fn to_base(&self, world_mm: Vector3<f64>) -> Vector3<f64> {
+        Vector3::from(self.placement.to_base(world_mm.into()))
+    }
+}
+
+/// A base-frame point in the world frame of `world` (its `[placement]`).
+pub fn in_world(world: &World, base_mm: Vector3<f64>) -> Vector3<f64> {
+    let placement = &world.spec.placement;
+    yaw(placement).transpose() * (base_mm - Vector3::from(placement.origin_mm))
+}
+
+/// The placement's rotation, base from world.
+fn yaw(placement: &PlacementSpec) -> Matrix3<f64> {
+    let (s, c) = placement.yaw_deg.to_radians().sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 impl Workcell for SimCell {
     fn move_reference(&mut self, reference_mm: Vector3<f64>) {
-        let state = self.robot.step(reference_mm, &self.compliance);
+        let mut state = self
+            .robot
+            .step(self.to_world(reference_mm), &self.compliance);
+        state.position_mm = self.to_base(state.position_mm);
+        state.force_n = yaw(&self.placement) * state.force_n;
         self.trace.push((state.position_mm, state.force_n));
         self.last = Some(state);
     }
@@ -46,23 +76,16 @@ impl Workcell for SimCell {
 
     fn grip(&mut self, closed: bool) {
         if self.closed && !closed && self.released_at.is_none() {
-            self.released_at = Some(self.robot.position_mm());
+            self.released_at = Some(self.to_base(self.robot.position_mm()));
         }
         self.closed = closed;
     }
 }
 
-/// The lid-on-box world placed in the RV-M1's base frame the way
-/// examples/tasks/lid_on_box.phd expects it: the box's near side (world
-/// x = 0) at robot x = 325 mm, approached along −x, so turned 180° about z.
-/// `y_mm` moves it along y (for a script moved the same way).
-pub fn lid_on_box_world(y_mm: f64) -> World {
-    let mut world = phd_sim::worlds::builtin("lid_on_box").expect("built-in world");
-    world.spec.workpiece.pose = PoseSpec {
-        translation_mm: [325.0, y_mm, 0.0],
-        rotation_deg: [0.0, 0.0, 180.0],
-    };
-    world
+/// The lid-on-box world; its `[placement]` puts the box's near side (world
+/// x = 0) at robot x = 325 mm, 120 mm along +y, turned 180° about z.
+pub fn lid_on_box_world() -> World {
+    phd_sim::worlds::builtin("lid_on_box").expect("built-in world")
 }
 
 /// The result of one emulated run.
@@ -72,7 +95,8 @@ pub struct Trial {
     pub trace: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
-/// Loads and runs a command file against `world` with `misalignment`.
+/// Loads and runs a command file against `world`, placed by its
+/// `[placement]`, with `misalignment` (world frame, about the workpiece).
 pub fn run(
     file: &str,
     world: &World,
@@ -91,14 +115,17 @@ pub fn run(
     let start = first.map_or([300.0, 0.0, 120.0, -90.0, 0.0], |p| {
         [p[0], p[1], 120.0, p[3], p[4]]
     });
+    let placement = world.spec.placement;
+    let start_world = yaw(&placement).transpose()
+        * (Vector3::new(start[0], start[1], start[2]) - Vector3::from(placement.origin_mm));
     let mut cell = SimCell {
-        robot: CompliantRobot::new(
-            world.scene(misalignment),
-            Vector3::new(start[0], start[1], start[2]),
-        ),
+        robot: CompliantRobot::new(world.scene(misalignment), start_world),
+        placement,
+        // The passive wrist's axes are the base axes (columns: world from
+        // compliance frame).
         compliance: Compliance {
             stiffness_n_per_mm: profile.wrist.stiffness_n_per_mm,
-            frame: Matrix3::identity(),
+            frame: yaw(&placement).transpose(),
         },
         inputs: profile.contact_inputs.clone(),
         last: None,
@@ -114,7 +141,8 @@ pub fn run(
         .nth(1)
         .and_then(|l| l.split(' ').next())
         .and_then(|n| n.parse::<u32>().ok());
-    let goal = pose.apply(&Vector3::from(world.spec.task.goal));
+    let goal =
+        Vector3::from(placement.to_base(pose.apply(&Vector3::from(world.spec.task.goal)).into()));
     let tolerance = world.spec.task.goal_tolerance_mm;
     let miss = cell.released_at.map(|p| (p - goal).norm());
     let success = outcome.error.is_none()
