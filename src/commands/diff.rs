@@ -5,9 +5,12 @@
 //! status 0 when the scripts mean the same, 1 when they differ, 2 when one
 //! cannot be read or parsed.
 
+use super::check::{RobotArgs, Target};
 use anyhow::{Context, Result};
+use phd_compiler::check::robot::Capabilities;
+use phd_compiler::check::Against;
 use phd_compiler::diagnostics::render_all;
-use phd_compiler::diff::{diff, render_text, DiffError, Side};
+use phd_compiler::diff::{diff_against, render_text, DiffError, Side};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -21,10 +24,13 @@ pub struct Args {
     /// Print the diff as JSON (for tools) instead of text.
     #[arg(long)]
     json: bool,
+    /// Also compare the diagnostics against a robot model and target.
+    #[command(flatten)]
+    robot: RobotArgs,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (status, report) = compare(&args.a, &args.b, args.json)?;
+    let (status, report) = compare(&args.a, &args.b, args.json, &args.robot)?;
     print!("{report}");
     Ok(ExitCode::from(status))
 }
@@ -35,10 +41,30 @@ fn read(path: &Path) -> Result<String> {
 
 /// The exit status and what to print on standard output; syntax errors go
 /// to standard error as reports with file and line.
-fn compare(a: &Path, b: &Path, json: bool) -> Result<(u8, String)> {
+fn compare(a: &Path, b: &Path, json: bool, robot: &RobotArgs) -> Result<(u8, String)> {
     let (source_a, source_b) = (read(a)?, read(b)?);
     let (name_a, name_b) = (a.display().to_string(), b.display().to_string());
-    let d = match diff(&source_a, &source_b) {
+    let urdf = match &robot.robot {
+        Some(p) => Some((read(p)?, p.display().to_string())),
+        None => None,
+    };
+    // The same profiles as `phd check --target`.
+    let target = robot.target.map(|t| match t {
+        Target::Lcm => Capabilities::lcm(),
+        Target::Movemaster => Capabilities::contact_inputs_only("movemaster"),
+    });
+    let against = Against {
+        urdf: urdf.as_ref().map(|(text, origin)| {
+            (
+                text.as_str(),
+                origin.as_str(),
+                robot.base.as_deref(),
+                robot.tip.as_deref(),
+            )
+        }),
+        target: target.as_ref(),
+    };
+    let d = match diff_against(&source_a, &source_b, &against) {
         Ok(d) => d,
         Err(DiffError::Syntax { side, diagnostics }) => {
             let (name, source) = match side {
@@ -84,13 +110,13 @@ mod tests {
     fn exit_status_says_whether_the_meaning_changed() {
         let commented = TASK.replace("speed 20 mm/s", "speed 0.02 m/s // as before");
         let (_dir, a, b) = files(TASK, &commented);
-        let (status, text) = compare(&a, &b, false).expect("compare");
+        let (status, text) = compare(&a, &b, false, &RobotArgs::default()).expect("compare");
         assert_eq!(status, 0, "{text}");
         assert!(text.ends_with("no semantic change\n"), "{text}");
 
         let faster = TASK.replace("speed 20 mm/s", "speed 0.03 m/s");
         let (_dir, a, b) = files(TASK, &faster);
-        let (status, text) = compare(&a, &b, false).expect("compare");
+        let (status, text) = compare(&a, &b, false, &RobotArgs::default()).expect("compare");
         assert_eq!(status, 1);
         assert!(
             text.contains("speed: 20 mm/s -> 0.03 m/s (= 30 mm/s)"),
@@ -101,7 +127,7 @@ mod tests {
     #[test]
     fn json_carries_the_changes() {
         let (_dir, a, b) = files(TASK, &TASK.replace("> 2 N", "> 3 N"));
-        let (status, text) = compare(&a, &b, true).expect("compare");
+        let (status, text) = compare(&a, &b, true, &RobotArgs::default()).expect("compare");
         assert_eq!(status, 1);
         let v: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
         assert_eq!(v["semantic_change"], true);
@@ -111,13 +137,32 @@ mod tests {
         assert_eq!(change["after"], "force > 3 N");
     }
 
+    /// A path point moved out of the RV-M1's reach is a new E0401 with
+    /// `--robot`, and no diagnostic without it.
+    #[test]
+    fn robot_checks_with_robot() {
+        let near = "task t {\n  robot rv_m1\n  tool g at [0, 0, 105] mm\n\n  guarded a {\n    path [[300, 0, 250], [350, 0, 250]] mm buffer 2 mm\n    speed 20 mm/s\n  }\n}\n";
+        let far = near.replace("[350, 0, 250]", "[900, 0, 250]");
+        let (_dir, a, b) = files(near, &far);
+        let robot = RobotArgs {
+            robot: Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("targets/robots/rv_m1.urdf")),
+            ..RobotArgs::default()
+        };
+        let (status, text) = compare(&a, &b, false, &robot).expect("compare");
+        assert_eq!(status, 1);
+        assert!(text.contains("! new [E0401]"), "{text}");
+        let (_, text) = compare(&a, &b, false, &RobotArgs::default()).expect("compare");
+        assert!(!text.contains("E0401"), "{text}");
+    }
+
     #[test]
     fn unparsable_or_missing_files_are_errors() {
         let (_dir, a, b) = files(TASK, "task t { guarded a { speed 20 mm/s until } }");
-        let (status, text) = compare(&a, &b, false).expect("a syntax error is a report");
+        let (status, text) =
+            compare(&a, &b, false, &RobotArgs::default()).expect("a syntax error is a report");
         assert_eq!((status, text.as_str()), (2, ""));
         let missing = a.with_file_name("missing.phd");
-        let err = compare(&a, &missing, false).expect_err("missing file");
+        let err = compare(&a, &missing, false, &RobotArgs::default()).expect_err("missing file");
         assert!(format!("{err:#}").contains("missing.phd"), "{err:#}");
     }
 }

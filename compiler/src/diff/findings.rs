@@ -74,9 +74,9 @@ pub(super) fn attach(
     (source_b, subs_b): (&str, &[Sub<'_>]),
     pairing: &Pairing,
     b_lowers: bool,
+    against: &Against<'_>,
 ) {
-    let against = Against::default();
-    let (diags_a, diags_b) = (check_all(source_a, &against), check_all(source_b, &against));
+    let (diags_a, diags_b) = (check_all(source_a, against), check_all(source_b, against));
     let (la, lb) = (locate(&diags_a, subs_a), locate(&diags_b, subs_b));
     // Where a diagnostic of the first script would be in the second.
     let in_b = |x: &Located<'_>| x.subtask.map(|i| pairing.a_to_b[i]);

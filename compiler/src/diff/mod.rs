@@ -23,6 +23,7 @@ mod termination;
 
 pub use render::render_text;
 
+use crate::check::Against;
 use crate::diagnostics::Diagnostic;
 use serde::Serialize;
 
@@ -133,8 +134,15 @@ pub enum DiffError {
     },
 }
 
-/// Diffs two sources: the first is the script before the edit.
+/// Diffs two sources: the first is the script before the edit. The
+/// diagnostics compared are those of the robot-free checks.
 pub fn diff(a: &str, b: &str) -> Result<Diff, DiffError> {
+    diff_against(a, b, &Against::default())
+}
+
+/// Diffs two sources, comparing the diagnostics of the checks against a
+/// robot model and target too (E04xx, E05xx), as `phd check --robot` runs them.
+pub fn diff_against(a: &str, b: &str, against: &Against<'_>) -> Result<Diff, DiffError> {
     let parsed_a = parsed(a, Side::A)?;
     let parsed_b = parsed(b, Side::B)?;
     let (Some(task_a), Some(task_b)) = (&parsed_a.task, &parsed_b.task) else {
@@ -165,6 +173,7 @@ pub fn diff(a: &str, b: &str) -> Result<Diff, DiffError> {
         (b, &subs_b),
         &pairs,
         plans.b_lowers(),
+        against,
     );
     out.subtasks.retain(matching::worth_listing);
     Ok(out)
