@@ -365,14 +365,20 @@ fn corner_report_shows_thresholds_and_contact_changes() {
         dir.join("task.phd"),
     )
     .expect("task");
-    // A Monte Carlo result: 40 trials at rotations 0, 0.15, …, 5.85 deg;
-    // the task fails once (the last), the baseline beyond 2 deg.
-    let trial =
-        |i: usize, ok: bool| serde_json::json!({"rotation_deg": 0.15 * i as f64, "success": ok});
+    // A Monte Carlo result as `phd sim --json` writes it: 40 trials at
+    // rotation magnitudes 0, 0.15, …, 5.85 deg; the task fails once (the
+    // last), the replay beyond 2 deg.
+    let trial = |i: usize, ok: bool| {
+        let r = 0.15 * i as f64;
+        serde_json::json!({"rotation_deg": [0.0, 0.0, r], "misalignment_rotation_deg": r, "success": ok})
+    };
     let sim = serde_json::json!({
         "world": "corner",
-        "task": {"trials": (0..40).map(|i| trial(i, i != 39)).collect::<Vec<_>>()},
-        "baseline": {"trials": (0..40).map(|i| trial(i, 0.15 * (i as f64) < 2.0)).collect::<Vec<_>>()},
+        "trials": 40,
+        "methods": [
+            {"method": "task", "summary": {"trials": 40}, "trials": (0..40).map(|i| trial(i, i != 39)).collect::<Vec<_>>()},
+            {"method": "replay", "trials": (0..40).map(|i| trial(i, 0.15 * (i as f64) < 2.0)).collect::<Vec<_>>()},
+        ],
     });
     std::fs::write(dir.join("sim.json"), sim.to_string()).expect("sim.json");
     let (run, out) = report(dir);

@@ -4,9 +4,10 @@
 //! trials in each bin.
 //!
 //! `sim.json` is read loosely: every array of objects that carry a boolean
-//! `success` and a numeric `rotation_deg` is one method's trials, named by
-//! the nearest enclosing key that is not a generic container name. So the
-//! report keeps working while the evaluation's format settles.
+//! `success` and a rotation magnitude (`misalignment_rotation_deg`, as
+//! `phd sim --json` writes it, or a scalar `rotation_deg`) is one method's
+//! trials, named by a `method` field of the enclosing object or the nearest
+//! enclosing key that is not a generic container name.
 
 use phd_sim::plot::chart::{nice_ticks, Chart, Style};
 use serde_json::Value;
@@ -46,10 +47,13 @@ pub fn trials(value: &Value) -> Vec<Trials> {
 
 fn as_trial(v: &Value) -> Option<(f64, bool)> {
     let o = v.as_object()?;
-    Some((
-        o.get("rotation_deg")?.as_f64()?,
-        o.get("success")?.as_bool()?,
-    ))
+    // `rotation_deg` is the per-axis vector in `phd sim --json`; its
+    // magnitude is `misalignment_rotation_deg`.
+    let rotation = o
+        .get("misalignment_rotation_deg")
+        .and_then(Value::as_f64)
+        .or_else(|| o.get("rotation_deg").and_then(Value::as_f64))?;
+    Some((rotation, o.get("success")?.as_bool()?))
 }
 
 fn collect(value: &Value, path: &mut Vec<String>, out: &mut Vec<Trials>) {
@@ -202,6 +206,25 @@ mod tests {
         assert_eq!(counts, [0, 1, 0, 1, 1, 1]);
         assert_eq!(b[5].rate(), Some(0.0));
         assert_eq!(b[4].rate(), Some(1.0));
+    }
+
+    #[test]
+    fn reads_the_phd_sim_format() {
+        // As src/commands/sim.rs writes it: methods with per-axis rotations.
+        let v: Value = serde_json::from_str(
+            r#"{"trials": 2, "methods": [
+                {"method": "task", "summary": {"trials": 2}, "trials": [
+                    {"rotation_deg": [0.1, 0.2, 3.0], "misalignment_rotation_deg": 3.01, "success": true},
+                    {"rotation_deg": [0.0, 0.0, 1.0], "misalignment_rotation_deg": 1.0, "success": false}]},
+                {"method": "replay", "trials": [
+                    {"rotation_deg": [0.0, 0.0, 1.0], "misalignment_rotation_deg": 1.0, "success": false}]}]}"#,
+        )
+        .expect("json");
+        let t = trials(&v);
+        assert_eq!(t.len(), 2);
+        assert_eq!(t[0].method, "task");
+        assert_eq!(t[0].trials, vec![(3.01, true), (1.0, false)]);
+        assert_eq!(t[1].method, "replay");
     }
 
     #[test]

@@ -91,6 +91,8 @@ pub struct Chart {
 const LEFT: f64 = 62.0;
 const RIGHT: f64 = 16.0;
 const BOTTOM: f64 = 44.0;
+/// A white outline under labels drawn over data, so they stay legible.
+const HALO: &str = r#"stroke="white" stroke-width="3" paint-order="stroke""#;
 
 impl Chart {
     pub fn new(name: &str, title: &str, x_label: &str, y_label: &str) -> Chart {
@@ -275,7 +277,7 @@ impl Chart {
                     let (x0, x1, yy) = (px(x[0]), px(x[1]), py(*y));
                     let _ = writeln!(
                         out,
-                        r#"<line{} x1="{x0:.2}" y1="{yy:.2}" x2="{x1:.2}" y2="{yy:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" text-anchor="end">{}</text>"#,
+                        r#"<line{} x1="{x0:.2}" y1="{yy:.2}" x2="{x1:.2}" y2="{yy:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" {HALO} text-anchor="end">{}</text>"#,
                         class_attr(s),
                         escape(&s.colour),
                         s.width_px,
@@ -290,7 +292,7 @@ impl Chart {
                     let xx = px(*x);
                     let _ = writeln!(
                         out,
-                        r#"<line{} x1="{xx:.2}" y1="{top}" x2="{xx:.2}" y2="{:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" font-size="9">{}</text>"#,
+                        r#"<line{} x1="{xx:.2}" y1="{top}" x2="{xx:.2}" y2="{:.2}" stroke="{}" stroke-width="{}"{}/><text x="{:.2}" y="{:.2}" fill="{}" {HALO} font-size="9">{}</text>"#,
                         class_attr(s),
                         top + ph,
                         escape(&s.colour),
@@ -306,7 +308,7 @@ impl Chart {
                     for (q, label) in p {
                         let _ = writeln!(
                             out,
-                            r#"<circle{} cx="{:.2}" cy="{:.2}" r="3" fill="{}"/><text x="{:.2}" y="{:.2}" fill="{}" font-size="9">{}</text>"#,
+                            r#"<circle{} cx="{:.2}" cy="{:.2}" r="3" fill="{}"/><text x="{:.2}" y="{:.2}" fill="{}" {HALO} font-size="9">{}</text>"#,
                             class_attr(s),
                             px(q[0]),
                             py(q[1]),
