@@ -3,7 +3,7 @@
 //! world's `[placement]`), a task broken on purpose, the replay baseline,
 //! and the bus-free lock step against `node::run_lockstep` over memq.
 //! Trial counts stay small; the 1,000-trial figures come from
-//! `cargo run --release -- sim` (runtime/README.md).
+//! `cargo run --release -- sim ... --trials 1000`.
 
 use nalgebra::Vector3;
 use phd_compiler::plan::Plan;
@@ -151,23 +151,27 @@ fn a_path_through_an_obstacle_fails_every_trial() {
 }
 
 /// The bus-free lock step of `task_trial` is the lock step of
-/// `node::run_lockstep` over memq: same cycle count and peak force.
+/// `node::run_lockstep` over memq: same cycle count, outcome and peak
+/// force, on the contact task and a misaligned workpiece.
 #[test]
 fn the_bus_free_lock_step_is_the_memq_lock_step() {
-    let plan = lower(&read("examples/tasks/obstacles3d.phd"));
-    let cell = cell("obstacles3d");
+    let plan = lower(&read("examples/tasks/corner.phd"));
+    let cell = cell("corner");
     let criteria = Criteria::of(&plan, &cell);
-    let direct = task_trial(
-        &plan,
-        &cell,
-        &criteria,
-        &TrialConfig::default(),
-        0,
-        Misalignment::default(),
-    );
+    let m = cell.misalignment(5);
+    assert!(m.translation_mm.iter().all(|&t| t != 0.0));
+    let config = TrialConfig {
+        rate_hz: 250.0,
+        seed: 5,
+    };
+    let direct = task_trial(&plan, &cell, &criteria, &config, 0, m);
     let mut bus = Bus::new("memq://").expect("memq bus");
-    let mut executor = Executor::new(plan.clone(), ExecutorConfig::default());
-    let mut robot = cell.robot(Misalignment::default());
+    let executor_config = ExecutorConfig {
+        rate_hz: 250.0,
+        ..ExecutorConfig::default()
+    };
+    let mut executor = Executor::new(plan.clone(), executor_config);
+    let mut robot = cell.robot(m);
     let mut peak: f64 = 0.0;
     let report = run_lockstep(&mut bus, &mut executor, &mut robot, 1_000_000, |_, s| {
         peak = peak.max(Vector3::from(s.wrench.force_n).norm());
@@ -299,5 +303,80 @@ fn replay_against_a_raised_workpiece_stops_on_over_force() {
             r.peak_force_n,
             r.goal_error_mm
         );
+    }
+}
+
+/// `phd sim` runs at 250 Hz by default (the contact physics costs the same
+/// per cycle at any rate): against the real loop's 1 kHz on the same
+/// misaligned workpieces, the outcome, end point, peak force and time agree.
+#[test]
+fn a_coarser_control_rate_changes_no_outcome() {
+    for task in ["corner", "obstacles2d"] {
+        let plan = lower(&read(&format!("examples/tasks/{task}.phd")));
+        let cell = cell(task);
+        let fine = evaluate(&plan, &cell, 1, 1000.0);
+        let coarse = evaluate(&plan, &cell, 1, 250.0);
+        for (a, b) in fine.iter().zip(&coarse) {
+            assert_eq!((a.success, &a.outcome), (b.success, &b.outcome), "{task}");
+            assert!(
+                (a.goal_error_mm - b.goal_error_mm).abs() < 0.5,
+                "{task}: {a:?} {b:?}"
+            );
+            assert!(
+                (a.peak_force_n - b.peak_force_n).abs() < 0.2,
+                "{task}: {a:?} {b:?}"
+            );
+            assert!((a.time_s - b.time_s).abs() < 0.05, "{task}: {a:?} {b:?}");
+        }
+    }
+}
+
+/// The cost of a trial and what a coarser simulated control rate changes:
+/// per rate, trials per second and the task's outcomes on the same
+/// misalignments (`-- --ignored --nocapture`, SWEEP_TASKS=corner,... SWEEP_TRIALS=n).
+#[test]
+#[ignore = "a timing sweep: run by hand"]
+fn control_rate_sweep() {
+    let tasks: Vec<String> = std::env::var("SWEEP_TASKS")
+        .unwrap_or_else(|_| "corner".into())
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let trials: usize = std::env::var("SWEEP_TRIALS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4);
+    for task in &tasks {
+        let plan = lower(&read(&format!("examples/tasks/{task}.phd")));
+        let cell = cell(task);
+        for rate_hz in [1000.0, 500.0, 250.0] {
+            let started = std::time::Instant::now();
+            let records = evaluate(&plan, &cell, trials, rate_hz);
+            let wall_s = started.elapsed().as_secs_f64();
+            let s = Summary::of(&records).expect("records");
+            let cycles: u64 = records.iter().map(|r| r.cycles).sum();
+            eprintln!(
+                "{task} at {rate_hz} Hz: {}/{} ok, peak median {:.2} max {:.2} N, f_c max {:.2} N, time {:.2} s; {:.2} trials/s, {:.1} µs/cycle (2 threads)",
+                s.successes,
+                s.trials,
+                s.peak_force_median_n,
+                s.peak_force_max_n,
+                s.peak_constraint_force_max_n,
+                s.time_median_s,
+                trials as f64 / wall_s,
+                2.0 * wall_s * 1e6 / cycles as f64
+            );
+            for r in &records {
+                eprintln!(
+                    "   {} {} err {:.1} mm, |f| {:.2} N, |f_c| {:.2} N in {}",
+                    r.success,
+                    r.outcome,
+                    r.goal_error_mm,
+                    r.peak_force_n,
+                    r.peak_constraint_force_n,
+                    r.peak_during
+                );
+            }
+        }
     }
 }

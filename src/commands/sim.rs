@@ -12,7 +12,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use phd_compiler::diagnostics::{has_errors, render_all};
 use phd_runtime::evaluation::replay::{best_demonstration, replay_trial, Choice, ReplayConfig};
 use phd_runtime::evaluation::statistics::Summary;
-use phd_runtime::evaluation::{run_trials, task_trial, Cell, Criteria, TrialConfig, TrialRecord};
+use phd_runtime::evaluation::{
+    f_max_evidence_n, run_trials, task_trial, Cell, Criteria, TrialConfig, TrialRecord,
+    EVALUATION_RATE_HZ,
+};
 use serde_json::{json, Value};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -49,8 +52,10 @@ pub struct Args {
     /// of the table).
     #[arg(long, num_args = 0..=1, default_missing_value = "-")]
     json: Option<PathBuf>,
-    /// The simulated control rate of executor and robot, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    /// The simulated control rate of executor and robot, Hz (the real loop
+    /// runs at 1000; contact physics costs the same per cycle at any rate,
+    /// and 250 gives the same outcomes on the example tasks).
+    #[arg(long, default_value_t = EVALUATION_RATE_HZ)]
     rate_hz: f64,
     /// Stiffness of the replaying position-controlled robot, N/mm.
     #[arg(long, default_value_t = ReplayConfig::default().stiffness_n_per_mm)]
@@ -159,6 +164,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let wall_s = started.elapsed().as_secs_f64();
     let report = Report {
         script: &name,
+        f_max_from_evidence: f_max_evidence_n(&plan).is_some(),
         task: &plan.task,
         cell: &cell,
         criteria,
@@ -216,6 +222,7 @@ fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
 
 struct Report<'a> {
     script: &'a str,
+    f_max_from_evidence: bool,
     task: &'a str,
     cell: &'a Cell,
     criteria: Criteria,
@@ -231,7 +238,12 @@ struct Report<'a> {
 impl Report<'_> {
     fn criteria_text(&self) -> String {
         let force = match self.criteria.f_max_n {
-            Some(f) => format!("peak force <= {f} N"),
+            Some(f) if self.f_max_from_evidence => {
+                format!("peak constraint force <= {f} N (largest f_max evidence)")
+            }
+            Some(f) => {
+                format!("peak constraint force <= {f} N (supervise limit, no f_max evidence)")
+            }
             None => "no force bound".into(),
         };
         format!(
@@ -252,8 +264,12 @@ impl Report<'_> {
             self.criteria_text()
         );
         out.push_str(&format!(
-            "{:<22} {:>9} {:>16} {:>22} {:>14}\n",
-            "method", "success", "95% CI (Wilson)", "peak force med/max N", "time median s"
+            "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n",
+            "method", "success", "95% CI (Wilson)", "peak |f| N", "peak |f_c| N", "time s"
+        ));
+        out.push_str(&format!(
+            "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n",
+            "", "", "", "median / max", "median / max", "median"
         ));
         let mut rows = vec![("task".to_string(), self.task_records)];
         if let Some((choice, records)) = self.baseline {
@@ -263,11 +279,15 @@ impl Report<'_> {
             if let Some(s) = Summary::of(records) {
                 let (lo, hi) = s.success_interval;
                 out.push_str(&format!(
-                    "{:<22} {:>9} {:>16} {:>22} {:>14.2}\n",
+                    "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8.2}\n",
                     method,
                     format!("{}/{}", s.successes, s.trials),
                     format!("[{:.1}, {:.1}] %", 100.0 * lo, 100.0 * hi),
                     format!("{:.2} / {:.2}", s.peak_force_median_n, s.peak_force_max_n),
+                    format!(
+                        "{:.2} / {:.2}",
+                        s.peak_constraint_force_median_n, s.peak_constraint_force_max_n
+                    ),
                     s.time_median_s
                 ));
             }
@@ -338,6 +358,8 @@ fn method_json(name: &str, records: &[TrialRecord]) -> Value {
             "success_ci95": [s.success_interval.0, s.success_interval.1],
             "peak_force_median_n": s.peak_force_median_n,
             "peak_force_max_n": s.peak_force_max_n,
+            "peak_constraint_force_median_n": s.peak_constraint_force_median_n,
+            "peak_constraint_force_max_n": s.peak_constraint_force_max_n,
             "time_median_s": s.time_median_s,
         })
     });
@@ -355,6 +377,8 @@ fn method_json(name: &str, records: &[TrialRecord]) -> Value {
                 "outcome": r.outcome,
                 "goal_error_mm": r.goal_error_mm,
                 "peak_force_n": r.peak_force_n,
+                "peak_constraint_force_n": r.peak_constraint_force_n,
+                "peak_during": r.peak_during,
                 "time_s": r.time_s,
             })
         })

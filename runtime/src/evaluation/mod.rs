@@ -13,10 +13,15 @@
 //! 2. the sphere centre ends within the world's `goal_tolerance_mm` of the
 //!    world's `goal` (a `goal_frame = "workpiece"` goal moves with the
 //!    trial's misalignment);
-//! 3. the peak contact force magnitude over the run stays ≤ f_max: the
-//!    largest `f_max` evidence of the script (the largest constraint force
-//!    the demonstrations needed, thesis §3.5), else its `supervise` force
-//!    limit, else unbounded.
+//! 3. the peak constraint force over the run stays ≤ f_max: the largest
+//!    `f_max` evidence of the script, else its `supervise` force limit,
+//!    else unbounded. The thesis's f_max is the largest *constraint* force
+//!    of the demonstrations (§3.6: 12 N, beside a largest total force of
+//!    16 N, the `supervise` limit), so the measured force is split as in
+//!    eq. 3.5–3.6: friction f_f = (fᵀv̂)v̂ along the motion, constraint
+//!    f_c = f − f_f; when the sphere is not moving (< 1 mm/s) all of f
+//!    counts. The total force is bounded by the `supervise` limit through
+//!    condition 1; both peaks are recorded.
 //!
 //! The executor and robot are called in lock step exactly as
 //! [`crate::node::run_lockstep`] calls them over a memq bus (robot steps,
@@ -34,7 +39,7 @@ use phd_sim::world::PlacementSpec;
 use phd_sim::World;
 
 use crate::executor::{Executor, ExecutorConfig, Outcome};
-use crate::messages::{channels, Message};
+use crate::messages::{channels, Message, RobotState};
 use crate::sim_robot::{SimRobot, SimRobotConfig};
 
 /// The work cell: a world and where it lies in the robot base frame.
@@ -111,15 +116,18 @@ impl Criteria {
 /// The largest `f_max` evidence of the plan's subtasks, else its
 /// `supervise` force limit.
 pub fn f_max_n(plan: &Plan) -> Option<f64> {
-    let evidence = plan
-        .steps
+    f_max_evidence_n(plan).or(plan.supervision.max_force_n)
+}
+
+/// The largest `f_max` evidence of the plan's subtasks.
+pub fn f_max_evidence_n(plan: &Plan) -> Option<f64> {
+    plan.steps
         .iter()
         .filter_map(|s| match s {
             Step::Subtask(s) => s.evidence.get("f_max").copied(),
             Step::Grip { .. } => None,
         })
-        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))));
-    evidence.or(plan.supervision.max_force_n)
+        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))))
 }
 
 /// One trial of one method.
@@ -137,7 +145,13 @@ pub struct TrialRecord {
     pub outcome: String,
     /// Distance of the final sphere centre from the goal, mm.
     pub goal_error_mm: f64,
+    /// Peak magnitude of the contact force, N.
     pub peak_force_n: f64,
+    /// Peak magnitude of its constraint part (eq. 3.6), N.
+    pub peak_constraint_force_n: f64,
+    /// The subtask running when the constraint force peaked (empty for
+    /// the replay).
+    pub peak_during: String,
     /// Simulated time of the run, s.
     pub time_s: f64,
     pub cycles: u64,
@@ -154,14 +168,16 @@ impl TrialRecord {
         ended_normally: bool,
         outcome: String,
         goal_error_mm: f64,
-        peak_force_n: f64,
+        peaks: &ForcePeaks,
         cycles: u64,
         rate_hz: f64,
         criteria: &Criteria,
     ) -> TrialRecord {
         let success = ended_normally
             && goal_error_mm <= criteria.goal_tolerance_mm
-            && criteria.f_max_n.is_none_or(|f| peak_force_n <= f);
+            && criteria
+                .f_max_n
+                .is_none_or(|f| peaks.constraint_force_n <= f);
         let r = phd_sim::geometry::rotation_xyz_deg(misalignment.rotation_deg);
         let cos = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
         TrialRecord {
@@ -173,17 +189,62 @@ impl TrialRecord {
             success,
             outcome,
             goal_error_mm,
-            peak_force_n,
+            peak_force_n: peaks.force_n,
+            peak_constraint_force_n: peaks.constraint_force_n,
+            peak_during: String::new(),
             time_s: cycles as f64 / rate_hz,
             cycles,
         }
     }
 }
 
+/// Peak force magnitudes of a run, from the robot states it published.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ForcePeaks {
+    pub force_n: f64,
+    /// The constraint part, eq. 3.6.
+    pub constraint_force_n: f64,
+    last_position_mm: Option<Vector3<f64>>,
+}
+
+impl ForcePeaks {
+    /// Below this speed the friction direction is unknown (sticking).
+    const MOVING_MM_S: f64 = 1.0;
+
+    /// Takes one state: position and contact force, `dt_s` after the last.
+    /// Returns whether the constraint force reached a new peak.
+    pub fn observe(&mut self, state: &RobotState, dt_s: f64) -> bool {
+        let p = Vector3::from(state.pose.position_mm);
+        let f = Vector3::from(state.wrench.force_n);
+        let v = self
+            .last_position_mm
+            .map_or(Vector3::zeros(), |q| (p - q) / dt_s);
+        self.last_position_mm = Some(p);
+        // eq. 3.5–3.6: f_f = (fᵀv̂)v̂, f_c = f − f_f.
+        let f_c = if v.norm() > Self::MOVING_MM_S {
+            let v_hat = v.normalize();
+            f - v_hat * f.dot(&v_hat)
+        } else {
+            f
+        };
+        self.force_n = self.force_n.max(f.norm());
+        let higher = f_c.norm() > self.constraint_force_n;
+        self.constraint_force_n = self.constraint_force_n.max(f_c.norm());
+        higher
+    }
+}
+
+/// The default simulated control rate of `phd sim`: 4× fewer cycles than
+/// the real 1 kHz loop, and the same outcomes, end points (< 0.5 mm), peak
+/// forces (< 0.2 N) and times on the example tasks (tests/evaluation.rs).
+pub const EVALUATION_RATE_HZ: f64 = 250.0;
+
 /// How trials are run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrialConfig {
-    /// The simulated control rate (executor and robot), Hz.
+    /// The simulated control rate (executor and robot), Hz. The real loop
+    /// runs at 1 kHz; contact physics costs the same per cycle at any rate,
+    /// so `phd sim` defaults to [`EVALUATION_RATE_HZ`].
     pub rate_hz: f64,
     /// Seed of trial 0; trial i uses `seed + i`.
     pub seed: u64,
@@ -192,7 +253,7 @@ pub struct TrialConfig {
 impl Default for TrialConfig {
     fn default() -> Self {
         TrialConfig {
-            rate_hz: 1000.0,
+            rate_hz: EVALUATION_RATE_HZ,
             seed: 0,
         }
     }
@@ -219,13 +280,17 @@ pub fn task_trial(
     let mut executor = Executor::new(plan.clone(), executor_config);
     let mut robot = cell.robot(misalignment);
     let dt_s = 1.0 / config.rate_hz;
-    let mut peak_force_n: f64 = 0.0;
+    let mut peaks = ForcePeaks::default();
+    // Subtasks that had ended when the force peaked: the next one ran.
+    let mut ended_at_peak = 0;
     let mut cycles = 0;
     while cycles < max_cycles {
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
-        peak_force_n = peak_force_n.max(Vector3::from(state.wrench.force_n).norm());
+        if peaks.observe(&state, dt_s) {
+            ended_at_peak = executor.ended.len();
+        }
         executor.receive(channels::ROBOT_STATE, &state.encode());
         let out = executor.cycle(time_us);
         if let Some(command) = &out.command {
@@ -238,7 +303,12 @@ pub fn task_trial(
     let outcome = executor.outcome().cloned();
     let end_world = robot.to_world(robot.position_mm());
     let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
-    TrialRecord::judged(
+    let mut subtasks = plan.steps.iter().filter_map(|s| match s {
+        Step::Subtask(s) => Some(s.name.clone()),
+        Step::Grip { .. } => None,
+    });
+    let peak_during = subtasks.nth(ended_at_peak).unwrap_or_default();
+    let mut record = TrialRecord::judged(
         index,
         config.seed.wrapping_add(index as u64),
         misalignment,
@@ -248,11 +318,13 @@ pub fn task_trial(
             |o| o.to_string(),
         ),
         goal_error_mm,
-        peak_force_n,
+        &peaks,
         cycles,
         config.rate_hz,
         criteria,
-    )
+    );
+    record.peak_during = peak_during;
+    record
 }
 
 /// Runs `trial(index, misalignment)` for trials `0..trials` (trial i on the
@@ -292,4 +364,35 @@ pub fn run_trials(
     });
     records.sort_by_key(|r| r.index);
     records
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::messages::{Pose, Wrench};
+
+    fn state(x_mm: f64, force_n: [f64; 3]) -> RobotState {
+        RobotState {
+            pose: Pose::at([x_mm, 0.0, 0.0]),
+            wrench: Wrench {
+                force_n,
+                torque_n_mm: [0.0; 3],
+            },
+            ..RobotState::default()
+        }
+    }
+
+    #[test]
+    fn friction_along_the_motion_is_not_constraint_force() {
+        let mut peaks = ForcePeaks::default();
+        // At rest: all 5 N count (the friction direction is unknown).
+        peaks.observe(&state(0.0, [3.0, 4.0, 0.0]), 0.001);
+        assert_eq!((peaks.force_n, peaks.constraint_force_n), (5.0, 5.0));
+        let mut peaks = ForcePeaks::default();
+        peaks.observe(&state(0.0, [0.0; 3]), 0.001);
+        // Moving along +x at 20 mm/s: f_f = (3, 0, 0), f_c = (0, 4, 0).
+        peaks.observe(&state(0.02, [3.0, 4.0, 0.0]), 0.001);
+        assert!((peaks.force_n - 5.0).abs() < 1e-12);
+        assert!((peaks.constraint_force_n - 4.0).abs() < 1e-12);
+    }
 }

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use phd_compiler::plan::Supervision;
 use phd_demo::{Demonstration, Misalignment};
 
-use super::{Cell, Criteria, TrialConfig, TrialRecord};
+use super::{Cell, Criteria, ForcePeaks, TrialConfig, TrialRecord};
 use crate::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
 use crate::safety::check_envelope;
 
@@ -181,7 +181,7 @@ pub fn replay_trial(
     let dt_s = 1.0 / config.rate_hz;
     let end_s = replay.duration_s + replay_config.hold_s;
     let max_cycles = (end_s * config.rate_hz).ceil() as u64;
-    let mut peak_force_n: f64 = 0.0;
+    let mut peaks = ForcePeaks::default();
     let mut stop = None;
     let mut cycles = 0;
     while cycles < max_cycles {
@@ -200,7 +200,7 @@ pub fn replay_trial(
         robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
         let state = robot.step(time_us, dt_s);
         let force_n = Vector3::from(state.wrench.force_n).norm();
-        peak_force_n = peak_force_n.max(force_n);
+        let _ = peaks.observe(&state, dt_s);
         if let Some(reason) = check_envelope(&force_only, force_n, 0.0) {
             stop = Some(reason);
             break;
@@ -219,7 +219,7 @@ pub fn replay_trial(
         stop.is_none(),
         outcome,
         goal_error_mm,
-        peak_force_n,
+        &peaks,
         cycles,
         config.rate_hz,
         criteria,

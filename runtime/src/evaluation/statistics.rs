@@ -48,6 +48,8 @@ pub struct Summary {
     pub success_interval: (f64, f64),
     pub peak_force_median_n: f64,
     pub peak_force_max_n: f64,
+    pub peak_constraint_force_median_n: f64,
+    pub peak_constraint_force_max_n: f64,
     pub time_median_s: f64,
 }
 
@@ -56,6 +58,7 @@ impl Summary {
     pub fn of(records: &[TrialRecord]) -> Option<Summary> {
         let successes = records.iter().filter(|r| r.success).count();
         let forces: Vec<f64> = records.iter().map(|r| r.peak_force_n).collect();
+        let constraint: Vec<f64> = records.iter().map(|r| r.peak_constraint_force_n).collect();
         let times: Vec<f64> = records.iter().map(|r| r.time_s).collect();
         Some(Summary {
             trials: records.len(),
@@ -63,6 +66,11 @@ impl Summary {
             success_interval: wilson_interval(successes, records.len(), Z_95)?,
             peak_force_median_n: median(&forces)?,
             peak_force_max_n: forces.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            peak_constraint_force_median_n: median(&constraint)?,
+            peak_constraint_force_max_n: constraint
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max),
             time_median_s: median(&times)?,
         })
     }
