@@ -16,10 +16,9 @@ fn analysis() -> (fixtures::Fixture, SpatialAnalysis) {
     let config = FreeMotionConfig {
         buffer_mm: 2.0,
         noise: NoiseModel::Uniform { half_width_mm: 2.0 },
-        // The quadrant baseline stalls where the bundle of demonstrations
-        // narrows towards start and target (App. III: "convergence becomes
-        // numerically impractical"); 60 mm zones keep it out of there.
-        zone_mm: Some(60.0),
+        // Zones from the data (zones.rs): where the bundle first holds the
+        // buffer, plus one buffer.
+        zone_mm: None,
         ..FreeMotionConfig::default()
     };
     let a = analyse_spatial(&f.demos, &config).expect("the fixture is consistent");

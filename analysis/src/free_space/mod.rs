@@ -22,16 +22,19 @@ pub mod loops;
 mod planar;
 pub mod polygons;
 pub mod quadrant;
+pub mod quadrant_path;
 pub mod region2d;
 pub mod region3d;
 pub mod shortest_path;
 mod spatial;
+pub mod spine;
 pub mod subtask;
+pub mod zones;
 
 pub use error::FreeSpaceError;
 pub use fit::NoiseModel;
 pub use planar::{analyse_planar, PlanarAnalysis};
-pub use spatial::{analyse_spatial, SpatialAnalysis};
+pub use spatial::{analyse_spatial, prepare_spatial, SpatialAnalysis, SpatialDemos};
 pub use subtask::guarded_subtask;
 
 use phd_demo::Demonstration;

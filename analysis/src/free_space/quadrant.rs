@@ -10,9 +10,6 @@
 //! it spans, so every covered x has a demonstration crossing its
 //! cross-section plane in that quadrant.
 
-use std::collections::HashSet;
-
-use super::error::FreeSpaceError;
 use super::geometry::{add3, cross3, dist3, dot3, norm3, scale3, sub3, P3};
 
 /// A frame aligned with a proposed segment (Fig. AIII.2): `x` along it.
@@ -79,6 +76,25 @@ fn clip_half(f0: f64, f1: f64, b: f64, t: (f64, f64)) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
+/// Parameter range of `p + t (q − p)`, t in [0, 1], within `radius` of the
+/// frame's x axis (a quadratic in t).
+fn clip_cylinder(p: P3, q: P3, radius: f64) -> Option<(f64, f64)> {
+    let (dy, dz) = (q[1] - p[1], q[2] - p[2]);
+    let a = dy * dy + dz * dz;
+    let b = p[1] * dy + p[2] * dz;
+    let c = p[1] * p[1] + p[2] * p[2] - radius * radius;
+    if a < 1e-18 {
+        return (c <= 0.0).then_some((0.0, 1.0));
+    }
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let root = disc.sqrt();
+    let (lo, hi) = (((-b - root) / a).max(0.0), ((-b + root) / a).min(1.0));
+    (lo <= hi).then_some((lo, hi))
+}
+
 /// How far along `frame.x` (up to `length`) every quadrant stays covered,
 /// and the quadrant (1–4) that runs out first (0 when all reach `length`).
 pub fn valid_length(
@@ -107,16 +123,16 @@ pub fn valid_length(
             if p[0].max(q[0]) < 0.0 || p[0].min(q[0]) > length {
                 continue;
             }
-            // Only demonstrations near the line bound it: a cross-section
-            // plane also cuts far legs of every demonstration (a steep line's
+            // Only crossings near the line bound it: a cross-section plane
+            // also cuts far legs of every demonstration (a steep line's
             // near-horizontal plane cuts the approach and departure), which
             // would certify lines straight through the obstacle.
-            if p[1].hypot(p[2]).min(q[1].hypot(q[2])) > LOCAL_RADIUS_MM {
+            let Some(near) = clip_cylinder(p, q, LOCAL_RADIUS_MM) else {
                 continue;
-            }
+            };
             for (k, &(sy, sz)) in QUADRANTS.iter().enumerate() {
                 let piece = |b: f64| {
-                    clip_half(sy * p[1], sy * q[1], b, (0.0, 1.0))
+                    clip_half(sy * p[1], sy * q[1], b, near)
                         .and_then(|t| clip_half(sz * p[2], sz * q[2], b, t))
                         .map(|(t0, t1)| {
                             let x0 = p[0] + t0 * (q[0] - p[0]);
@@ -180,138 +196,38 @@ pub fn segment_valid(
     valid_length(demos, &frame, len, buffer_mm, zones).1 == 0
 }
 
-/// App. III synthesis of a 3D path from `start` to `target`.
-pub fn quadrant_path(
+/// Quadrant-frame rolls a segment may use; the quadrants repeat every 90°.
+/// The thesis fixes the frame's roll; any roll certifies a segment equally.
+pub const ROLLS_DEG: [f64; 12] = [
+    0.0, 7.5, 15.0, 22.5, 30.0, 37.5, 45.0, 52.5, 60.0, 67.5, 75.0, 82.5,
+];
+
+/// The longest certified length along `dir` from `origin` (up to
+/// `length`) over the rolls, the quadrant that limits it (0 when none),
+/// and the frame at that roll.
+pub fn best_roll_length(
     demos: &[Vec<P3>],
-    start: P3,
-    target: P3,
+    origin: P3,
+    dir: P3,
+    length: f64,
     buffer_mm: f64,
     zones: &Zones,
-) -> Result<Vec<P3>, FreeSpaceError> {
-    const MAX_SEGMENTS: usize = 500;
-    // Slope accuracy threshold of the convergence.
-    const MIN_STEP: f64 = 1e-4;
-    let mut path = vec![start];
-    let mut p = start;
-    // The previous segment's direction: from 80 % along it, it is still
-    // certified for the remaining 20 %, so it always makes progress.
-    let mut previous: Option<P3> = None;
-    for _ in 0..MAX_SEGMENTS {
-        let to_target = sub3(target, p);
-        let dist = norm3(to_target);
-        if dist <= 1e-9 {
-            return Ok(path);
+) -> (f64, usize, SegmentFrame) {
+    let mut best: Option<(f64, usize, SegmentFrame)> = None;
+    for roll in ROLLS_DEG {
+        let frame = SegmentFrame::new(origin, dir, roll.to_radians());
+        let (x, k) = valid_length(demos, &frame, length, buffer_mm, zones);
+        if best.as_ref().is_none_or(|b| x > b.0) {
+            best = Some((x, k, frame));
         }
-        let base = SegmentFrame::new(p, to_target, 0.0);
-        let direction = |u: f64, v: f64| add3(base.x, add3(scale3(base.y, u), scale3(base.z, v)));
-        let eval = |u: f64, v: f64| {
-            let d = direction(u, v);
-            valid_length(
-                demos,
-                &SegmentFrame::new(p, d, 0.0),
-                dist * 4.0,
-                buffer_mm,
-                zones,
-            )
-        };
-        let (x_direct, _) = valid_length(demos, &base, dist, buffer_mm, zones);
-        if x_direct >= dist {
-            path.push(target);
-            return Ok(path);
+        if k == 0 {
+            break;
         }
-        let (mut u, mut v) = (0.0f64, 0.0f64);
-        let mut step = 0.25;
-        let mut tried: HashSet<(i64, i64)> = HashSet::new();
-        let key = |u: f64, v: f64| ((u / MIN_STEP).round() as i64, (v / MIN_STEP).round() as i64);
-        tried.insert(key(u, v));
-        let mut last = eval(u, v);
-        let mut best = (last.0, u, v);
-        let mut guard = 0;
-        while step >= MIN_STEP && guard < 10_000 {
-            guard += 1;
-            // Step diagonally towards the quadrant opposite the one that
-            // ran out: I → III, II → IV, III → I, IV → II.
-            let (du, dv) = match last.1 {
-                1 => (1.0, -1.0),
-                2 => (-1.0, -1.0),
-                3 => (-1.0, 1.0),
-                4 => (1.0, 1.0),
-                _ => break,
-            };
-            let (nu, nv) = (u + du * step, v + dv * step);
-            if !tried.insert(key(nu, nv)) {
-                step /= 2.0;
-                continue;
-            }
-            u = nu;
-            v = nv;
-            last = eval(u, v);
-            if last.0 > best.0 {
-                best = (last.0, u, v);
-            }
-            if last.1 == 0 {
-                break;
-            }
-        }
-        // The converged direction; if it advanced less than the best
-        // direction tried, take the best (the thesis takes the shorter of
-        // the two limiting lines, which is the converged one).
-        // The thesis takes the converged direction; where the region is thin
-        // it converges on a direction that barely advances, so the longest
-        // certified direction tried is taken when it goes further.
-        let (mut x, du, dv) = if last.0 >= best.0 {
-            (last.0, u, v)
-        } else {
-            best
-        };
-        let mut d = direction(du, dv);
-        if x < 1.0 {
-            // Diagonal steps can trap the search on one diagonal where the
-            // region is thin: fall back to a grid of directions.
-            for i in -20..=20 {
-                for j in -20..=20 {
-                    let (gu, gv) = (f64::from(i) * 0.1, f64::from(j) * 0.1);
-                    let (xg, _) = eval(gu, gv);
-                    if xg > x {
-                        x = xg;
-                        d = direction(gu, gv);
-                    }
-                }
-            }
-        }
-        if x < 1e-3 {
-            if let Some(prev) = previous {
-                let (xp, _) = valid_length(
-                    demos,
-                    &SegmentFrame::new(p, prev, 0.0),
-                    dist * 4.0,
-                    buffer_mm,
-                    zones,
-                );
-                if xp > x {
-                    x = xp;
-                    d = prev;
-                }
-            }
-        }
-        if x < 1e-3 {
-            return Err(FreeSpaceError::NoPath {
-                detail: format!(
-                    "the quadrant method cannot advance from ({:.1}, {:.1}, {:.1}) mm: no direction keeps a demonstration \
-                     in all four quadrants beyond the {buffer_mm} mm buffer (after {} segments)",
-                    p[0], p[1], p[2], path.len() - 1,
-                ),
-            });
-        }
-        let d = scale3(d, 1.0 / norm3(d));
-        previous = Some(d);
-        // Stop short of the boundary (at 80 %) so the next segment starts
-        // inside, where its turned cross-section still finds every quadrant.
-        let step_len = (0.8 * x).min(dist);
-        p = add3(p, scale3(d, step_len));
-        path.push(p);
     }
-    Err(FreeSpaceError::NoPath {
-        detail: format!("the quadrant method did not reach the target in {MAX_SEGMENTS} segments"),
-    })
+    best.unwrap_or((0.0, 1, SegmentFrame::new(origin, dir, 0.0)))
+}
+
+/// The quadrant's `(sign y, sign z)` (1–4, eq. AIII.5).
+pub fn quadrant_signs(k: usize) -> (f64, f64) {
+    QUADRANTS[(k.max(1) - 1).min(3)]
 }

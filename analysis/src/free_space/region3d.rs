@@ -15,10 +15,7 @@
 //! the square of half-side `b`, so that distance is at least `b`.
 
 use super::geometry::{add3, dist3, dot3, norm3, polyline_length, scale3, sub3, P2, P3};
-use super::quadrant::{segment_valid, SegmentFrame, Zones};
-
-/// Quadrant-frame rolls a segment may use; the quadrants repeat every 90°.
-const ROLLS_DEG: [f64; 6] = [0.0, 15.0, 30.0, 45.0, 60.0, 75.0];
+use super::quadrant::{segment_valid, SegmentFrame, Zones, ROLLS_DEG};
 
 /// Whether `a → b` is certified at some roll.
 pub fn segment_certified(demos: &[Vec<P3>], a: P3, b: P3, buffer_mm: f64, zones: &Zones) -> bool {
@@ -124,10 +121,12 @@ pub fn cross_section(demos: &[Vec<P3>], frame: &SegmentFrame) -> Vec<P2> {
     for demo in demos {
         for w in demo.windows(2) {
             let (p, q) = (frame.local(w[0]), frame.local(w[1]));
-            let local = p[1].hypot(p[2]).min(q[1].hypot(q[2])) <= super::quadrant::LOCAL_RADIUS_MM;
-            if local && ((p[0] <= 0.0 && q[0] > 0.0) || (p[0] > 0.0 && q[0] <= 0.0)) {
+            if (p[0] <= 0.0) != (q[0] <= 0.0) {
                 let t = p[0] / (p[0] - q[0]);
-                out.push([p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])]);
+                let c = [p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])];
+                if c[0].hypot(c[1]) <= super::quadrant::LOCAL_RADIUS_MM {
+                    out.push(c);
+                }
             }
         }
     }

@@ -7,8 +7,11 @@ use phd_demo::Demonstration;
 use super::fit::piecewise_linear_fit;
 use super::geometry::{dist3, polyline_length, P3};
 use super::loops::remove_loops_3d;
-use super::quadrant::{quadrant_path, Zones};
+use super::quadrant::Zones;
+use super::quadrant_path::quadrant_path;
 use super::region3d::{clearance_mm, shorter_path};
+use super::spine::spine_points;
+use super::zones::{margin_profile, zone_radii};
 use super::{
     positions_and_events, validate, FreeMotionConfig, FreeMotionEvidence, FreeMotionPlan,
     FreeSpaceError,
@@ -38,11 +41,22 @@ fn mean(points: impl Iterator<Item = P3>) -> P3 {
     [s[0] / n, s[1] / n, s[2] / n]
 }
 
-/// Runs the spatial analysis.
-pub fn analyse_spatial(
+/// The demonstrations prepared for the spatial analysis: fitted (App. II),
+/// joined to the common start and target, loops removed (eq. 2.2).
+#[derive(Debug, Clone)]
+pub struct SpatialDemos {
+    pub fitted: Vec<Vec<P3>>,
+    pub loop_free: Vec<Vec<P3>>,
+    pub start: P3,
+    pub target: P3,
+    pub loops_removed: usize,
+}
+
+/// Fits the demonstrations and joins them to the mean start and target.
+pub fn prepare_spatial(
     demos: &[Demonstration],
     config: &FreeMotionConfig,
-) -> Result<SpatialAnalysis, FreeSpaceError> {
+) -> Result<SpatialDemos, FreeSpaceError> {
     validate(demos, config)?;
     let fitted: Vec<Vec<P3>> = demos
         .iter()
@@ -66,6 +80,27 @@ pub fn analyse_spatial(
             clean
         })
         .collect();
+    Ok(SpatialDemos {
+        fitted,
+        loop_free,
+        start,
+        target,
+        loops_removed,
+    })
+}
+
+/// Runs the spatial analysis.
+pub fn analyse_spatial(
+    demos: &[Demonstration],
+    config: &FreeMotionConfig,
+) -> Result<SpatialAnalysis, FreeSpaceError> {
+    let SpatialDemos {
+        fitted,
+        loop_free,
+        start,
+        target,
+        loops_removed,
+    } = prepare_spatial(demos, config)?;
     let spread = |end: P3, pick: fn(&Vec<P3>) -> Option<&P3>| {
         fitted
             .iter()
@@ -74,21 +109,21 @@ pub fn analyse_spatial(
             .fold(0.0, f64::max)
     };
     let b = config.buffer_mm;
-    let zones: Zones = [
-        (
+    let profile = margin_profile(&loop_free);
+    let radii = match config.zone_mm {
+        Some(r) => [r, r],
+        None => zone_radii(
+            &profile,
             start,
-            config
-                .zone_mm
-                .unwrap_or(20.0 * b + spread(start, |f| f.first())),
-        ),
-        (
             target,
-            config
-                .zone_mm
-                .unwrap_or(20.0 * b + spread(target, |f| f.last())),
-        ),
-    ];
-    let baseline = quadrant_path(&loop_free, start, target, b, &zones)?;
+            b,
+            [spread(start, |f| f.first()), spread(target, |f| f.last())],
+        )?,
+    };
+    let zones: Zones = [(start, radii[0]), (target, radii[1])];
+    let spine = spine_points(&profile, start, target, b, &zones);
+    let quadrant = quadrant_path(&loop_free, &spine, b, &zones)?;
+    let baseline = quadrant.points.clone();
     let path = shorter_path(&loop_free, &baseline, b, &zones);
     let lengths: Vec<f64> = fitted.iter().map(|f| polyline_length(f)).collect();
     let plan = FreeMotionPlan {

@@ -1,0 +1,125 @@
+//! The spine of the bundle of demonstrations: at each station of the mean
+//! curve, the point of the cross-section that keeps the largest buffer by
+//! the quadrant test ([`super::zones::section_margin`]). The spine runs
+//! through the thick of the obstacle-free region, so a segment from a point
+//! of the region to a spine point ahead is a good guess of a direction that
+//! stays inside (thesis App. III, step 2: "guess an initial direction"), and
+//! a chain of certified segments between spine points is a path through the
+//! region that never stalls where the region is thin.
+
+use super::error::FreeSpaceError;
+use super::geometry::{add3, dist3, scale3, sub3, P3};
+use super::quadrant::Zones;
+use super::region3d::segment_certified;
+use super::zones::{section_margin, SectionMargin};
+
+/// Spine points looked ahead for a certified segment (about 5 mm apart).
+const LOOKAHEAD: usize = 48;
+/// Fractions of the way to the next spine point (at least 4 mm) where a
+/// bridging section is tried.
+const BRIDGE_FRACTIONS: [f64; 7] = [1.5, 1.0, 0.75, 0.5, 0.35, 0.25, 0.125];
+
+/// Spine points from start to target: the start, the deepest point of each
+/// station that keeps the buffer (or lies inside a zone, where the buffer
+/// is waived, §2.2.5), the target.
+pub fn spine_points(
+    profile: &[(P3, SectionMargin)],
+    start: P3,
+    target: P3,
+    buffer_mm: f64,
+    zones: &Zones,
+) -> Vec<P3> {
+    let mut out = vec![start];
+    for &(_, m) in profile {
+        let in_zone = zones.iter().any(|&(c, r)| dist3(m.point, c) < r);
+        if m.margin_mm >= buffer_mm || (in_zone && m.margin_mm > 0.0) {
+            out.push(m.point);
+        }
+    }
+    out.push(target);
+    out
+}
+
+/// The farthest spine point after `next - 1` (up to the look-ahead) that a
+/// certified segment from `from` reaches.
+pub fn farthest_visible(
+    demos: &[Vec<P3>],
+    from: P3,
+    spine: &[P3],
+    next: usize,
+    buffer_mm: f64,
+    zones: &Zones,
+) -> Option<usize> {
+    let end = (next + LOOKAHEAD).min(spine.len());
+    (next..end)
+        .rev()
+        .find(|&j| segment_certified(demos, from, spine[j], buffer_mm, zones))
+}
+
+/// A point a little way from `a` towards `b` that a certified segment
+/// from `a` reaches and that keeps the buffer: the deepest point of a
+/// section normal to `a → b`, tried from `b`'s distance down to a
+/// millimetre.
+fn bridge(demos: &[Vec<P3>], a: P3, b: P3, buffer_mm: f64, zones: &Zones) -> Option<P3> {
+    let span = dist3(a, b);
+    if span == 0.0 {
+        return None;
+    }
+    let u = scale3(sub3(b, a), 1.0 / span);
+    BRIDGE_FRACTIONS.iter().find_map(|&f| {
+        let m = section_margin(demos, add3(a, scale3(u, f * span.max(4.0))), u);
+        (m.margin_mm >= buffer_mm && segment_certified(demos, a, m.point, buffer_mm, zones))
+            .then_some(m.point)
+    })
+}
+
+/// The next point of a certified chain from `from` along the spine, and the
+/// spine index to continue from; `None` where the region is too thin.
+pub fn next_on_spine(
+    demos: &[Vec<P3>],
+    from: P3,
+    spine: &[P3],
+    next: usize,
+    buffer_mm: f64,
+    zones: &Zones,
+) -> Option<(P3, usize)> {
+    if let Some(j) = farthest_visible(demos, from, spine, next, buffer_mm, zones) {
+        return Some((spine[j], j + 1));
+    }
+    let ahead = spine.get(next)?;
+    bridge(demos, from, *ahead, buffer_mm, zones).map(|p| (p, next))
+}
+
+/// A certified chain of segments from the start to the target through the
+/// spine.
+pub fn spine_path(
+    demos: &[Vec<P3>],
+    spine: &[P3],
+    buffer_mm: f64,
+    zones: &Zones,
+) -> Result<Vec<P3>, FreeSpaceError> {
+    let mut path = vec![spine[0]];
+    let mut next = 1;
+    // Each step reaches a later spine point or bridges towards one.
+    let mut steps = 0;
+    while next < spine.len() {
+        let from = path[path.len() - 1];
+        steps += 1;
+        let step = (steps <= 4 * spine.len())
+            .then(|| next_on_spine(demos, from, spine, next, buffer_mm, zones))
+            .flatten();
+        let Some((p, n)) = step else {
+            return Err(FreeSpaceError::NoPath {
+                detail: format!(
+                    "the region between the demonstrations is too thin for the {buffer_mm} mm \
+                     buffer after ({:.1}, {:.1}, {:.1}) mm: no segment keeps a demonstration in \
+                     all four quadrants (App. III)",
+                    from[0], from[1], from[2]
+                ),
+            });
+        };
+        path.push(p);
+        next = n;
+    }
+    Ok(path)
+}
