@@ -148,6 +148,31 @@ fn pairs_report_what_they_were_made_for() {
     assert_eq!(d.subtasks.len(), 1);
     assert_eq!(subtask(&d, "onto_top").status, Status::Removed);
 
+    let (_, _, d) = run("subtask_replaced");
+    let status: Vec<(&str, Status)> = d
+        .subtasks
+        .iter()
+        .map(|s| (s.name.as_str(), s.status))
+        .collect();
+    assert_eq!(
+        status,
+        [("retreat", Status::Removed), ("lift_clear", Status::Added)]
+    );
+
+    let (_, _, d) = run("task_envelope");
+    assert!(d.subtasks.is_empty(), "{d:#?}");
+    let whats: Vec<&str> = d.task.iter().map(|c| c.what.as_str()).collect();
+    assert_eq!(
+        whats,
+        [
+            "robot",
+            "tool offset",
+            "supervise force",
+            "supervise speed",
+            "grip"
+        ]
+    );
+
     let (_, _, d) = run("path_point_moved");
     let s = subtask(&d, "over_obstacle");
     let whats: Vec<&str> = s.changes.iter().map(|c| c.what.as_str()).collect();

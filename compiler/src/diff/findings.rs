@@ -78,52 +78,46 @@ pub(super) fn attach(
 ) {
     let (diags_a, diags_b) = (check_all(source_a, against), check_all(source_b, against));
     let (la, lb) = (locate(&diags_a, subs_a), locate(&diags_b, subs_b));
-    // Where a diagnostic of the first script would be in the second.
+    // Where a diagnostic of the first script would be in the second:
+    // None at task level, Some(None) when its subtask was removed.
     let in_b = |x: &Located<'_>| x.subtask.map(|i| pairing.a_to_b[i]);
+    let name_a = |x: &Located<'_>| x.subtask.map(|i| subs_a[i].name());
+    let name_b = |y: &Located<'_>| y.subtask.map(|j| subs_b[j].name());
+    // Pair equal diagnostics one to one: three E0301 where there were two is one new.
+    let mut used = vec![false; la.len()];
+    let mut new = Vec::new();
     for y in &lb {
-        let y_name = y.subtask.map(|j| subs_b[j].name());
-        let known = la.iter().any(|x| {
-            let target = in_b(x);
-            let on_same = match (target, y.subtask) {
-                (Some(Some(j)), Some(k)) => j == k,
+        let partner = (0..la.len()).find(|&k| {
+            let on_same = match (in_b(&la[k]), y.subtask) {
+                (Some(Some(j)), Some(m)) => j == m,
                 (None, None) => true,
                 _ => false,
             };
-            on_same && same(x, x.subtask.map(|i| subs_a[i].name()), y, y_name)
+            !used[k] && on_same && same(&la[k], name_a(&la[k]), y, name_b(y))
         });
-        if !known {
-            let f = finding(y.diagnostic, source_b);
-            match y_name {
-                Some(name) => entry(out, name).new_diagnostics.push(f),
-                None => out.new_diagnostics.push(f),
-            }
+        match partner {
+            Some(k) => used[k] = true,
+            None => new.push(y),
+        }
+    }
+    for y in new {
+        let f = finding(y.diagnostic, source_b);
+        match name_b(y) {
+            Some(name) => entry(out, name).new_diagnostics.push(f),
+            None => out.new_diagnostics.push(f),
         }
     }
     if !b_lowers {
         // The second script's checks stopped early: absence proves nothing.
         return;
     }
-    for x in &la {
-        let target = in_b(x);
-        if matches!(target, Some(None)) {
+    for (x, _) in la.iter().zip(&used).filter(|(_, &u)| !u) {
+        let f = finding(x.diagnostic, source_a);
+        match in_b(x) {
+            Some(Some(j)) => entry(out, subs_b[j].name()).resolved_diagnostics.push(f),
+            None => out.resolved_diagnostics.push(f),
             // Its subtask was removed; its diagnostics went with it.
-            continue;
-        }
-        let x_name = x.subtask.map(|i| subs_a[i].name());
-        let fixed = !lb.iter().any(|y| {
-            let on_same = match (target, y.subtask) {
-                (Some(Some(j)), Some(k)) => j == k,
-                (None, None) => true,
-                _ => false,
-            };
-            on_same && same(x, x_name, y, y.subtask.map(|j| subs_b[j].name()))
-        });
-        if fixed {
-            let f = finding(x.diagnostic, source_a);
-            match target.flatten() {
-                Some(j) => entry(out, subs_b[j].name()).resolved_diagnostics.push(f),
-                None => out.resolved_diagnostics.push(f),
-            }
+            Some(None) => {}
         }
     }
 }
