@@ -6,9 +6,12 @@
 //! common start and target with appended segments and loop removal
 //! ([`loops`], eq. 2.2), then in the plane the region between the
 //! demonstrations ([`region2d`]), its buffered interior ([`buffer`]) and the
-//! exact shortest path in it ([`shortest_path`]); in space the quadrant
-//! method of App. III ([`quadrant`]) as the baseline and a shorter path in
-//! the same region ([`region3d`]).
+//! exact shortest path in it ([`shortest_path`]); in space the start and
+//! target zones from the bundle's cross-sections ([`zones`]), its spine
+//! ([`spine`]), the quadrant test ([`quadrant`]) and the App. III synthesis
+//! ([`quadrant_path`]) as the baseline, and a shorter path in the same
+//! region ([`region3d`]). [`plan_free_motion`] takes the planar route when
+//! the demonstrations are planar within `planar_z_range_mm`.
 //!
 //! The result is a [`FreeMotionPlan`]: plain data that the task AST's
 //! `guarded` subtask (`path [...] mm buffer b mm`, `evidence { … }`) is
@@ -63,8 +66,9 @@ pub struct FreeMotionConfig {
     /// different sides before the analysis refuses them (2D).
     pub max_unvisited_radius_mm: f64,
     /// Radius of the start and target zones where the buffer is waived;
-    /// `None` picks the least that works (2D) or twenty buffers plus the
-    /// spread of the demonstrations' ends (3D).
+    /// `None` picks the least that works (2D), or in 3D the distance to the
+    /// first cross-section of the bundle that holds the buffer plus one
+    /// buffer (`zones`).
     pub zone_mm: Option<f64>,
     /// 3D loop removal: a return this close to an earlier position.
     pub loop_tolerance_mm: f64,

@@ -8,11 +8,22 @@
 //! whenever every changed segment stays certified, so the result is never
 //! longer than the baseline and keeps its buffer.
 //!
-//! Clearance in 3D is measured in the cross-section plane perpendicular to
-//! each segment: the distance from the path to the boundary of the convex
-//! hull of the demonstrations' crossings (Fig. AIII.3). A certified segment
-//! has demonstrations beyond `b` in all four quadrants, whose hull contains
-//! the square of half-side `b`, so that distance is at least `b`.
+//! Why this and not a search over the whole region: the region in 3D is
+//! defined only through cross-sections normal to the path (the thesis never
+//! builds its boundary), so any path must be certified segment by segment
+//! by the same exact test; string-pulling a certified path keeps every
+//! accepted change certified, which makes "no longer than the baseline,
+//! buffer kept" hold by construction rather than by sampling.
+//!
+//! The region, as measured: at a path point `p` heading `d`, the convex
+//! hull of the crossings of the demonstrations with the plane through `p`
+//! normal to `d` that lie within `LOCAL_RADIUS_MM` of `p` (Fig. AIII.3; a
+//! plane also cuts far legs of the bundle, which are not its cross-section
+//! here). Clearance is the distance from `p` to that hull's boundary. A
+//! certified segment has, at every point, crossings within the radius
+//! beyond `b` in all four quadrants, whose hull contains the square of
+//! half-side `b`, so that distance is at least `b` (the tests recompute it
+//! independently).
 
 use super::geometry::{add3, dist3, dot3, norm3, polyline_length, scale3, sub3, P2, P3};
 use super::quadrant::{segment_valid, SegmentFrame, Zones, ROLLS_DEG};
