@@ -9,17 +9,15 @@ use nalgebra::{Matrix3, Vector3};
 use phd_analysis::termination::causality::{residual_threshold_n2, HumanComplianceFit};
 use phd_analysis::termination::detectability::{detectability, extremes};
 use phd_analysis::termination::{
-    analyze_termination, evidence_entries, until_clause, SubtaskSamples, Termination,
-    TerminationOptions,
+    analyze_termination, SubtaskSamples, Termination, TerminationOptions,
 };
-use phd_compiler::syntax::ast::{
-    Block, Direction, Evidence, File, Guarded, Ident, Item, MoveTarget, Quantity, Signal,
-    SubtaskItem, Task, TaskItem, UnitName, Vector,
-};
-use phd_compiler::Span;
+use phd_compiler::syntax::ast::Signal;
 use phd_demo::Sample;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+mod termination_ast;
+use termination_ast::assert_prints_parses_and_checks;
 
 #[test]
 fn detectability_of_a_known_step_is_its_closed_form() {
@@ -105,7 +103,7 @@ fn av9_residual_under_the_model_is_chi_squared_so_the_threshold_passes_about_97_
         }
         let r = fit.residual_n2();
         sum_ratio += r / (sigma * sigma);
-        passed += usize::from(r <= residual_threshold_n2(j_samples, sigma));
+        passed += usize::from(r <= residual_threshold_n2(j_samples, 12, sigma));
     }
     let mean = sum_ratio / 200.0;
     assert!((mean - dof).abs() < 0.08 * dof, "mean χ² {mean}, dof {dof}");
@@ -205,83 +203,6 @@ fn contact_by_an_exact_human_gives_the_closed_form_condition_and_region() {
     assert!(steady_max.abs() < 1e-9, "{steady_max}");
     assert!((threshold - f_min).abs() < 1e-9, "{threshold} vs {f_min}");
     assert!((detectability - f_min / f_max).abs() < 1e-9);
-}
-
-fn detached_ident(name: &str) -> Ident {
-    Ident {
-        name: name.into(),
-        span: Span::DETACHED,
-    }
-}
-
-/// A one-subtask task around a learned termination.
-pub fn task_with(t: &Termination) -> File {
-    let d = Span::DETACHED;
-    let dir = match t {
-        Termination::Condition {
-            direction_world, ..
-        }
-        | Termination::Distance {
-            direction_world, ..
-        } => direction_world,
-    };
-    let items = vec![
-        SubtaskItem::Move(phd_compiler::syntax::ast::Move {
-            target: MoveTarget::Along(Direction::Vector(Vector {
-                components: dir.iter().map(|c| (c * 1000.0).round() / 1000.0).collect(),
-                span: d,
-            })),
-            span: d,
-        }),
-        SubtaskItem::Speed(Quantity {
-            value: 20.0,
-            unit: Some(UnitName {
-                text: "mm/s".into(),
-                span: d,
-            }),
-            span: d,
-        }),
-        SubtaskItem::Until(until_clause(t)),
-        SubtaskItem::Evidence(Evidence {
-            entries: evidence_entries(t),
-            span: d,
-        }),
-    ];
-    File {
-        leading: Vec::new(),
-        task: Some(Task {
-            name: detached_ident("learned"),
-            body: Block::new(
-                vec![Item::new(
-                    TaskItem::Guarded(Guarded {
-                        name: detached_ident("subtask"),
-                        body: Block::new(items.into_iter().map(|k| Item::new(k, d)).collect(), d),
-                    }),
-                    d,
-                )],
-                d,
-            ),
-            span: d,
-        }),
-        trailing: Vec::new(),
-        span: d,
-    }
-}
-
-/// Prints, parses back to the same tree, and passes every check.
-pub fn assert_prints_parses_and_checks(t: &Termination) -> String {
-    let file = task_with(t);
-    let text = phd_compiler::printer::print(&file);
-    let parsed = phd_compiler::parse(&text);
-    assert!(
-        parsed.diagnostics.is_empty(),
-        "{:?}\n{text}",
-        parsed.diagnostics
-    );
-    assert_eq!(parsed.file, file, "{text}");
-    let diags = phd_compiler::check::check_all(&text, &Default::default());
-    assert!(diags.is_empty(), "{diags:?}\n{text}");
-    text
 }
 
 #[test]

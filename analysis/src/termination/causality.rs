@@ -10,18 +10,53 @@
 //! opposite sign on `K x` and `K x_ref,0`; the columns of the design matrix
 //! AV.9 (`−x_j` under the stiffness unknowns) agree with AV.1, which is what
 //! is fitted here. K is symmetric (six unknowns), as the thesis requires.
+//!
+//! Over a straight approach at constant speed, x is linear in t, so the
+//! column of K along the motion and c are interchangeable: a free symmetric
+//! K absorbs a change of the reference speed along the motion (the hand
+//! stopping, or ramping up the next push) and the fit never stops holding.
+//! [`StiffnessModel::Isotropic`] (K = k I, seven unknowns) keeps the model
+//! of AV.1–AV.3 but removes that freedom; the termination analysis uses it.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-/// Unknowns of eq. AV.9: c (3), d (3), k_xx, k_xy, k_xz, k_yy, k_yz, k_zz.
+/// Columns of the design matrix: c (3), d (3), k_xx, k_xy, k_xz, k_yy,
+/// k_yz, k_zz (eq. AV.9; the isotropic model uses k_xx for k and leaves the
+/// other five columns zero).
 const UNKNOWNS: usize = 12;
 
-/// Rows of the AV.9 design matrix for one sample: `f = A y`.
-fn design_rows(t_s: f64, x: &Vector3<f64>) -> SMatrix<f64, 3, UNKNOWNS> {
+/// Which stiffness matrix the human model has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StiffnessModel {
+    /// Symmetric K, six unknowns: eq. AV.9 as the thesis writes it.
+    #[default]
+    Symmetric,
+    /// K = k I, one unknown.
+    Isotropic,
+}
+
+impl StiffnessModel {
+    /// Number of unknowns of the fit.
+    pub fn unknowns(self) -> usize {
+        match self {
+            StiffnessModel::Symmetric => UNKNOWNS,
+            StiffnessModel::Isotropic => 7,
+        }
+    }
+}
+
+/// Rows of the design matrix for one sample: `f = A y`.
+fn design_rows(model: StiffnessModel, t_s: f64, x: &Vector3<f64>) -> SMatrix<f64, 3, UNKNOWNS> {
     let mut a = SMatrix::<f64, 3, UNKNOWNS>::zeros();
     for axis in 0..3 {
         a[(axis, axis)] = t_s;
         a[(axis, 3 + axis)] = 1.0;
+    }
+    if model == StiffnessModel::Isotropic {
+        for axis in 0..3 {
+            a[(axis, 6)] = -x[axis];
+        }
+        return a;
     }
     // f_x = … − k_xx x − k_xy y − k_xz z
     a[(0, 6)] = -x.x;
@@ -47,6 +82,7 @@ pub struct HumanComplianceFit {
     rhs: SVector<f64, UNKNOWNS>,
     b_squared: f64,
     samples: usize,
+    model: StiffnessModel,
     /// Time and position of the first sample: the fit runs in coordinates
     /// relative to them, which keeps `AᵀA` well conditioned.
     origin: Option<(f64, Vector3<f64>)>,
@@ -84,22 +120,28 @@ impl ComplianceModel {
 }
 
 impl Default for HumanComplianceFit {
+    /// The fit of eq. AV.9 (symmetric K).
     fn default() -> Self {
+        HumanComplianceFit::new(StiffnessModel::Symmetric)
+    }
+}
+
+impl HumanComplianceFit {
+    pub fn new(model: StiffnessModel) -> HumanComplianceFit {
         HumanComplianceFit {
             normal: SMatrix::zeros(),
             rhs: SVector::zeros(),
             b_squared: 0.0,
             samples: 0,
+            model,
             origin: None,
         }
     }
-}
 
-impl HumanComplianceFit {
     /// Adds one sample: time (s), position (mm), force with gravity removed (N).
     pub fn push(&mut self, t_s: f64, position_mm: Vector3<f64>, force_n: Vector3<f64>) {
         let (t0, x0) = *self.origin.get_or_insert((t_s, position_mm));
-        let a = design_rows(t_s - t0, &(position_mm - x0));
+        let a = design_rows(self.model, t_s - t0, &(position_mm - x0));
         self.normal += a.transpose() * a;
         self.rhs += a.transpose() * force_n;
         self.b_squared += force_n.norm_squared();
@@ -134,7 +176,12 @@ impl HumanComplianceFit {
     pub fn model(&self) -> Option<ComplianceModel> {
         let y = self.solve()?;
         let (t0, x0) = self.origin?;
-        let k = Matrix3::new(y[6], y[7], y[8], y[7], y[9], y[10], y[8], y[10], y[11]);
+        let k = match self.model {
+            StiffnessModel::Symmetric => {
+                Matrix3::new(y[6], y[7], y[8], y[7], y[9], y[10], y[8], y[10], y[11])
+            }
+            StiffnessModel::Isotropic => Matrix3::identity() * y[6],
+        };
         let c = Vector3::new(y[0], y[1], y[2]);
         // f = c (t − t0) + d' − K (x − x0) = c t + (d' − c t0 + K x0) − K x.
         let d = Vector3::new(y[3], y[4], y[5]) - c * t0 + k * x0;
@@ -150,10 +197,10 @@ impl HumanComplianceFit {
 
 /// The acceptance threshold of the fit, as App. II (eq. AII.15) sets it for
 /// the straight-line fit: `σ² [N + 2√(2N)]`, with N the degrees of freedom
-/// of the residual (3 equations per sample less the 12 unknowns) and σ² the
+/// of the residual (3 equations per sample less the unknowns) and σ² the
 /// variance of one force equation.
-pub fn residual_threshold_n2(samples: usize, sigma_n: f64) -> f64 {
-    let dof = (3 * samples).saturating_sub(UNKNOWNS) as f64;
+pub fn residual_threshold_n2(samples: usize, unknowns: usize, sigma_n: f64) -> f64 {
+    let dof = (3 * samples).saturating_sub(unknowns) as f64;
     sigma_n * sigma_n * (dof + 2.0 * (2.0 * dof).sqrt())
 }
 
@@ -176,11 +223,20 @@ pub struct RegionOptions {
     /// δd_tr: the region starts where the part is this far (straight line)
     /// from its position at the segment end, mm.
     pub lead_in_mm: f64,
-    /// σ of one force equation of the fit, N: force noise and the position
-    /// noise through the arm stiffness, `√(σ_f² + (k σ_x)²)`.
-    pub equation_sigma_n: f64,
+    /// Noise (σ) of the force sensor, N.
+    pub force_noise_n: f64,
+    /// Noise (σ) of the position measurement, mm. It enters a force
+    /// equation through the fitted stiffness: σ² = σ_f² + ‖K‖_F² σ_x² / 3.
+    /// (In free motion the fit finds K ≈ 0 and only the force noise is
+    /// left, so a fixed guess of K would hide the first touch.)
+    pub position_noise_mm: f64,
     /// The region never extends more than this past the segment end, s.
     pub max_after_end_s: f64,
+    /// The region reaches at least this long past the segment end, s: the
+    /// shortest response time of the demonstrator (§5.2: "the demonstrator
+    /// cannot respond to a termination condition instantaneously").
+    pub min_after_end_s: f64,
+    pub stiffness: StiffnessModel,
 }
 
 /// The termination region of the subtask `range` of one demonstration
@@ -201,9 +257,14 @@ pub fn termination_region(
     let start = lead_in_start(positions_mm, range.start, last, opts.lead_in_mm);
     // At least through the first sample of the next subtask, and 4 samples
     // (12 unknowns, 3 equations each) so the fit is determined.
-    let min_end = (last + 2).max(start + 4).min(n);
-    let limit_t = times_s.get(last).copied().unwrap_or(0.0) + opts.max_after_end_s;
-    let mut fit = HumanComplianceFit::default();
+    let t_last = times_s.get(last).copied().unwrap_or(0.0);
+    let reaction_end = last
+        + 1
+        + times_s[(last + 1).min(n)..n]
+            .partition_point(|&t| t <= t_last + opts.min_after_end_s + 1e-9);
+    let min_end = (last + 2).max(reaction_end).max(start + 4).min(n);
+    let limit_t = t_last + opts.max_after_end_s;
+    let mut fit = HumanComplianceFit::new(opts.stiffness);
     let mut end = start;
     let mut model_broke = false;
     for k in start..n {
@@ -213,7 +274,13 @@ pub fn termination_region(
         let mut grown = fit.clone();
         grown.push(times_s[k], positions_mm[k], forces_n[k]);
         let holds = k < min_end
-            || grown.residual_n2() <= residual_threshold_n2(k + 1 - start, opts.equation_sigma_n);
+            || grown.model().is_some_and(|m| {
+                let sigma = (opts.force_noise_n.powi(2)
+                    + m.stiffness_n_per_mm.norm_squared() / 3.0 * opts.position_noise_mm.powi(2))
+                .sqrt();
+                m.residual_n2
+                    <= residual_threshold_n2(k + 1 - start, opts.stiffness.unknowns(), sigma)
+            });
         if !holds {
             model_broke = true;
             break;

@@ -21,7 +21,7 @@ use std::fmt;
 use std::ops::Range;
 
 use crate::contact::GravityLoad;
-pub use causality::{HumanComplianceFit, RegionOptions, TerminationRegion};
+pub use causality::{HumanComplianceFit, RegionOptions, StiffnessModel, TerminationRegion};
 pub use clause::{evidence_entries, until_clause};
 pub use detectability::{Candidate, Detectability, Extremes};
 use signals::Signals;
@@ -52,14 +52,16 @@ pub struct TerminationOptions {
     pub force_noise_n: f64,
     /// Noise of the position measurement (σ_n), mm; thesis §4.4: 1.0 mm.
     pub position_noise_mm: f64,
-    /// Arm stiffness through which position noise enters the AV.9
-    /// residual, N/mm (the human arm is about 1 N/mm in slow motion).
-    pub hand_stiffness_n_per_mm: f64,
     /// The termination region ends at most this long after the segment end, s.
     pub max_after_end_s: f64,
+    /// … and at least this long after it, s (the demonstrator's shortest
+    /// response time; 0 lets the human model alone decide).
+    pub min_after_end_s: f64,
     /// The direction of motion at the end of the subtask is the net motion
     /// over this last distance, mm.
     pub motion_direction_mm: f64,
+    /// The human model of the termination region (see [`causality`]).
+    pub stiffness_model: StiffnessModel,
     /// Add force and velocity along the direction of motion at the end of
     /// the subtask to the frame's axes as candidates.
     pub motion_candidate: bool,
@@ -73,9 +75,10 @@ impl Default for TerminationOptions {
             lead_in_mm: 5.0,
             force_noise_n: 0.2,
             position_noise_mm: 1.0,
-            hand_stiffness_n_per_mm: 1.0,
             max_after_end_s: 1.5,
+            min_after_end_s: 0.0,
             motion_direction_mm: 20.0,
+            stiffness_model: StiffnessModel::Isotropic,
             motion_candidate: true,
         }
     }
@@ -193,10 +196,11 @@ pub fn analyze_termination(
         .collect();
     let region_opts = RegionOptions {
         lead_in_mm: opts.lead_in_mm,
-        equation_sigma_n: (opts.force_noise_n.powi(2)
-            + (opts.hand_stiffness_n_per_mm * opts.position_noise_mm).powi(2))
-        .sqrt(),
+        force_noise_n: opts.force_noise_n,
+        position_noise_mm: opts.position_noise_mm,
         max_after_end_s: opts.max_after_end_s,
+        min_after_end_s: opts.min_after_end_s,
+        stiffness: opts.stiffness_model,
     };
     let regions: Vec<TerminationRegion> = subtask
         .iter()
