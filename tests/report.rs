@@ -381,6 +381,28 @@ fn corner_report_shows_thresholds_and_contact_changes() {
         ],
     });
     std::fs::write(dir.join("sim.json"), sim.to_string()).expect("sim.json");
+    // The analysis's segmentation (as `phd demo` writes analysis.json): the
+    // approach from sample 10 (not the truth's 0) to the first contact.
+    let labels = |i: usize| -> Vec<u64> {
+        let text = std::fs::read_to_string(dir.join(format!("demos/demo_{i:02}.truth.json")))
+            .expect("truth");
+        let truth: serde_json::Value = serde_json::from_str(&text).expect("json");
+        truth["labels"]
+            .as_array()
+            .expect("labels")
+            .iter()
+            .filter_map(|l| l.as_u64())
+            .collect()
+    };
+    let first_contact: Vec<usize> = (0..10)
+        .map(|i| labels(i).iter().position(|&l| l != 0).expect("a contact"))
+        .collect();
+    let analysis = serde_json::json!({
+        "demonstrations": (0..10).map(|i| format!("demo_{i:02}")).collect::<Vec<_>>(),
+        "subtasks": [{"name": "approach", "kind": "free motion",
+                      "ranges": first_contact.iter().map(|&k| [10, k]).collect::<Vec<_>>()}],
+    });
+    std::fs::write(dir.join("analysis.json"), analysis.to_string()).expect("analysis.json");
     let (run, out) = report(dir);
     assert!(
         run.status.success(),
@@ -409,19 +431,26 @@ fn corner_report_shows_thresholds_and_contact_changes() {
                 p.name
             );
         }
-        // One tick per contact-state change of the truth sidecar.
-        let truth: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(dir.join(format!("demos/demo_{i:02}.truth.json")))
-                .expect("truth"),
-        )
-        .expect("json");
-        let labels: Vec<u64> = truth["labels"]
-            .as_array()
-            .expect("labels")
+        // The approach's threshold spans its analysed samples (and 0.5 s
+        // after, where the contact is felt), and one tick marks its start.
+        let t = |k: usize| d.demonstration.samples[k].t_s;
+        let approach = thresholds
             .iter()
-            .filter_map(|l| l.as_u64())
-            .collect();
-        let changes = labels.windows(2).filter(|w| w[0] != w[1]).count();
+            .find(|l| (to_data(p, [l.1[0], l.1[1]])[1] - 2.4).abs() < 0.02)
+            .expect("approach threshold");
+        let from = to_data(p, [approach.1[0], approach.1[1]])[0];
+        let to = to_data(p, [approach.1[2], approach.1[3]])[0];
+        assert!((from - t(10)).abs() < 0.01, "{}: from {from} s", p.name);
+        assert!(
+            (to - (t(first_contact[i] - 1) + 0.5)).abs() < 0.01,
+            "{}: to {to} s",
+            p.name
+        );
+        let starts: Vec<_> = p.lines.iter().filter(|l| l.0 == "segment-start").collect();
+        assert_eq!(starts.len(), 1);
+        assert!((to_data(p, [starts[0].1[0], 0.0])[0] - t(10)).abs() < 0.01);
+        // One tick per contact-state change of the truth sidecar.
+        let changes = labels(i).windows(2).filter(|w| w[0] != w[1]).count();
         assert_eq!(
             p.lines.iter().filter(|l| l.0 == "contact-change").count(),
             changes

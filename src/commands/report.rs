@@ -1,9 +1,10 @@
 //! `phd report DIR --out report.html`: one self-contained HTML page of an
 //! artefact folder as `phd demo` writes it: `DIR/demos/` (demonstration
 //! CSVs, `.truth.json` sidecars, `world.toml`), `DIR/task.phd` (the analysed
-//! script, robot base frame) and, if present, `DIR/sim.json` (the Monte
-//! Carlo result of `phd sim`). This module reads the files; `crate::report`
-//! draws.
+//! script, robot base frame) and, if present, `DIR/analysis.json` (the
+//! analysis's segmentation: each subtask's samples in each demonstration)
+//! and `DIR/sim.json` (the Monte Carlo result of `phd sim --json`). This
+//! module reads the files; `crate::report` draws.
 
 use crate::report::{Artefacts, Demo};
 use anyhow::{bail, Context, Result};
@@ -110,8 +111,18 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     } else {
         None
     };
+    let analysis_path = dir.join("analysis.json");
+    let analysis = if analysis_path.is_file() {
+        let shown = analysis_path.display().to_string();
+        let text = std::fs::read_to_string(&analysis_path)
+            .with_context(|| format!("cannot read {shown}"))?;
+        Some(serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?)
+    } else {
+        None
+    };
     Ok(Artefacts {
         dir: dir.display().to_string(),
+        analysis,
         demos,
         world,
         task_file: dir.join("task.phd").display().to_string(),

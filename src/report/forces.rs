@@ -51,15 +51,25 @@ fn force_predicates(s: &Subtask) -> Vec<(Option<[f64; 3]>, &'static str, f64)> {
         .collect()
 }
 
-/// The time window of subtask `k` in a demonstration: its contact state's
-/// samples (and a little after) when the truth labels as many states as the
-/// script has subtasks, else the whole demonstration.
-fn window(d: &Demo, k: usize, subtasks: usize) -> [f64; 2] {
+/// The time window of subtask `k` in a demonstration (and a little after
+/// it): its samples as the analysis segmented them, else its contact
+/// state's when the truth labels as many states as the script has
+/// subtasks, else the whole demonstration.
+fn window(
+    d: &Demo,
+    segment: Option<std::ops::Range<usize>>,
+    k: usize,
+    subtasks: usize,
+) -> [f64; 2] {
     let samples = &d.file.demonstration.samples;
     let whole = [
         samples.first().map_or(0.0, |s| s.t_s),
         samples.last().map_or(0.0, |s| s.t_s),
     ];
+    if let Some(r) = segment {
+        let end = samples[r.end - 1].t_s + AFTER_STATE_S;
+        return [samples[r.start].t_s, end.min(whole[1])];
+    }
     let Some(t) = d
         .truth
         .as_ref()
@@ -79,8 +89,9 @@ fn window(d: &Demo, k: usize, subtasks: usize) -> [f64; 2] {
     }
 }
 
-/// The chart of one demonstration.
-pub fn profile(a: &Artefacts, d: &Demo) -> Chart {
+/// The chart of demonstration `i`.
+pub fn profile(a: &Artefacts, i: usize) -> Chart {
+    let d = &a.demos[i];
     let placement = a.placement();
     let gravity = d.gravity();
     let samples = &d.file.demonstration.samples;
@@ -116,7 +127,15 @@ pub fn profile(a: &Artefacts, d: &Demo) -> Chart {
     let subtasks = a.subtasks();
     for (k, s) in subtasks.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
-        let span = window(d, k, subtasks.len());
+        let segment = a.segment(&s.name, i);
+        let span = window(d, segment.clone(), k, subtasks.len());
+        if let Some(r) = segment {
+            let style = Style::new(colour)
+                .width(0.8)
+                .dashed("1 2")
+                .class("segment-start");
+            c.vtick(samples[r.start].t_s, &format!("{}", k + 1), style);
+        }
         for (direction, symbol, threshold) in force_predicates(s) {
             let label = match direction {
                 Some(dir) => {

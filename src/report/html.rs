@@ -273,22 +273,23 @@ fn success_section(out: &mut String, a: &Artefacts) {
         );
         return;
     };
-    let all = success::trials(value);
+    let measure = success::measure(value);
+    let all = success::trials(value, measure);
     if all.is_empty() {
         let _ = writeln!(
             out,
-            r#"<p class="note">{}: no trials with <code>rotation_deg</code> and <code>success</code>.</p>"#,
+            r#"<p class="note">{}: no trials with <code>misalignment_rotation_deg</code> and <code>success</code>.</p>"#,
             escape(file)
         );
         return;
     }
     let edges = success::edges(&all, 6);
-    out.push_str(&success::chart(&all, &edges).svg());
+    out.push_str(&success::chart(&all, &edges, measure).svg());
     header(
         out,
         "success-bins",
         &[
-            "rotation (deg)",
+            measure.column(),
             "method",
             "trials",
             "successes",
@@ -300,7 +301,7 @@ fn success_section(out: &mut String, a: &Artefacts) {
             row(
                 out,
                 &[
-                    format!("{} – {}", b.lo_deg, b.hi_deg),
+                    format!("{} – {}", b.lo, b.hi),
                     t.method.clone(),
                     b.trials.to_string(),
                     b.successes.to_string(),
@@ -345,9 +346,9 @@ pub fn page(a: &Artefacts, fm: &FreeMotion) -> String {
     out.push_str("<p>World frame. The region and path are recomputed from the free-motion part of each demonstration; the dashed orange line is the path of the script, mapped from the robot base frame.</p>\n");
     out.push_str(&views::view(a, fm, 0, 1).svg());
     out.push_str(&views::view(a, fm, 0, 2).svg());
-    out.push_str("<h2>Force profiles</h2>\n<p>Contact force with the tool weight removed, in the robot base frame (the script's). Dashed: the termination thresholds of the subtasks, over the contact state each ends; grey: contact-state changes of the ground truth.</p>\n");
-    for d in &a.demos {
-        out.push_str(&forces::profile(a, d).svg());
+    out.push_str("<h2>Force profiles</h2>\n<p>Contact force with the tool weight removed, in the robot base frame (the script's). Dashed: the termination thresholds of the subtasks, over the samples of each subtask (as analysis.json segments them, else the truth's contact state); dotted numbers: where the analysis starts each subtask; grey: contact-state changes of the ground truth.</p>\n");
+    for i in 0..a.demos.len() {
+        out.push_str(&forces::profile(a, i).svg());
     }
     success_section(&mut out, a);
     out.push_str("</body>\n</html>\n");

@@ -18,7 +18,7 @@ use phd_analysis::contact::GravityLoad;
 use phd_analysis::free_space::{
     analyse_planar, plan_free_motion, FreeMotionConfig, FreeMotionPlan,
 };
-use phd_compiler::plan::{Plan, Step, Subtask};
+use phd_compiler::plan::{Motion, Plan, PointFrame, Step, Subtask};
 use phd_demo::{DemoFile, Demonstration, GroundTruth};
 use phd_sim::world::PlacementSpec;
 use phd_sim::World;
@@ -56,19 +56,23 @@ impl Demo {
         }
     }
 
-    /// The samples of the first contact state (free motion) when the truth
-    /// labels them, else the whole demonstration.
-    pub fn free_motion_part(&self) -> Demonstration {
+    /// The free-motion samples: `segment` (the analysis's range of the
+    /// free-motion subtask) when known, else the first contact state when
+    /// the truth labels it, else the whole demonstration.
+    pub fn free_motion_part(&self, segment: Option<std::ops::Range<usize>>) -> Demonstration {
         let d = &self.file.demonstration;
-        let end = self
-            .truth
-            .as_ref()
-            .filter(|t| t.labels.len() == d.samples.len())
-            .and_then(|t| t.labels.iter().position(|&l| l != t.labels[0]))
-            .unwrap_or(d.samples.len());
+        let range = segment.unwrap_or_else(|| {
+            let end = self
+                .truth
+                .as_ref()
+                .filter(|t| t.labels.len() == d.samples.len())
+                .and_then(|t| t.labels.iter().position(|&l| l != t.labels[0]))
+                .unwrap_or(d.samples.len());
+            0..end
+        });
         Demonstration {
             name: d.name.clone(),
-            samples: d.samples[..end].to_vec(),
+            samples: d.samples[range].to_vec(),
         }
     }
 }
@@ -85,6 +89,9 @@ pub struct Artefacts {
     pub plan: Plan,
     /// `sim.json` as shown, and its contents (read loosely).
     pub sim: Option<(String, serde_json::Value)>,
+    /// `analysis.json` (what `phd analyze --json` and `phd demo` write):
+    /// the sample range of every subtask in every demonstration.
+    pub analysis: Option<serde_json::Value>,
 }
 
 impl Artefacts {
@@ -95,6 +102,40 @@ impl Artefacts {
             .as_ref()
             .map(|w| w.spec.placement)
             .unwrap_or_default()
+    }
+
+    /// The samples of subtask `name` in demonstration `demo` as the
+    /// analysis segmented them (`analysis.json`: `subtasks[].ranges[demo]`,
+    /// demonstrations in the order of its `demonstrations`).
+    pub fn segment(&self, name: &str, demo: usize) -> Option<std::ops::Range<usize>> {
+        let a = self.analysis.as_ref()?;
+        let listed = a.get("demonstrations")?.as_array()?.get(demo)?.as_str()?;
+        if listed != self.demos.get(demo)?.name() {
+            return None;
+        }
+        let subtask = a
+            .get("subtasks")?
+            .as_array()?
+            .iter()
+            .find(|s| s.get("name").and_then(|n| n.as_str()) == Some(name))?;
+        let range = subtask.get("ranges")?.as_array()?.get(demo)?.as_array()?;
+        let (start, end) = (
+            range.first()?.as_u64()? as usize,
+            range.get(1)?.as_u64()? as usize,
+        );
+        let len = self.demos[demo].file.demonstration.samples.len();
+        (start < end && end <= len).then_some(start..end)
+    }
+
+    /// The name of the free-motion subtask: the first with a world-frame path.
+    pub fn free_motion_subtask(&self) -> Option<&str> {
+        self.subtasks().into_iter().find_map(|s| match &s.motion {
+            Motion::Path {
+                frame: PointFrame::World,
+                ..
+            } => Some(s.name.as_str()),
+            _ => None,
+        })
     }
 
     pub fn subtasks(&self) -> Vec<&Subtask> {
@@ -135,10 +176,16 @@ pub struct FreeMotion {
 /// Reruns the free-motion analysis with the buffer the script states (the
 /// first world-frame `path`'s), else the thesis default.
 pub fn free_motion(a: &Artefacts) -> FreeMotion {
-    let demos: Vec<Demonstration> = a.demos.iter().map(Demo::free_motion_part).collect();
+    let name = a.free_motion_subtask();
+    let demos: Vec<Demonstration> = a
+        .demos
+        .iter()
+        .enumerate()
+        .map(|(i, d)| d.free_motion_part(name.and_then(|n| a.segment(n, i))))
+        .collect();
     let mut config = FreeMotionConfig::default();
     if let Some(b) = a.subtasks().iter().find_map(|s| match &s.motion {
-        phd_compiler::plan::Motion::Path { buffer_mm, .. } => Some(*buffer_mm),
+        Motion::Path { buffer_mm, .. } => Some(*buffer_mm),
         _ => None,
     }) {
         config.buffer_mm = b;

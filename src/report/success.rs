@@ -22,8 +22,8 @@ pub struct Trials {
 /// One bin of the curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bin {
-    pub lo_deg: f64,
-    pub hi_deg: f64,
+    pub lo: f64,
+    pub hi: f64,
     pub trials: usize,
     pub successes: usize,
 }
@@ -36,30 +36,78 @@ impl Bin {
 
 const GENERIC: [&str; 5] = ["trials", "records", "results", "runs", "methods"];
 
-/// Every trial list in `value`.
-pub fn trials(value: &Value) -> Vec<Trials> {
+/// Which magnitude of the misalignment the curve is drawn against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measure {
+    /// The rotation angle, degrees (what compliance must absorb, §3.5).
+    Rotation,
+    /// |translation|, mm: for worlds misaligned by translation only.
+    Translation,
+}
+
+impl Measure {
+    /// The magnitude's key in `phd sim --json`, and a scalar fallback.
+    fn keys(self) -> [&'static str; 2] {
+        match self {
+            Measure::Rotation => ["misalignment_rotation_deg", "rotation_deg"],
+            Measure::Translation => ["misalignment_translation_mm", "translation_mm"],
+        }
+    }
+
+    pub fn axis_label(self) -> &'static str {
+        match self {
+            Measure::Rotation => "misalignment rotation magnitude (deg)",
+            Measure::Translation => "misalignment translation magnitude (mm)",
+        }
+    }
+
+    /// The bin table's column heading.
+    pub fn column(self) -> &'static str {
+        match self {
+            Measure::Rotation => "rotation (deg)",
+            Measure::Translation => "translation (mm)",
+        }
+    }
+}
+
+/// The rotation when any trial was rotated, else the translation.
+pub fn measure(value: &Value) -> Measure {
+    let rotated = trials(value, Measure::Rotation)
+        .iter()
+        .any(|t| t.trials.iter().any(|p| p.0 > 0.0));
+    if !rotated && !trials(value, Measure::Translation).is_empty() {
+        Measure::Translation
+    } else {
+        Measure::Rotation
+    }
+}
+
+/// Every trial list in `value`, against `measure`.
+pub fn trials(value: &Value, measure: Measure) -> Vec<Trials> {
     let mut out = Vec::new();
-    collect(value, &mut Vec::new(), &mut out);
+    collect(value, measure, &mut Vec::new(), &mut out);
     // The task first, then the others by name, whatever the key order.
     out.sort_by(|a, b| (a.method != "task", &a.method).cmp(&(b.method != "task", &b.method)));
     out
 }
 
-fn as_trial(v: &Value) -> Option<(f64, bool)> {
+fn as_trial(v: &Value, measure: Measure) -> Option<(f64, bool)> {
     let o = v.as_object()?;
     // `rotation_deg` is the per-axis vector in `phd sim --json`; its
-    // magnitude is `misalignment_rotation_deg`.
-    let rotation = o
-        .get("misalignment_rotation_deg")
+    // magnitude is `misalignment_rotation_deg` (likewise translation).
+    let [magnitude, fallback] = measure.keys();
+    let value = o
+        .get(magnitude)
         .and_then(Value::as_f64)
-        .or_else(|| o.get("rotation_deg").and_then(Value::as_f64))?;
-    Some((rotation, o.get("success")?.as_bool()?))
+        .or_else(|| o.get(fallback).and_then(Value::as_f64))?;
+    Some((value, o.get("success")?.as_bool()?))
 }
 
-fn collect(value: &Value, path: &mut Vec<String>, out: &mut Vec<Trials>) {
+fn collect(value: &Value, measure: Measure, path: &mut Vec<String>, out: &mut Vec<Trials>) {
     match value {
         Value::Array(items) => {
-            let parsed: Vec<(f64, bool)> = items.iter().filter_map(as_trial).collect();
+            let parsed: Vec<(f64, bool)> =
+                items.iter().filter_map(|v| as_trial(v, measure)).collect();
             if !parsed.is_empty() && parsed.len() == items.len() {
                 let method = path
                     .iter()
@@ -81,14 +129,14 @@ fn collect(value: &Value, path: &mut Vec<String>, out: &mut Vec<Trials>) {
                     .and_then(Value::as_str)
                     .map_or_else(|| i.to_string(), str::to_string);
                 path.push(name);
-                collect(item, path, out);
+                collect(item, measure, path, out);
                 path.pop();
             }
         }
         Value::Object(map) => {
             for (k, v) in map {
                 path.push(k.clone());
-                collect(v, path, out);
+                collect(v, measure, path, out);
                 path.pop();
             }
         }
@@ -121,14 +169,14 @@ pub fn bins(t: &Trials, edges: &[f64]) -> Vec<Bin> {
     let mut out: Vec<Bin> = edges
         .windows(2)
         .map(|w| Bin {
-            lo_deg: w[0],
-            hi_deg: w[1],
+            lo: w[0],
+            hi: w[1],
             trials: 0,
             successes: 0,
         })
         .collect();
     for &(r, ok) in &t.trials {
-        if let Some(b) = out.iter_mut().find(|b| r >= b.lo_deg && r < b.hi_deg) {
+        if let Some(b) = out.iter_mut().find(|b| r >= b.lo && r < b.hi) {
             b.trials += 1;
             b.successes += usize::from(ok);
         }
@@ -139,11 +187,11 @@ pub fn bins(t: &Trials, edges: &[f64]) -> Vec<Bin> {
 const COLOURS: [&str; 4] = ["#1f5fd0", "#d62728", "#2ca02c", "#9467bd"];
 
 /// The chart: success rate (%) against the bin centres.
-pub fn chart(all: &[Trials], edges: &[f64]) -> Chart {
+pub fn chart(all: &[Trials], edges: &[f64], measure: Measure) -> Chart {
     let mut c = Chart::new(
         "success-vs-misalignment",
         "success rate against misalignment (sim.json)",
-        "misalignment rotation magnitude (deg)",
+        measure.axis_label(),
         "success rate (%)",
     );
     c.height_px = 360.0;
@@ -160,19 +208,22 @@ pub fn chart(all: &[Trials], edges: &[f64]) -> Chart {
             .filter_map(|b| {
                 let rate = b.rate()?;
                 Some((
-                    [(b.lo_deg + b.hi_deg) / 2.0, 100.0 * rate],
+                    [(b.lo + b.hi) / 2.0, 100.0 * rate],
                     format!("{}/{}", b.successes, b.trials),
                 ))
             })
             .collect();
         c.line(
             points.iter().map(|p| p.0).collect(),
+            Style::new(colour).width(1.5).class("success-curve"),
+        );
+        // The legend on the markers: a single bin draws no line.
+        c.markers(
+            points,
             Style::new(colour)
-                .width(1.5)
-                .class("success-curve")
+                .class("success-bin")
                 .legend(format!("{}: {ok}/{total} succeeded", t.method)),
         );
-        c.markers(points, Style::new(colour).class("success-bin"));
     }
     c
 }
@@ -195,7 +246,7 @@ mod tests {
                     {"rotation_deg": 2.5, "success": false}]}}"#,
         )
         .expect("json");
-        let t = trials(&v);
+        let t = trials(&v, Measure::Rotation);
         let names: Vec<&str> = t.iter().map(|t| t.method.as_str()).collect();
         assert_eq!(names, ["task", "baseline"]);
         let e = edges(&t, 5);
@@ -220,7 +271,7 @@ mod tests {
                     {"rotation_deg": [0.0, 0.0, 1.0], "misalignment_rotation_deg": 1.0, "success": false}]}]}"#,
         )
         .expect("json");
-        let t = trials(&v);
+        let t = trials(&v, Measure::Rotation);
         assert_eq!(t.len(), 2);
         assert_eq!(t[0].method, "task");
         assert_eq!(t[0].trials, vec![(3.01, true), (1.0, false)]);
@@ -230,6 +281,6 @@ mod tests {
     #[test]
     fn nothing_without_trials() {
         let v: Value = serde_json::from_str(r#"{"task": {"success_rate": 1.0}}"#).expect("json");
-        assert!(trials(&v).is_empty());
+        assert!(trials(&v, Measure::Rotation).is_empty());
     }
 }
