@@ -39,12 +39,33 @@ pub(super) fn pair(a: &[Sub<'_>], b: &[Sub<'_>]) -> Pairing {
             p.b_to_a[j] = Some(i);
         }
     }
+    let unmatched = |p: &Pairing| {
+        let ua: Vec<usize> = (0..a.len()).filter(|&i| p.a_to_b[i].is_none()).collect();
+        let ub: Vec<usize> = (0..b.len()).filter(|&j| p.b_to_a[j].is_none()).collect();
+        (ua, ub)
+    };
+    // By position first: the k-th unnamed-matched subtask of each script,
+    // when close. A rename in place pairs here, in linear time.
+    let (ua, ub) = unmatched(&p);
+    for (&i, &j) in ua.iter().zip(&ub) {
+        let (differ, present) = distance(&a[i], &b[j]);
+        if 2 * differ <= present {
+            p.a_to_b[i] = Some(j);
+            p.b_to_a[j] = Some(i);
+        }
+    }
+    // Then every remaining pair, closest content and position first; past
+    // MAX_PAIRS comparisons the rest stay added and removed.
+    const MAX_PAIRS: usize = 40_000;
+    let (ua, ub) = unmatched(&p);
     let mut candidates = Vec::new();
-    for (i, sa) in a.iter().enumerate().filter(|(i, _)| p.a_to_b[*i].is_none()) {
-        for (j, sb) in b.iter().enumerate().filter(|(j, _)| p.b_to_a[*j].is_none()) {
-            let (differ, present) = distance(sa, sb);
-            if 2 * differ <= present {
-                candidates.push((differ, i.abs_diff(j), i, j));
+    if ua.len() * ub.len() <= MAX_PAIRS {
+        for &i in &ua {
+            for &j in &ub {
+                let (differ, present) = distance(&a[i], &b[j]);
+                if 2 * differ <= present {
+                    candidates.push((differ, i.abs_diff(j), i, j));
+                }
             }
         }
     }
