@@ -376,6 +376,7 @@ fn method_json(name: &str, records: &[TrialRecord]) -> Value {
                 "success": r.success,
                 "outcome": r.outcome,
                 "goal_error_mm": r.goal_error_mm,
+                "end_mm": r.end_mm,
                 "peak_force_n": r.peak_force_n,
                 "peak_constraint_force_n": r.peak_constraint_force_n,
                 "peak_during": r.peak_during,

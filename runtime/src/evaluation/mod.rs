@@ -12,7 +12,9 @@
 //!    not the human's, so the replay is not held to it);
 //! 2. the sphere centre ends within the world's `goal_tolerance_mm` of the
 //!    world's `goal` (a `goal_frame = "workpiece"` goal moves with the
-//!    trial's misalignment);
+//!    trial's misalignment). Where the gripper last let go of the part
+//!    (closed, then open) the part stays, so that is where it ends, not
+//!    where the tool retreats to afterwards;
 //! 3. the peak constraint force over the run stays ≤ f_max: the largest
 //!    `f_max` evidence of the script, else its `supervise` force limit,
 //!    else unbounded. The thesis's f_max is the largest *constraint* force
@@ -29,8 +31,11 @@
 //! goes to the robot), without the bus: the codecs stay in the loop, and
 //! trials run on several threads (a bus is one per thread).
 
+mod measures;
 pub mod replay;
 pub mod statistics;
+
+pub use measures::{ForcePeaks, Release};
 
 use nalgebra::Vector3;
 use phd_compiler::plan::{Plan, Step};
@@ -39,7 +44,7 @@ use phd_sim::world::PlacementSpec;
 use phd_sim::World;
 
 use crate::executor::{Executor, ExecutorConfig, Outcome};
-use crate::messages::{channels, Message, RobotState};
+use crate::messages::{channels, Message};
 use crate::sim_robot::{SimRobot, SimRobotConfig};
 
 /// The work cell: a world and where it lies in the robot base frame.
@@ -80,6 +85,17 @@ impl Cell {
             },
         )
         .misalignment()
+    }
+
+    /// A world-frame point in the goal's frame (the misaligned workpiece
+    /// frame for a `goal_frame = "workpiece"` goal).
+    pub fn in_goal_frame_mm(&self, world_mm: Vector3<f64>, m: &Misalignment) -> Vector3<f64> {
+        if self.world.spec.task.goal_frame == "workpiece" {
+            let pose = self.world.workpiece_pose(m);
+            pose.rotation.transpose() * (world_mm - pose.translation)
+        } else {
+            world_mm
+        }
     }
 
     /// The goal of the sphere centre, world frame, for a misalignment.
@@ -145,6 +161,8 @@ pub struct TrialRecord {
     pub outcome: String,
     /// Distance of the final sphere centre from the goal, mm.
     pub goal_error_mm: f64,
+    /// The final sphere centre in the goal's frame, mm.
+    pub end_mm: [f64; 3],
     /// Peak magnitude of the contact force, N.
     pub peak_force_n: f64,
     /// Peak magnitude of its constraint part (eq. 3.6), N.
@@ -189,48 +207,13 @@ impl TrialRecord {
             success,
             outcome,
             goal_error_mm,
+            end_mm: [0.0; 3],
             peak_force_n: peaks.force_n,
             peak_constraint_force_n: peaks.constraint_force_n,
             peak_during: String::new(),
             time_s: cycles as f64 / rate_hz,
             cycles,
         }
-    }
-}
-
-/// Peak force magnitudes of a run, from the robot states it published.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ForcePeaks {
-    pub force_n: f64,
-    /// The constraint part, eq. 3.6.
-    pub constraint_force_n: f64,
-    last_position_mm: Option<Vector3<f64>>,
-}
-
-impl ForcePeaks {
-    /// Below this speed the friction direction is unknown (sticking).
-    const MOVING_MM_S: f64 = 1.0;
-
-    /// Takes one state: position and contact force, `dt_s` after the last.
-    /// Returns whether the constraint force reached a new peak.
-    pub fn observe(&mut self, state: &RobotState, dt_s: f64) -> bool {
-        let p = Vector3::from(state.pose.position_mm);
-        let f = Vector3::from(state.wrench.force_n);
-        let v = self
-            .last_position_mm
-            .map_or(Vector3::zeros(), |q| (p - q) / dt_s);
-        self.last_position_mm = Some(p);
-        // eq. 3.5–3.6: f_f = (fᵀv̂)v̂, f_c = f − f_f.
-        let f_c = if v.norm() > Self::MOVING_MM_S {
-            let v_hat = v.normalize();
-            f - v_hat * f.dot(&v_hat)
-        } else {
-            f
-        };
-        self.force_n = self.force_n.max(f.norm());
-        let higher = f_c.norm() > self.constraint_force_n;
-        self.constraint_force_n = self.constraint_force_n.max(f_c.norm());
-        higher
     }
 }
 
@@ -281,6 +264,7 @@ pub fn task_trial(
     let mut robot = cell.robot(misalignment);
     let dt_s = 1.0 / config.rate_hz;
     let mut peaks = ForcePeaks::default();
+    let mut release = Release::default();
     // Subtasks that had ended when the force peaked: the next one ran.
     let mut ended_at_peak = 0;
     let mut cycles = 0;
@@ -288,6 +272,7 @@ pub fn task_trial(
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
+        release.observe(&state);
         if peaks.observe(&state, dt_s) {
             ended_at_peak = executor.ended.len();
         }
@@ -301,7 +286,7 @@ pub fn task_trial(
         }
     }
     let outcome = executor.outcome().cloned();
-    let end_world = robot.to_world(robot.position_mm());
+    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
     let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
     let mut subtasks = plan.steps.iter().filter_map(|s| match s {
         Step::Subtask(s) => Some(s.name.clone()),
@@ -324,6 +309,7 @@ pub fn task_trial(
         criteria,
     );
     record.peak_during = peak_during;
+    record.end_mm = cell.in_goal_frame_mm(end_world, &misalignment).into();
     record
 }
 
@@ -364,35 +350,4 @@ pub fn run_trials(
     });
     records.sort_by_key(|r| r.index);
     records
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::messages::{Pose, Wrench};
-
-    fn state(x_mm: f64, force_n: [f64; 3]) -> RobotState {
-        RobotState {
-            pose: Pose::at([x_mm, 0.0, 0.0]),
-            wrench: Wrench {
-                force_n,
-                torque_n_mm: [0.0; 3],
-            },
-            ..RobotState::default()
-        }
-    }
-
-    #[test]
-    fn friction_along_the_motion_is_not_constraint_force() {
-        let mut peaks = ForcePeaks::default();
-        // At rest: all 5 N count (the friction direction is unknown).
-        peaks.observe(&state(0.0, [3.0, 4.0, 0.0]), 0.001);
-        assert_eq!((peaks.force_n, peaks.constraint_force_n), (5.0, 5.0));
-        let mut peaks = ForcePeaks::default();
-        peaks.observe(&state(0.0, [0.0; 3]), 0.001);
-        // Moving along +x at 20 mm/s: f_f = (3, 0, 0), f_c = (0, 4, 0).
-        peaks.observe(&state(0.02, [3.0, 4.0, 0.0]), 0.001);
-        assert!((peaks.force_n - 5.0).abs() < 1e-12);
-        assert!((peaks.constraint_force_n - 4.0).abs() < 1e-12);
-    }
 }

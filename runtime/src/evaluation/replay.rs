@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use phd_compiler::plan::Supervision;
 use phd_demo::{Demonstration, Misalignment};
 
-use super::{Cell, Criteria, ForcePeaks, TrialConfig, TrialRecord};
+use super::{Cell, Criteria, ForcePeaks, Release, TrialConfig, TrialRecord};
 use crate::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
 use crate::safety::check_envelope;
 
@@ -182,6 +182,7 @@ pub fn replay_trial(
     let end_s = replay.duration_s + replay_config.hold_s;
     let max_cycles = (end_s * config.rate_hz).ceil() as u64;
     let mut peaks = ForcePeaks::default();
+    let mut release = Release::default();
     let mut stop = None;
     let mut cycles = 0;
     while cycles < max_cycles {
@@ -201,18 +202,19 @@ pub fn replay_trial(
         let state = robot.step(time_us, dt_s);
         let force_n = Vector3::from(state.wrench.force_n).norm();
         let _ = peaks.observe(&state, dt_s);
+        release.observe(&state);
         if let Some(reason) = check_envelope(&force_only, force_n, 0.0) {
             stop = Some(reason);
             break;
         }
     }
-    let end_world = robot.to_world(robot.position_mm());
+    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
     let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
     let outcome = match &stop {
         Some(reason) => format!("safe stop: {reason}"),
         None => "done".to_string(),
     };
-    TrialRecord::judged(
+    let mut record = TrialRecord::judged(
         index,
         config.seed.wrapping_add(index as u64),
         misalignment,
@@ -223,5 +225,7 @@ pub fn replay_trial(
         cycles,
         config.rate_hz,
         criteria,
-    )
+    );
+    record.end_mm = cell.in_goal_frame_mm(end_world, &misalignment).into();
+    record
 }
