@@ -190,3 +190,25 @@ fn parsed(source: &str, side: Side) -> Result<crate::syntax::ast::File, DiffErro
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_script_that_does_not_parse_is_an_error_naming_its_side() {
+        let good = "task t {\n  guarded a {\n    speed 20 mm/s\n  }\n}\n";
+        for (a, b, side) in [("", good, Side::A), (good, "task t { speed }", Side::B)] {
+            match diff(a, b) {
+                Err(DiffError::Syntax {
+                    side: s,
+                    diagnostics,
+                }) => {
+                    assert_eq!(s, side);
+                    assert!(!diagnostics.is_empty());
+                }
+                Ok(d) => panic!("{a:?} / {b:?} diffed: {d:#?}"),
+            }
+        }
+    }
+}
