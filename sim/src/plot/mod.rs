@@ -4,6 +4,7 @@
 //! reads and writes the files. [`chart`] is the general chart (axes with
 //! units and ticks) that `phd report` draws with.
 
+mod axes;
 pub mod chart;
 
 use crate::geometry::Vec3;
