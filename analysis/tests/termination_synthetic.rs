@@ -206,6 +206,52 @@ fn contact_by_an_exact_human_gives_the_closed_form_condition_and_region() {
 }
 
 #[test]
+fn the_region_stops_where_the_gripper_lets_go() {
+    // The same exact human, but it opens the gripper two samples after the
+    // contact (the sensor then reads no contact force): the region ends
+    // there, and the threshold is the force of the last sample held.
+    let cases = [(1.0, 30.0, 40.0), (0.8, 25.0, 52.0)];
+    let demos: Vec<(Vec<Sample>, usize, f64)> = cases
+        .iter()
+        .map(|&(k, v, x0)| {
+            let (mut s, contact, _) = spring_and_wall(k, v, x0, 12);
+            for x in &mut s[contact + 2..] {
+                x.grip_closed = false;
+                x.force_n = [0.0; 3];
+            }
+            let held = s[contact + 1].force_n[0];
+            (s, contact, held)
+        })
+        .collect();
+    let subtask: Vec<SubtaskSamples> = demos
+        .iter()
+        .map(|(s, contact, _)| SubtaskSamples {
+            demo: "d",
+            samples: s,
+            range: 0..*contact,
+        })
+        .collect();
+    let opts = TerminationOptions {
+        force_noise_n: 0.01,
+        position_noise_mm: 0.01,
+        ..TerminationOptions::default()
+    };
+    let a = analyze_termination(&subtask, &Matrix3::identity(), &opts).expect("analysis");
+    for (r, (_, contact, _)) in a.regions.iter().zip(&demos) {
+        assert_eq!(r.end, contact + 2, "{r:?}");
+    }
+    let f_min = demos.iter().map(|d| d.2).fold(f64::INFINITY, f64::min);
+    match a.termination {
+        Termination::Condition {
+            signal: Signal::Force,
+            threshold,
+            ..
+        } => assert!((threshold - f_min).abs() < 1e-9, "{threshold} vs {f_min}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn learned_clauses_print_parse_and_check() {
     let force = Termination::Condition {
         signal: Signal::Force,

@@ -206,10 +206,19 @@ pub fn analyze_termination(
         .iter()
         .zip(&signals)
         .map(|(s, sig)| {
+            // A gripper event is an action of its own (App. II starts a
+            // segment at each): the force after the part is let go says
+            // nothing of this subtask, so the region stops before it.
+            let held = s.samples[s.range.end - 1].grip_closed;
+            let stop = s.range.end
+                + s.samples[s.range.end..]
+                    .iter()
+                    .position(|x| x.grip_closed != held)
+                    .unwrap_or(s.samples.len() - s.range.end);
             causality::termination_region(
-                &sig.position_mm,
-                &sig.force_n,
-                &sig.t_s,
+                &sig.position_mm[..stop],
+                &sig.force_n[..stop],
+                &sig.t_s[..stop],
                 s.range.clone(),
                 &region_opts,
             )
