@@ -376,3 +376,31 @@ fn renamed_and_swapped_subtasks_pair_by_content() {
         assert!(d.subtasks.iter().any(|s| s.moved.is_some()));
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+    /// Random replacements of a span of an example by random script-like
+    /// text never make the diff panic, whether the result parses or not.
+    #[test]
+    fn random_edits_never_panic(
+        which in 0usize..4,
+        at in 0.0f64..1.0,
+        len in 0usize..12,
+        text in "[a-z0-9_ ,.\\[\\]{}<>=/-]{0,12}",
+    ) {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/tasks");
+        let name = ["corner", "lid_on_box", "obstacles2d", "obstacles3d"][which];
+        let a = read(&root.join(format!("{name}.phd")));
+        let mut start = ((a.len() as f64) * at) as usize;
+        while !a.is_char_boundary(start) {
+            start -= 1;
+        }
+        let mut end = (start + len).min(a.len());
+        while !a.is_char_boundary(end) {
+            end += 1;
+        }
+        let b = format!("{}{text}{}", &a[..start], &a[end..]);
+        let _ = diff(&a, &b);
+        let _ = diff(&b, &a);
+    }
+}
