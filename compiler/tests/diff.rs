@@ -103,6 +103,14 @@ fn pairs_report_what_they_were_made_for() {
     let codes: Vec<&str> = s.new_diagnostics.iter().map(|f| f.code).collect();
     assert_eq!(codes, ["E0306"]);
 
+    let (_, _, d) = run("evidence_edit_breaks_bound");
+    let s = subtask(&d, "across_floor");
+    assert_eq!(s.changes[0].what, "evidence f_max");
+    let codes: Vec<&str> = s.new_diagnostics.iter().map(|f| f.code).collect();
+    assert_eq!(codes, ["E0306"]);
+    // eq. 3.29: k_y <= f_max / (2 phi d) = 6 N / (2 * 1.5 deg * 189 mm) = 0.606 N/mm.
+    assert!(s.new_diagnostics[0].message.contains("0.606 N/mm"));
+
     let (_, _, d) = run("evidence_fixed");
     let s = subtask(&d, "across_floor");
     assert!(s.new_diagnostics.is_empty());
