@@ -131,13 +131,15 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     })
 }
 
-pub fn run(args: &Args) -> Result<ExitCode> {
-    let artefacts = artefacts(&args.dir)?;
+/// Writes the report of the folder `dir` to `out`; returns a one-line
+/// summary (for `phd demo`, which can end with it).
+pub fn write_report(dir: &Path, out: &Path) -> Result<String> {
+    let artefacts = artefacts(dir)?;
     let html = crate::report::render(&artefacts);
-    super::fmt::write_atomically(&args.out, &html)?;
-    println!(
+    super::fmt::write_atomically(out, &html)?;
+    Ok(format!(
         "{}: {} demonstrations, {} subtasks{}",
-        args.out.display(),
+        out.display(),
         artefacts.demos.len(),
         artefacts.subtasks().len(),
         if artefacts.sim.is_some() {
@@ -145,6 +147,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         } else {
             ""
         }
-    );
+    ))
+}
+
+pub fn run(args: &Args) -> Result<ExitCode> {
+    println!("{}", write_report(&args.dir, &args.out)?);
     Ok(ExitCode::SUCCESS)
 }

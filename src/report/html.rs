@@ -273,6 +273,25 @@ fn success_section(out: &mut String, a: &Artefacts) {
         );
         return;
     };
+    let summaries = success::summaries(value);
+    if !summaries.is_empty() {
+        header(
+            out,
+            "methods",
+            &[
+                "method",
+                "successes",
+                "success rate (%)",
+                "95 % interval (%)",
+                "peak force, max (N)",
+                "time, median (s)",
+            ],
+        );
+        for s in &summaries {
+            row(out, s);
+        }
+        out.push_str("</table>\n");
+    }
     let measure = success::measure(value);
     let all = success::trials(value, measure);
     if all.is_empty() {

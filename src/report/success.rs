@@ -144,6 +144,41 @@ fn collect(value: &Value, measure: Measure, path: &mut Vec<String>, out: &mut Ve
     }
 }
 
+/// Per method, its summary as `phd sim --json` writes it (`methods[]`
+/// with `method` and `summary`): trials, successes, rate with its 95 %
+/// interval, peak force, time. Missing fields stay empty.
+pub fn summaries(value: &Value) -> Vec<[String; 6]> {
+    let Some(methods) = value.get("methods").and_then(Value::as_array) else {
+        return Vec::new();
+    };
+    methods
+        .iter()
+        .filter_map(|m| {
+            let name = m.get("method")?.as_str()?.to_string();
+            let s = m.get("summary").filter(|s| s.is_object())?;
+            let f = |k: &str| s.get(k).and_then(Value::as_f64);
+            let ci = s
+                .get("success_ci95")
+                .and_then(Value::as_array)
+                .and_then(|c| Some((c.first()?.as_f64()?, c.get(1)?.as_f64()?)));
+            let text = |v: Option<f64>, digits: usize| {
+                v.map_or_else(|| "–".to_string(), |v| format!("{v:.digits$}"))
+            };
+            Some([
+                name,
+                format!("{}/{}", text(f("successes"), 0), text(f("trials"), 0)),
+                text(f("success_rate").map(|r| 100.0 * r), 1),
+                ci.map_or_else(
+                    || "–".to_string(),
+                    |(lo, hi)| format!("{:.1} – {:.1}", 100.0 * lo, 100.0 * hi),
+                ),
+                text(f("peak_force_max_n"), 2),
+                text(f("time_median_s"), 2),
+            ])
+        })
+        .collect()
+}
+
 /// Bin edges shared by all methods: round steps from 0 to past the largest
 /// rotation, about `target` bins.
 pub fn edges(all: &[Trials], target: usize) -> Vec<f64> {
@@ -276,6 +311,23 @@ mod tests {
         assert_eq!(t[0].method, "task");
         assert_eq!(t[0].trials, vec![(3.01, true), (1.0, false)]);
         assert_eq!(t[1].method, "replay");
+    }
+
+    #[test]
+    fn summaries_as_phd_sim_writes_them() {
+        let v: Value = serde_json::from_str(
+            r#"{"methods": [{"method": "task", "summary": {"trials": 40, "successes": 39,
+                "success_rate": 0.975, "success_ci95": [0.871, 0.996],
+                "peak_force_max_n": 11.5, "time_median_s": 20.25}, "trials": []},
+                {"method": "replay", "summary": null, "trials": []}]}"#,
+        )
+        .expect("json");
+        let s = summaries(&v);
+        assert_eq!(s.len(), 1, "a method without a summary is left out");
+        assert_eq!(
+            s[0],
+            ["task", "39/40", "97.5", "87.1 – 99.6", "11.50", "20.25"].map(String::from)
+        );
     }
 
     #[test]
