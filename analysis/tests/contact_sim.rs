@@ -124,10 +124,10 @@ struct Tally {
     /// The detected configuration is the geometric one (the ramp, a single
     /// surface walked straight with a constant push, counts either way).
     exact: usize,
-    /// Exact, or `Ambiguous` for an edge: the simulated human keeps the push
-    /// direction constant within a demonstration, so f̂_c and v̂ are both
-    /// constant and §3.4.2 cannot tell the edge from a surface; the state is
-    /// then analysed both ways (§3.5.2.3), which is the thesis's answer.
+    /// Exact, or `Ambiguous` for an edge: with a push of constant direction
+    /// f̂_c and v̂ are both constant and §3.4.2 cannot tell the edge from a
+    /// surface (analysed both ways, §3.5.2.3). Corner's edges now sweep the
+    /// push (`push_sweep_deg`, Fig. 3.13), so they must come out exact.
     consistent: usize,
     wrong: Vec<String>,
     /// Per state: subtasks, exact, consistent, every per-demonstration
@@ -293,9 +293,9 @@ fn corner_configuration_and_misalignment_over_50_seeds() {
         eprintln!("  {w}");
     }
     assert!(
-        share(tally.consistent) >= 95.0,
-        "configuration consistent for only {:.1} %",
-        share(tally.consistent)
+        share(tally.exact) >= 95.0,
+        "configuration exact for only {:.1} %",
+        share(tally.exact)
     );
     assert!(
         tally

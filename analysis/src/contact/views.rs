@@ -149,13 +149,24 @@ pub(crate) fn two_surface_view(
         let positions: Vec<Vector3<f64>> = p.iter().map(|s| s.position_mm).collect();
         let local = mis::into_detected_frame(&frame, &m, &positions);
         d_mm = local.iter().map(|q| q.x).fold(d_mm, f64::max);
-        angles.push(
+        // At rest the friction is static and of unknown direction, so f_c
+        // is not separable (eq. 3.6 needs |v| > 0): the band is of the
+        // sliding samples, as the configuration test's f̂_c, unless a
+        // demonstration has none.
+        let loaded = |moving_only: bool| -> Vec<(f64, f64)> {
             p.iter()
                 .zip(&local)
-                .filter(|(s, _)| s.constraint_n.norm() >= min_force)
+                .filter(|(s, _)| (s.moving || !moving_only) && s.constraint_n.norm() >= min_force)
                 .map(|(s, q)| (q.x, mis::force_angle(&frame, &m, s.constraint_n)))
-                .collect(),
-        );
+                .collect()
+        };
+        let sliding = loaded(true);
+
+        angles.push(if sliding.is_empty() {
+            loaded(false)
+        } else {
+            sliding
+        });
         misalignments.push(m);
     }
     let phi_max_rad = misalignments
@@ -163,6 +174,7 @@ pub(crate) fn two_surface_view(
         .map(|m| m.angle_rad)
         .fold(0.0, f64::max);
     let force_band = force_band(&angles, opts.force_band_bins.max(1));
+
     let th = force_band.nominal_theta_rad;
     let nominal_force_direction = th.cos() * frame.y + th.sin() * frame.z;
     TwoSurfaceView {
@@ -204,7 +216,10 @@ fn force_band(angles: &[Vec<(f64, f64)>], bins: usize) -> ForceBand {
                 (!in_bin.is_empty()).then(|| in_bin.iter().sum::<f64>() / in_bin.len() as f64)
             })
             .collect();
-        if means.is_empty() {
+        // F_A at s is the span of the demonstrations there: a bin that
+        // only a few reach with a sliding sample (the first half velocity
+        // window of each is at rest) is their momentary direction, not it.
+        if means.is_empty() || 2 * means.len() < angles.len() {
             continue;
         }
         s_mm.push(0.5 * (a + z));
