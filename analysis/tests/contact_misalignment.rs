@@ -148,10 +148,23 @@ fn record(
 }
 
 fn run(seeds: impl Iterator<Item = u64>) -> Sweep {
+    run_with(seeds, false)
+}
+
+/// `noise_free`: positions replaced by the sidecar's true ones (forces keep
+/// their noise), to tell the estimator's bias from the position noise.
+fn run_with(seeds: impl Iterator<Item = u64>, noise_free: bool) -> Sweep {
     let world = worlds::builtin("corner").expect("corner");
     let mut sweep = Sweep::default();
     for seed in seeds {
-        let demos = demonstrate(&world, 10, seed);
+        let mut demos = demonstrate(&world, 10, seed);
+        if noise_free {
+            for (d, t) in &mut demos {
+                for (s, p) in d.samples.iter_mut().zip(&t.true_position_mm) {
+                    s.position_mm = *p;
+                }
+            }
+        }
         let mut opts = ContactOptions {
             gravity: GravityLoad {
                 tool_mass_kg: demos[0].1.tool_mass_kg,
@@ -279,4 +292,21 @@ fn corner_misalignment_over_50_seeds() {
     let s = run(1000..1050);
     let rows = report("corner, seeds 1000-1049", &s);
     assert_figures(&s, &rows);
+}
+
+/// Without position noise the edge directions come out exact: the edge
+/// error above is the noise, not a bias of the method or of the frames.
+#[test]
+fn edges_are_exact_without_position_noise() {
+    let s = run_with([9004].into_iter(), true);
+    report("corner, seed 9004, noise-free positions", &s);
+    for d in s.demos.iter().filter(|d| d.edge_limit_deg.is_some()) {
+        assert!(
+            d.phi_error_deg < 0.05 && d.direction_error_deg < 0.05,
+            "state {}: phi_i error {:.3} deg, direction error {:.3} deg",
+            d.label,
+            d.phi_error_deg,
+            d.direction_error_deg
+        );
+    }
 }
