@@ -230,18 +230,32 @@ fn corner_report_shows_thresholds_and_contact_changes() {
     let plots = parse_plots(&html);
     assert_eq!(plots.len(), 2 + 10 + 1);
     assert_inside_view_boxes(&plots);
+    // The script's force thresholds, read from its text.
+    let script = std::fs::read_to_string(dir.join("task.phd")).expect("task");
+    let force = regex::Regex::new(r"until force along [^>]*> ([0-9.]+) N").expect("regex");
+    let mut wanted: Vec<f64> = force
+        .captures_iter(&script)
+        .map(|c| c[1].parse().expect("threshold"))
+        .collect();
+    // The first is the approach's (the first subtask).
+    let approach_n = wanted[0];
+    wanted.sort_by(f64::total_cmp);
+    assert!(
+        wanted.len() >= 3,
+        "corner.phd ends several subtasks on a force"
+    );
     for (i, d) in demos(&dir.join("demos")).iter().enumerate() {
         let p = &plots[2 + i];
         assert_eq!(p.name, format!("forces-demo_{i:02}"));
-        // Five subtasks of corner.phd end on a force.
+        // One threshold per `until force … > X N` of the script, at X.
         let thresholds: Vec<_> = p.lines.iter().filter(|l| l.0 == "threshold").collect();
-        assert_eq!(thresholds.len(), 5, "{}", p.name);
+        assert_eq!(thresholds.len(), wanted.len(), "{}", p.name);
         let mut values: Vec<f64> = thresholds
             .iter()
             .map(|l| to_data(p, [l.1[0], l.1[1]])[1])
             .collect();
         values.sort_by(f64::total_cmp);
-        for (v, want) in values.iter().zip([2.4, 5.8, 6.2, 8.1, 8.4]) {
+        for (v, want) in values.iter().zip(&wanted) {
             assert!(
                 (v - want).abs() < 0.02,
                 "{}: threshold {v} for {want}",
@@ -253,7 +267,7 @@ fn corner_report_shows_thresholds_and_contact_changes() {
         let t = |k: usize| d.demonstration.samples[k].t_s;
         let approach = thresholds
             .iter()
-            .find(|l| (to_data(p, [l.1[0], l.1[1]])[1] - 2.4).abs() < 0.02)
+            .find(|l| (to_data(p, [l.1[0], l.1[1]])[1] - approach_n).abs() < 0.02)
             .expect("approach threshold");
         let from = to_data(p, [approach.1[0], approach.1[1]])[0];
         let to = to_data(p, [approach.1[2], approach.1[3]])[0];
