@@ -4,6 +4,14 @@
 //! sample), the world file gives each state's frame. The thesis: states 1–3
 //! end by a new contact (type 1, a force rising), state 4 by distance
 //! (type 2, before the triangular hole).
+//!
+//! What the simulator gives instead (30-seed sweep, ignored test below):
+//! state 1 type 1 in every set, states 2–5 type 2. The simulated human
+//! responds in the very sample in which it feels a contact (0.3 N), so a
+//! causal termination region (§5.3) holds one contact sample, while the
+//! thesis's demonstrators kept pushing for a reaction time. Asserted here
+//! are what holds for the simulator: states 1 and 4 as in the thesis, every
+//! learned condition causal on replay, regions ending at the response.
 
 use nalgebra::{Matrix3, Vector3};
 use phd_analysis::contact::GravityLoad;
@@ -13,7 +21,7 @@ use phd_analysis::termination::{
     analyze_termination, SubtaskSamples, Termination, TerminationAnalysis, TerminationOptions,
 };
 use phd_compiler::syntax::ast::Signal;
-use phd_demo::{Demonstration, GroundTruth, Misalignment};
+use phd_demo::{Demonstration, GroundTruth, Misalignment, Sample};
 use phd_sim::{demonstrate, worlds};
 use std::ops::Range;
 
@@ -52,14 +60,18 @@ fn frames() -> Vec<Matrix3<f64>> {
 }
 
 /// The range of each state in a demonstration from its labels: from the
-/// first sample of the state to the first sample of the next one.
-fn segmentation(truth: &GroundTruth) -> Option<Vec<Range<usize>>> {
+/// first sample of the state to the first sample of the next one; the last
+/// state ends where the gripper opens (App. II: a new segment there).
+fn segmentation(truth: &GroundTruth, samples: &[Sample]) -> Option<Vec<Range<usize>>> {
     let first = |l: u8| truth.labels.iter().position(|&x| x == l);
     let starts: Option<Vec<usize>> = (0..STATES as u8).map(first).collect();
     let starts = starts?;
     let mut ranges = Vec::new();
     for s in 0..STATES {
-        let end = starts.get(s + 1).copied().unwrap_or(truth.labels.len());
+        let end = starts.get(s + 1).copied().unwrap_or_else(|| {
+            let open = samples[starts[s]..].iter().position(|x| !x.grip_closed);
+            open.map_or(samples.len(), |k| starts[s] + k)
+        });
         if end <= starts[s] {
             return None;
         }
@@ -77,8 +89,8 @@ fn set(seed: u64) -> Set {
     let demos = demonstrate(&world, DEMOS, seed)
         .into_iter()
         .map(|(d, t)| {
-            let seg =
-                segmentation(&t).unwrap_or_else(|| panic!("seed {seed}: {} lacks a state", d.name));
+            let seg = segmentation(&t, &d.samples)
+                .unwrap_or_else(|| panic!("seed {seed}: {} lacks a state", d.name));
             (d, t, seg)
         })
         .collect();
@@ -160,15 +172,11 @@ fn report(s: &Set, seed: u64) -> Vec<TerminationAnalysis> {
             let a = analyse(s, state, &frames[state]);
             let lens = lags(&a, s, state);
             eprintln!(
-                "seed {seed} state {}: {}  regions {lens:?}",
+                "seed {seed} state {}: {}; region end − response (samples) {lens:?}",
                 state + 1,
                 describe(&a.termination)
             );
-            for (c, d) in a
-                .candidates
-                .iter()
-                .take(if std::env::var("TOP").is_ok() { 3 } else { 0 })
-            {
+            for (c, d) in a.candidates.iter().take(2) {
                 eprintln!(
                     "    {:?} {:?} [{:.2}, {:.2}, {:.2}] det {:.3} st {:.2} tr {:.2}",
                     c.signal,
