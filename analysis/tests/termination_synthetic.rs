@@ -117,9 +117,24 @@ const WALL_MM: f64 = 100.0;
 /// second, then `speed`), the part follows it until the wall at x = 100 mm
 /// stops it, the arm presses with `k (h − x)`; `reaction` samples after the
 /// first sample in contact the hand stops (the human has responded).
-/// Returns the samples, the index of the first sample
-/// in contact, and the force at the last sample before the hand stops.
+/// Returns the samples, the index of the first sample in contact, and the
+/// force at the last sample before the hand stops.
 fn spring_and_wall(k: f64, speed: f64, x_start: f64, reaction: usize) -> (Vec<Sample>, usize, f64) {
+    sliding_into_wall(k, speed, x_start, 0.0, reaction)
+}
+
+/// [`spring_and_wall`] sliding on a floor under friction: the hand leads
+/// the part by `friction_n / k` (f = k (h − x) is the friction until the
+/// wall, then the friction plus the push into the wall), and presses down
+/// with 6 N throughout.
+fn sliding_into_wall(
+    k: f64,
+    speed: f64,
+    x_start: f64,
+    friction_n: f64,
+    reaction: usize,
+) -> (Vec<Sample>, usize, f64) {
+    let lag = friction_n / k;
     let hand = |t: f64| {
         if t <= 1.0 {
             x_start + 10.0 * t
@@ -128,7 +143,7 @@ fn spring_and_wall(k: f64, speed: f64, x_start: f64, reaction: usize) -> (Vec<Sa
         }
     };
     let contact = (0..)
-        .find(|&j| hand(j as f64 / RATE_HZ) > WALL_MM)
+        .find(|&j| hand(j as f64 / RATE_HZ) - lag > WALL_MM)
         .expect("reaches the wall");
     let stop = contact + reaction;
     let h_stop = hand(stop as f64 / RATE_HZ);
@@ -136,11 +151,11 @@ fn spring_and_wall(k: f64, speed: f64, x_start: f64, reaction: usize) -> (Vec<Sa
         .map(|j| {
             let t = j as f64 / RATE_HZ;
             let hx = if j <= stop { hand(t) } else { h_stop };
-            let x = hx.min(WALL_MM);
+            let x = (hx - lag).min(WALL_MM);
             Sample {
                 t_s: t,
                 position_mm: [x, 0.0, 50.0],
-                force_n: [k * (hx - x), 0.0, 0.0],
+                force_n: [k * (hx - x), 0.0, if friction_n > 0.0 { -6.0 } else { 0.0 }],
                 grip_closed: true,
             }
         })
@@ -249,6 +264,62 @@ fn the_region_stops_where_the_gripper_lets_go() {
         } => assert!((threshold - f_min).abs() < 1e-9, "{threshold} vs {f_min}"),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn a_frictional_approach_is_detected_only_if_the_human_keeps_pushing() {
+    // Sliding into a wall under 2–3.2 N of friction (the steady maximum of
+    // the force along the motion is the largest friction). A human who keeps
+    // pushing for 8 samples (0.22 s) after the touch raises that force well
+    // above it: type 1, threshold the smallest force reached (closed form).
+    // One who responds in the very sample of the touch leaves only that
+    // sample in the termination region, under the friction of the others:
+    // no valid condition, type 2.
+    let opts = TerminationOptions {
+        force_noise_n: 0.01,
+        position_noise_mm: 0.01,
+        ..TerminationOptions::default()
+    };
+    let frictions = [2.0, 2.6, 3.2];
+    let learn = |reaction: usize| {
+        let demos: Vec<(Vec<Sample>, usize, f64)> = frictions
+            .iter()
+            .enumerate()
+            .map(|(i, &f)| sliding_into_wall(1.0, 30.0, 40.0 + 5.0 * i as f64, f, reaction))
+            .collect();
+        let subtask: Vec<SubtaskSamples> = demos
+            .iter()
+            .map(|(s, contact, _)| SubtaskSamples {
+                demo: "d",
+                samples: s,
+                range: 0..*contact,
+            })
+            .collect();
+        let a = analyze_termination(&subtask, &Matrix3::identity(), &opts).expect("analysis");
+        let f_min = demos.iter().map(|d| d.2).fold(f64::INFINITY, f64::min);
+        (a, f_min)
+    };
+    let (late, f_min) = learn(8);
+    match late.termination {
+        Termination::Condition {
+            signal: Signal::Force,
+            direction_world,
+            threshold,
+            steady_max,
+            ..
+        } => {
+            assert!((direction_world - Vector3::x()).norm() < 1e-12);
+            assert!((threshold - f_min).abs() < 1e-9, "{threshold} vs {f_min}");
+            assert!((steady_max - 3.2).abs() < 1e-9, "{steady_max}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let (at_once, _) = learn(0);
+    assert!(
+        matches!(at_once.termination, Termination::Distance { .. }),
+        "{:?}",
+        at_once.termination
+    );
 }
 
 #[test]
