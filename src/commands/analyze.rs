@@ -32,18 +32,23 @@ pub struct Args {
     /// robot base frame of DIR/world.toml's `[placement]`.
     #[arg(long)]
     pub world_frame: bool,
+    /// The task's name; default: from the directory's name.
+    #[arg(long)]
+    pub name: Option<String>,
     /// Also write a machine-readable summary (JSON) here (`-` for stdout).
     #[arg(long)]
     pub json: Option<PathBuf>,
 }
 
-/// A task name from the directory's name: letters, digits and `_`.
-fn task_name(dir: &Path) -> String {
-    let raw = dir
-        .canonicalize()
+fn dir_name(dir: &Path) -> String {
+    dir.canonicalize()
         .ok()
         .and_then(|p| p.file_name().map(|s| s.to_string_lossy().into_owned()))
-        .unwrap_or_else(|| "task".into());
+        .unwrap_or_else(|| "task".into())
+}
+
+/// A task name: letters, digits and `_`, not a keyword, not a digit first.
+fn task_name_from(raw: &str) -> String {
     let name: String = raw
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
@@ -141,7 +146,10 @@ pub fn analyze_dir(args: &Args, progress: bool) -> Result<(TaskAnalysis, Vec<Dem
         None => "demonstration (world) frame".into(),
     };
     let mut opts = TaskOptions {
-        name: task_name(&args.dir),
+        name: match &args.name {
+            Some(n) => task_name_from(n),
+            None => task_name_from(&dir_name(&args.dir)),
+        },
         robot: Some(args.robot.clone()),
         tool: Some(("sphere_gripper".into(), tool)),
         gravity,

@@ -37,10 +37,38 @@ pub struct Args {
     seed: u64,
 }
 
+/// How a step went.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Status {
+    Ok,
+    /// The robot cannot do this task: the diagnostics say why (not a fault
+    /// of the pipeline).
+    NotPossible,
+    Failed,
+}
+
+impl Status {
+    fn of(ok: bool) -> Status {
+        if ok {
+            Status::Ok
+        } else {
+            Status::Failed
+        }
+    }
+
+    fn word(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::NotPossible => "n/a",
+            Status::Failed => "FAIL",
+        }
+    }
+}
+
 /// One line of the summary.
 struct StepResult {
     step: &'static str,
-    ok: bool,
+    status: Status,
     detail: String,
 }
 
@@ -87,7 +115,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let mean = written.lengths_mm.iter().sum::<f64>() / written.lengths_mm.len().max(1) as f64;
     steps.push(StepResult {
         step: "demonstrate",
-        ok: written.failed == 0,
+        status: Status::of(written.failed == 0),
         detail: format!(
             "{} demonstrations of `{}` in {}/ (mean {mean:.0} mm, shortest {shortest:.0} mm{})",
             args.count,
@@ -110,6 +138,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         robot: "rv_m1".into(),
         tool_mm: vec![0.0, 0.0, 105.0],
         world_frame: false,
+        name: Some(world.spec.name.clone()),
         json: None,
     };
     let (analysis, demos) = super::analyze::analyze_dir(&analyze_args, true)?;
@@ -127,7 +156,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .collect();
     steps.push(StepResult {
         step: "analyze",
-        ok: true,
+        status: Status::Ok,
         detail: format!(
             "{}: {} subtasks: {}",
             script.display(),
@@ -154,7 +183,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let checked = !has_errors(&diagnostics);
     steps.push(StepResult {
         step: "check",
-        ok: formatted && checked,
+        status: Status::of(formatted && checked),
         detail: format!(
             "{}; {} against the RV-M1 model and the LCM target ({} diagnostics)",
             if formatted {
@@ -180,28 +209,43 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let _ = std::fs::remove_file(&mvm);
     let built = checked && super::build::run(&build)? == ExitCode::SUCCESS && mvm.is_file();
-    let detail = if built {
+    let (status, detail) = if built {
         let file = std::fs::read_to_string(&mvm)?;
         let profile = phd_targets::Profile::rv_m1();
         match phd_targets::movemaster::emulator::load(&file, &profile, None) {
-            Ok(_) => format!(
-                "{}: {} lines, accepted by the emulator",
-                mvm.display(),
-                file.lines().count()
+            Ok(_) => (
+                Status::Ok,
+                format!(
+                    "{}: {} lines, accepted by the emulator",
+                    mvm.display(),
+                    file.lines().count()
+                ),
             ),
-            Err(rejections) => format!(
-                "{}: REJECTED by the emulator: {} lines, first: {:?}",
-                mvm.display(),
-                rejections.len(),
-                rejections.first()
+            Err(rejections) => (
+                Status::Failed,
+                format!(
+                    "{}: REJECTED by the emulator: {} lines, first: {:?}",
+                    mvm.display(),
+                    rejections.len(),
+                    rejections.first()
+                ),
             ),
         }
+    } else if checked {
+        (
+            Status::NotPossible,
+            "not built: the RV-M1 cannot do this task as analysed (the diagnostics above say why)"
+                .into(),
+        )
     } else {
-        "not built: the diagnostics above say what the RV-M1 cannot do".into()
+        (
+            Status::Failed,
+            "not built: the script does not check".into(),
+        )
     };
     steps.push(StepResult {
         step: "movemaster",
-        ok: built && detail.contains("accepted"),
+        status,
         detail,
     });
 
@@ -215,29 +259,37 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     bar.finish_and_clear();
     steps.push(StepResult {
         step: "run (LCM)",
-        ok,
+        status: Status::of(ok),
         detail,
     });
 
+    let seconds = started.elapsed().as_secs_f64();
     println!(
-        "phd demo: `{}` in {}/ ({:.1} s)",
+        "phd demo: `{}` in {}/ ({seconds:.1} s)",
         world.spec.name,
-        out.display(),
-        started.elapsed().as_secs_f64()
+        out.display()
     );
     for s in &steps {
-        println!(
-            "  {:<11} {}  {}",
-            s.step,
-            if s.ok { "ok  " } else { "FAIL" },
-            s.detail
-        );
+        println!("  {:<11} {:<4}  {}", s.step, s.status.word(), s.detail);
     }
-    let all_ok = steps.iter().all(|s| s.ok);
-    Ok(if all_ok {
-        ExitCode::SUCCESS
-    } else {
+    let summary = serde_json::json!({
+        "world": world.spec.name,
+        "seconds": seconds,
+        "steps": steps.iter().map(|s| serde_json::json!({
+            "step": s.step,
+            "status": s.status.word(),
+            "detail": s.detail,
+        })).collect::<Vec<_>>(),
+    });
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?,
+    )?;
+    let failed = steps.iter().any(|s| s.status == Status::Failed);
+    Ok(if failed {
         ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
     })
 }
 
@@ -286,11 +338,17 @@ fn lcm_run(
     let outcome = report
         .outcome
         .map_or("did not end".to_string(), |o| o.to_string());
+    let ended: Vec<String> = executor
+        .ended
+        .iter()
+        .map(|e| format!("{} at {:.1} s", e.name, e.cycle as f64 / 1000.0))
+        .collect();
     Ok((
         done && reached,
         format!(
-            "{outcome} after {:.1} s simulated; ended {miss:.1} mm from the goal (tolerance {} mm); misalignment {:?} mm, {:?} deg; log {}",
+            "{outcome} after {:.1} s simulated (subtasks ended: {}); {miss:.1} mm from the goal (tolerance {} mm); misalignment {:?} mm, {:?} deg; log {}",
             report.cycles as f64 / 1000.0,
+            if ended.is_empty() { "none".to_string() } else { ended.join(", ") },
             world.spec.task.goal_tolerance_mm,
             misalignment.translation_mm,
             misalignment.rotation_deg,

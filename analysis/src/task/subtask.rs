@@ -144,6 +144,7 @@ pub(super) fn build(
     let last = index + 1 == count;
     let speed_mm_s = speed_of(&parts);
     let mut body: Vec<Item<SubtaskItem>> = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
     let mut evidence: Vec<EvidenceEntry> = vec![evidence_entry("demos", demos.len() as f64, "")];
     let (name, kind, frame) = if is_contact(segmentation, index) {
         let states: Vec<StateSamples<'_>> = parts
@@ -162,22 +163,31 @@ pub(super) fn build(
             .as_ref()
             .map(|c| Matrix3::from_columns(&[c.frame.x, c.frame.y, c.frame.z]))
             .unwrap_or_else(Matrix3::identity);
-        if let Some(comply) = comply_block(&analysis) {
-            let has_direction = comply.frame.args.iter().any(|a| a.name.name == "direction");
+        if let Some(comply) = crate::contact::comply_block(&analysis) {
             body.push(item(SubtaskItem::Comply(comply)));
-            let target = if has_direction {
-                MoveTarget::Along(Direction::Named(ident("direction")))
-            } else {
-                MoveTarget::Along(Direction::Vector(vector(&rounded_direction(&mean_motion(
-                    &parts,
-                )))))
-            };
-            body.push(item(SubtaskItem::Move(Move {
-                target,
-                span: Span::DETACHED,
-            })));
+            match crate::contact::motion(&analysis) {
+                Some(m) => body.push(item(SubtaskItem::Move(m))),
+                None => match surface_path(&analysis, opts) {
+                    Ok(path) => body.push(item(SubtaskItem::Path(path))),
+                    Err(why) => {
+                        notes.push(format!(
+                            "No path on the surface ({why}): the mean direction."
+                        ));
+                        body.push(item(SubtaskItem::Move(Move {
+                            target: MoveTarget::Along(Direction::Vector(vector(
+                                &rounded_direction(&mean_motion(&parts)),
+                            ))),
+                            span: Span::DETACHED,
+                        })));
+                    }
+                },
+            }
         }
-        evidence.extend(contact_evidence(&analysis));
+        for e in crate::contact::evidence_entries(&analysis) {
+            if !evidence.iter().any(|x| x.key.name == e.key.name) {
+                evidence.push(e);
+            }
+        }
         (
             contact_name(configuration, index),
             SubtaskKind::Contact(configuration),
@@ -188,7 +198,14 @@ pub(super) fn build(
         if opts.free_motion.buffer_mm <= 0.0 {
             config.buffer_mm = 2.5;
         }
-        let plan = plan_free_motion(&parts, &config).map_err(|e| e.to_string())?;
+        let plan = plan_with_buffer(&parts, config)?;
+        if plan.buffer_mm < opts.free_motion.buffer_mm {
+            notes.push(format!(
+                "The region the demonstrations sweep is too narrow for a {} mm buffer: lowered to {} mm (§2.2.5).",
+                opts.free_motion.buffer_mm,
+                plan.buffer_mm
+            ));
+        }
         let free = guarded_subtask(&plan, "free");
         for it in free.body.items {
             match it.kind {
@@ -250,12 +267,16 @@ pub(super) fn build(
         name: ident(&name),
         body: block(body),
     };
-    let comment = format!(
+    let mut comment = format!(
         "Subtask {}: {}; {}.",
         index + 1,
         kind_text(kind),
         description
     );
+    for n in &notes {
+        comment.push('\n');
+        comment.push_str(n);
+    }
     Ok(Some(Built {
         item: commented(TaskItem::Guarded(guarded), &comment),
         summary: SubtaskSummary {
@@ -267,6 +288,83 @@ pub(super) fn build(
             ranges,
         },
     }))
+}
+
+/// One constraint surface: the shortest path inside X_A, the region the
+/// demonstrations sweep on the detected surface (eq. 3.15, §3.5.2.1), found
+/// by the planar free-space planner with the contact analysis's buffer b, in
+/// surface coordinates relative to where contact was made.
+fn surface_path(
+    analysis: &crate::contact::ContactAnalysis,
+    opts: &TaskOptions,
+) -> Result<phd_compiler::syntax::ast::Path, String> {
+    let view = analysis
+        .one_surface
+        .as_ref()
+        .ok_or("the state is not read as one surface")?;
+    let planar: Vec<Demonstration> = view
+        .paths
+        .iter()
+        .map(|p| Demonstration {
+            name: p.demo.clone(),
+            samples: p
+                .points_mm
+                .iter()
+                .enumerate()
+                .map(|(i, xz)| phd_demo::Sample {
+                    t_s: i as f64,
+                    position_mm: [xz[0], xz[1], 0.0],
+                    force_n: [0.0; 3],
+                    grip_closed: true,
+                })
+                .collect(),
+        })
+        .collect();
+    let mut config = opts.free_motion.clone();
+    config.buffer_mm = opts.contact.buffer_mm;
+    config.dimension = crate::free_space::Dimension::Planar;
+    let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
+    Ok(phd_compiler::syntax::ast::Path {
+        points: plan
+            .path_mm
+            .iter()
+            .map(|p| vector(&[to_step(p[0], 0.1), to_step(p[1], 0.1)]))
+            .collect(),
+        unit: phd_compiler::syntax::build::unit("mm"),
+        frame: Some(ident("surface")),
+        buffer: quantity(plan.buffer_mm, "mm"),
+        span: Span::DETACHED,
+    })
+}
+
+/// The free-motion plan with the configured buffer, or, where the
+/// demonstrations run closer together than it allows, the widest of b/2,
+/// b/4, b/8 that fits (§3.5.2.1: the buffer may be lowered where the region
+/// is narrower).
+fn plan_with_buffer(
+    parts: &[Demonstration],
+    mut config: crate::free_space::FreeMotionConfig,
+) -> Result<crate::free_space::FreeMotionPlan, String> {
+    let mut last = None;
+    for _ in 0..4 {
+        match plan_free_motion(parts, &config) {
+            Ok(plan) => return Ok(plan),
+            // The 3D method cannot advance when no cross-section keeps the
+            // buffer: the same narrowness, found while stepping.
+            Err(
+                crate::free_space::FreeSpaceError::BufferTooWide { .. }
+                | crate::free_space::FreeSpaceError::NoPath { .. },
+            ) => {
+                last = Some(config.buffer_mm);
+                config.buffer_mm /= 2.0;
+            }
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    Err(format!(
+        "the demonstrations run too close together for any buffer (tried down to {} mm)",
+        last.unwrap_or(config.buffer_mm)
+    ))
 }
 
 fn kind_text(kind: SubtaskKind) -> &'static str {
@@ -341,12 +439,4 @@ fn target_region(parts: &[Demonstration]) -> (Until, Vec<EvidenceEntry>, String,
         format!("ends in the target region, {radius} mm round the mean end (type 2)"),
         0.0,
     )
-}
-
-// TEMPORARY until contact::comply_block lands (helper-13).
-fn comply_block(_a: &crate::contact::ContactAnalysis) -> Option<phd_compiler::syntax::ast::Comply> {
-    None
-}
-fn contact_evidence(_a: &crate::contact::ContactAnalysis) -> Vec<EvidenceEntry> {
-    Vec::new()
 }
