@@ -104,7 +104,10 @@ pub fn view(a: &Artefacts, fm: &FreeMotion, u: usize, v: usize) -> Chart {
             .iter()
             .map(|s| [s.position_mm[u], s.position_mm[v]])
             .collect();
-        let mut style = Style::new(demo_colour(i, n)).width(0.8).class("demo");
+        let mut style = Style::new(demo_colour(i, n))
+            .width(0.8)
+            .opacity(0.7)
+            .class("demo");
         if i == 0 {
             style = style.legend(format!("{n} demonstrations"));
         }

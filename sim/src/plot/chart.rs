@@ -23,6 +23,8 @@ pub struct Style {
     pub class: Option<String>,
     /// The legend entry, if any.
     pub legend: Option<String>,
+    /// Stroke opacity, 0 … 1: many overlapping lines stay readable.
+    pub opacity: f64,
 }
 
 impl Style {
@@ -33,7 +35,13 @@ impl Style {
             dash: None,
             class: None,
             legend: None,
+            opacity: 1.0,
         }
+    }
+
+    pub fn opacity(mut self, opacity: f64) -> Style {
+        self.opacity = opacity;
+        self
     }
 
     pub fn width(mut self, px: f64) -> Style {
@@ -271,7 +279,7 @@ impl Chart {
                         pts(p),
                         escape(&s.colour),
                         s.width_px,
-                        dash_attr(s)
+                        stroke_attrs(s)
                     );
                 }
                 Layer::HLine(x, y, label, s) => {
@@ -282,7 +290,7 @@ impl Chart {
                         class_attr(s),
                         escape(&s.colour),
                         s.width_px,
-                        dash_attr(s),
+                        stroke_attrs(s),
                         x1,
                         yy - 3.0,
                         escape(&s.colour),
@@ -298,7 +306,7 @@ impl Chart {
                         top + ph,
                         escape(&s.colour),
                         s.width_px,
-                        dash_attr(s),
+                        stroke_attrs(s),
                         xx + 2.0,
                         top + 9.0,
                         escape(&s.colour),
@@ -335,11 +343,17 @@ pub(super) fn class_attr(s: &Style) -> String {
         .unwrap_or_default()
 }
 
-fn dash_attr(s: &Style) -> String {
-    s.dash
+/// The dash pattern and opacity of a stroke, as attributes.
+fn stroke_attrs(s: &Style) -> String {
+    let mut out = s
+        .dash
         .as_ref()
         .map(|d| format!(r#" stroke-dasharray="{}""#, escape(d)))
-        .unwrap_or_default()
+        .unwrap_or_default();
+    if s.opacity < 1.0 {
+        out.push_str(&format!(r#" stroke-opacity="{}""#, s.opacity.max(0.0)));
+    }
+    out
 }
 
 /// Text or attribute value with the XML specials escaped.
