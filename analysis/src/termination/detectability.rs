@@ -22,22 +22,35 @@ pub struct Candidate {
     pub rising: bool,
 }
 
-/// The candidates for a subtask frame (columns: its x, y, z in the world)
-/// and, when given, the direction of motion at the end of the subtask:
-/// force and velocity along each, both senses.
-pub fn candidates(frame: &Matrix3<f64>, motion_end: Option<Vector3<f64>>) -> Vec<Candidate> {
+/// Velocity axes closer than this to the direction of motion are not
+/// candidates (cos 30°).
+const ALONG_MOTION_COS: f64 = 0.866;
+
+/// The candidates for a subtask frame (columns: its x, y, z in the world):
+/// force and velocity along each axis, both senses, and force along the
+/// direction of motion at the end of the subtask when `add_motion`. As
+/// §5.2 lists them, velocity counts only across the motion (a new contact
+/// shows as motion out of the plane or off the line, or as force along the
+/// motion); the speed along it changes with the human's pace.
+pub fn candidates(
+    frame: &Matrix3<f64>,
+    motion_end: Option<Vector3<f64>>,
+    add_motion: bool,
+) -> Vec<Candidate> {
+    let motion = motion_end.and_then(|m| m.try_normalize(1e-9));
     let mut axes: Vec<Vector3<f64>> = (0..3)
         .filter_map(|i| frame.column(i).into_owned().try_normalize(1e-9))
         .collect();
-    if let Some(m) = motion_end.and_then(|m| m.try_normalize(1e-9)) {
+    if let Some(m) = motion.filter(|_| add_motion) {
         // Along a frame axis already (two constraints: x is the motion).
         if axes.iter().all(|a| a.dot(&m).abs() < 0.999) {
             axes.push(m);
         }
     }
+    let across = |a: &Vector3<f64>| motion.is_none_or(|m| a.dot(&m).abs() < ALONG_MOTION_COS);
     let mut out = Vec::new();
     for signal in [Signal::Force, Signal::Velocity] {
-        for a in &axes {
+        for a in axes.iter().filter(|a| signal == Signal::Force || across(a)) {
             for rising in [true, false] {
                 out.push(Candidate {
                     signal,

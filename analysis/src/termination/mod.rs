@@ -62,8 +62,8 @@ pub struct TerminationOptions {
     pub motion_direction_mm: f64,
     /// The human model of the termination region (see [`causality`]).
     pub stiffness_model: StiffnessModel,
-    /// Add force and velocity along the direction of motion at the end of
-    /// the subtask to the frame's axes as candidates.
+    /// Add the force along the direction of motion at the end of the
+    /// subtask to the frame's axes as a candidate.
     pub motion_candidate: bool,
 }
 
@@ -226,7 +226,7 @@ pub fn analyze_termination(
         .collect();
     let motion_end = motion_at_end(subtask, &signals, opts.motion_direction_mm);
     let mut candidates: Vec<(Candidate, Detectability)> =
-        detectability::candidates(frame, motion_end.filter(|_| opts.motion_candidate))
+        detectability::candidates(frame, motion_end, opts.motion_candidate)
             .into_iter()
             .filter_map(|c| {
                 let per_demo: Option<Vec<Extremes>> = subtask
