@@ -323,6 +323,50 @@ fn a_frictional_approach_is_detected_only_if_the_human_keeps_pushing() {
 }
 
 #[test]
+fn a_minimum_response_time_holds_the_region_open() {
+    // The exact human stops 3 samples after the touch; a 0.3 s minimum
+    // response keeps the region to the first sample more than 0.3 s after
+    // the segment's last sample, and the model decides after that.
+    let (s, contact, _) = spring_and_wall(1.0, 30.0, 40.0, 3);
+    let sub = [SubtaskSamples {
+        demo: "d",
+        samples: &s,
+        range: 0..contact,
+    }];
+    let opts = TerminationOptions {
+        force_noise_n: 0.01,
+        position_noise_mm: 0.01,
+        min_after_end_s: 0.3,
+        ..TerminationOptions::default()
+    };
+    let a = analyze_termination(&sub, &Matrix3::identity(), &opts).expect("analysis");
+    let t_last = s[contact - 1].t_s;
+    let first_after = (contact..s.len())
+        .find(|&k| s[k].t_s > t_last + 0.3)
+        .expect("data");
+    assert!(
+        a.regions[0].end >= first_after,
+        "{:?} vs {first_after}",
+        a.regions[0]
+    );
+    assert!(
+        a.regions[0].end <= first_after + 1,
+        "{:?} vs {first_after}",
+        a.regions[0]
+    );
+    let without = analyze_termination(
+        &sub,
+        &Matrix3::identity(),
+        &TerminationOptions {
+            min_after_end_s: 0.0,
+            ..opts
+        },
+    )
+    .expect("analysis");
+    assert_eq!(without.regions[0].end, contact + 4);
+}
+
+#[test]
 fn learned_clauses_print_parse_and_check() {
     let force = Termination::Condition {
         signal: Signal::Force,
