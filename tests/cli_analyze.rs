@@ -44,12 +44,18 @@ fn analyze_obstacles2d() {
     );
     assert!(phd_compiler::check::check(&parsed.file).is_empty());
     let plan = phd_compiler::plan::lower(&parsed.file, &text).expect("lowers");
-    let phd_compiler::plan::Step::Subtask(s) = &plan.steps[0] else {
-        panic!("a subtask")
-    };
-    let phd_compiler::plan::Motion::Path { points_mm, .. } = &s.motion else {
-        panic!("a path")
-    };
+    // `grip close` first, then the one free-motion subtask.
+    let points_mm = plan
+        .steps
+        .iter()
+        .find_map(|step| match step {
+            phd_compiler::plan::Step::Subtask(s) => match &s.motion {
+                phd_compiler::plan::Motion::Path { points_mm, .. } => Some(points_mm),
+                _ => None,
+            },
+            _ => None,
+        })
+        .expect("a subtask with a path");
     let path: f64 = points_mm.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let mut shortest = f64::INFINITY;
     for e in std::fs::read_dir(dir).expect("dir") {
