@@ -238,12 +238,14 @@ pub fn chart(all: &[Trials], edges: &[f64], measure: Measure) -> Chart {
         let colour = COLOURS[k % COLOURS.len()];
         let total: usize = t.trials.len();
         let ok = t.trials.iter().filter(|p| p.1).count();
+        // Methods side by side inside each bin, so equal rates stay apart.
+        let dodge = 0.1 * (k as f64 - (all.len() as f64 - 1.0) / 2.0);
         let points: Vec<([f64; 2], String)> = bins(t, edges)
             .iter()
             .filter_map(|b| {
                 let rate = b.rate()?;
                 Some((
-                    [(b.lo + b.hi) / 2.0, 100.0 * rate],
+                    [(b.lo + b.hi) / 2.0 + dodge * (b.hi - b.lo), 100.0 * rate],
                     format!("{}/{}", b.successes, b.trials),
                 ))
             })
@@ -257,6 +259,7 @@ pub fn chart(all: &[Trials], edges: &[f64], measure: Measure) -> Chart {
             points,
             Style::new(colour)
                 .class("success-bin")
+                .label_below(k % 2 == 1)
                 .legend(format!("{}: {ok}/{total} succeeded", t.method)),
         );
     }

@@ -25,6 +25,9 @@ pub struct Style {
     pub legend: Option<String>,
     /// Stroke opacity, 0 … 1: many overlapping lines stay readable.
     pub opacity: f64,
+    /// Marker labels below their points (default above), so that two
+    /// series at the same value keep their labels apart.
+    pub label_below: bool,
 }
 
 impl Style {
@@ -36,7 +39,13 @@ impl Style {
             class: None,
             legend: None,
             opacity: 1.0,
+            label_below: false,
         }
+    }
+
+    pub fn label_below(mut self, below: bool) -> Style {
+        self.label_below = below;
+        self
     }
 
     pub fn opacity(mut self, opacity: f64) -> Style {
@@ -323,7 +332,7 @@ impl Chart {
                             py(q[1]),
                             escape(&s.colour),
                             px(q[0]) + 4.0,
-                            py(q[1]) - 4.0,
+                            py(q[1]) + if s.label_below { 11.0 } else { -4.0 },
                             escape(&s.colour),
                             escape(label)
                         );
