@@ -351,3 +351,37 @@ fn missing_task_names_the_file() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn bad_inputs_name_the_file_and_line() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = tmp.path();
+    copy_dir(
+        &Path::new(EXAMPLES).join("demos/obstacles2d"),
+        &dir.join("demos"),
+    );
+    // A buffer without its unit, on line 3.
+    std::fs::write(
+        dir.join("task.phd"),
+        "task t {\n  guarded a {\n    path [[0, 0, 0], [1, 1, 1]] mm buffer 2.5\n  }\n}\n",
+    )
+    .expect("task");
+    let (run, _) = report(dir);
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&run.stderr);
+    let task = dir.join("task.phd").display().to_string();
+    assert!(err.contains(&format!("{task}:3: E0201")), "{err}");
+    // A valid script, but sim.json cut short.
+    std::fs::write(
+        dir.join("task.phd"),
+        "task t {\n  guarded a {\n    path [[0, 0, 0], [1, 1, 1]] mm buffer 2.5 mm\n  }\n}\n",
+    )
+    .expect("task");
+    std::fs::write(dir.join("sim.json"), "{\"methods\": [\n").expect("sim.json");
+    let (run, out) = report(dir);
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&run.stderr);
+    let sim = dir.join("sim.json").display().to_string();
+    assert!(err.contains(&sim) && err.contains("line 2"), "{err}");
+    assert!(!out.exists());
+}
