@@ -49,6 +49,8 @@ fn report(dir: &Path) -> (std::process::Output, PathBuf) {
         .arg(dir)
         .arg("--out")
         .arg(&out)
+        .arg("--svg-dir")
+        .arg(dir.join("svg"))
         .output()
         .expect("run phd");
     (run, out)
@@ -116,6 +118,13 @@ fn obstacles2d_report_draws_the_path_to_scale() {
     let mut expected = vec!["top-view".to_string(), "side-view".to_string()];
     expected.extend((0..10).map(|i| format!("forces-demo_{i:02}")));
     assert_eq!(names, expected, "no sim.json: no success curve");
+    // --svg-dir: the same plots as standalone files.
+    for p in &plots {
+        let file = std::fs::read_to_string(dir.join(format!("svg/{}.svg", p.name))).expect("svg");
+        let alone = parse_plots(&file);
+        assert_eq!(alone.len(), 1);
+        assert_eq!(alone[0].shapes, p.shapes, "{}", p.name);
+    }
     assert_inside_view_boxes(&plots);
 
     let top = &plots[0];

@@ -19,6 +19,10 @@ pub struct Args {
     /// The HTML file to write.
     #[arg(long, default_value = "report.html")]
     out: PathBuf,
+    /// Also write every plot as its own SVG file into this folder
+    /// (`top-view.svg`, `forces-demo_00.svg`, …).
+    #[arg(long)]
+    svg_dir: Option<PathBuf>,
 }
 
 /// 1-based line of a byte offset.
@@ -133,10 +137,29 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
 
 /// Writes the report of the folder `dir` to `out`; returns a one-line
 /// summary (for `phd demo`, which can end with it).
-pub fn write_report(dir: &Path, out: &Path) -> Result<String> {
+pub fn write_report(dir: &Path, out: &Path, svg_dir: Option<&Path>) -> Result<String> {
     let artefacts = artefacts(dir)?;
-    let html = crate::report::render(&artefacts);
+    let (html, plots) = crate::report::render(&artefacts);
     super::fmt::write_atomically(out, &html)?;
+    if let Some(svg_dir) = svg_dir {
+        std::fs::create_dir_all(svg_dir)
+            .with_context(|| format!("cannot create {}", svg_dir.display()))?;
+        for (name, svg) in &plots.0 {
+            // Plot names come from demonstration file stems: keep them to
+            // one path component.
+            let file: String = name
+                .chars()
+                .map(|c| {
+                    if c.is_alphanumeric() || "-_.".contains(c) {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            super::fmt::write_atomically(&svg_dir.join(format!("{file}.svg")), svg)?;
+        }
+    }
     Ok(format!(
         "{}: {} demonstrations, {} subtasks{}",
         out.display(),
@@ -151,6 +174,9 @@ pub fn write_report(dir: &Path, out: &Path) -> Result<String> {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    println!("{}", write_report(&args.dir, &args.out)?);
+    println!(
+        "{}",
+        write_report(&args.dir, &args.out, args.svg_dir.as_deref())?
+    );
     Ok(ExitCode::SUCCESS)
 }

@@ -5,7 +5,7 @@
 use super::success;
 use super::{forces, polyline_mm, views, Artefacts, FreeMotion};
 use phd_compiler::plan::{Motion, PointFrame, Subtask, Termination};
-use phd_sim::plot::chart::escape;
+use phd_sim::plot::chart::{escape, Chart};
 use std::fmt::Write;
 
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em;max-width:1000px;color:#222}\
@@ -265,7 +265,7 @@ fn path_table(out: &mut String, a: &Artefacts, fm: &FreeMotion) {
     out.push_str("</table>\n");
 }
 
-fn success_section(out: &mut String, a: &Artefacts) {
+fn success_section(out: &mut String, a: &Artefacts, plots: &mut Plots) {
     out.push_str("<h2>Success against misalignment</h2>\n");
     let Some((file, value)) = &a.sim else {
         out.push_str(
@@ -303,7 +303,7 @@ fn success_section(out: &mut String, a: &Artefacts) {
         return;
     }
     let edges = success::edges(&all, 6);
-    out.push_str(&success::chart(&all, &edges, measure).svg());
+    plots.add(out, &success::chart(&all, &edges, measure));
     header(
         out,
         "success-bins",
@@ -332,9 +332,23 @@ fn success_section(out: &mut String, a: &Artefacts) {
     out.push_str("</table>\n");
 }
 
-/// The HTML page.
-pub fn page(a: &Artefacts, fm: &FreeMotion) -> String {
+/// Every plot of the page, by name, as standalone SVG documents.
+#[derive(Debug, Default)]
+pub struct Plots(pub Vec<(String, String)>);
+
+impl Plots {
+    /// Draws `chart` into the page and keeps its SVG.
+    fn add(&mut self, page: &mut String, chart: &Chart) {
+        let svg = chart.svg();
+        page.push_str(&svg);
+        self.0.push((chart.name.clone(), svg));
+    }
+}
+
+/// The HTML page, and its plots.
+pub fn page(a: &Artefacts, fm: &FreeMotion) -> (String, Plots) {
     let mut out = String::new();
+    let mut plots = Plots::default();
     let _ = writeln!(
         out,
         r#"<!DOCTYPE html>
@@ -363,13 +377,13 @@ pub fn page(a: &Artefacts, fm: &FreeMotion) -> String {
         let _ = writeln!(out, r#"<p class="note">{}</p>"#, escape(e));
     }
     out.push_str("<p>World frame. The region and path are recomputed from the free-motion part of each demonstration; the dashed orange line is the path of the script, mapped from the robot base frame.</p>\n");
-    out.push_str(&views::view(a, fm, 0, 1).svg());
-    out.push_str(&views::view(a, fm, 0, 2).svg());
+    plots.add(&mut out, &views::view(a, fm, 0, 1));
+    plots.add(&mut out, &views::view(a, fm, 0, 2));
     out.push_str("<h2>Force profiles</h2>\n<p>Contact force with the tool weight removed, in the robot base frame (the script's). Dashed: the termination thresholds of the subtasks, over the samples of each subtask (as analysis.json segments them, else the truth's contact state); dotted numbers: where the analysis starts each subtask; grey: contact-state changes of the ground truth.</p>\n");
     for i in 0..a.demos.len() {
-        out.push_str(&forces::profile(a, i).svg());
+        plots.add(&mut out, &forces::profile(a, i));
     }
-    success_section(&mut out, a);
+    success_section(&mut out, a, &mut plots);
     out.push_str("</body>\n</html>\n");
-    out
+    (out, plots)
 }

@@ -227,8 +227,10 @@ pub fn polyline_mm(points: &[[f64; 3]]) -> f64 {
         .sum()
 }
 
-/// The whole page.
-pub fn render(a: &Artefacts) -> String {
+pub use html::Plots;
+
+/// The whole page, and its plots as standalone SVG.
+pub fn render(a: &Artefacts) -> (String, Plots) {
     let fm = free_motion(a);
     html::page(a, &fm)
 }
