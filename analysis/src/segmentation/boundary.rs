@@ -1,0 +1,319 @@
+//! Where exactly a subtask ends. The loop of Fig. 4.2 cuts where its test
+//! first fails, which is late: a mean angle or a line error needs several
+//! samples past a change to exceed its threshold, and a stop at a new
+//! contact is consistent with both states until the part moves again.
+//! The part usually stops where it meets a new surface (§4.2.1: "possible
+//! (and indeed likely)"), and a demonstrator who ends a subtask by distance
+//! stops before turning: the cut moves back to the onset of the first stop
+//! before it after which the motion turns. Without such a stop, it moves
+//! back to the onset of the largest change of the measured force, which a
+//! new contact causes within a few samples (Fig. 4.1b).
+
+use nalgebra::Vector3;
+
+use super::primary::LineAccumulator;
+use crate::contact::forces::ContactSample;
+
+/// Parameters of the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefineParams {
+    /// How far back from the loop's cut the change may lie, samples.
+    pub window_samples: usize,
+    /// Samples in each of the two means whose difference measures the
+    /// change of force.
+    pub half_width: usize,
+    /// A change of the mean force smaller than this is no contact change
+    /// (the force noise of a 3-sample mean is ~0.2 N), N.
+    pub min_change_n: f64,
+    /// Samples of steady force (or motion) before a change that the onset
+    /// fit uses.
+    pub steady_samples: usize,
+    /// Below this speed the part is stopping, mm/s.
+    pub stop_speed_mm_per_s: f64,
+    /// The motion before and after a stop turns by more than this at a
+    /// transition, rad.
+    pub turn_angle_rad: f64,
+    /// Travel below which a stretch of positions has no direction, mm.
+    pub min_travel_mm: f64,
+}
+
+/// The refined cut between a subtask starting at `start` and the next one
+/// ending at `next_end`, from the loop's `cut`. Never earlier than
+/// `start + min_len`, never at or past `next_end`.
+pub fn refine(
+    samples: &[ContactSample],
+    start: usize,
+    cut: usize,
+    next_end: usize,
+    min_len: usize,
+    p: &RefineParams,
+) -> usize {
+    let lo = (start + min_len).max(cut.saturating_sub(p.window_samples));
+    let hi = (cut + p.half_width).min(next_end.saturating_sub(1));
+    if lo >= hi {
+        return cut;
+    }
+    let slow = |k: usize| samples[k].velocity_mm_per_s.norm() < p.stop_speed_mm_per_s;
+    // A stop under way at the window's start is the stop that began this
+    // subtask (the previous transition), not its end.
+    let mut k = lo;
+    while k < hi && slow(k) {
+        k += 1;
+    }
+    while k < hi {
+        if !slow(k) {
+            k += 1;
+            continue;
+        }
+        let s0 = k;
+        while k < next_end && slow(k) {
+            k += 1;
+        }
+        let e0 = k;
+        let first = (start + min_len).max(s0.saturating_sub(p.steady_samples));
+        // The part is still from c to the end of the slow stretch: a pause
+        // merged into it earlier (slow creeping in between) is passed over
+        // for the stillness that the next motion leaves.
+        let c = stop_onset(samples, first, e0.max(s0 + 1));
+        if turns(samples, start, c, e0, next_end, p) {
+            let f = force_near(samples, start + min_len, c, next_end);
+            return f.unwrap_or(c);
+        }
+    }
+    force_onset(samples, start, lo, hi, min_len, p).unwrap_or(cut)
+}
+
+/// The onset of the force change at a stop found at `c` from the
+/// positions, if it lies within a few samples of it. The force tells the
+/// instant better: the friction of the motion vanishes and a new surface
+/// pushes back from the first touch, while the positions carry 0.8 mm of
+/// noise against a part that may still settle by a fraction of a mm.
+fn force_near(samples: &[ContactSample], first: usize, c: usize, next_end: usize) -> Option<usize> {
+    let a = first.max(c.saturating_sub(8));
+    let b = (c + 4).min(next_end);
+    if b < a + 5 {
+        return None;
+    }
+    let f = step_onset(samples, a, b);
+    (f + 4 >= c && f <= c + 2).then_some(f)
+}
+
+/// The onset c in `a..b` of a change of the force that may jump and then
+/// drift: f = f₀ before c, f₁ + (k − c) s from c on, per component with c
+/// shared, fitted by least squares.
+fn step_onset(samples: &[ContactSample], a: usize, b: usize) -> usize {
+    let mut best = (f64::INFINITY, a + 1);
+    for c in (a + 1)..b.saturating_sub(1) {
+        let mut sse = 0.0;
+        for axis in 0..3 {
+            let mut normal = nalgebra::Matrix3::<f64>::zeros();
+            let mut rhs = Vector3::zeros();
+            let mut syy = 0.0;
+            for (k, sample) in samples.iter().enumerate().take(b).skip(a) {
+                let x = if k >= c {
+                    Vector3::new(0.0, 1.0, (k - c) as f64)
+                } else {
+                    Vector3::new(1.0, 0.0, 0.0)
+                };
+                let y = sample.force_n[axis];
+                normal += x * x.transpose();
+                rhs += x * y;
+                syy += y * y;
+            }
+            match normal.try_inverse() {
+                Some(inv) => sse += syy - (inv * rhs).dot(&rhs),
+                None => sse = f64::INFINITY,
+            }
+        }
+        if sse < best.0 {
+            best = (sse, c);
+        }
+    }
+    best.1
+}
+
+/// The motion before `c` and after `e` differ in direction.
+fn turns(
+    samples: &[ContactSample],
+    start: usize,
+    c: usize,
+    e: usize,
+    next_end: usize,
+    p: &RefineParams,
+) -> bool {
+    let direction = |a: usize, b: usize| -> Option<Vector3<f64>> {
+        if b < a + 4 {
+            return None;
+        }
+        let travel = (samples[b - 1].position_mm - samples[a].position_mm).norm();
+        if travel < p.min_travel_mm {
+            return None;
+        }
+        let mut line = LineAccumulator::new();
+        (a..b).for_each(|k| line.push(&samples[k].position_mm));
+        let d = line.fit().1;
+        // Oriented along the travel.
+        let sign = d
+            .dot(&(samples[b - 1].position_mm - samples[a].position_mm))
+            .signum();
+        Some(d * sign)
+    };
+    let before = direction(start.max(c.saturating_sub(p.steady_samples)), c);
+    let after = direction(e, (e + p.steady_samples).min(next_end));
+    match (before, after) {
+        (Some(b), Some(a)) => b.dot(&a).clamp(-1.0, 1.0).acos() > p.turn_angle_rad,
+        _ => false,
+    }
+}
+
+/// The onset of the largest force change in `lo..hi`.
+fn force_onset(
+    samples: &[ContactSample],
+    start: usize,
+    lo: usize,
+    hi: usize,
+    min_len: usize,
+    p: &RefineParams,
+) -> Option<usize> {
+    let h = p.half_width.max(1);
+    if lo + 2 * h > hi {
+        return None;
+    }
+    let force = |k: usize| samples[k].force_n;
+    let mean = |a: usize, b: usize| (a..b).map(force).sum::<Vector3<f64>>() / (b - a) as f64;
+    // The largest step of the force between two adjacent h-sample means.
+    let mut best = (0.0, lo);
+    for k in (lo + h)..=(hi - h) {
+        let step = (mean(k, k + h) - mean(k - h, k)).norm();
+        if step > best.0 {
+            best = (step, k);
+        }
+    }
+    let (step, peak) = best;
+    (step >= p.min_change_n).then(|| {
+        let a = (start + min_len).max(peak.saturating_sub(p.steady_samples));
+        onset(samples, a, peak + h, |s| s.force_n, Hinge::Rising)
+    })
+}
+
+/// Onset of a stop in `a..b`: positions moving at a constant velocity
+/// until c, then still.
+fn stop_onset(samples: &[ContactSample], a: usize, b: usize) -> usize {
+    if b < a + 3 {
+        return b.saturating_sub(1).max(a);
+    }
+    onset(samples, a, b, |s| s.position_mm, Hinge::Stopping)
+}
+
+/// Which side of the onset c is constant.
+#[derive(Clone, Copy)]
+enum Hinge {
+    /// y = y₀ before c, y₀ + (k − c + 1) s from c on (a change starting).
+    Rising,
+    /// y = y₀ + (k − c) s before c, y₀ from c on (a motion stopping).
+    Stopping,
+}
+
+/// The onset c in `a..b` of a hinge fitted by least squares per component
+/// with c shared: the c minimising the squared residual.
+fn onset(
+    samples: &[ContactSample],
+    a: usize,
+    b: usize,
+    value: impl Fn(&ContactSample) -> Vector3<f64>,
+    hinge: Hinge,
+) -> usize {
+    let mut best = (f64::INFINITY, a);
+    for c in (a + 1)..b {
+        let mut sse = 0.0;
+        for axis in 0..3 {
+            // Regressors 1 and r_k; 2x2 normal equations.
+            let (mut n, mut sr, mut srr, mut sy, mut sry, mut syy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for (i, sample) in samples[a..b].iter().enumerate() {
+                let k = a + i;
+                let r = match hinge {
+                    Hinge::Rising => (k + 1).saturating_sub(c) as f64,
+                    Hinge::Stopping => -(c.saturating_sub(k) as f64),
+                };
+                let y = value(sample)[axis];
+                n += 1.0;
+                sr += r;
+                srr += r * r;
+                sy += y;
+                sry += r * y;
+                syy += y * y;
+            }
+            let det = n * srr - sr * sr;
+            if det.abs() < 1e-12 {
+                sse += syy - sy * sy / n;
+                continue;
+            }
+            let y0 = (srr * sy - sr * sry) / det;
+            let slope = (n * sry - sr * sy) / det;
+            // Residual of a least-squares fit: Σy² − β·Xᵀy.
+            sse += syy - y0 * sy - slope * sry;
+        }
+        if sse < best.0 {
+            best = (sse, c);
+        }
+    }
+    best.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(k: usize, f: Vector3<f64>) -> ContactSample {
+        ContactSample {
+            t_s: k as f64 / 37.0,
+            position_mm: Vector3::zeros(),
+            force_n: f,
+            velocity_mm_per_s: Vector3::zeros(),
+            friction_n: Vector3::zeros(),
+            constraint_n: f,
+            moving: false,
+        }
+    }
+
+    #[test]
+    fn the_onset_of_a_force_ramp_is_found_to_the_sample() {
+        // Steady 3 N down until sample 40, then a ramp of 0.8 N per sample
+        // sideways: the onset is sample 40 whatever the loop's cut.
+        let samples: Vec<ContactSample> = (0..80)
+            .map(|k| {
+                let ramp = if k >= 40 { 0.8 * (k - 39) as f64 } else { 0.0 };
+                sample(k, Vector3::new(ramp.min(6.0), 0.0, -3.0))
+            })
+            .collect();
+        let p = RefineParams {
+            window_samples: 40,
+            half_width: 3,
+            min_change_n: 1.0,
+            steady_samples: 15,
+            stop_speed_mm_per_s: 10.0,
+            turn_angle_rad: 0.5,
+            min_travel_mm: 3.0,
+        };
+        for cut in [52, 60, 70] {
+            assert_eq!(refine(&samples, 0, cut, 80, 5, &p), 40, "cut {cut}");
+        }
+    }
+
+    #[test]
+    fn a_steady_force_leaves_the_cut_alone() {
+        let samples: Vec<ContactSample> = (0..60)
+            .map(|k| sample(k, Vector3::new(0.0, 0.0, -3.0)))
+            .collect();
+        let p = RefineParams {
+            window_samples: 40,
+            half_width: 3,
+            min_change_n: 1.0,
+            steady_samples: 15,
+            stop_speed_mm_per_s: 10.0,
+            turn_angle_rad: 0.5,
+            min_travel_mm: 3.0,
+        };
+        assert_eq!(refine(&samples, 0, 45, 60, 5, &p), 45);
+    }
+}
