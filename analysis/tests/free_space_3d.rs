@@ -133,14 +133,18 @@ fn min_clearance(a: &SpatialAnalysis, path: &[P3]) -> f64 {
 #[test]
 fn shorter_path_beats_the_quadrant_method_and_keeps_the_buffer() {
     let (f, a) = analysis();
-    let quadrant = length3(&a.quadrant_path);
+    let quadrant_path = a
+        .quadrant_path
+        .as_ref()
+        .expect("the quadrant method works on the fixture");
+    let quadrant = length3(quadrant_path);
     let path = length3(&a.path);
     assert!(
         path <= quadrant + 1e-9,
         "path {path} mm > quadrant path {quadrant} mm"
     );
     let c_path = min_clearance(&a, &a.path);
-    let c_quadrant = min_clearance(&a, &a.quadrant_path);
+    let c_quadrant = min_clearance(&a, quadrant_path);
     assert!(c_path >= 2.0 - 1e-9, "path clearance {c_path} mm");
     assert!(
         c_quadrant >= 2.0 - 1e-9,
@@ -172,7 +176,10 @@ fn shorter_path_beats_the_quadrant_method_and_keeps_the_buffer() {
 #[test]
 fn paths_avoid_the_true_obstacle() {
     let (_, a) = analysis();
-    for path in [&a.path, &a.quadrant_path] {
+    for path in [Some(&a.path), a.quadrant_path.as_ref()]
+        .into_iter()
+        .flatten()
+    {
         for w in path.windows(2) {
             let d = segment_box_distance(w[0], w[1], &OBSTACLE_3D, false);
             assert!(d > 1.0, "segment {w:?} within {d} mm of the box");
@@ -183,7 +190,10 @@ fn paths_avoid_the_true_obstacle() {
 #[test]
 fn paths_join_start_and_target() {
     let (_, a) = analysis();
-    for path in [&a.path, &a.quadrant_path] {
+    for path in [Some(&a.path), a.quadrant_path.as_ref()]
+        .into_iter()
+        .flatten()
+    {
         assert_eq!(path.first(), a.loop_free[0].first());
         assert_eq!(path.last(), a.loop_free[0].last());
     }

@@ -197,7 +197,8 @@ fn block_distance(a: P3, b: P3) -> f64 {
 /// mean demo, clearance), all measured here.
 struct Figures {
     buffer_mm: f64,
-    quadrant_mm: f64,
+    /// None where the quadrant method cannot hold the buffer.
+    quadrant_mm: Option<f64>,
     path_mm: f64,
     shortest_mm: f64,
     mean_mm: f64,
@@ -209,23 +210,33 @@ struct Figures {
 /// figures.
 fn check(name: &str, demos: &[Demonstration], buffer_mm: f64) -> Result<Figures, String> {
     let a = analyse_spatial(demos, &config(buffer_mm)).map_err(|e| format!("{name}: {e}"))?;
-    let quadrant_mm = length(&a.quadrant_path);
     let path_mm = length(&a.path);
-    assert!(
-        path_mm <= quadrant_mm + 1e-9,
-        "{name}: path {path_mm} mm > quadrant path {quadrant_mm} mm"
-    );
     let clearance_mm = min_clearance(&a, &a.path);
-    let c_quadrant = min_clearance(&a, &a.quadrant_path);
     assert!(
         clearance_mm >= buffer_mm - 1e-9,
         "{name}: path clearance {clearance_mm} mm"
     );
-    assert!(
-        c_quadrant >= buffer_mm - 1e-9,
-        "{name}: quadrant clearance {c_quadrant} mm"
+    let mut paths = vec![&a.path];
+    let quadrant_mm = a.quadrant_path.as_ref().map(|q| {
+        let quadrant_mm = length(q);
+        assert!(
+            path_mm <= quadrant_mm + 1e-9,
+            "{name}: path {path_mm} mm > quadrant path {quadrant_mm} mm"
+        );
+        let c_quadrant = min_clearance(&a, q);
+        assert!(
+            c_quadrant >= buffer_mm - 1e-9,
+            "{name}: quadrant clearance {c_quadrant} mm"
+        );
+        paths.push(q);
+        quadrant_mm
+    });
+    assert_eq!(
+        quadrant_mm.is_none(),
+        a.quadrant_error.is_some(),
+        "{name}: a baseline or its error"
     );
-    for path in [&a.path, &a.quadrant_path] {
+    for path in paths {
         assert_eq!(
             path.first(),
             a.loop_free[0].first(),
@@ -258,22 +269,25 @@ fn check(name: &str, demos: &[Demonstration], buffer_mm: f64) -> Result<Figures,
 
 fn report(name: &str, f: &Figures) {
     eprintln!(
-        "{name}: mean demo {:.1} mm, shortest demo {:.1} mm, quadrant path {:.1} mm, robot path {:.1} mm, \
+        "{name}: mean demo {:.1} mm, shortest demo {:.1} mm, quadrant path {} mm, robot path {:.1} mm, \
          clearance {:.3} mm (b {}), zones {:.1}/{:.1} mm",
-        f.mean_mm, f.shortest_mm, f.quadrant_mm, f.path_mm, f.clearance_mm, f.buffer_mm, f.zones_mm[0], f.zones_mm[1]
+        f.mean_mm,
+        f.shortest_mm,
+        f.quadrant_mm.map_or("none".to_string(), |q| format!("{q:.1}")),
+        f.path_mm, f.clearance_mm, f.buffer_mm, f.zones_mm[0], f.zones_mm[1]
     );
 }
 
-/// The shipped demonstrations at b = 1.5 mm: at the thesis's 2 mm the
-/// quadrant-certified part of their region is too thin 56 mm from the start
-/// (its best cross-section keeps 2.26 mm in all four quadrants) and the
-/// method stops there with an error, as `shipped_demonstrations_at_2_mm`
-/// records.
+/// The shipped demonstrations at the thesis's 2 mm buffer.
 #[test]
 fn example_demonstrations() {
-    let f = check("examples/demos/obstacles3d", &example_demos(), 1.5)
+    let f = check("examples/demos/obstacles3d", &example_demos(), BUFFER_MM)
         .unwrap_or_else(|e| panic!("{e}"));
     report("examples/demos/obstacles3d", &f);
+    assert!(
+        f.quadrant_mm.is_some(),
+        "the quadrant method works on the shipped demonstrations"
+    );
     assert!(
         f.path_mm < f.shortest_mm,
         "path {} mm, shortest demo {} mm",
@@ -282,15 +296,34 @@ fn example_demonstrations() {
     );
 }
 
-/// At b = 2 mm the shipped demonstrations are refused with an error that
-/// says where, not a stall or a path outside the region.
+/// A buffer the bundle cannot hold anywhere is refused with an error that
+/// names the buffer, not a stall or a path outside the region.
 #[test]
-fn shipped_demonstrations_at_2_mm() {
-    let e = analyse_spatial(&example_demos(), &config(BUFFER_MM)).expect_err("too thin at 2 mm");
+fn a_buffer_wider_than_the_bundle_is_refused() {
+    let e = analyse_spatial(&example_demos(), &config(8.0)).expect_err("8 mm is too wide");
     let text = e.to_string();
+    assert!(text.contains("8 mm"), "{text}");
+}
+
+/// Where the quadrant test cannot hold the buffer (seed 3: a thin place
+/// 260 mm along), the baseline fails with the place named and the path
+/// still comes from the wider octagon test, keeping the buffer.
+#[test]
+fn path_where_the_quadrant_method_fails() {
+    let demos = fresh_demos(3);
+    let f = check("seed 3", &demos, BUFFER_MM).unwrap_or_else(|e| panic!("{e}"));
+    report("seed 3", &f);
+    let a = analyse_spatial(&demos, &config(BUFFER_MM)).expect("a path");
+    let e = a
+        .quadrant_error
+        .expect("the quadrant method fails on seed 3")
+        .to_string();
+    assert!(e.contains("cannot advance from"), "{e}");
     assert!(
-        text.contains("four quadrants") && text.contains("2 mm buffer"),
-        "{text}"
+        f.path_mm < f.shortest_mm,
+        "path {} mm, shortest demo {} mm",
+        f.path_mm,
+        f.shortest_mm
     );
 }
 
@@ -339,7 +372,7 @@ fn sweep_30_seeds_1_5_mm() {
 }
 
 fn sweep(buffer_mm: f64) {
-    let (mut done, mut failed, mut longer) = (Vec::new(), Vec::new(), 0);
+    let (mut done, mut failed, mut longer, mut no_baseline) = (Vec::new(), Vec::new(), 0, 0);
     for seed in 100..130 {
         let name = format!("seed {seed}");
         match check(&name, &fresh_demos(seed), buffer_mm) {
@@ -347,6 +380,9 @@ fn sweep(buffer_mm: f64) {
                 report(&name, &f);
                 if f.path_mm >= f.shortest_mm {
                     longer += 1;
+                }
+                if f.quadrant_mm.is_none() {
+                    no_baseline += 1;
                 }
                 done.push(f);
             }
@@ -358,13 +394,21 @@ fn sweep(buffer_mm: f64) {
     }
     let n = done.len().max(1) as f64;
     let avg = |g: fn(&Figures) -> f64| done.iter().map(g).sum::<f64>() / n;
+    let with_baseline: Vec<&Figures> = done.iter().filter(|f| f.quadrant_mm.is_some()).collect();
+    let q_mean = with_baseline
+        .iter()
+        .filter_map(|f| f.quadrant_mm)
+        .sum::<f64>()
+        / with_baseline.len().max(1) as f64;
+    let p_mean =
+        with_baseline.iter().map(|f| f.path_mm).sum::<f64>() / with_baseline.len().max(1) as f64;
     eprintln!(
-        "sweep at b {buffer_mm} mm: {} of 30 analysed (failed: {failed:?}); means: demo {:.1}, shortest {:.1}, quadrant {:.1}, path {:.1} mm; \
+        "sweep at b {buffer_mm} mm: {} of 30 analysed (failed: {failed:?}), quadrant method failed on {no_baseline}; \
+         means: demo {:.1}, shortest {:.1}, path {:.1} mm; where the baseline exists: quadrant {q_mean:.1}, path {p_mean:.1} mm; \
          path not shorter than the shortest demo in {longer}",
         done.len(),
         avg(|f| f.mean_mm),
         avg(|f| f.shortest_mm),
-        avg(|f| f.quadrant_mm),
         avg(|f| f.path_mm),
     );
 }

@@ -10,7 +10,8 @@
 //! target zones from the bundle's cross-sections ([`zones`]), its spine
 //! ([`spine`]), the quadrant test ([`quadrant`]) and the App. III synthesis
 //! ([`quadrant_path`]) as the baseline, and a shorter path in the same
-//! region ([`region3d`]). [`plan_free_motion`] takes the planar route when
+//! region ([`region3d`]) certified by the quadrant or octagon test
+//! ([`certify`]). [`plan_free_motion`] takes the planar route when
 //! the demonstrations are planar within `planar_z_range_mm`.
 //!
 //! The result is a [`FreeMotionPlan`]: plain data that the task AST's
@@ -18,6 +19,7 @@
 //! built from.
 
 pub mod buffer;
+pub mod certify;
 pub mod error;
 pub mod fit;
 pub mod geometry;

@@ -10,7 +10,7 @@
 //! it spans, so every covered x has a demonstration crossing its
 //! cross-section plane in that quadrant.
 
-use super::geometry::{add3, cross3, dist3, dot3, norm3, scale3, sub3, P3};
+use super::geometry::{add3, cross3, dist3, dot3, norm3, scale3, sub3, P2, P3};
 
 /// A frame aligned with a proposed segment (Fig. AIII.2): `x` along it.
 #[derive(Debug, Clone, Copy)]
@@ -95,45 +95,81 @@ fn clip_cylinder(p: P3, q: P3, radius: f64) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
-/// How far along `frame.x` (up to `length`) every quadrant stays covered,
-/// and the quadrant (1–4) that runs out first (0 when all reach `length`).
-pub fn valid_length(
-    demos: &[Vec<P3>],
-    frame: &SegmentFrame,
-    length: f64,
-    buffer_mm: f64,
-    zones: &Zones,
-) -> (f64, usize) {
-    let mut covered: [Vec<(f64, f64)>; 4] = Default::default();
-    // Inside the zones the buffer is waived (§2.2.5): there a demonstration
-    // on the right side of the line at all counts.
-    let mut zone_x: Vec<(f64, f64)> = Vec::new();
-    for &(c, r) in zones {
-        let lc = frame.local(c);
-        let perp2 = lc[1] * lc[1] + lc[2] * lc[2];
-        if r * r > perp2 {
-            let h = (r * r - perp2).sqrt();
-            zone_x.push((lc[0] - h, lc[0] + h));
-        }
-    }
-    for demo in demos {
-        let local: Vec<P3> = demo.iter().map(|&p| frame.local(p)).collect();
-        for w in local.windows(2) {
-            let (p, q) = (w[0], w[1]);
-            if p[0].max(q[0]) < 0.0 || p[0].min(q[0]) > length {
-                continue;
+/// A cone of the cross-section plane, `{c : c·n₀ ≥ b, c·n₁ ≥ b}` for two
+/// unit normals in the frame's (y, z): the part of the plane beyond one
+/// corner of a polygon of inradius `b` round the line.
+pub type Cone = [P2; 2];
+
+/// The four buffered quadrants of eq. AIII.5 as cones (beyond the corners
+/// of the square of half-side `b`).
+pub fn quadrant_cones() -> Vec<Cone> {
+    QUADRANTS
+        .iter()
+        .map(|&(sy, sz)| [[sy, 0.0], [0.0, sz]])
+        .collect()
+}
+
+/// The demonstration segments that can bound a proposed line, in the
+/// line's frame at roll 0: those spanning some x of `[0, length]` within
+/// the local radius of the line (both independent of the roll), with the
+/// parameter range that lies within the radius; and the x ranges where the
+/// line is inside a zone.
+#[derive(Debug, Clone)]
+pub struct NearSegments {
+    segments: Vec<(P3, P3, (f64, f64))>,
+    zone_x: Vec<(f64, f64)>,
+}
+
+impl NearSegments {
+    pub fn new(demos: &[Vec<P3>], frame: &SegmentFrame, length: f64, zones: &Zones) -> Self {
+        // Inside the zones the buffer is waived (§2.2.5): there a
+        // demonstration on the right side of the line at all counts.
+        let mut zone_x: Vec<(f64, f64)> = Vec::new();
+        for &(c, r) in zones {
+            let lc = frame.local(c);
+            let perp2 = lc[1] * lc[1] + lc[2] * lc[2];
+            if r * r > perp2 {
+                let h = (r * r - perp2).sqrt();
+                zone_x.push((lc[0] - h, lc[0] + h));
             }
-            // Only crossings near the line bound it: a cross-section plane
-            // also cuts far legs of every demonstration (a steep line's
-            // near-horizontal plane cuts the approach and departure), which
-            // would certify lines straight through the obstacle.
-            let Some(near) = clip_cylinder(p, q, LOCAL_RADIUS_MM) else {
-                continue;
-            };
-            for (k, &(sy, sz)) in QUADRANTS.iter().enumerate() {
+        }
+        let mut segments = Vec::new();
+        for demo in demos {
+            let mut prev: Option<P3> = None;
+            for &v in demo {
+                let q = frame.local(v);
+                if let Some(p) = prev {
+                    // Only crossings near the line bound it: a
+                    // cross-section plane also cuts far legs of every
+                    // demonstration (a steep line's near-horizontal plane
+                    // cuts the approach and departure), which would
+                    // certify lines straight through the obstacle.
+                    if p[0].max(q[0]) >= 0.0 && p[0].min(q[0]) <= length {
+                        if let Some(near) = clip_cylinder(p, q, LOCAL_RADIUS_MM) {
+                            segments.push((p, q, near));
+                        }
+                    }
+                }
+                prev = Some(q);
+            }
+        }
+        NearSegments { segments, zone_x }
+    }
+
+    /// Per cone, the x intervals where a demonstration crosses the
+    /// cross-section plane inside that cone beyond the buffer (or anywhere
+    /// in it, inside the zones), in the frame turned by `roll_rad`.
+    pub fn cover(&self, roll_rad: f64, buffer_mm: f64, cones: &[Cone]) -> Vec<Vec<(f64, f64)>> {
+        let (s, c) = roll_rad.sin_cos();
+        let turn = |v: P3| [c * v[1] + s * v[2], -s * v[1] + c * v[2]];
+        let mut covered: Vec<Vec<(f64, f64)>> = vec![Vec::new(); cones.len()];
+        for &(p, q, near) in &self.segments {
+            let (pt, qt) = (turn(p), turn(q));
+            for (k, [n0, n1]) in cones.iter().enumerate() {
+                let along = |n: &P2, v: P2| n[0] * v[0] + n[1] * v[1];
                 let piece = |b: f64| {
-                    clip_half(sy * p[1], sy * q[1], b, near)
-                        .and_then(|t| clip_half(sz * p[2], sz * q[2], b, t))
+                    clip_half(along(n0, pt), along(n0, qt), b, near)
+                        .and_then(|t| clip_half(along(n1, pt), along(n1, qt), b, t))
                         .map(|(t0, t1)| {
                             let x0 = p[0] + t0 * (q[0] - p[0]);
                             let x1 = p[0] + t1 * (q[0] - p[0]);
@@ -143,9 +179,9 @@ pub fn valid_length(
                 if let Some(iv) = piece(buffer_mm) {
                     covered[k].push(iv);
                 }
-                if !zone_x.is_empty() {
+                if !self.zone_x.is_empty() {
                     if let Some((a, b)) = piece(0.0) {
-                        for &(za, zb) in &zone_x {
+                        for &(za, zb) in &self.zone_x {
                             let (lo, hi) = (a.max(za), b.min(zb));
                             if lo <= hi {
                                 covered[k].push((lo, hi));
@@ -155,22 +191,66 @@ pub fn valid_length(
                 }
             }
         }
+        covered
     }
-    let mut best = (length, 0);
-    for (k, intervals) in covered.iter_mut().enumerate() {
-        intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut reach = 0.0;
-        let mut started = false;
-        for &(a, b) in intervals.iter() {
-            if a > reach + 1e-12 {
-                break;
-            }
-            if b >= reach {
-                reach = b;
-                started = true;
-            }
+}
+
+/// Sorted, disjoint union of intervals.
+pub fn merged(mut intervals: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(intervals.len());
+    for (a, b) in intervals {
+        match out.last_mut() {
+            Some(last) if a <= last.1 + 1e-12 => last.1 = last.1.max(b),
+            _ => out.push((a, b)),
         }
-        let x = if started { reach.min(length) } else { 0.0 };
+    }
+    out
+}
+
+/// Intersection of two sorted, disjoint unions of intervals.
+pub fn intersected(a: &[(f64, f64)], b: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let (mut i, mut j, mut out) = (0, 0, Vec::new());
+    while i < a.len() && j < b.len() {
+        let (lo, hi) = (a[i].0.max(b[j].0), a[i].1.min(b[j].1));
+        if lo <= hi {
+            out.push((lo, hi));
+        }
+        if a[i].1 < b[j].1 {
+            i += 1;
+        } else {
+            j += 1;
+        }
+    }
+    out
+}
+
+/// How far from 0 a sorted, disjoint union of intervals reaches without a
+/// gap (0 when it does not contain 0).
+pub fn reach_from_zero(intervals: &[(f64, f64)], length: f64) -> f64 {
+    match intervals.iter().find(|iv| iv.1 >= 0.0) {
+        Some(&(a, b)) if a <= 1e-12 => b.min(length),
+        _ => 0.0,
+    }
+}
+
+/// How far along `frame.x` (up to `length`) every quadrant stays covered
+/// (eq. AIII.4), and the quadrant (1–4) that runs out first (0 when all
+/// reach `length`).
+pub fn valid_length(
+    demos: &[Vec<P3>],
+    frame: &SegmentFrame,
+    length: f64,
+    buffer_mm: f64,
+    zones: &Zones,
+) -> (f64, usize) {
+    let base = SegmentFrame::new(frame.origin, frame.x, 0.0);
+    let roll = (-dot3(frame.z, base.y)).atan2(dot3(frame.y, base.y));
+    let covered =
+        NearSegments::new(demos, &base, length, zones).cover(roll, buffer_mm, &quadrant_cones());
+    let mut best = (length, 0);
+    for (k, intervals) in covered.into_iter().enumerate() {
+        let x = reach_from_zero(&merged(intervals), length);
         if x < best.0 {
             best = (x, k + 1);
         }
@@ -201,31 +281,6 @@ pub fn segment_valid(
 pub const ROLLS_DEG: [f64; 12] = [
     0.0, 7.5, 15.0, 22.5, 30.0, 37.5, 45.0, 52.5, 60.0, 67.5, 75.0, 82.5,
 ];
-
-/// The longest certified length along `dir` from `origin` (up to
-/// `length`) over the rolls, the quadrant that limits it (0 when none),
-/// and the frame at that roll.
-pub fn best_roll_length(
-    demos: &[Vec<P3>],
-    origin: P3,
-    dir: P3,
-    length: f64,
-    buffer_mm: f64,
-    zones: &Zones,
-) -> (f64, usize, SegmentFrame) {
-    let mut best: Option<(f64, usize, SegmentFrame)> = None;
-    for roll in ROLLS_DEG {
-        let frame = SegmentFrame::new(origin, dir, roll.to_radians());
-        let (x, k) = valid_length(demos, &frame, length, buffer_mm, zones);
-        if best.as_ref().is_none_or(|b| x > b.0) {
-            best = Some((x, k, frame));
-        }
-        if k == 0 {
-            break;
-        }
-    }
-    best.unwrap_or((0.0, 1, SegmentFrame::new(origin, dir, 0.0)))
-}
 
 /// The quadrant's `(sign y, sign z)` (1–4, eq. AIII.5).
 pub fn quadrant_signs(k: usize) -> (f64, f64) {

@@ -13,8 +13,10 @@
 //!   the bundle's spine ([`super::spine`]) that a certified segment reaches,
 //!   not the direction to the target, which leaves the region at once where
 //!   the demonstrations climb over an obstacle;
-//! - each direction is evaluated at the roll of the quadrant frame that
-//!   certifies it furthest;
+//! - the quadrant frame may turn about the segment from one cross-section to
+//!   the next ([`super::quadrant::valid_length_turning`]): the thesis fixes
+//!   one frame per segment, but any roll leaves a square of half-side `b`
+//!   inside every cross-section's hull, which is what the buffer needs;
 //! - a segment stops at 80 % of its certified length, inside the region,
 //!   so the next segment's turned cross-section still finds every
 //!   quadrant;
@@ -24,10 +26,10 @@
 
 use std::collections::HashSet;
 
+use super::certify::{segment_certified, valid_length_turning, RegionTest};
 use super::error::FreeSpaceError;
 use super::geometry::{add3, dist3, dot3, norm3, scale3, sub3, P3};
-use super::quadrant::{best_roll_length, quadrant_signs, Zones};
-use super::region3d::segment_certified;
+use super::quadrant::{quadrant_signs, Zones};
 use super::spine::{farthest_visible, next_on_spine};
 
 const MAX_SEGMENTS: usize = 500;
@@ -77,8 +79,17 @@ fn converge(
 ) -> (P3, f64) {
     let base = super::quadrant::SegmentFrame::new(p, guess, 0.0);
     let direction = |u: f64, v: f64| add3(base.x, add3(scale3(base.y, u), scale3(base.z, v)));
-    let eval =
-        |u: f64, v: f64| best_roll_length(demos, p, direction(u, v), length, buffer_mm, zones);
+    let eval = |u: f64, v: f64| {
+        valid_length_turning(
+            demos,
+            p,
+            direction(u, v),
+            length,
+            buffer_mm,
+            zones,
+            RegionTest::Quadrants,
+        )
+    };
     let key = |u: f64, v: f64| ((u / MIN_STEP).round() as i64, (v / MIN_STEP).round() as i64);
     let (mut u, mut v) = (0.0f64, 0.0f64);
     let mut tried: HashSet<(i64, i64)> = HashSet::from([key(u, v)]);
@@ -136,14 +147,22 @@ pub fn quadrant_path(
     // Where (path length) the converged segment is refused after a dead end.
     let mut forced_guide: Option<usize> = None;
     for _ in 0..MAX_SEGMENTS {
-        if segment_certified(demos, p, target, buffer_mm, zones) {
+        if segment_certified(demos, p, target, buffer_mm, zones, RegionTest::Quadrants) {
             points.push(target);
             return Ok(QuadrantPath {
                 points,
                 guided_segments,
             });
         }
-        let guide = farthest_visible(demos, p, spine, next, buffer_mm, zones);
+        let guide = farthest_visible(
+            demos,
+            p,
+            spine,
+            next,
+            buffer_mm,
+            zones,
+            RegionTest::Quadrants,
+        );
         let guess = sub3(guide.map_or(target, |j| spine[j]), p);
         let dist = dist3(p, target);
         let (d, x) = converge(demos, p, guess, 2.0 * dist, buffer_mm, zones);
@@ -156,8 +175,17 @@ pub fn quadrant_path(
                 .min(spine.len() - 1)
         };
         let onwards = |e: P3| {
-            segment_certified(demos, e, target, buffer_mm, zones)
-                || farthest_visible(demos, e, spine, next_after(e), buffer_mm, zones).is_some()
+            segment_certified(demos, e, target, buffer_mm, zones, RegionTest::Quadrants)
+                || farthest_visible(
+                    demos,
+                    e,
+                    spine,
+                    next_after(e),
+                    buffer_mm,
+                    zones,
+                    RegionTest::Quadrants,
+                )
+                .is_some()
         };
         let converged = x >= 1.0
             && forced_guide != Some(points.len())
@@ -166,7 +194,15 @@ pub fn quadrant_path(
         let step = if converged {
             end
         } else {
-            let Some((e, _)) = next_on_spine(demos, p, spine, next, buffer_mm, zones) else {
+            let Some((e, _)) = next_on_spine(
+                demos,
+                p,
+                spine,
+                next,
+                buffer_mm,
+                zones,
+                RegionTest::Quadrants,
+            ) else {
                 // A dead end: step back once and take the guided segment
                 // from the previous point instead of the converged one.
                 if forced_guide.is_none_or(|k| k < points.len() - 1) && points.len() >= 2 {

@@ -1,12 +1,12 @@
 //! A shorter 3D path than the quadrant method, in the same region (thesis
 //! App. III names its 3D path "satisfactory but not the shortest").
 //!
-//! The region is the one the quadrant test certifies, widened by letting
-//! each segment pick the roll of its quadrant frame (the thesis fixes it;
-//! any roll certifies the segment equally). Starting from the quadrant path,
-//! vertices are dropped and pulled towards the chord of their neighbours
-//! whenever every changed segment stays certified, so the result is never
-//! longer than the baseline and keeps its buffer.
+//! Starting from a certified path (the quadrant method's, or the chain
+//! along the spine), vertices are dropped and pulled towards the chord of
+//! their neighbours whenever every changed segment stays certified
+//! ([`super::certify`]: the quadrants at any roll, or the octagon), so the
+//! result is never longer than the path it starts from and keeps its
+//! buffer.
 //!
 //! Why this and not a search over the whole region: the region in 3D is
 //! defined only through cross-sections normal to the path (the thesis never
@@ -20,20 +20,19 @@
 //! normal to `d` that lie within `LOCAL_RADIUS_MM` of `p` (Fig. AIII.3; a
 //! plane also cuts far legs of the bundle, which are not its cross-section
 //! here). Clearance is the distance from `p` to that hull's boundary. A
-//! certified segment has, at every point, crossings within the radius
-//! beyond `b` in all four quadrants, whose hull contains the square of
-//! half-side `b`, so that distance is at least `b` (the tests recompute it
-//! independently).
+//! certified segment has, at every point, crossings within the radius in
+//! every cone of a square or octagon of inradius `b`, so the hull holds the
+//! disc of radius `b` and that distance is at least `b` (the tests
+//! recompute it independently).
 
+use super::certify::{segment_certified, RegionTest};
 use super::geometry::{add3, dist3, dot3, norm3, polyline_length, scale3, sub3, P2, P3};
-use super::quadrant::{segment_valid, SegmentFrame, Zones, ROLLS_DEG};
+use super::quadrant::{SegmentFrame, Zones};
 
-/// Whether `a → b` is certified at some roll.
-pub fn segment_certified(demos: &[Vec<P3>], a: P3, b: P3, buffer_mm: f64, zones: &Zones) -> bool {
-    ROLLS_DEG
-        .iter()
-        .any(|r| segment_valid(demos, a, b, r.to_radians(), buffer_mm, zones))
-}
+/// A relaxation pass that gains less than this ends the round.
+const MIN_GAIN_MM: f64 = 0.01;
+/// Vertices a shortcut may skip at once.
+const SHORTCUT_LOOKAHEAD: usize = 16;
 
 fn toward(p: P3, q: P3, alpha: f64) -> P3 {
     add3(p, scale3(sub3(q, p), alpha))
@@ -51,13 +50,19 @@ fn project(p: P3, a: P3, b: P3) -> P3 {
 
 /// Drops every vertex it can: from each kept vertex, the farthest later
 /// vertex reachable by one certified segment.
-fn shortcut(demos: &[Vec<P3>], path: &[P3], buffer_mm: f64, zones: &Zones) -> Vec<P3> {
+fn shortcut(
+    demos: &[Vec<P3>],
+    path: &[P3],
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+) -> Vec<P3> {
     let mut out = vec![path[0]];
     let mut i = 0;
     while i + 1 < path.len() {
-        let j = (i + 2..path.len())
+        let j = (i + 2..path.len().min(i + 1 + SHORTCUT_LOOKAHEAD))
             .rev()
-            .find(|&j| segment_certified(demos, path[i], path[j], buffer_mm, zones))
+            .find(|&j| segment_certified(demos, path[i], path[j], buffer_mm, zones, test))
             .unwrap_or(i + 1);
         out.push(path[j]);
         i = j;
@@ -66,8 +71,14 @@ fn shortcut(demos: &[Vec<P3>], path: &[P3], buffer_mm: f64, zones: &Zones) -> Ve
 }
 
 /// Pulls each interior vertex towards the chord of its neighbours.
-fn relax(demos: &[Vec<P3>], path: &mut [P3], buffer_mm: f64, zones: &Zones) -> bool {
-    let mut improved = false;
+fn relax(
+    demos: &[Vec<P3>],
+    path: &mut [P3],
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+) -> f64 {
+    let mut gained = 0.0;
     for k in 1..path.len().saturating_sub(1) {
         let (a, v, b) = (path[k - 1], path[k], path[k + 1]);
         let before = dist3(a, v) + dist3(v, b);
@@ -75,16 +86,16 @@ fn relax(demos: &[Vec<P3>], path: &mut [P3], buffer_mm: f64, zones: &Zones) -> b
         for alpha in [1.0, 0.5, 0.25, 0.125, 0.0625] {
             let w = toward(v, goal, alpha);
             if dist3(a, w) + dist3(w, b) < before - 1e-9
-                && segment_certified(demos, a, w, buffer_mm, zones)
-                && segment_certified(demos, w, b, buffer_mm, zones)
+                && segment_certified(demos, a, w, buffer_mm, zones, test)
+                && segment_certified(demos, w, b, buffer_mm, zones, test)
             {
                 path[k] = w;
-                improved = true;
+                gained += before - dist3(a, w) - dist3(w, b);
                 break;
             }
         }
     }
-    improved
+    gained
 }
 
 /// Splits every segment longer than `max_mm` in two, so vertices can move.
@@ -101,22 +112,28 @@ fn subdivide(path: &[P3], max_mm: f64) -> Vec<P3> {
 
 /// A path no longer than `baseline` (a certified path, e.g. the quadrant
 /// method's) and certified segment by segment.
-pub fn shorter_path(demos: &[Vec<P3>], baseline: &[P3], buffer_mm: f64, zones: &Zones) -> Vec<P3> {
+pub fn shorter_path(
+    demos: &[Vec<P3>],
+    baseline: &[P3],
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+) -> Vec<P3> {
     if baseline.len() < 2 {
         return baseline.to_vec();
     }
-    let mut path = shortcut(demos, baseline, buffer_mm, zones);
+    let mut path = shortcut(demos, baseline, buffer_mm, zones, test);
     let scale = polyline_length(baseline);
     for round in 0..4 {
         if round > 0 {
             path = subdivide(&path, scale / (8.0 * f64::from(round)));
         }
         for _ in 0..30 {
-            if !relax(demos, &mut path, buffer_mm, zones) {
+            if relax(demos, &mut path, buffer_mm, zones, test) < MIN_GAIN_MM {
                 break;
             }
         }
-        path = shortcut(demos, &path, buffer_mm, zones);
+        path = shortcut(demos, &path, buffer_mm, zones, test);
     }
     if polyline_length(&path) <= polyline_length(baseline) {
         path

@@ -1,16 +1,24 @@
 //! The spatial free-motion pipeline (thesis App. III): fit, common start and
-//! target, loops, the quadrant-method baseline, the shorter certified path,
-//! cross-section clearance.
+//! target, loops, the cross-section profile and the zones, the
+//! quadrant-method baseline, the shorter certified path, cross-section
+//! clearance.
+//!
+//! The baseline may fail where the thesis's quadrant test cannot hold the
+//! buffer (a thin place of the bundle); the path is then still found by the
+//! wider octagon test ([`super::certify`]) along the spine, and the
+//! baseline's error is kept for the report. The analysis fails only when
+//! neither finds a way.
 
 use phd_demo::Demonstration;
 
+use super::certify::RegionTest;
 use super::fit::piecewise_linear_fit;
 use super::geometry::{dist3, polyline_length, P3};
 use super::loops::remove_loops_3d;
 use super::quadrant::Zones;
 use super::quadrant_path::quadrant_path;
 use super::region3d::{clearance_mm, shorter_path};
-use super::spine::spine_points;
+use super::spine::{spine_path, spine_points};
 use super::zones::{margin_profile, zone_radii};
 use super::{
     positions_and_events, validate, FreeMotionConfig, FreeMotionEvidence, FreeMotionPlan,
@@ -24,8 +32,11 @@ pub struct SpatialAnalysis {
     /// Fits with appended start/target segments, loops removed.
     pub loop_free: Vec<Vec<P3>>,
     pub zones: Zones,
-    /// The App. III quadrant-method path (the baseline).
-    pub quadrant_path: Vec<P3>,
+    /// The App. III quadrant-method path (the baseline), when the quadrant
+    /// test lets it through.
+    pub quadrant_path: Option<Vec<P3>>,
+    /// Why the baseline failed, when it did.
+    pub quadrant_error: Option<FreeSpaceError>,
     pub path: Vec<P3>,
     pub plan: FreeMotionPlan,
 }
@@ -109,11 +120,14 @@ pub fn analyse_spatial(
             .fold(0.0, f64::max)
     };
     let b = config.buffer_mm;
-    let profile = margin_profile(&loop_free);
+    // The thesis's quadrants guide the baseline and set the zones (where
+    // its test cannot hold the buffer); both polygons guide the path.
+    let quadrant_profile = margin_profile(&loop_free, RegionTest::Quadrants);
+    let polygon_profile = margin_profile(&loop_free, RegionTest::Polygons);
     let radii = match config.zone_mm {
         Some(r) => [r, r],
         None => zone_radii(
-            &profile,
+            &quadrant_profile,
             start,
             target,
             b,
@@ -121,10 +135,44 @@ pub fn analyse_spatial(
         )?,
     };
     let zones: Zones = [(start, radii[0]), (target, radii[1])];
-    let spine = spine_points(&profile, start, target, b, &zones);
-    let quadrant = quadrant_path(&loop_free, &spine, b, &zones)?;
-    let baseline = quadrant.points.clone();
-    let path = shorter_path(&loop_free, &baseline, b, &zones);
+    let quadrant_spine = spine_points(&quadrant_profile, start, target, b, &zones);
+    let baseline = quadrant_path(&loop_free, &quadrant_spine, b, &zones);
+    let polygon_spine = spine_points(&polygon_profile, start, target, b, &zones);
+    let spine_route = spine_path(&loop_free, &polygon_spine, b, &zones, RegionTest::Polygons);
+    // The shorter path: string-pulled from the baseline and from the spine
+    // route, whichever ends shorter; never longer than the baseline.
+    let mut candidates: Vec<Vec<P3>> = Vec::new();
+    if let Ok(q) = &baseline {
+        candidates.push(shorter_path(
+            &loop_free,
+            &q.points,
+            b,
+            &zones,
+            RegionTest::Polygons,
+        ));
+    }
+    if let Ok(route) = &spine_route {
+        candidates.push(shorter_path(
+            &loop_free,
+            route,
+            b,
+            &zones,
+            RegionTest::Polygons,
+        ));
+    }
+    let Some(path) = candidates
+        .into_iter()
+        .min_by(|x, y| polyline_length(x).total_cmp(&polyline_length(y)))
+    else {
+        // Neither route exists: the spine route's error says where the
+        // region is too thin even for the wider test.
+        return Err(match (spine_route, baseline) {
+            (Err(e), _) | (_, Err(e)) => e,
+            (Ok(_), Ok(_)) => FreeSpaceError::NoPath {
+                detail: "no candidate path".to_string(),
+            },
+        });
+    };
     let lengths: Vec<f64> = fitted.iter().map(|f| polyline_length(f)).collect();
     let plan = FreeMotionPlan {
         path_mm: path.clone(),
@@ -141,11 +189,16 @@ pub fn analyse_spatial(
             loops_removed,
         },
     };
+    let (quadrant_path, quadrant_error) = match baseline {
+        Ok(q) => (Some(q.points), None),
+        Err(e) => (None, Some(e)),
+    };
     Ok(SpatialAnalysis {
         fitted,
         loop_free,
         zones,
-        quadrant_path: baseline,
+        quadrant_path,
+        quadrant_error,
         path,
         plan,
     })

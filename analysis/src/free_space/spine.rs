@@ -1,16 +1,16 @@
 //! The spine of the bundle of demonstrations: at each station of the mean
 //! curve, the point of the cross-section that keeps the largest buffer by
-//! the quadrant test ([`super::zones::section_margin`]). The spine runs
+//! the test in use ([`super::zones::section_margin`]). The spine runs
 //! through the thick of the obstacle-free region, so a segment from a point
 //! of the region to a spine point ahead is a good guess of a direction that
 //! stays inside (thesis App. III, step 2: "guess an initial direction"), and
 //! a chain of certified segments between spine points is a path through the
 //! region that never stalls where the region is thin.
 
+use super::certify::{segment_certified, RegionTest};
 use super::error::FreeSpaceError;
 use super::geometry::{add3, dist3, scale3, sub3, P3};
 use super::quadrant::Zones;
-use super::region3d::segment_certified;
 use super::zones::{section_margin, SectionMargin};
 
 /// Spine points looked ahead for a certified segment (about 5 mm apart).
@@ -49,26 +49,34 @@ pub fn farthest_visible(
     next: usize,
     buffer_mm: f64,
     zones: &Zones,
+    test: RegionTest,
 ) -> Option<usize> {
     let end = (next + LOOKAHEAD).min(spine.len());
     (next..end)
         .rev()
-        .find(|&j| segment_certified(demos, from, spine[j], buffer_mm, zones))
+        .find(|&j| segment_certified(demos, from, spine[j], buffer_mm, zones, test))
 }
 
 /// A point a little way from `a` towards `b` that a certified segment
 /// from `a` reaches and that keeps the buffer: the deepest point of a
 /// section normal to `a → b`, tried from `b`'s distance down to a
 /// millimetre.
-fn bridge(demos: &[Vec<P3>], a: P3, b: P3, buffer_mm: f64, zones: &Zones) -> Option<P3> {
+fn bridge(
+    demos: &[Vec<P3>],
+    a: P3,
+    b: P3,
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+) -> Option<P3> {
     let span = dist3(a, b);
     if span == 0.0 {
         return None;
     }
     let u = scale3(sub3(b, a), 1.0 / span);
     BRIDGE_FRACTIONS.iter().find_map(|&f| {
-        let m = section_margin(demos, add3(a, scale3(u, f * span.max(4.0))), u);
-        (m.margin_mm >= buffer_mm && segment_certified(demos, a, m.point, buffer_mm, zones))
+        let m = section_margin(demos, add3(a, scale3(u, f * span.max(4.0))), u, test);
+        (m.margin_mm >= buffer_mm && segment_certified(demos, a, m.point, buffer_mm, zones, test))
             .then_some(m.point)
     })
 }
@@ -82,12 +90,13 @@ pub fn next_on_spine(
     next: usize,
     buffer_mm: f64,
     zones: &Zones,
+    test: RegionTest,
 ) -> Option<(P3, usize)> {
-    if let Some(j) = farthest_visible(demos, from, spine, next, buffer_mm, zones) {
+    if let Some(j) = farthest_visible(demos, from, spine, next, buffer_mm, zones, test) {
         return Some((spine[j], j + 1));
     }
     let ahead = spine.get(next)?;
-    bridge(demos, from, *ahead, buffer_mm, zones).map(|p| (p, next))
+    bridge(demos, from, *ahead, buffer_mm, zones, test).map(|p| (p, next))
 }
 
 /// A certified chain of segments from the start to the target through the
@@ -97,6 +106,7 @@ pub fn spine_path(
     spine: &[P3],
     buffer_mm: f64,
     zones: &Zones,
+    test: RegionTest,
 ) -> Result<Vec<P3>, FreeSpaceError> {
     let mut path = vec![spine[0]];
     let mut next = 1;
@@ -106,7 +116,7 @@ pub fn spine_path(
         let from = path[path.len() - 1];
         steps += 1;
         let step = (steps <= 4 * spine.len())
-            .then(|| next_on_spine(demos, from, spine, next, buffer_mm, zones))
+            .then(|| next_on_spine(demos, from, spine, next, buffer_mm, zones, test))
             .flatten();
         let Some((p, n)) = step else {
             return Err(FreeSpaceError::NoPath {

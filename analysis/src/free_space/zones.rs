@@ -3,30 +3,32 @@
 //! they bound narrows to a point there and cannot hold the buffer `b`. The
 //! buffer is waived inside a ball round each end, and the ball is the least
 //! that lets the buffered region begin: its radius is the distance from the
-//! end to the first cross-section of the bundle that holds the buffer by the
-//! quadrant test, plus one buffer (the 2D rule of `buffer.rs`: distance to
-//! the shrunk region plus one buffer).
+//! end to the first cross-section of the bundle from which 25 mm of
+//! sections hold the buffer by the quadrant test, plus one buffer (the 2D
+//! rule of `buffer.rs`: distance to the shrunk region plus one buffer).
 //!
 //! The bundle is walked along its mean curve (the demonstrations resampled
 //! at equal fractions of their length and averaged). At each station the
 //! cross-section plane is normal to the mean curve; its crossings with the
 //! demonstrations are the points of Fig. AIII.3, and the section's margin is
 //! the largest buffer that some point of it keeps in all four quadrants
-//! (eq. AIII.5) at some roll of the quadrant frame.
+//! (eq. AIII.5) at some roll of the quadrant frame, or with
+//! `RegionTest::Polygons` in all cones of the square or the octagon.
 
+use super::certify::{octagon_cones, RegionTest, OCTAGON_ROLLS_DEG};
 use super::error::FreeSpaceError;
 use super::geometry::{add3, dist3, norm3, polyline_length, scale3, sub3, P2, P3};
-use super::quadrant::SegmentFrame;
+use super::quadrant::{quadrant_cones, Cone, SegmentFrame, ROLLS_DEG};
 use super::region3d::cross_section;
 
 /// Spacing of the stations along the mean curve.
 const STATION_MM: f64 = 2.5;
-/// Half-width and step of the grid of candidate points in a section.
-const GRID_HALF_MM: f64 = 10.0;
-const COARSE_STEP_MM: f64 = 1.0;
-const FINE_STEP_MM: f64 = 0.25;
-/// Rolls of the quadrant frame tried (the quadrants repeat every 90°).
-const ROLL_STEP_DEG: f64 = 7.5;
+/// Length of the stretch of sections that must hold the buffer where a
+/// zone ends.
+const SUSTAIN_MM: f64 = 25.0;
+/// Grids of candidate points in a section, coarse to fine: (half-width,
+/// step), each round the best point of the one before.
+const GRIDS_MM: [(f64, f64); 3] = [(10.0, 2.0), (2.0, 0.5), (0.5, 0.125)];
 
 /// The point at fraction `f` of the length of `poly`.
 fn point_at_fraction(poly: &[P3], lengths: &[f64], f: f64) -> P3 {
@@ -76,7 +78,12 @@ pub struct SectionMargin {
 /// The largest buffer that a point of the section through `centre` normal
 /// to `normal` keeps by the quadrant test (within the candidate grid), and
 /// that point.
-pub fn section_margin(demos: &[Vec<P3>], centre: P3, normal: P3) -> SectionMargin {
+pub fn section_margin(
+    demos: &[Vec<P3>],
+    centre: P3,
+    normal: P3,
+    test: RegionTest,
+) -> SectionMargin {
     let frame = SegmentFrame::new(centre, normal, 0.0);
     let points = cross_section(demos, &frame);
     let mut best = SectionMargin {
@@ -86,37 +93,65 @@ pub fn section_margin(demos: &[Vec<P3>], centre: P3, normal: P3) -> SectionMargi
     if points.len() < 4 {
         return best;
     }
-    let rolls: Vec<(f64, f64)> = (0..(90.0 / ROLL_STEP_DEG) as usize)
-        .map(|k| (k as f64 * ROLL_STEP_DEG).to_radians().sin_cos())
+    // Per roll and cone, the crossings' projections on its two normals
+    // (the frame turned by the roll): a point q of the section keeps
+    // `max_i min(a_i − n₀·Rq, b_i − n₁·Rq)` in that cone.
+    let mut frames: Vec<(f64, f64)> = ROLLS_DEG.iter().map(|r| r.to_radians().sin_cos()).collect();
+    let quadrant_count = frames.len();
+    if test == RegionTest::Polygons {
+        frames.extend(OCTAGON_ROLLS_DEG.iter().map(|r| r.to_radians().sin_cos()));
+    }
+    let (quadrants, octagon) = (quadrant_cones(), octagon_cones());
+    let turn = |(s, c): (f64, f64), v: P2| [c * v[0] + s * v[1], -s * v[0] + c * v[1]];
+    let dot = |n: P2, v: P2| n[0] * v[0] + n[1] * v[1];
+    // (sin, cos), cone normals, projections (a_i, b_i) per crossing.
+    type Projected = ((f64, f64), Vec<(Cone, Vec<(f64, f64)>)>);
+    let projected: Vec<Projected> = frames
+        .iter()
+        .enumerate()
+        .map(|(f, &sc)| {
+            let cones = if f < quadrant_count {
+                &quadrants
+            } else {
+                &octagon
+            };
+            let turned: Vec<P2> = points.iter().map(|&p| turn(sc, p)).collect();
+            let per_cone = cones
+                .iter()
+                .map(|&[n0, n1]| {
+                    (
+                        [n0, n1],
+                        turned.iter().map(|&v| (dot(n0, v), dot(n1, v))).collect(),
+                    )
+                })
+                .collect();
+            (sc, per_cone)
+        })
         .collect();
     let margin_at = |q: P2| {
         let mut top = f64::NEG_INFINITY;
-        for &(s, c) in &rolls {
-            // Per quadrant (I..IV of eq. AIII.5) the deepest crossing.
-            let mut deepest = [f64::NEG_INFINITY; 4];
-            for p in &points {
-                let (dy, dz) = (p[0] - q[0], p[1] - q[1]);
-                let (y, z) = (c * dy + s * dz, -s * dy + c * dz);
-                deepest[0] = deepest[0].max((-y).min(z));
-                deepest[1] = deepest[1].max(y.min(z));
-                deepest[2] = deepest[2].max(y.min(-z));
-                deepest[3] = deepest[3].max((-y).min(-z));
+        for (sc, per_cone) in &projected {
+            let tq = turn(*sc, q);
+            let mut least = f64::INFINITY;
+            for ([n0, n1], ab) in per_cone {
+                let (q0, q1) = (dot(*n0, tq), dot(*n1, tq));
+                let deepest = ab
+                    .iter()
+                    .map(|&(a, b)| (a - q0).min(b - q1))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                least = least.min(deepest);
+                if least <= top {
+                    break;
+                }
             }
-            top = top.max(deepest.iter().copied().fold(f64::INFINITY, f64::min));
+            top = top.max(least);
         }
         top
     };
-    // A coarse grid, then a fine one round its best point.
+    // Coarse to fine grids, each round the best point so far.
     let mut q_best = [0.0, 0.0];
-    for (half, step, centre_q) in [
-        (GRID_HALF_MM, COARSE_STEP_MM, [0.0, 0.0]),
-        (COARSE_STEP_MM, FINE_STEP_MM, [f64::NAN; 2]),
-    ] {
-        let origin = if centre_q[0].is_nan() {
-            q_best
-        } else {
-            centre_q
-        };
+    for (half, step) in GRIDS_MM {
+        let origin = q_best;
         let n = (half / step).round() as i32;
         for i in -n..=n {
             for j in -n..=n {
@@ -140,7 +175,7 @@ pub fn section_margin(demos: &[Vec<P3>], centre: P3, normal: P3) -> SectionMargi
 }
 
 /// Section margins along the mean curve: `(station point, margin)`.
-pub fn margin_profile(demos: &[Vec<P3>]) -> Vec<(P3, SectionMargin)> {
+pub fn margin_profile(demos: &[Vec<P3>], test: RegionTest) -> Vec<(P3, SectionMargin)> {
     let mean_len =
         demos.iter().map(|d| polyline_length(d)).sum::<f64>() / demos.len().max(1) as f64;
     let stations = ((mean_len / STATION_MM).ceil() as usize).clamp(8, 400);
@@ -149,7 +184,7 @@ pub fn margin_profile(demos: &[Vec<P3>]) -> Vec<(P3, SectionMargin)> {
         .map(|k| {
             let normal = sub3(curve[k + 1], curve[k - 1]);
             let margin = if norm3(normal) > 0.0 {
-                section_margin(demos, curve[k], normal)
+                section_margin(demos, curve[k], normal, test)
             } else {
                 SectionMargin {
                     margin_mm: f64::NEG_INFINITY,
@@ -162,9 +197,12 @@ pub fn margin_profile(demos: &[Vec<P3>]) -> Vec<(P3, SectionMargin)> {
 }
 
 /// Radii of the start and target zones: from each end, the distance to the
-/// first station whose section holds the buffer, plus one buffer; never
-/// less than the spread of the demonstrations' own ends plus one buffer
-/// (`end_spread_mm`, where the appended segments meet).
+/// first station from which the sections hold the buffer for a sustained
+/// stretch (`SUSTAIN_MM`, so that a lone wide section near an end does not
+/// end the zone), plus one buffer. Never less than the spread of the
+/// demonstrations' own ends plus one buffer (`end_spread_mm`, where the
+/// appended segments meet). A thin place further in is not swallowed by a
+/// zone: the path synthesis refuses it and says where.
 pub fn zone_radii(
     profile: &[(P3, SectionMargin)],
     start: P3,
@@ -172,13 +210,21 @@ pub fn zone_radii(
     buffer_mm: f64,
     end_spread_mm: [f64; 2],
 ) -> Result<[f64; 2], FreeSpaceError> {
-    let holds = |&&(_, m): &&(P3, SectionMargin)| m.margin_mm >= buffer_mm;
-    let first = profile.iter().find(holds);
-    let last = profile.iter().rev().find(holds);
+    let n = profile.len();
+    let run = ((SUSTAIN_MM / STATION_MM).round() as usize).clamp(1, n.max(1));
+    let holds = |k: usize| profile[k].1.margin_mm >= buffer_mm;
+    let sustained = |k: usize, step: isize| {
+        (0..run as isize).all(|j| {
+            let i = k as isize + j * step;
+            i >= 0 && (i as usize) < n && holds(i as usize)
+        })
+    };
+    let first = (0..n).find(|&k| sustained(k, 1));
+    let last = (0..n).rev().find(|&k| sustained(k, -1));
     match (first, last) {
-        (Some(&(a, _)), Some(&(z, _))) => Ok([
-            (dist3(a, start) + buffer_mm).max(end_spread_mm[0] + buffer_mm),
-            (dist3(z, target) + buffer_mm).max(end_spread_mm[1] + buffer_mm),
+        (Some(a), Some(z)) if a <= z => Ok([
+            (dist3(profile[a].0, start) + buffer_mm).max(end_spread_mm[0] + buffer_mm),
+            (dist3(profile[z].0, target) + buffer_mm).max(end_spread_mm[1] + buffer_mm),
         ]),
         _ => {
             let widest = profile
@@ -188,8 +234,9 @@ pub fn zone_radii(
             Err(FreeSpaceError::BufferTooWide {
                 buffer_mm,
                 detail: format!(
-                    "no cross-section of the demonstrations keeps a demonstration in all four \
-                     quadrants beyond the buffer (the widest keeps {widest:.2} mm)"
+                    "no stretch of {SUSTAIN_MM} mm of cross-sections of the demonstrations keeps a \
+                     demonstration in all four quadrants beyond the buffer (the widest section \
+                     keeps {widest:.2} mm)"
                 ),
             })
         }
