@@ -1,16 +1,15 @@
-//! An SVG picture of demonstrations over their world: a top view (x–y) for
-//! planar demonstrations, top and side (x–z) views otherwise, and the force
-//! magnitude against time. Hand-written SVG, no dependencies; the caller
-//! reads and writes the files. [`chart`] is the general chart (axes with
-//! units and ticks) that `phd report` draws with.
+//! An SVG picture of demonstrations over their world (`phd plot`): a top
+//! view (x–y) for planar demonstrations, top and side (x–z) views otherwise,
+//! and the force magnitude against time, each a [`chart`] with unit-labelled
+//! axes. Hand-written SVG, no dependencies; the caller reads and writes the
+//! files. [`chart`] is also what `phd report` draws with.
 
 mod axes;
 pub mod chart;
 
-use crate::geometry::Vec3;
 use crate::world::World;
+use chart::{escape, Chart, Style};
 use phd_demo::Demonstration;
-use std::fmt::Write;
 
 /// One demonstration to draw, with the tool mass whose weight is removed
 /// from the force (0 if unknown).
@@ -21,8 +20,83 @@ pub struct Drawn<'a> {
     pub gravity_m_per_s2: [f64; 3],
 }
 
-const PANEL: f64 = 460.0;
-const MARGIN: f64 = 40.0;
+const PANEL: f64 = 480.0;
+const FORCE_HEIGHT: f64 = 260.0;
+const TITLE: f64 = 28.0;
+
+fn colour(i: usize, n: usize) -> String {
+    format!("hsl({:.0},65%,42%)", 360.0 * i as f64 / n.max(1) as f64)
+}
+
+/// One view of the demonstrations on the world axes `(a, b)`.
+fn view(demos: &[Drawn], world: Option<&World>, (a, b): (usize, usize), title: &str) -> Chart {
+    const AXES: [&str; 3] = ["x", "y", "z"];
+    let name = if b == 1 { "top-view" } else { "side-view" };
+    let mut c = Chart::new(
+        name,
+        title,
+        &format!("{} (mm)", AXES[a]),
+        &format!("{} (mm)", AXES[b]),
+    );
+    c.equal_aspect = true;
+    c.width_px = PANEL;
+    c.height_px = PANEL;
+    if let Some(w) = world {
+        for outline in piece_outlines(w, a, b) {
+            c.polygon(outline, Style::new("#888").class("piece"), "#d8d8d8");
+        }
+    }
+    for (i, d) in demos.iter().enumerate() {
+        let points = d
+            .demo
+            .samples
+            .iter()
+            .map(|s| [s.position_mm[a], s.position_mm[b]])
+            .collect();
+        c.line(points, Style::new(colour(i, demos.len())).class("demo"));
+    }
+    c
+}
+
+/// The force magnitude with the tool's weight removed (`f + m g`).
+fn forces(demos: &[Drawn], width: f64) -> Chart {
+    let mut c = Chart::new(
+        "forces",
+        "force magnitude (tool weight removed)",
+        "t (s)",
+        "|f| (N)",
+    );
+    c.width_px = width;
+    c.height_px = FORCE_HEIGHT;
+    c.y_include = vec![0.0];
+    for (i, d) in demos.iter().enumerate() {
+        let g = d.gravity_m_per_s2;
+        let points = d
+            .demo
+            .samples
+            .iter()
+            .map(|s| {
+                let f: f64 = (0..3)
+                    .map(|k| (s.force_n[k] + d.tool_mass_kg * g[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                [s.t_s, f]
+            })
+            .collect();
+        c.line(
+            points,
+            Style::new(colour(i, demos.len())).width(0.8).class("force"),
+        );
+    }
+    c
+}
+
+/// Places a chart's `<svg>` at `(x, y)` inside the picture.
+fn nested(chart: &Chart, x: f64, y: f64) -> String {
+    chart
+        .svg()
+        .replacen("<svg ", &format!(r#"<svg x="{x}" y="{y}" "#), 1)
+}
 
 /// The SVG text.
 pub fn svg(demos: &[Drawn], world: Option<&World>) -> String {
@@ -33,179 +107,27 @@ pub fn svg(demos: &[Drawn], world: Option<&World>) -> String {
         });
         hi - lo < 10.0
     });
-    let views: Vec<(usize, usize, &str)> = if planar {
-        vec![(0, 1, "top view (x–y)")]
-    } else {
-        vec![(0, 1, "top view (x–y)"), (0, 2, "side view (x–z)")]
-    };
-    let width = MARGIN + views.len() as f64 * (PANEL + MARGIN);
-    let force_h = 220.0;
-    let height = MARGIN * 2.0 + PANEL + MARGIN + force_h + MARGIN;
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut views = vec![view(demos, world, (0, 1), "top view (x–y)")];
+    if !planar {
+        views.push(view(demos, world, (0, 2), "side view (x–z)"));
+    }
+    let width = PANEL * views.len() as f64;
+    let height = TITLE + PANEL + FORCE_HEIGHT;
     let name = world.map_or("demonstrations", |w| w.spec.name.as_str());
-    let _ = writeln!(
-        out,
-        r#"<text x="{MARGIN}" y="20" font-size="14">{} — {} demonstration(s)</text>"#,
+    let mut out = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">
+<rect width="100%" height="100%" fill="white"/>
+<text x="12" y="19" font-size="14">{} — {} demonstration(s)</text>
+"#,
         escape(name),
         demos.len()
     );
-    let pieces: Vec<Vec<Vec3>> = world
-        .map(|w| {
-            let pose = w.workpiece_pose(&phd_demo::Misalignment::default());
-            w.placed_pieces(&pose)
-                .into_iter()
-                .map(|p| p.vertices)
-                .collect()
-        })
-        .unwrap_or_default();
-    for (k, &(a, b, title)) in views.iter().enumerate() {
-        let x0 = MARGIN + k as f64 * (PANEL + MARGIN);
-        let y0 = MARGIN * 1.5;
-        // Bounds from the demonstrations, widened to show nearby pieces.
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for d in demos {
-            for s in &d.demo.samples {
-                for (i, axis) in [a, b].into_iter().enumerate() {
-                    lo[i] = lo[i].min(s.position_mm[axis]);
-                    hi[i] = hi[i].max(s.position_mm[axis]);
-                }
-            }
-        }
-        if !lo[0].is_finite() {
-            lo = [0.0, 0.0];
-            hi = [1.0, 1.0];
-        }
-        let pad = 0.15 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1.0);
-        for i in 0..2 {
-            lo[i] -= pad;
-            hi[i] += pad;
-        }
-        let scale = PANEL / (hi[0] - lo[0]).max(hi[1] - lo[1]);
-        // Equal scales on both axes; the shorter extent is centred.
-        let pad = [
-            (PANEL - (hi[0] - lo[0]) * scale) / 2.0,
-            (PANEL - (hi[1] - lo[1]) * scale) / 2.0,
-        ];
-        let map = |u: f64, v: f64| {
-            (
-                x0 + pad[0] + (u - lo[0]) * scale,
-                y0 + PANEL - pad[1] - (v - lo[1]) * scale,
-            )
-        };
-        let _ = writeln!(
-            out,
-            r#"<g><rect x="{x0}" y="{y0}" width="{PANEL}" height="{PANEL}" fill="none" stroke="black"/><text x="{x0}" y="{}">{title}, mm</text>"#,
-            y0 - 6.0
-        );
-        let _ = writeln!(
-            out,
-            r#"<clipPath id="clip{k}"><rect x="{x0}" y="{y0}" width="{PANEL}" height="{PANEL}"/></clipPath><g clip-path="url(#clip{k})">"#
-        );
-        for verts in &pieces {
-            let pts: Vec<(f64, f64)> = hull_2d(verts.iter().map(|p| (p[a], p[b])).collect());
-            let d: Vec<String> = pts
-                .iter()
-                .map(|&(u, v)| {
-                    let (px, py) = map(u, v);
-                    format!("{px:.1},{py:.1}")
-                })
-                .collect();
-            let _ = writeln!(
-                out,
-                r##"<polygon points="{}" fill="#d8d8d8" fill-opacity="0.6" stroke="#888"/>"##,
-                d.join(" ")
-            );
-        }
-        for (i, d) in demos.iter().enumerate() {
-            let pts: Vec<String> = d
-                .demo
-                .samples
-                .iter()
-                .map(|s| {
-                    let (px, py) = map(s.position_mm[a], s.position_mm[b]);
-                    format!("{px:.1},{py:.1}")
-                })
-                .collect();
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1"/>"#,
-                pts.join(" "),
-                colour(i, demos.len())
-            );
-        }
-        let _ = writeln!(out, "</g>");
-        let (lx, ly) = (x0, y0 + PANEL + 14.0);
-        let _ = writeln!(
-            out,
-            r#"<text x="{lx}" y="{ly}">{:.0} … {:.0} (horizontal), {:.0} … {:.0} (vertical)</text></g>"#,
-            lo[0], hi[0], lo[1], hi[1]
-        );
+    for (k, v) in views.iter().enumerate() {
+        out.push_str(&nested(v, k as f64 * PANEL, TITLE));
     }
-    force_panel(
-        &mut out,
-        demos,
-        MARGIN,
-        MARGIN * 2.5 + PANEL + 10.0,
-        width - 2.0 * MARGIN,
-        force_h,
-    );
+    out.push_str(&nested(&forces(demos, width), 0.0, TITLE + PANEL));
     out.push_str("</svg>\n");
     out
-}
-
-fn force_panel(out: &mut String, demos: &[Drawn], x0: f64, y0: f64, w: f64, h: f64) {
-    let series: Vec<Vec<(f64, f64)>> = demos
-        .iter()
-        .map(|d| {
-            let g = d.gravity_m_per_s2;
-            d.demo
-                .samples
-                .iter()
-                .map(|s| {
-                    let f: f64 = (0..3)
-                        .map(|k| (s.force_n[k] + d.tool_mass_kg * g[k]).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
-                    (s.t_s, f)
-                })
-                .collect()
-        })
-        .collect();
-    let t_max = series.iter().flatten().map(|p| p.0).fold(1e-9, f64::max);
-    let f_max = series.iter().flatten().map(|p| p.1).fold(1.0, f64::max);
-    let _ = writeln!(
-        out,
-        r#"<rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="none" stroke="black"/><text x="{x0}" y="{}">force magnitude (tool weight removed), 0 … {f_max:.1} N, against time 0 … {t_max:.1} s</text>"#,
-        y0 - 6.0
-    );
-    for (i, s) in series.iter().enumerate() {
-        let pts: Vec<String> = s
-            .iter()
-            .map(|&(t, f)| format!("{:.1},{:.1}", x0 + t / t_max * w, y0 + h - f / f_max * h))
-            .collect();
-        let _ = writeln!(
-            out,
-            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="0.8"/>"#,
-            pts.join(" "),
-            colour(i, demos.len())
-        );
-    }
-}
-
-fn colour(i: usize, n: usize) -> String {
-    format!("hsl({:.0},70%,40%)", 360.0 * i as f64 / n.max(1) as f64)
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 /// Outlines of the world's pieces at their nominal pose (no misalignment),
