@@ -209,6 +209,50 @@ fn success_rates(seeds: u64) -> Vec<(&'static str, u64, Vec<String>)> {
         .collect()
 }
 
+/// Corner `i` of the world's misalignment range: bit k of `i` gives the
+/// sign of the k-th bound (translation x, y, z, then rotation x, y, z).
+fn range_corner(task: &str, i: u32) -> Misalignment {
+    let r = world(task).spec.workpiece.misalignment;
+    let bounds = [r.translation_mm, r.rotation_deg].concat();
+    let signed: Vec<f64> = (0..6)
+        .map(|k| {
+            if (i >> k) & 1 == 1 {
+                bounds[k]
+            } else {
+                -bounds[k]
+            }
+        })
+        .collect();
+    Misalignment {
+        translation_mm: [signed[0], signed[1], signed[2]],
+        rotation_deg: [signed[3], signed[4], signed[5]],
+    }
+}
+
+/// The contact tasks at a few corners of their worlds' misalignment range,
+/// where the errors the compliance must absorb are largest (all of them in
+/// the ignored test below).
+#[test]
+fn contact_tasks_succeed_at_corners_of_the_misalignment_range() {
+    for task in ["corner", "lid_on_box"] {
+        for i in [0, 9, 54, 63] {
+            success(task, Some(range_corner(task, i)), 0).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
+
+#[test]
+#[ignore = "64 corners per task: run with --ignored --nocapture"]
+fn contact_tasks_at_every_corner_of_the_misalignment_range() {
+    for task in ["corner", "lid_on_box"] {
+        let failures: Vec<String> = (0..64)
+            .filter_map(|i| success(task, Some(range_corner(task, i)), 0).err())
+            .collect();
+        println!("{task}: {}/64 corners succeed", 64 - failures.len());
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
+    }
+}
+
 #[test]
 fn every_example_succeeds_on_a_few_misaligned_workpieces() {
     for (task, ok, failures) in success_rates(3) {

@@ -95,6 +95,37 @@ fn lid_on_box_on_100_misaligned_boxes() {
     assert!(ok >= 95, "{ok}/{seeds}:\n{}", failures.join("\n"));
 }
 
+/// Every corner of the world's misalignment range (± each translation and
+/// rotation bound), where the passive wrist must absorb the most.
+#[test]
+fn lid_on_box_at_every_corner_of_the_misalignment_range() {
+    let file = common::build_example("lid_on_box").expect("builds");
+    let world = lid_on_box_world();
+    let r = world.spec.workpiece.misalignment;
+    let bounds = [r.translation_mm, r.rotation_deg].concat();
+    let mut failures = Vec::new();
+    for i in 0..64u32 {
+        let s: Vec<f64> = (0..6)
+            .map(|k| {
+                if (i >> k) & 1 == 1 {
+                    bounds[k]
+                } else {
+                    -bounds[k]
+                }
+            })
+            .collect();
+        let m = Misalignment {
+            translation_mm: [s[0], s[1], s[2]],
+            rotation_deg: [s[3], s[4], s[5]],
+        };
+        let t = run(&file, &world, &m, &common::profile(), 110.0);
+        if !t.success {
+            failures.push(format!("{m:?}: {}", t.why));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 #[ignore = "1,000 seeds: run with --ignored --nocapture for the success rate"]
 fn lid_on_box_success_rate_over_1000_seeds() {
