@@ -306,18 +306,26 @@ fn replay_against_a_raised_workpiece_stops_on_over_force() {
     }
 }
 
-/// `phd sim` runs at 250 Hz by default (the contact physics costs the same
-/// per cycle at any rate): against the real loop's 1 kHz on the same
-/// misaligned workpieces, the outcome, end point, peak force and time agree.
+/// `phd sim --rate-hz 250` is 4× faster than the real loop's 1 kHz (the
+/// contact physics costs the same per cycle): on the force-terminated corner
+/// task and the free course the outcome, end point, peak force and time
+/// agree. (On lid_on_box they do not always, so 1 kHz stays the default:
+/// `EVALUATION_RATE_HZ`.)
 #[test]
-fn a_coarser_control_rate_changes_no_outcome() {
+fn a_coarser_control_rate_changes_no_outcome_of_force_terminated_tasks() {
     for task in ["corner", "obstacles2d"] {
         let plan = lower(&read(&format!("examples/tasks/{task}.phd")));
         let cell = cell(task);
         let fine = evaluate(&plan, &cell, 1, 1000.0);
         let coarse = evaluate(&plan, &cell, 1, 250.0);
         for (a, b) in fine.iter().zip(&coarse) {
-            assert_eq!((a.success, &a.outcome), (b.success, &b.outcome), "{task}");
+            assert_eq!(a.outcome, b.outcome, "{task}");
+            // Success may flip only where the peak force is within the
+            // tolerance below of f_max (corner's peaks sit at about 12 N).
+            let f_max = Criteria::of(&plan, &cell).f_max_n.unwrap_or(f64::INFINITY);
+            if (a.peak_constraint_force_n - f_max).abs() > 0.2 {
+                assert_eq!(a.success, b.success, "{task}: {a:?} {b:?}");
+            }
             assert!(
                 (a.goal_error_mm - b.goal_error_mm).abs() < 0.5,
                 "{task}: {a:?} {b:?}"

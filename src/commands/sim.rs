@@ -52,9 +52,9 @@ pub struct Args {
     /// of the table).
     #[arg(long, num_args = 0..=1, default_missing_value = "-")]
     json: Option<PathBuf>,
-    /// The simulated control rate of executor and robot, Hz (the real loop
-    /// runs at 1000; contact physics costs the same per cycle at any rate,
-    /// and 250 gives the same outcomes on the example tasks).
+    /// The simulated control rate of executor and robot, Hz: the real
+    /// loop's 1000 by default; 250 is 4x faster and agreed on corner, not
+    /// always on lid_on_box (velocity terminations).
     #[arg(long, default_value_t = EVALUATION_RATE_HZ)]
     rate_hz: f64,
     /// Stiffness of the replaying position-controlled robot, N/mm.

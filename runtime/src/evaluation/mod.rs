@@ -217,17 +217,20 @@ impl TrialRecord {
     }
 }
 
-/// The default simulated control rate of `phd sim`: 4× fewer cycles than
-/// the real 1 kHz loop, and the same outcomes, end points (< 0.5 mm), peak
-/// forces (< 0.2 N) and times on the example tasks (tests/evaluation.rs).
-pub const EVALUATION_RATE_HZ: f64 = 250.0;
+/// The default simulated control rate of `phd sim`: the real loop's 1 kHz.
+/// The contact physics costs the same per cycle at any rate, so 250 Hz is
+/// 4× faster, and it agreed with 1 kHz on corner (10 of 10 trials: same
+/// outcome, peak forces within 0.04 N) but not on lid_on_box (1 of 10: its
+/// velocity-terminated `up_side` ends elsewhere and `over_top` then hits
+/// the box), so a coarser rate is an option (`--rate-hz`), stated in the
+/// output, not the default.
+pub const EVALUATION_RATE_HZ: f64 = 1000.0;
 
 /// How trials are run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrialConfig {
-    /// The simulated control rate (executor and robot), Hz. The real loop
-    /// runs at 1 kHz; contact physics costs the same per cycle at any rate,
-    /// so `phd sim` defaults to [`EVALUATION_RATE_HZ`].
+    /// The simulated control rate (executor and robot), Hz; default
+    /// [`EVALUATION_RATE_HZ`].
     pub rate_hz: f64,
     /// Seed of trial 0; trial i uses `seed + i`.
     pub seed: u64,

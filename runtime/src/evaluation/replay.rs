@@ -227,5 +227,7 @@ pub fn replay_trial(
         criteria,
     );
     record.end_mm = cell.in_goal_frame_mm(end_world, &misalignment).into();
+    // The hold after the playback is the simulation's, not the task's.
+    record.time_s = record.time_s.min(replay.duration_s);
     record
 }
