@@ -154,7 +154,7 @@ pub(super) fn build(
                 samples: &p.samples,
             })
             .collect();
-        let mut contact_opts = opts.contact.clone();
+        let mut contact_opts = opts.contact;
         contact_opts.gravity = opts.gravity;
         let analysis = analyze_contact_state(&states, &contact_opts).map_err(|e| e.to_string())?;
         let configuration = analysis.configuration;
@@ -234,7 +234,7 @@ pub(super) fn build(
     let (until, until_evidence, description, force_floor_n) = if last && kind == SubtaskKind::Free {
         target_region(&parts)
     } else {
-        let mut term_opts = opts.termination.clone();
+        let mut term_opts = opts.termination;
         term_opts.gravity = opts.gravity;
         let t =
             learn_termination(&subtask_samples, &frame, &term_opts).map_err(|e| e.to_string())?;
@@ -246,8 +246,33 @@ pub(super) fn build(
             } => *threshold,
             _ => 0.0,
         };
+        let mut until = termination::until_clause(&t);
+        let mut floor = floor;
+        if let Termination::Distance {
+            direction_world, ..
+        } = &t
+        {
+            // Type 2 ends by distance because nothing detectable marks the
+            // end (§5.2). On a misaligned workpiece the next contact can
+            // come first: a push along the motion above anything the
+            // demonstrations felt here ends the subtask there, rather than
+            // the supervisor stopping the task.
+            let guard = force_guard_n(&parts, direction_world, &opts.gravity);
+            until.predicates.push(Predicate {
+                kind: PredicateKind::Component {
+                    signal: phd_compiler::syntax::ast::Signal::Force,
+                    direction: Some(Direction::Vector(vector(&rounded_direction(
+                        direction_world,
+                    )))),
+                    comparison: phd_compiler::syntax::ast::Comparison::Gt,
+                    threshold: quantity(guard, "N"),
+                },
+                span: Span::DETACHED,
+            });
+            floor = floor.max(guard);
+        }
         (
-            termination::until_clause(&t),
+            until,
             termination::evidence_entries(&t),
             describe(&t),
             floor,
@@ -388,6 +413,22 @@ fn describe(t: &Termination) -> String {
             format!("ends by distance, {distance_mm:.0} mm (type 2)")
         }
     }
+}
+
+/// The guard of a distance termination: a quarter above the largest push
+/// along the motion any demonstration made in the subtask, and at least
+/// 1 N above it (force noise), rounded up to 0.5 N.
+fn force_guard_n(
+    parts: &[Demonstration],
+    direction: &Vector3<f64>,
+    gravity: &crate::contact::GravityLoad,
+) -> f64 {
+    let steady = parts
+        .iter()
+        .flat_map(|p| p.samples.iter())
+        .map(|s| gravity.contact_force(s.force_n).dot(direction))
+        .fold(0.0, f64::max);
+    ((steady * 1.25).max(steady + 1.0) * 2.0).ceil() / 2.0
 }
 
 fn mean_motion(parts: &[Demonstration]) -> Vector3<f64> {
