@@ -122,9 +122,15 @@ pub fn spine_path(
             return Err(FreeSpaceError::NoPath {
                 detail: format!(
                     "the region between the demonstrations is too thin for the {buffer_mm} mm \
-                     buffer after ({:.1}, {:.1}, {:.1}) mm: no segment keeps a demonstration in \
-                     all four quadrants (App. III)",
-                    from[0], from[1], from[2]
+                     buffer after ({:.1}, {:.1}, {:.1}) mm: no segment onwards keeps a \
+                     demonstration beyond the buffer in every cone of the {} test (App. III)",
+                    from[0],
+                    from[1],
+                    from[2],
+                    match test {
+                        RegionTest::Quadrants => "quadrant",
+                        RegionTest::Polygons => "quadrant and octagon",
+                    }
                 ),
             });
         };
