@@ -376,7 +376,11 @@ pub fn page(a: &Artefacts, fm: &FreeMotion) -> (String, Plots) {
     if let Some(e) = &fm.error {
         let _ = writeln!(out, r#"<p class="note">{}</p>"#, escape(e));
     }
-    out.push_str("<p>World frame. The region and path are recomputed from the free-motion part of each demonstration; the dashed orange line is the path of the script, mapped from the robot base frame.</p>\n");
+    let _ = writeln!(
+        out,
+        "<p>World frame. The region and path are recomputed from the free-motion samples of each demonstration, taken from {}; the dashed orange line is the path of the script, mapped from the robot base frame.</p>",
+        fm.samples_from
+    );
     plots.add(&mut out, &views::view(a, fm, 0, 1));
     plots.add(&mut out, &views::view(a, fm, 0, 2));
     out.push_str("<h2>Force profiles</h2>\n<p>Contact force with the tool weight removed, in the robot base frame (the script's). Dashed: the termination thresholds of the subtasks, over the samples of each subtask (as analysis.json segments them, else the truth's contact state); dotted numbers: where the analysis starts each subtask; grey: contact-state changes of the ground truth.</p>\n");

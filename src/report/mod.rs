@@ -171,12 +171,21 @@ pub struct FreeMotion {
     pub region: Option<Vec<[f64; 2]>>,
     pub buffered: Option<Vec<[f64; 2]>>,
     pub error: Option<String>,
+    /// Where the free-motion samples came from, for the reader.
+    pub samples_from: &'static str,
 }
 
 /// Reruns the free-motion analysis with the buffer the script states (the
 /// first world-frame `path`'s), else the thesis default.
 pub fn free_motion(a: &Artefacts) -> FreeMotion {
     let name = a.free_motion_subtask();
+    let segmented = (0..a.demos.len()).all(|i| name.and_then(|n| a.segment(n, i)).is_some());
+    let labelled = a.demos.iter().all(|d| d.truth.is_some());
+    let samples_from = match (segmented, labelled) {
+        (true, _) => "the analysis's segmentation (analysis.json)",
+        (false, true) => "the ground truth's first contact state",
+        (false, false) => "the whole demonstrations",
+    };
     let demos: Vec<Demonstration> = a
         .demos
         .iter()
@@ -205,10 +214,12 @@ pub fn free_motion(a: &Artefacts) -> FreeMotion {
                 region,
                 buffered,
                 error: None,
+                samples_from,
             }
         }
         Err(e) => FreeMotion {
             error: Some(format!("free-motion analysis of {}: {e}", a.dir)),
+            samples_from,
             ..FreeMotion::default()
         },
     }
