@@ -56,12 +56,17 @@ fn report(dir: &Path) -> (std::process::Output, PathBuf) {
     (run, out)
 }
 
-/// An obstacles2d folder whose task.phd holds the free-motion path in the
-/// robot base frame (the world's placement: a half turn and a shift), as
-/// `phd demo` writes it. Returns the plan's path length, world frame.
-fn obstacles2d_folder(dir: &Path) -> phd_analysis::free_space::FreeMotionPlan {
+/// A folder of the shipped demonstrations of `world` whose task.phd holds
+/// the free-motion path in the robot base frame (through the world's
+/// placement, e.g. a half turn and a shift), as `phd demo` writes it.
+/// Returns the plan, world frame.
+fn free_motion_folder(
+    dir: &Path,
+    world: &str,
+    buffer_mm: f64,
+) -> phd_analysis::free_space::FreeMotionPlan {
     copy_dir(
-        &Path::new(EXAMPLES).join("demos/obstacles2d"),
+        &Path::new(EXAMPLES).join(format!("demos/{world}")),
         &dir.join("demos"),
     );
     let world_text = std::fs::read_to_string(dir.join("demos/world.toml")).expect("world");
@@ -70,7 +75,11 @@ fn obstacles2d_folder(dir: &Path) -> phd_analysis::free_space::FreeMotionPlan {
         .into_iter()
         .map(|d| d.demonstration)
         .collect();
-    let plan = plan_free_motion(&demos, &FreeMotionConfig::default()).expect("plan");
+    let config = FreeMotionConfig {
+        buffer_mm,
+        ..FreeMotionConfig::default()
+    };
+    let plan = plan_free_motion(&demos, &config).expect("plan");
     let mut in_base = plan.clone();
     in_base.path_mm = plan
         .path_mm
@@ -105,7 +114,7 @@ fn obstacles2d_folder(dir: &Path) -> phd_analysis::free_space::FreeMotionPlan {
 fn obstacles2d_report_draws_the_path_to_scale() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let dir = tmp.path();
-    let plan = obstacles2d_folder(dir);
+    let plan = free_motion_folder(dir, "obstacles2d", 2.5);
     let (run, out) = report(dir);
     assert!(
         run.status.success(),
@@ -393,4 +402,44 @@ fn bad_inputs_name_the_file_and_line() {
     let sim = dir.join("sim.json").display().to_string();
     assert!(err.contains(&sim) && err.contains("line 2"), "{err}");
     assert!(!out.exists());
+}
+
+#[test]
+fn obstacles3d_views_keep_the_scale_of_the_spatial_path() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = tmp.path();
+    let plan = free_motion_folder(dir, "obstacles3d", 0.5);
+    assert!(!plan.planar);
+    let (run, out) = report(dir);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let plots = parse_plots(&std::fs::read_to_string(&out).expect("report"));
+    assert_eq!(plots.len(), 2 + 15);
+    assert_inside_view_boxes(&plots);
+    // Each view shows the path's projection on its two axes.
+    for (p, (u, v)) in plots[..2].iter().zip([(0, 1), (0, 2)]) {
+        assert!(shapes(p, "region").is_empty(), "no planar region in 3D");
+        let path = shapes(p, "plan-path");
+        let projected: f64 = plan
+            .path_mm
+            .windows(2)
+            .map(|w| ((w[1][u] - w[0][u]).powi(2) + (w[1][v] - w[0][v]).powi(2)).sqrt())
+            .sum();
+        let drawn = length_in_data(p, &path[0].1);
+        assert!(
+            (drawn - projected).abs() < 0.01 * projected,
+            "{}: drawn {drawn:.1} mm, projected plan {projected:.1} mm",
+            p.name
+        );
+        let (per_px, _) = axis_map(p, "x");
+        let band_mm = shapes(p, "buffer")[0].2 * per_px.abs();
+        assert!(
+            (band_mm - 1.0).abs() < 0.05,
+            "{}: band {band_mm} mm",
+            p.name
+        );
+    }
 }
