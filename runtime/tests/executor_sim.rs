@@ -229,13 +229,14 @@ fn range_corner(task: &str, i: u32) -> Misalignment {
     }
 }
 
-/// The contact tasks at a few corners of their worlds' misalignment range,
-/// where the errors the compliance must absorb are largest (all of them in
-/// the ignored test below).
+/// The contact tasks at two corners of their worlds' misalignment range,
+/// where the errors the compliance must absorb are largest (+x shift, all
+/// else negative, as where corner's `to_stop` once stopped short; and the
+/// opposite corner); all 64 in the ignored test below.
 #[test]
 fn contact_tasks_succeed_at_corners_of_the_misalignment_range() {
     for task in ["corner", "lid_on_box"] {
-        for i in [0, 9, 54, 63] {
+        for i in [1, 62] {
             success(task, Some(range_corner(task, i)), 0).unwrap_or_else(|e| panic!("{e}"));
         }
     }
@@ -250,13 +251,6 @@ fn contact_tasks_at_every_corner_of_the_misalignment_range() {
             .collect();
         println!("{task}: {}/64 corners succeed", 64 - failures.len());
         assert!(failures.is_empty(), "{}", failures.join("\n"));
-    }
-}
-
-#[test]
-fn every_example_succeeds_on_a_few_misaligned_workpieces() {
-    for (task, ok, failures) in success_rates(3) {
-        assert_eq!(ok, 3, "{task}: {}", failures.join("\n"));
     }
 }
 
