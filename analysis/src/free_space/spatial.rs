@@ -139,30 +139,19 @@ pub fn analyse_spatial(
     let baseline = quadrant_path(&loop_free, &quadrant_spine, b, &zones);
     let polygon_spine = spine_points(&polygon_profile, start, target, b, &zones);
     let spine_route = spine_path(&loop_free, &polygon_spine, b, &zones, RegionTest::Polygons);
-    // The shorter path: string-pulled from the baseline and from the spine
-    // route, whichever ends shorter; never longer than the baseline.
-    let mut candidates: Vec<Vec<P3>> = Vec::new();
+    // The shorter path: string-pulled from the shorter of the baseline and
+    // the spine route, so never longer than the baseline.
+    let mut candidates: Vec<&[P3]> = Vec::new();
     if let Ok(q) = &baseline {
-        candidates.push(shorter_path(
-            &loop_free,
-            &q.points,
-            b,
-            &zones,
-            RegionTest::Polygons,
-        ));
+        candidates.push(&q.points);
     }
     if let Ok(route) = &spine_route {
-        candidates.push(shorter_path(
-            &loop_free,
-            route,
-            b,
-            &zones,
-            RegionTest::Polygons,
-        ));
+        candidates.push(route);
     }
     let Some(path) = candidates
         .into_iter()
         .min_by(|x, y| polyline_length(x).total_cmp(&polyline_length(y)))
+        .map(|from| shorter_path(&loop_free, from, b, &zones, RegionTest::Polygons))
     else {
         // Neither route exists: the spine route's error says where the
         // region is too thin even for the wider test.

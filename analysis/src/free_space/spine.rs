@@ -18,6 +18,8 @@ const LOOKAHEAD: usize = 48;
 /// Fractions of the way to the next spine point (at least 4 mm) where a
 /// bridging section is tried.
 const BRIDGE_FRACTIONS: [f64; 7] = [1.5, 1.0, 0.75, 0.5, 0.35, 0.25, 0.125];
+/// Steps back a spine route may take at dead ends.
+const MAX_BACKTRACKS: usize = 40;
 
 /// Spine points from start to target: the start, the deepest point of each
 /// station that keeps the buffer (or lies inside a zone, where the buffer
@@ -51,10 +53,26 @@ pub fn farthest_visible(
     zones: &Zones,
     test: RegionTest,
 ) -> Option<usize> {
+    farthest_allowed(demos, from, spine, next, buffer_mm, zones, test, &[])
+}
+
+/// [`farthest_visible`] skipping the spine points marked in `banned`.
+#[allow(clippy::too_many_arguments)]
+fn farthest_allowed(
+    demos: &[Vec<P3>],
+    from: P3,
+    spine: &[P3],
+    next: usize,
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+    banned: &[bool],
+) -> Option<usize> {
     let end = (next + LOOKAHEAD).min(spine.len());
-    (next..end)
-        .rev()
-        .find(|&j| segment_certified(demos, from, spine[j], buffer_mm, zones, test))
+    (next..end).rev().find(|&j| {
+        !banned.get(j).copied().unwrap_or(false)
+            && segment_certified(demos, from, spine[j], buffer_mm, zones, test)
+    })
 }
 
 /// A point a little way from `a` towards `b` that a certified segment
@@ -92,15 +110,32 @@ pub fn next_on_spine(
     zones: &Zones,
     test: RegionTest,
 ) -> Option<(P3, usize)> {
-    if let Some(j) = farthest_visible(demos, from, spine, next, buffer_mm, zones, test) {
+    next_allowed(demos, from, spine, next, buffer_mm, zones, test, &[])
+}
+
+/// [`next_on_spine`] skipping the spine points marked in `banned` (and not
+/// bridging towards them).
+#[allow(clippy::too_many_arguments)]
+fn next_allowed(
+    demos: &[Vec<P3>],
+    from: P3,
+    spine: &[P3],
+    next: usize,
+    buffer_mm: f64,
+    zones: &Zones,
+    test: RegionTest,
+    banned: &[bool],
+) -> Option<(P3, usize)> {
+    if let Some(j) = farthest_allowed(demos, from, spine, next, buffer_mm, zones, test, banned) {
         return Some((spine[j], j + 1));
     }
-    let ahead = spine.get(next)?;
-    bridge(demos, from, *ahead, buffer_mm, zones, test).map(|p| (p, next))
+    let ahead = (next..spine.len()).find(|&j| !banned.get(j).copied().unwrap_or(false))?;
+    bridge(demos, from, spine[ahead], buffer_mm, zones, test).map(|p| (p, next))
 }
 
 /// A certified chain of segments from the start to the target through the
-/// spine.
+/// spine. At a dead end (no certified segment onwards) it steps back and
+/// bans the spine point that led there, a bounded number of times.
 pub fn spine_path(
     demos: &[Vec<P3>],
     spine: &[P3],
@@ -108,17 +143,35 @@ pub fn spine_path(
     zones: &Zones,
     test: RegionTest,
 ) -> Result<Vec<P3>, FreeSpaceError> {
+    // The path, and for each point after the start the spine index to
+    // continue from before it was taken and the spine index it is (None for
+    // a bridging point).
     let mut path = vec![spine[0]];
+    let mut history: Vec<(usize, Option<usize>)> = Vec::new();
+    let mut banned = vec![false; spine.len()];
     let mut next = 1;
-    // Each step reaches a later spine point or bridges towards one.
-    let mut steps = 0;
+    let (mut steps, mut backtracks) = (0, 0);
     while next < spine.len() {
         let from = path[path.len() - 1];
         steps += 1;
-        let step = (steps <= 4 * spine.len())
-            .then(|| next_on_spine(demos, from, spine, next, buffer_mm, zones, test))
+        let step = (steps <= 8 * spine.len())
+            .then(|| next_allowed(demos, from, spine, next, buffer_mm, zones, test, &banned))
             .flatten();
         let Some((p, n)) = step else {
+            if backtracks < MAX_BACKTRACKS {
+                if let Some((before, taken)) = history.pop() {
+                    path.pop();
+                    // Ban the spine point that led here, or (after a
+                    // bridging point) the one it bridged towards.
+                    let ban = taken.unwrap_or(next);
+                    if let Some(b) = banned.get_mut(ban) {
+                        *b = true;
+                    }
+                    next = before;
+                    backtracks += 1;
+                    continue;
+                }
+            }
             return Err(FreeSpaceError::NoPath {
                 detail: format!(
                     "the region between the demonstrations is too thin for the {buffer_mm} mm \
@@ -134,6 +187,8 @@ pub fn spine_path(
                 ),
             });
         };
+        let taken = (n > next).then_some(n - 1);
+        history.push((next, taken));
         path.push(p);
         next = n;
     }
