@@ -238,6 +238,29 @@ pub(super) fn build(
         term_opts.gravity = opts.gravity;
         let t =
             learn_termination(&subtask_samples, &frame, &term_opts).map_err(|e| e.to_string())?;
+        let t = match t {
+            // The last state ends where the demonstrations ended, against
+            // whatever stopped them; on a misaligned workpiece that is
+            // nearer or farther than the mean distance. The distance becomes
+            // a bound past every demonstration, and the guard below (the
+            // push along the motion) ends the subtask at the stop.
+            Termination::Distance {
+                direction_world,
+                distance_mm,
+                end_spread_mm,
+            } if last => {
+                notes.push(format!(
+                    "The demonstrations ended here after {distance_mm:.0} ± {:.0} mm: the distance is a bound, the stop ends it.",
+                    end_spread_mm / 2.0
+                ));
+                Termination::Distance {
+                    direction_world,
+                    distance_mm: distance_mm + 2.0 * end_spread_mm.max(5.0),
+                    end_spread_mm,
+                }
+            }
+            other => other,
+        };
         let floor = match &t {
             Termination::Condition {
                 signal: phd_compiler::syntax::ast::Signal::Force,
