@@ -53,10 +53,46 @@ pub fn refine(
     if lo >= hi {
         return cut;
     }
-    let slow = |k: usize| samples[k].velocity_mm_per_s.norm() < p.stop_speed_mm_per_s;
-    // A stop under way at the window's start is the stop that began this
-    // subtask (the previous transition), not its end.
+    // Slow: below the stop speed, or, when no stop is that slow, below half
+    // the subtask's median speed: the velocity fit spans 0.5 s, so a
+    // hesitation of 0.15 s between two motions only dips the fitted speed.
+    let mut speeds: Vec<f64> = (start..cut)
+        .map(|k| samples[k].velocity_mm_per_s.norm())
+        .collect();
+    speeds.sort_by(f64::total_cmp);
+    let typical = speeds.get(speeds.len() / 2).copied().unwrap_or(0.0);
+    for stop_speed in [
+        p.stop_speed_mm_per_s,
+        p.stop_speed_mm_per_s.max(0.5 * typical),
+    ] {
+        if let Some(c) = turning_stop(samples, start, lo, hi, next_end, min_len, stop_speed, p) {
+            return c;
+        }
+    }
+    force_onset(samples, start, lo, hi, min_len, p).unwrap_or(cut)
+}
+
+/// The onset of the first stop in `lo..hi` (below `stop_speed`) after which
+/// the motion turns.
+#[allow(clippy::too_many_arguments)]
+fn turning_stop(
+    samples: &[ContactSample],
+    start: usize,
+    lo: usize,
+    hi: usize,
+    next_end: usize,
+    min_len: usize,
+    stop_speed: f64,
+    p: &RefineParams,
+) -> Option<usize> {
+    let slow = |k: usize| samples[k].velocity_mm_per_s.norm() < stop_speed;
+    // The end of this subtask comes after it has moved: the stop (and the
+    // settling) that began it at the previous transition is passed over.
+    let origin = samples[start].position_mm;
     let mut k = lo;
+    while k < hi && (samples[k].position_mm - origin).norm() < 2.0 * p.min_travel_mm {
+        k += 1;
+    }
     while k < hi && slow(k) {
         k += 1;
     }
@@ -76,11 +112,11 @@ pub fn refine(
         // for the stillness that the next motion leaves.
         let c = stop_onset(samples, first, e0.max(s0 + 1));
         if turns(samples, start, c, e0, next_end, p) {
-            let f = force_near(samples, start + min_len, c, next_end);
-            return f.unwrap_or(c);
+            let f = force_near(samples, start + min_len, c, next_end, p.min_change_n);
+            return Some(f.unwrap_or(c));
         }
     }
-    force_onset(samples, start, lo, hi, min_len, p).unwrap_or(cut)
+    None
 }
 
 /// The onset of the force change at a stop found at `c` from the
@@ -88,23 +124,32 @@ pub fn refine(
 /// instant better: the friction of the motion vanishes and a new surface
 /// pushes back from the first touch, while the positions carry 0.8 mm of
 /// noise against a part that may still settle by a fraction of a mm.
-fn force_near(samples: &[ContactSample], first: usize, c: usize, next_end: usize) -> Option<usize> {
+fn force_near(
+    samples: &[ContactSample],
+    first: usize,
+    c: usize,
+    next_end: usize,
+    min_jump_n: f64,
+) -> Option<usize> {
     let a = first.max(c.saturating_sub(8));
     let b = (c + 4).min(next_end);
     if b < a + 5 {
         return None;
     }
-    let f = step_onset(samples, a, b);
-    (f + 4 >= c && f <= c + 2).then_some(f)
+    let (f, jump) = step_onset(samples, a, b);
+    // Only a jump of the force marks an instant (the friction vanishing, a
+    // surface pushing back); a gradual turn of the push does not.
+    (f + 4 >= c && f <= c + 2 && jump >= min_jump_n).then_some(f)
 }
 
 /// The onset c in `a..b` of a change of the force that may jump and then
 /// drift: f = f₀ before c, f₁ + (k − c) s from c on, per component with c
-/// shared, fitted by least squares.
-fn step_onset(samples: &[ContactSample], a: usize, b: usize) -> usize {
-    let mut best = (f64::INFINITY, a + 1);
+/// shared, fitted by least squares; with the size of the jump |f₁ − f₀|, N.
+fn step_onset(samples: &[ContactSample], a: usize, b: usize) -> (usize, f64) {
+    let mut best = (f64::INFINITY, a + 1, 0.0);
     for c in (a + 1)..b.saturating_sub(1) {
         let mut sse = 0.0;
+        let mut jump = Vector3::zeros();
         for axis in 0..3 {
             let mut normal = nalgebra::Matrix3::<f64>::zeros();
             let mut rhs = Vector3::zeros();
@@ -121,15 +166,19 @@ fn step_onset(samples: &[ContactSample], a: usize, b: usize) -> usize {
                 syy += y * y;
             }
             match normal.try_inverse() {
-                Some(inv) => sse += syy - (inv * rhs).dot(&rhs),
+                Some(inv) => {
+                    let beta = inv * rhs;
+                    sse += syy - beta.dot(&rhs);
+                    jump[axis] = beta[1] - beta[0];
+                }
                 None => sse = f64::INFINITY,
             }
         }
         if sse < best.0 {
-            best = (sse, c);
+            best = (sse, c, jump.norm());
         }
     }
-    best.1
+    (best.1, best.2)
 }
 
 /// The motion before `c` and after `e` differ in direction.
