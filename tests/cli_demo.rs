@@ -9,9 +9,9 @@ use phd_runtime::messages::{channels, Message, TaskState, TaskStatus};
 use std::path::Path;
 use std::process::Command;
 
-fn demo(world: &str, out: &Path) -> (bool, String) {
+fn demo(world: &str, out: &Path, trials: usize) -> (bool, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_phd"))
-        .args(["demo", "--world", world, "--out"])
+        .args(["demo", "--world", world, "--trials", &trials.to_string(), "--out"])
         .arg(out)
         .env("LCM_DEFAULT_URL", "memq://")
         .output()
@@ -64,7 +64,7 @@ fn statuses(log: &Path) -> Vec<TaskStatus> {
 fn demo_of_the_2d_obstacle_course_produces_every_artefact() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let out = tmp.path().join("out");
-    let (ok, output) = demo("obstacles2d", &out);
+    let (ok, output) = demo("obstacles2d", &out, 5);
     assert!(ok, "{output}");
     assert_eq!(
         std::fs::read_dir(out.join("demos"))
@@ -89,6 +89,17 @@ fn demo_of_the_2d_obstacle_course_produces_every_artefact() {
     for step in summary["steps"].as_array().expect("steps") {
         assert_eq!(step["status"], "ok", "{step}");
     }
+    // The Monte Carlo record: as many trials as asked, per method.
+    let sim: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sim.json")).expect("sim.json"))
+            .expect("json");
+    let methods = sim["methods"].as_array().expect("methods");
+    assert_eq!(methods.len(), 2, "task and replay");
+    for m in methods {
+        assert_eq!(m["trials"].as_array().expect("trials").len(), 5);
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(html.contains("<svg") && html.trim_end().ends_with("</html>"));
 }
 
 #[test]
@@ -98,7 +109,7 @@ fn demo_of_the_corner_task_analyses_and_checks_six_states() {
     // the six contact states of thesis Fig. 4.10.
     let tmp = tempfile::tempdir().expect("tempdir");
     let out = tmp.path().join("out");
-    let (_, output) = demo("corner", &out);
+    let (_, output) = demo("corner", &out, 2);
     check_script(&out);
     let text = std::fs::read_to_string(out.join("task.phd")).expect("task.phd");
     assert_eq!(text.matches("guarded ").count(), 6, "{output}\n{text}");

@@ -35,6 +35,17 @@ pub struct Args {
     /// Seed of the demonstrations and of the run's workpiece misalignment.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Monte Carlo trials of the script and of the replay baseline on
+    /// misaligned workpieces (`phd sim`); 0 skips them.
+    #[arg(long, default_value_t = 20)]
+    trials: usize,
+}
+
+/// `phd sim`'s arguments, parsed as its command line would be.
+#[derive(clap::Parser)]
+struct SimCommand {
+    #[command(flatten)]
+    args: super::sim::Args,
 }
 
 /// How a step went.
@@ -263,6 +274,46 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         detail,
     });
 
+    // 6. Monte Carlo: the script and the replay baseline on the same
+    // misaligned workpieces.
+    if args.trials > 0 && checked {
+        let sim_json = out.join("sim.json");
+        let argv: Vec<String> = vec![
+            "sim".into(),
+            script.display().to_string(),
+            "--world".into(),
+            args.world.clone(),
+            "--trials".into(),
+            args.trials.to_string(),
+            "--seed".into(),
+            (1000 + args.seed).to_string(),
+            "--baseline".into(),
+            "replay".into(),
+            "--demos".into(),
+            demos_dir.display().to_string(),
+            "--json".into(),
+            sim_json.display().to_string(),
+        ];
+        let sim = <SimCommand as clap::Parser>::try_parse_from(&argv)?;
+        super::sim::run(&sim.args)?;
+        steps.push(monte_carlo_step(&sim_json)?);
+    }
+
+    // 7. The report.
+    let report = out.join("report.html");
+    match super::report::write_report(&out, &report, None) {
+        Ok(line) => steps.push(StepResult {
+            step: "report",
+            status: Status::Ok,
+            detail: line,
+        }),
+        Err(e) => steps.push(StepResult {
+            step: "report",
+            status: Status::Failed,
+            detail: format!("{e:#}"),
+        }),
+    }
+
     let seconds = started.elapsed().as_secs_f64();
     println!(
         "phd demo: `{}` in {}/ ({seconds:.1} s)",
@@ -290,6 +341,42 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         ExitCode::from(1)
     } else {
         ExitCode::SUCCESS
+    })
+}
+
+/// The Monte Carlo line of the summary, from `phd sim`'s JSON.
+fn monte_carlo_step(path: &Path) -> Result<StepResult> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    let methods = value["methods"].as_array().cloned().unwrap_or_default();
+    let parts: Vec<String> = methods
+        .iter()
+        .map(|m| {
+            let s = &m["summary"];
+            format!(
+                "{} {}/{} ({:.0}-{:.0} %)",
+                m["method"].as_str().unwrap_or("?"),
+                s["successes"],
+                s["trials"],
+                100.0 * s["success_ci95"][0].as_f64().unwrap_or(f64::NAN),
+                100.0 * s["success_ci95"][1].as_f64().unwrap_or(f64::NAN)
+            )
+        })
+        .collect();
+    Ok(StepResult {
+        step: "monte carlo",
+        status: if methods.is_empty() {
+            Status::Failed
+        } else {
+            Status::Ok
+        },
+        detail: format!(
+            "{} on misaligned workpieces; {}",
+            parts.join(", "),
+            path.display()
+        ),
     })
 }
 
