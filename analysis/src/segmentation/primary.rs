@@ -224,3 +224,100 @@ pub fn longest_force_run_back(
     }
     first
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sticking_holds_inside_the_friction_cone_only() {
+        // A force at angle θ from the constraint direction has
+        // |f_f,stick| / |f_c,stick| = tan θ (eq. 4.1–4.3): with μ_max = 0.5
+        // the cone's half-angle is atan 0.5 = 26.57°.
+        let n = Vector3::new(0.0, 0.0, -1.0);
+        let at = |deg: f64| {
+            let t = deg.to_radians();
+            Vector3::new(t.sin(), 0.0, -t.cos()) * 6.0
+        };
+        assert!(sticking(&at(26.0), &n, 0.5));
+        assert!(!sticking(&at(27.5), &n, 0.5));
+        // Pulling off the surface is never sticking.
+        assert!(!sticking(&(-at(0.0)), &n, 0.5));
+    }
+
+    #[test]
+    fn the_line_test_accepts_a_line_and_rejects_a_corner() {
+        // Points on a line in 3D: no perpendicular error at all; an L of
+        // two 20 mm legs: far beyond σ²[n + 2√(2n)] at σ = 1 mm.
+        let mut line = LineAccumulator::new();
+        let mut corner = LineAccumulator::new();
+        for k in 0..40 {
+            let s = k as f64;
+            line.push(&Vector3::new(1.0 + 0.5 * s, 2.0 - 0.3 * s, 0.2 * s));
+            let p = if k < 20 {
+                Vector3::new(s, 0.0, 0.0)
+            } else {
+                Vector3::new(20.0, s - 20.0, 0.0)
+            };
+            corner.push(&p);
+        }
+        let (error, direction) = line.fit();
+        assert!(error < 1e-6, "{error}");
+        let expected = Vector3::new(0.5, -0.3, 0.2).normalize();
+        assert!(direction.dot(&expected).abs() > 1.0 - 1e-9);
+        assert!(line.straight(1.0));
+        assert!(!corner.straight(1.0));
+    }
+
+    fn sample(
+        k: usize,
+        position: Vector3<f64>,
+        force: Vector3<f64>,
+        moving: bool,
+    ) -> ContactSample {
+        ContactSample {
+            t_s: k as f64 * 0.1,
+            position_mm: position,
+            force_n: force,
+            velocity_mm_per_s: Vector3::zeros(),
+            friction_n: Vector3::zeros(),
+            constraint_n: force,
+            moving,
+        }
+    }
+
+    #[test]
+    fn a_stop_against_a_new_surface_ends_the_run_a_pause_does_not() {
+        // Fig. 4.1: sliding on a floor (f̂_c = −z) along a curve (so v̂ is not
+        // constant), a pause with the push inside the cone, more sliding;
+        // then a stop where the force tilts 45° (outside μ_max = 0.5).
+        let th = LoopThresholds {
+            mean_angle_rad: 5f64.to_radians(),
+            position_noise_sigma_mm: 1.0,
+            mu_max: 0.5,
+            min_constraint_force_n: 1.0,
+            lookahead_samples: 3,
+        };
+        let down = Vector3::new(0.0, 0.0, -5.0);
+        let mut samples = Vec::new();
+        let arc = |k: usize| {
+            let a = k as f64 * 0.05;
+            Vector3::new(60.0 * a.sin(), 60.0 * (1.0 - a.cos()), 0.0)
+        };
+        for k in 0..30 {
+            samples.push(sample(k, arc(k), down, true));
+        }
+        for k in 30..36 {
+            // The pause: 20° off the normal, inside the 26.6° cone.
+            let f = Vector3::new(5.0 * 20f64.to_radians().tan(), 0.0, -5.0);
+            samples.push(sample(k, arc(30), f, false));
+        }
+        for k in 36..60 {
+            samples.push(sample(k, arc(k - 6), down, true));
+        }
+        for k in 60..70 {
+            samples.push(sample(k, arc(54), Vector3::new(5.0, 0.0, -5.0), false));
+        }
+        assert_eq!(longest_run(&samples, 0, samples.len(), &th), 60);
+    }
+}
