@@ -15,7 +15,7 @@ fn build(c: &mut Criterion) {
 
 fn emulate(c: &mut Criterion) {
     let file = common::build_example("lid_on_box").expect("builds");
-    let world = common::sim_cell::lid_on_box_world(0.0);
+    let world = common::sim_cell::lid_on_box_world();
     let profile = common::profile();
     let m = Misalignment {
         translation_mm: [3.0, -2.0, 1.0],
