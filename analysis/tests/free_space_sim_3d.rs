@@ -7,7 +7,9 @@
 //! normal to the path, Fig. AIII.3, recomputed by gift wrapping), the true
 //! obstacle of the world file, and the demonstrations' own lengths.
 
-use phd_analysis::free_space::{analyse_spatial, FreeMotionConfig, SpatialAnalysis};
+use phd_analysis::free_space::{
+    analyse_spatial, plan_free_motion, FreeMotionConfig, SpatialAnalysis,
+};
 use phd_demo::Demonstration;
 
 type P3 = [f64; 3];
@@ -46,14 +48,19 @@ fn length(p: &[P3]) -> f64 {
 }
 
 fn example_demos() -> Vec<Demonstration> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/demos/obstacles3d");
+    read_dir(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/demos/obstacles3d"
+    ))
+}
+
+fn read_dir(dir: &str) -> Vec<Demonstration> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .expect("examples/demos/obstacles3d")
         .map(|e| e.expect("entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
     files.sort();
-    assert_eq!(files.len(), 15, "the example has 15 demonstrations");
     files
         .iter()
         .map(|p| {
@@ -293,6 +300,31 @@ fn example_demonstrations() {
         "path {} mm, shortest demo {} mm",
         f.path_mm,
         f.shortest_mm
+    );
+}
+
+/// `plan_free_motion` takes the spatial route for the 3D example and the
+/// planar one for the 2D example (planar within `planar_z_range_mm`).
+#[test]
+fn plan_free_motion_picks_the_route_by_the_data() {
+    let demos3 = example_demos();
+    assert_eq!(demos3.len(), 15, "the 3D example has 15 demonstrations");
+    let plan = plan_free_motion(&demos3, &config(BUFFER_MM)).expect("3D plan");
+    assert!(!plan.planar);
+    let a = analyse_spatial(&demos3, &config(BUFFER_MM)).expect("3D analysis");
+    assert_eq!(plan.path_mm, a.path);
+    let demos2 = read_dir(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/demos/obstacles2d"
+    ));
+    let plan2 = plan_free_motion(&demos2, &FreeMotionConfig::default()).expect("2D plan");
+    assert!(plan2.planar);
+    eprintln!(
+        "examples/demos/obstacles2d: mean demo {:.1} mm, shortest demo {:.1} mm, robot path {:.1} mm, clearance {:.4} mm (b 2.5)",
+        plan2.evidence.mean_demo_mm,
+        plan2.evidence.shortest_demo_mm,
+        plan2.evidence.path_length_mm,
+        plan2.evidence.min_clearance_mm
     );
 }
 

@@ -19,7 +19,7 @@ use super::quadrant::Zones;
 use super::quadrant_path::quadrant_path;
 use super::region3d::{clearance_mm, shorter_path};
 use super::spine::{spine_path, spine_points};
-use super::zones::{margin_profile, zone_radii};
+use super::zones::{margin_profiles, zone_radii};
 use super::{
     positions_and_events, validate, FreeMotionConfig, FreeMotionEvidence, FreeMotionPlan,
     FreeSpaceError,
@@ -122,8 +122,7 @@ pub fn analyse_spatial(
     let b = config.buffer_mm;
     // The thesis's quadrants guide the baseline and set the zones (where
     // its test cannot hold the buffer); both polygons guide the path.
-    let quadrant_profile = margin_profile(&loop_free, RegionTest::Quadrants);
-    let polygon_profile = margin_profile(&loop_free, RegionTest::Polygons);
+    let [quadrant_profile, polygon_profile] = margin_profiles(&loop_free);
     let radii = match config.zone_mm {
         Some(r) => [r, r],
         None => zone_radii(

@@ -84,6 +84,18 @@ pub fn section_margin(
     normal: P3,
     test: RegionTest,
 ) -> SectionMargin {
+    deepest_point(demos, centre, normal, true, test == RegionTest::Polygons)
+}
+
+/// The deepest point of the section by the square's cones (`square`), the
+/// octagon's (`octagon`), or either.
+fn deepest_point(
+    demos: &[Vec<P3>],
+    centre: P3,
+    normal: P3,
+    square: bool,
+    octagon: bool,
+) -> SectionMargin {
     let frame = SegmentFrame::new(centre, normal, 0.0);
     let points = cross_section(demos, &frame);
     let mut best = SectionMargin {
@@ -96,9 +108,12 @@ pub fn section_margin(
     // Per roll and cone, the crossings' projections on its two normals
     // (the frame turned by the roll): a point q of the section keeps
     // `max_i min(a_i − n₀·Rq, b_i − n₁·Rq)` in that cone.
-    let mut frames: Vec<(f64, f64)> = ROLLS_DEG.iter().map(|r| r.to_radians().sin_cos()).collect();
+    let mut frames: Vec<(f64, f64)> = Vec::new();
+    if square {
+        frames.extend(ROLLS_DEG.iter().map(|r| r.to_radians().sin_cos()));
+    }
     let quadrant_count = frames.len();
-    if test == RegionTest::Polygons {
+    if octagon {
         frames.extend(OCTAGON_ROLLS_DEG.iter().map(|r| r.to_radians().sin_cos()));
     }
     let (quadrants, octagon) = (quadrant_cones(), octagon_cones());
@@ -174,26 +189,34 @@ pub fn section_margin(
     best
 }
 
-/// Section margins along the mean curve: `(station point, margin)`.
-pub fn margin_profile(demos: &[Vec<P3>], test: RegionTest) -> Vec<(P3, SectionMargin)> {
+/// Section margins along the mean curve, `(station point, margin)`, by the
+/// quadrant test and by the quadrant-or-octagon test (the better of the
+/// two searches, since the wider test passes where either polygon does).
+pub fn margin_profiles(demos: &[Vec<P3>]) -> [Vec<(P3, SectionMargin)>; 2] {
     let mean_len =
         demos.iter().map(|d| polyline_length(d)).sum::<f64>() / demos.len().max(1) as f64;
     let stations = ((mean_len / STATION_MM).ceil() as usize).clamp(8, 400);
     let curve = mean_curve(demos, stations);
-    (1..curve.len() - 1)
-        .map(|k| {
-            let normal = sub3(curve[k + 1], curve[k - 1]);
-            let margin = if norm3(normal) > 0.0 {
-                section_margin(demos, curve[k], normal, test)
-            } else {
-                SectionMargin {
-                    margin_mm: f64::NEG_INFINITY,
-                    point: curve[k],
-                }
-            };
-            (curve[k], margin)
-        })
-        .collect()
+    let mut quadrants = Vec::with_capacity(curve.len());
+    let mut polygons = Vec::with_capacity(curve.len());
+    for k in 1..curve.len() - 1 {
+        let normal = sub3(curve[k + 1], curve[k - 1]);
+        let none = SectionMargin {
+            margin_mm: f64::NEG_INFINITY,
+            point: curve[k],
+        };
+        let (q, o) = if norm3(normal) > 0.0 {
+            (
+                deepest_point(demos, curve[k], normal, true, false),
+                deepest_point(demos, curve[k], normal, false, true),
+            )
+        } else {
+            (none, none)
+        };
+        quadrants.push((curve[k], q));
+        polygons.push((curve[k], if o.margin_mm > q.margin_mm { o } else { q }));
+    }
+    [quadrants, polygons]
 }
 
 /// Radii of the start and target zones: from each end, the distance to the
