@@ -5,9 +5,10 @@
 //! The part usually stops where it meets a new surface (§4.2.1: "possible
 //! (and indeed likely)"), and a demonstrator who ends a subtask by distance
 //! stops before turning: the cut moves back to the onset of the first stop
-//! before it after which the motion turns. Without such a stop, it moves
-//! back to the onset of the largest change of the measured force, which a
-//! new contact causes within a few samples (Fig. 4.1b).
+//! before it after which the motion turns; without a stop, to the corner
+//! where the path turns; otherwise to the onset of the largest change of
+//! the measured force, which a new contact causes within a few samples
+//! (Fig. 4.1b).
 
 use nalgebra::Vector3;
 
@@ -69,7 +70,31 @@ pub fn refine(
             return c;
         }
     }
-    force_onset(samples, start, lo, hi, min_len, p).unwrap_or(cut)
+    corner(samples, lo, (cut + p.steady_samples).min(next_end), p)
+        .or_else(|| force_onset(samples, start, lo, hi, min_len, p))
+        .unwrap_or(cut)
+}
+
+/// The corner of a path that turns without stopping: the split of `a..b`
+/// into two least-squares lines with the smallest total error, if the two
+/// lines differ by more than the turn angle.
+fn corner(samples: &[ContactSample], a: usize, b: usize, p: &RefineParams) -> Option<usize> {
+    let m = 4;
+    if b < a + 2 * m {
+        return None;
+    }
+    let line = |x: usize, y: usize| {
+        let mut acc = LineAccumulator::new();
+        (x..y).for_each(|k| acc.push(&samples[k].position_mm));
+        acc.fit()
+    };
+    let (c, _) = ((a + m)..=(b - m))
+        .map(|c| (c, line(a, c).0 + line(c, b).0))
+        .min_by(|x, y| x.1.total_cmp(&y.1))?;
+    let (d1, d2) = (line(a, c).1, line(c, b).1);
+    let travel = |x: usize, y: usize| (samples[y - 1].position_mm - samples[x].position_mm).norm();
+    let turned = d1.dot(&d2).abs().clamp(0.0, 1.0).acos() > p.turn_angle_rad;
+    (turned && travel(a, c) >= p.min_travel_mm && travel(c, b) >= p.min_travel_mm).then_some(c)
 }
 
 /// The onset of the first stop in `lo..hi` (below `stop_speed`) after which
