@@ -30,7 +30,7 @@ use super::geometry::{add3, dist3, dot3, norm3, polyline_length, scale3, sub3, P
 use super::quadrant::{SegmentFrame, Zones};
 
 /// A relaxation pass that gains less than this ends the round.
-const MIN_GAIN_MM: f64 = 0.01;
+const MIN_GAIN_MM: f64 = 0.05;
 /// Vertices a shortcut may skip at once.
 const SHORTCUT_LOOKAHEAD: usize = 16;
 
