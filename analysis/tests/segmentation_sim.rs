@@ -305,7 +305,7 @@ fn obstacle_worlds_are_one_free_segment() {
 }
 
 /// Demonstration `victim` with the samples of truth state `state` removed
-/// (`copies` = 0) or repeated once more after the next state, re-timed at
+/// (`duplicate` false) or repeated once more after the next state, re-timed at
 /// the sampling rate so that the recording stays regular.
 fn tamper(
     sets: &[(Demonstration, GroundTruth)],

@@ -86,16 +86,20 @@ pub struct ForceAccumulator {
     /// f̂_c of the loaded moving samples.
     units: Vec<Vector3<f64>>,
     sum: Vector3<f64>,
-    /// Total force of the loaded samples at rest.
+    /// Total force of the loaded samples at rest, or turning.
     at_rest: Vec<Vector3<f64>>,
 }
 
 impl ForceAccumulator {
-    pub fn push(&mut self, s: &ContactSample, min_force_n: f64) {
+    /// Adds a sample. `steady` says its direction of motion is known: where
+    /// the path turns sharply the velocity fit lags the turn, eq. 3.5 leaves
+    /// friction in f_c, and the sample is tested like one at rest, against
+    /// the friction cone (eq. 4.3), which holds for kinetic friction too.
+    pub fn push(&mut self, s: &ContactSample, min_force_n: f64, steady: bool) {
         if s.force_n.norm() < min_force_n {
             return;
         }
-        if s.moving {
+        if s.moving && steady {
             if let Some(u) = s.constraint_n.try_normalize(1e-12) {
                 self.units.push(u);
                 self.sum += u;
@@ -133,6 +137,26 @@ impl ForceAccumulator {
     }
 }
 
+/// Samples either side over which the direction of motion must hold.
+const TURN_SPAN: usize = 4;
+/// A turn of v̂ across ±TURN_SPAN samples above this makes f̂_c unreliable.
+const TURN_RAD: f64 = 0.25;
+
+/// The direction of motion at sample k agrees with that a few samples
+/// before and after (a steady motion, not a sharp turn).
+pub fn steady(samples: &[ContactSample], k: usize) -> bool {
+    let (Some(a), Some(b)) = (
+        k.checked_sub(TURN_SPAN).and_then(|i| samples.get(i)),
+        samples.get(k + TURN_SPAN),
+    ) else {
+        return true;
+    };
+    match (a.direction(), b.direction()) {
+        (Some(u), Some(v)) => u.dot(&v).clamp(-1.0, 1.0).acos() <= TURN_RAD,
+        _ => true,
+    }
+}
+
 /// eq. 4.1–4.3: at rest, the force is inside the friction cone about the
 /// previous constraint direction.
 pub fn sticking(force: &Vector3<f64>, prev: &Vector3<f64>, mu_max: f64) -> bool {
@@ -162,7 +186,7 @@ pub fn longest_run(
     let mut misses = 0;
     for (k, s) in samples.iter().enumerate().take(end).skip(start) {
         line.push(&s.position_mm);
-        force.push(s, th.min_constraint_force_n);
+        force.push(s, th.min_constraint_force_n, steady(samples, k));
         let holds =
             line.straight(th.position_noise_sigma_mm) || force.holds(th.mean_angle_rad, th.mu_max);
         if holds {
@@ -211,7 +235,7 @@ pub fn longest_force_run_back(
     let mut first = end;
     let mut misses = 0;
     for k in (start..end).rev() {
-        force.push(&samples[k], th.min_constraint_force_n);
+        force.push(&samples[k], th.min_constraint_force_n, steady(samples, k));
         if force.holds(th.mean_angle_rad, th.mu_max) {
             first = k;
             misses = 0;
