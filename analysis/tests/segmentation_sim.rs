@@ -16,8 +16,12 @@
 //! 1 N in that touch; a release within 50 ms of the physical one. The
 //! errors against the labels are printed by the ignored sweep.
 //!
-//! Seeds are a fixed list not used while the thresholds were chosen
-//! (development used 1001 for the first ten demonstrations only).
+//! Seeds: the CI seeds 2001–2005 and the sweep seeds 3001–3050 were both
+//! looked at while the method was developed (on the first one, 1001); the
+//! held-out seeds 5001–5050 were run once at the end, with the same result
+//! (no structure failure in either world, the same boundary figures):
+//! `PHD_SWEEP_SEEDS=5001-5050 cargo test -p phd-analysis --test
+//! segmentation_sim -- --ignored --nocapture`.
 
 use nalgebra::Vector3;
 use phd_analysis::contact::GravityLoad;
