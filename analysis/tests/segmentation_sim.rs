@@ -5,8 +5,9 @@
 //!
 //! Boundaries between two contact states must lie between the start of the
 //! part's physical stop leading into the label change (noise-free
-//! positions) and the label change. Boundaries between free motion and contact are compared with the
-//! physical contact (`contact_count`): the simulator labels a contact from
+//! positions) and the label change. Boundaries between free motion and
+//! contact are compared with the physical contact (`contact_count`): the
+//! simulator labels a contact from
 //! its first touch above 0.3 N and a release two samples after the last
 //! one, while a force sensor with 0.15 N of noise per axis sees a contact
 //! only when the force exceeds its noise (§4.2). A sub-noise tap before a
