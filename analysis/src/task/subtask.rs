@@ -67,6 +67,8 @@ fn is_contact(segmentation: &Segmentation, index: usize) -> bool {
 pub(super) fn name_of(segmentation: &Segmentation, index: usize, count: usize) -> String {
     if is_contact(segmentation, index) {
         format!("contact_{}", index + 1)
+    } else if index == 0 && count == 1 {
+        "free_motion".into()
     } else if index == 0 {
         "approach".into()
     } else if index + 1 == count {
@@ -169,9 +171,12 @@ pub(super) fn build(
                 Some(m) => body.push(item(SubtaskItem::Move(m))),
                 None => match surface_path(&analysis, opts) {
                     Ok(path) => body.push(item(SubtaskItem::Path(path))),
-                    Err(why) => {
+                    // Why is in the planner's error; the script says what
+                    // the robot does instead.
+                    Err(_) => {
                         notes.push(format!(
-                            "No path on the surface ({why}): the mean direction."
+                            "No path in X_A keeps the {} mm buffer: along the mean direction.",
+                            opts.contact.buffer_mm
                         ));
                         body.push(item(SubtaskItem::Move(Move {
                             target: MoveTarget::Along(Direction::Vector(vector(
@@ -211,6 +216,11 @@ pub(super) fn build(
             match it.kind {
                 SubtaskItem::Evidence(e) => {
                     evidence.extend(e.entries.into_iter().filter(|x| x.key.name != "demos"))
+                }
+                // Points that round to the same micrometre say nothing twice.
+                SubtaskItem::Path(mut path) => {
+                    path.points.dedup_by(|a, b| a.components == b.components);
+                    body.push(item(SubtaskItem::Path(path)));
                 }
                 other => body.push(item(other)),
             }
@@ -429,8 +439,16 @@ fn kind_text(kind: SubtaskKind) -> &'static str {
 
 fn describe(t: &Termination) -> String {
     match t {
-        Termination::Condition { detectability, .. } => {
-            format!("ends on a new contact (type 1, detectability {detectability:.2})")
+        Termination::Condition {
+            signal,
+            detectability,
+            ..
+        } => {
+            let what = match signal {
+                phd_compiler::syntax::ast::Signal::Force => "force",
+                phd_compiler::syntax::ast::Signal::Velocity => "velocity",
+            };
+            format!("ends on a {what} threshold (type 1, detectability {detectability:.2})")
         }
         Termination::Distance { distance_mm, .. } => {
             format!("ends by distance, {distance_mm:.0} mm (type 2)")
