@@ -14,10 +14,10 @@
 
 use nalgebra::Vector3;
 use phd_compiler::syntax::ast::{
-    Block, Comparison, Comply, ComplyItem, Direction, EvidenceEntry, EvidenceValue, ForceMode,
-    Frame, FrameArg, Ident, Item, Move, MoveTarget, NominalForce, Quantity, StiffnessBound,
-    UnitName, Vector,
+    Block, Comparison, Comply, ComplyItem, Direction, EvidenceEntry, ForceMode, Frame, FrameArg,
+    Item, Move, MoveTarget, NominalForce, StiffnessBound, Vector,
 };
+use phd_compiler::syntax::build::{evidence_entry as entry, ident, quantity};
 use phd_compiler::Span;
 
 use super::compliance::{derive_bounds, ComplianceEvidence, StiffnessBounds};
@@ -45,24 +45,6 @@ fn significant(v: f64, round: fn(f64) -> f64) -> f64 {
 
 fn nearest(v: f64) -> f64 {
     significant(v, f64::round)
-}
-
-fn ident(name: &str) -> Ident {
-    Ident {
-        name: name.to_string(),
-        span: D,
-    }
-}
-
-fn quantity(value: f64, unit: &str) -> Quantity {
-    Quantity {
-        value,
-        unit: (!unit.is_empty()).then(|| UnitName {
-            text: unit.to_string(),
-            span: D,
-        }),
-        span: D,
-    }
 }
 
 /// A unit direction to four decimals (within the checker's 0.02 of unit
@@ -233,14 +215,6 @@ pub fn comply_block(a: &ContactAnalysis) -> Option<Comply> {
         },
         body: Block::new(items, D),
     })
-}
-
-fn entry(key: &str, value: f64, unit: &str) -> EvidenceEntry {
-    EvidenceEntry {
-        key: ident(key),
-        value: EvidenceValue::Scalar(quantity(value, unit)),
-        span: D,
-    }
 }
 
 /// The `evidence` entries the bounds come from, under the keys of

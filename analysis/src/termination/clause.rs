@@ -8,25 +8,15 @@
 //! above the second, so the checker's "threshold above steady_max" holds.
 
 use phd_compiler::syntax::ast::{
-    Comparison, Direction, EvidenceEntry, EvidenceValue, Ident, Predicate, PredicateKind, Quantity,
-    Signal, UnitName, Until, Vector,
+    Comparison, Direction, EvidenceEntry, EvidenceValue, Predicate, PredicateKind, Quantity,
+    Signal, Until, Vector,
 };
+use phd_compiler::syntax::build::{ident, quantity};
 use phd_compiler::Span;
 
 use super::Termination;
 
 const D: Span = Span::DETACHED;
-
-fn quantity(value: f64, unit: &str) -> Quantity {
-    Quantity {
-        value,
-        unit: (!unit.is_empty()).then(|| UnitName {
-            text: unit.to_string(),
-            span: D,
-        }),
-        span: D,
-    }
-}
 
 fn round_to(v: f64, decimals: i32) -> f64 {
     let s = 10f64.powi(decimals);
@@ -88,10 +78,7 @@ pub fn until_clause(t: &Termination) -> Until {
 
 fn entry(key: &str, value: Quantity) -> EvidenceEntry {
     EvidenceEntry {
-        key: Ident {
-            name: key.to_string(),
-            span: D,
-        },
+        key: ident(key),
         value: EvidenceValue::Scalar(value),
         span: D,
     }
