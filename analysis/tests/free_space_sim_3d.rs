@@ -240,6 +240,23 @@ fn a_buffer_wider_than_the_bundle_is_refused() {
     assert!(text.contains("8 mm"), "{text}");
 }
 
+/// Where even the wider test cannot hold the buffer (seed 116, 400 mm
+/// along), the analysis refuses with the place and the width it found,
+/// which is below the buffer.
+#[test]
+fn a_thin_place_is_named() {
+    let e = analyse_spatial(&fresh_demos(116), &config(BUFFER_MM)).expect_err("too thin");
+    let text = e.to_string();
+    let kept: f64 = text
+        .split("keeps at most ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no width in: {text}"));
+    assert!(kept < BUFFER_MM, "{text}");
+    assert!(text.contains("cross-section at ("), "{text}");
+}
+
 /// Where the quadrant test cannot hold the buffer (seed 3: a thin place
 /// 260 mm along), the baseline fails with the place named and the path
 /// still comes from the wider octagon test, keeping the buffer.

@@ -152,13 +152,26 @@ pub fn analyse_spatial(
         .min_by(|x, y| polyline_length(x).total_cmp(&polyline_length(y)))
         .map(|from| shorter_path(&loop_free, from, b, &zones, RegionTest::Polygons))
     else {
-        // Neither route exists: the spine route's error says where the
-        // region is too thin even for the wider test.
-        return Err(match (spine_route, baseline) {
-            (Err(e), _) | (_, Err(e)) => e,
-            (Ok(_), Ok(_)) => FreeSpaceError::NoPath {
-                detail: "no candidate path".to_string(),
+        // Neither route exists: the spine route's error says where it
+        // stopped; the narrowest section between the zones says why.
+        let stopped = match (spine_route, baseline) {
+            (Err(e), _) | (_, Err(e)) => e.to_string(),
+            (Ok(_), Ok(_)) => "no candidate path".to_string(),
+        };
+        let narrowest = polygon_profile
+            .iter()
+            .filter(|(c, _)| zones.iter().all(|&(z, r)| dist3(*c, z) >= r))
+            .min_by(|x, y| x.1.margin_mm.total_cmp(&y.1.margin_mm));
+        return Err(match narrowest {
+            Some((c, m)) if m.margin_mm < b => FreeSpaceError::BufferTooWide {
+                buffer_mm: b,
+                detail: format!(
+                    "the demonstrations' cross-section at ({:.1}, {:.1}, {:.1}) mm keeps at most \
+                     {:.2} mm in every cone of the quadrant and octagon tests ({stopped})",
+                    c[0], c[1], c[2], m.margin_mm
+                ),
             },
+            _ => FreeSpaceError::NoPath { detail: stopped },
         });
     };
     let lengths: Vec<f64> = fitted.iter().map(|f| polyline_length(f)).collect();
