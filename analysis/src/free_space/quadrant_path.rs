@@ -14,7 +14,7 @@
 //!   not the direction to the target, which leaves the region at once where
 //!   the demonstrations climb over an obstacle;
 //! - the quadrant frame may turn about the segment from one cross-section to
-//!   the next ([`super::quadrant::valid_length_turning`]): the thesis fixes
+//!   the next ([`super::certify::valid_length_turning`]): the thesis fixes
 //!   one frame per segment, but any roll leaves a square of half-side `b`
 //!   inside every cross-section's hull, which is what the buffer needs;
 //! - a segment stops at 80 % of its certified length, inside the region,
@@ -22,7 +22,12 @@
 //!   quadrant;
 //! - a converged segment that leads nowhere (no progress along the spine,
 //!   or no certified segment onwards from its end) is replaced by the
-//!   segment to the guessed spine point, and counted (`guided_segments`).
+//!   segment to the guessed spine point, and counted (`guided_segments`);
+//! - at a dead end it steps back once and takes the guided segment from the
+//!   point before.
+//!
+//! Where the quadrant test itself cannot hold the buffer (a thin place of
+//! the bundle), it still fails, with the place named.
 
 use std::collections::HashSet;
 
