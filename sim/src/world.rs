@@ -68,7 +68,11 @@ impl PlacementSpec {
     /// A world-frame direction (or force) in the base frame.
     pub fn rotate_to_base(&self, world: [f64; 3]) -> [f64; 3] {
         let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        [c * world[0] - s * world[1], s * world[0] + c * world[1], world[2]]
+        [
+            c * world[0] - s * world[1],
+            s * world[0] + c * world[1],
+            world[2],
+        ]
     }
 }
 
