@@ -103,3 +103,25 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         ExitCode::SUCCESS
     })
 }
+
+/// Checks a script against `robot` and lowers it: the plan and its source,
+/// or, when the check finds errors, `Err` with the exit code after printing
+/// the reports and "`FILE`: not `verb`".
+pub fn checked_plan(
+    path: &Path,
+    robot: &RobotArgs,
+    verb: &str,
+) -> Result<std::result::Result<(String, phd_compiler::plan::Plan), ExitCode>> {
+    let (source, diagnostics) = check_file(path, robot)?;
+    let name = path.display().to_string();
+    if phd_compiler::diagnostics::has_errors(&diagnostics) {
+        let color = std::io::stderr().is_terminal();
+        eprint!("{}", render_all(&diagnostics, &name, &source, color));
+        eprintln!("{name}: not {verb}");
+        return Ok(Err(ExitCode::from(1)));
+    }
+    let parsed = phd_compiler::parse(&source);
+    let plan = phd_compiler::plan::lower(&parsed.file, &source)
+        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    Ok(Ok((source, plan)))
+}

@@ -4,13 +4,11 @@
 //! safely (Ctrl-C is a safe stop). `--record` writes the run as an LCM
 //! event log.
 
-use super::check::{check_file, RobotArgs, Target};
+use super::check::{RobotArgs, Target};
 use anyhow::{anyhow, Context, Result};
-use phd_compiler::diagnostics::{has_errors, render_all};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
 use phd_runtime::node::{run_executor, stop_on_ctrl_c};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -48,17 +46,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         tip: args.tip.clone(),
         target: Some(Target::Lcm),
     };
-    let (source, diagnostics) = check_file(&args.file, &robot)?;
     let name = args.file.display().to_string();
-    if has_errors(&diagnostics) {
-        let color = std::io::stderr().is_terminal();
-        eprint!("{}", render_all(&diagnostics, &name, &source, color));
-        eprintln!("{name}: not run");
-        return Ok(ExitCode::from(1));
-    }
-    let parsed = phd_compiler::parse(&source);
-    let plan =
-        phd_compiler::plan::lower(&parsed.file, &source).map_err(|e| anyhow!("{name}: {e}"))?;
+    let (_, plan) = match super::check::checked_plan(&args.file, &robot, "run")? {
+        Ok(checked) => checked,
+        Err(code) => return Ok(code),
+    };
     if !(args.rate_hz.is_finite() && args.rate_hz > 0.0) {
         return Err(anyhow!(
             "--rate-hz must be a positive number, not {}",

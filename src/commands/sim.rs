@@ -6,10 +6,9 @@
 //! table; `--json` writes every trial too (misalignment, success) for a
 //! success-versus-misalignment curve.
 
-use super::check::{check_file, RobotArgs, Target};
+use super::check::{RobotArgs, Target};
 use anyhow::{anyhow, bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use phd_compiler::diagnostics::{has_errors, render_all};
 use phd_runtime::evaluation::replay::{best_demonstration, replay_trial, Choice, ReplayConfig};
 use phd_runtime::evaluation::statistics::Summary;
 use phd_runtime::evaluation::{
@@ -17,7 +16,6 @@ use phd_runtime::evaluation::{
     EVALUATION_RATE_HZ,
 };
 use serde_json::{json, Value};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -75,17 +73,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         tip: None,
         target: Some(Target::Lcm),
     };
-    let (source, diagnostics) = check_file(&args.file, &robot)?;
     let name = args.file.display().to_string();
-    if has_errors(&diagnostics) {
-        let color = std::io::stderr().is_terminal();
-        eprint!("{}", render_all(&diagnostics, &name, &source, color));
-        eprintln!("{name}: not evaluated");
-        return Ok(ExitCode::from(1));
-    }
-    let parsed = phd_compiler::parse(&source);
-    let plan =
-        phd_compiler::plan::lower(&parsed.file, &source).map_err(|e| anyhow!("{name}: {e}"))?;
+    let (_, plan) = match super::check::checked_plan(&args.file, &robot, "evaluated")? {
+        Ok(checked) => checked,
+        Err(code) => return Ok(code),
+    };
     if !(args.rate_hz.is_finite() && args.rate_hz > 0.0) {
         bail!("--rate-hz must be a positive number, not {}", args.rate_hz);
     }
