@@ -36,7 +36,11 @@ fn demos(world: &str, tmp: &Path) -> PathBuf {
         "--out",
         dir.to_str().expect("utf-8 path"),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     dir
 }
 
@@ -53,9 +57,20 @@ fn analyze_and_check(world: &str) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     let fmt = phd(&["fmt", "--check", s]);
-    assert!(fmt.status.success(), "fmt --check {world}: {}", String::from_utf8_lossy(&fmt.stdout));
+    assert!(
+        fmt.status.success(),
+        "fmt --check {world}: {}",
+        String::from_utf8_lossy(&fmt.stdout)
+    );
     let urdf = root().join("targets/robots/rv_m1.urdf");
-    let check = phd(&["check", s, "--robot", urdf.to_str().expect("utf-8"), "--target", "lcm"]);
+    let check = phd(&[
+        "check",
+        s,
+        "--robot",
+        urdf.to_str().expect("utf-8"),
+        "--target",
+        "lcm",
+    ]);
     assert!(
         check.status.success(),
         "check {world}: {}",

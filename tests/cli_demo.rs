@@ -11,7 +11,14 @@ use std::process::Command;
 
 fn demo(world: &str, out: &Path, trials: usize) -> (bool, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_phd"))
-        .args(["demo", "--world", world, "--trials", &trials.to_string(), "--out"])
+        .args([
+            "demo",
+            "--world",
+            world,
+            "--trials",
+            &trials.to_string(),
+            "--out",
+        ])
         .arg(out)
         .env("LCM_DEFAULT_URL", "memq://")
         .output()

@@ -71,8 +71,7 @@ pub fn write_demonstrations(
     seed: u64,
     out: &Path,
 ) -> Result<Written> {
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create {}", out.display()))?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     write(&out.join("world.toml"), text)?;
     let mut failed = 0;
     let mut lengths = Vec::new();

@@ -67,9 +67,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             Some(v) => point(v)?,
             None => world.spec.placement.origin_mm,
         },
-        world_yaw_deg: args
-            .world_yaw_deg
-            .unwrap_or(world.spec.placement.yaw_deg),
+        world_yaw_deg: args.world_yaw_deg.unwrap_or(world.spec.placement.yaw_deg),
         start_mm: args.start_mm.as_deref().map(point).transpose()?,
         ..SimRobotConfig::default()
     };
