@@ -24,6 +24,9 @@ pub struct Args {
     /// Where to write the program; default: the script with `.mvm`.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// One line per diagnostic instead of the full reports (`phd demo`).
+    #[arg(skip)]
+    pub brief: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -89,7 +92,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Err(ds) => {
-            eprint!("{}", movemaster::render_all(&ds, &name, &source, color));
+            if args.brief {
+                for d in &ds {
+                    eprintln!("  [{}] {}", d.code.id(), d.message);
+                }
+            } else {
+                eprint!("{}", movemaster::render_all(&ds, &name, &source, color));
+            }
             eprintln!(
                 "{name}: {} error(s), not built for `{}`",
                 ds.len(),

@@ -188,10 +188,20 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let (source, diagnostics) = check_file(&script, &robot)?;
     let name = script.display().to_string();
-    if !diagnostics.is_empty() {
-        eprint!("{}", render_all(&diagnostics, &name, &source, false));
-    }
     let checked = !has_errors(&diagnostics);
+    if !checked {
+        eprint!("{}", render_all(&diagnostics, &name, &source, false));
+    } else {
+        // Warnings in one line each; `phd check` shows them in full.
+        for d in &diagnostics {
+            let line = d.labels.first().map_or(0, |l| {
+                source[..(l.span.start as usize).min(source.len())]
+                    .lines()
+                    .count()
+            });
+            eprintln!("  {name}:{line}: [{}] {}", d.code.id(), d.message);
+        }
+    }
     steps.push(StepResult {
         step: "check",
         status: Status::of(formatted && checked),
@@ -217,6 +227,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         },
         profile: None,
         output: Some(mvm.clone()),
+        brief: true,
     };
     let _ = std::fs::remove_file(&mvm);
     let built = checked && super::build::run(&build)? == ExitCode::SUCCESS && mvm.is_file();
@@ -245,7 +256,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     } else if checked {
         (
             Status::NotPossible,
-            "not built: the RV-M1 cannot do this task as analysed (the diagnostics above say why)"
+            "not built: the RV-M1 cannot do this task as analysed (the codes above say why; `phd build` shows them in full)"
                 .into(),
         )
     } else {
@@ -437,8 +448,8 @@ fn lcm_run(
             report.cycles as f64 / 1000.0,
             if ended.is_empty() { "none".to_string() } else { ended.join(", ") },
             world.spec.task.goal_tolerance_mm,
-            misalignment.translation_mm,
-            misalignment.rotation_deg,
+            misalignment.translation_mm.map(|v| (v * 10.0).round() / 10.0),
+            misalignment.rotation_deg.map(|v| (v * 100.0).round() / 100.0),
             log.display()
         ),
     ))
