@@ -39,42 +39,11 @@ pub struct WorldSpec {
     pub placement: PlacementSpec,
 }
 
-/// The pose of the world frame in the robot base frame: a rotation about the
-/// base z axis, then a translation, `x_base = Rz(yaw) · x_world + origin`.
-/// Demonstrations are recorded in the world frame; `phd analyze` writes the
-/// script in the base frame through this, and the simulated robot places
-/// the world with it.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlacementSpec {
-    #[serde(default)]
-    pub origin_mm: [f64; 3],
-    #[serde(default)]
-    pub yaw_deg: f64,
-}
-
-impl PlacementSpec {
-    /// A world-frame point in the base frame.
-    pub fn to_base(&self, world_mm: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        let [x, y, z] = world_mm;
-        [
-            c * x - s * y + self.origin_mm[0],
-            s * x + c * y + self.origin_mm[1],
-            z + self.origin_mm[2],
-        ]
-    }
-
-    /// A world-frame direction (or force) in the base frame.
-    pub fn rotate_to_base(&self, world: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        [
-            c * world[0] - s * world[1],
-            s * world[0] + c * world[1],
-            world[2],
-        ]
-    }
-}
+/// The pose of the world frame in the robot base frame (phd-demo's
+/// [`phd_demo::Placement`]): demonstrations are recorded in the world frame;
+/// `phd analyze` writes the script in the base frame through it, and the
+/// simulated robot places the world with it.
+pub use phd_demo::Placement as PlacementSpec;
 
 fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]

@@ -113,11 +113,7 @@ fn placement_of(dir: &Path) -> Result<Option<Placement>> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {shown}"))?;
     let world = phd_sim::World::from_toml_str(&text, &shown).map_err(|e| anyhow!("{e}"))?;
-    let p = world.spec.placement;
-    Ok(Some(Placement {
-        origin_mm: p.origin_mm,
-        yaw_deg: p.yaw_deg,
-    }))
+    Ok(Some(world.spec.placement))
 }
 
 /// Reads and analyses DIR; what `phd demo` calls too.

@@ -153,13 +153,7 @@ impl Artefacts {
 /// A base-frame point in the world frame (inverse of
 /// [`PlacementSpec::to_base`]).
 pub fn base_to_world(placement: &PlacementSpec, base_mm: [f64; 3]) -> [f64; 3] {
-    let (s, c) = placement.yaw_deg.to_radians().sin_cos();
-    let d = [
-        base_mm[0] - placement.origin_mm[0],
-        base_mm[1] - placement.origin_mm[1],
-        base_mm[2] - placement.origin_mm[2],
-    ];
-    [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]
+    placement.to_world(base_mm)
 }
 
 /// The free-motion analysis recomputed from the demonstrations' free-motion

@@ -9,11 +9,10 @@
 //! progress callback, and prints the returned tree.
 
 mod envelope;
-mod placement;
 mod subtask;
 
 pub use envelope::{envelope, windowed_speeds, Envelope};
-pub use placement::Placement;
+pub use phd_demo::Placement;
 pub use subtask::{SubtaskKind, SubtaskSummary};
 
 use std::fmt;

@@ -1,0 +1,90 @@
+//! The work cell: demonstrations are recorded in the world (teaching)
+//! frame, scripts are written in the robot's base frame. A placement is a
+//! rotation about the vertical, then a translation,
+//! `x_base = Rz(yaw) · x_world + origin`, so gravity (along −z in both
+//! frames) is unchanged. Worlds carry one as their `[placement]` table.
+
+use crate::{Demonstration, Sample};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Placement {
+    /// Where the world's origin lies in the base frame, mm.
+    #[serde(default)]
+    pub origin_mm: [f64; 3],
+    /// The world's rotation about the base z axis, degrees.
+    #[serde(default)]
+    pub yaw_deg: f64,
+}
+
+impl Placement {
+    /// A world-frame direction (or force) in the base frame.
+    pub fn rotate_to_base(&self, world: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.yaw_deg.to_radians().sin_cos();
+        [
+            c * world[0] - s * world[1],
+            s * world[0] + c * world[1],
+            world[2],
+        ]
+    }
+
+    /// A world-frame point in the base frame.
+    pub fn to_base(&self, world_mm: [f64; 3]) -> [f64; 3] {
+        let r = self.rotate_to_base(world_mm);
+        [
+            r[0] + self.origin_mm[0],
+            r[1] + self.origin_mm[1],
+            r[2] + self.origin_mm[2],
+        ]
+    }
+
+    /// A base-frame point in the world frame (the inverse of [`Self::to_base`]).
+    pub fn to_world(&self, base_mm: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.yaw_deg.to_radians().sin_cos();
+        let d = [
+            base_mm[0] - self.origin_mm[0],
+            base_mm[1] - self.origin_mm[1],
+            base_mm[2] - self.origin_mm[2],
+        ];
+        [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]
+    }
+
+    /// The demonstration with positions and forces in the base frame.
+    pub fn apply(&self, demo: &Demonstration) -> Demonstration {
+        Demonstration {
+            name: demo.name.clone(),
+            samples: demo
+                .samples
+                .iter()
+                .map(|s| Sample {
+                    position_mm: self.to_base(s.position_mm),
+                    force_n: self.rotate_to_base(s.force_n),
+                    ..*s
+                })
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quarter_turn_maps_x_to_y_keeps_gravity_and_inverts() {
+        let p = Placement {
+            origin_mm: [300.0, -220.0, 70.0],
+            yaw_deg: 90.0,
+        };
+        let a = p.to_base([0.0, 0.0, 50.0]);
+        let b = p.to_base([440.0, 0.0, 50.0]);
+        assert!((a[0] - 300.0).abs() < 1e-9 && (a[1] + 220.0).abs() < 1e-9 && a[2] == 120.0);
+        assert!((b[0] - 300.0).abs() < 1e-9 && (b[1] - 220.0).abs() < 1e-9);
+        let g = p.rotate_to_base([0.0, 0.0, -9.81]);
+        assert!(g[0].abs() < 1e-12 && g[1].abs() < 1e-12 && g[2] == -9.81);
+        let w = [12.0, -34.0, 56.0];
+        let back = p.to_world(p.to_base(w));
+        assert!((0..3).all(|i| (back[i] - w[i]).abs() < 1e-9), "{back:?}");
+    }
+}
