@@ -7,15 +7,13 @@
 //! normal to the path, Fig. AIII.3, recomputed by gift wrapping), the true
 //! obstacle of the world file, and the demonstrations' own lengths.
 
-use phd_analysis::free_space::{
-    analyse_spatial, plan_free_motion, FreeMotionConfig, SpatialAnalysis,
-};
+use phd_analysis::free_space::{analyse_spatial, plan_free_motion, FreeMotionConfig};
 use phd_demo::Demonstration;
 
 #[path = "free_space_sim_3d/reference.rs"]
 mod reference;
 
-use reference::{cross_section_clearance, dot, length, sub, P3};
+use reference::{length, min_clearance, P3};
 
 /// The thesis's 3D buffer (App. III).
 const BUFFER_MM: f64 = 2.0;
@@ -65,26 +63,6 @@ fn config(buffer_mm: f64) -> FreeMotionConfig {
 }
 
 /// Least clearance along `path`, sampled every 0.25 mm, outside the zones.
-fn min_clearance(a: &SpatialAnalysis, path: &[P3]) -> f64 {
-    let mut least = f64::INFINITY;
-    for w in path.windows(2) {
-        let d = sub(w[1], w[0]);
-        let n = (dot(d, d).sqrt() / 0.25).ceil().max(1.0) as usize;
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let p = [w[0][0] + t * d[0], w[0][1] + t * d[1], w[0][2] + t * d[2]];
-            if a.zones
-                .iter()
-                .any(|&(c, r)| dot(sub(p, c), sub(p, c)).sqrt() < r)
-            {
-                continue;
-            }
-            least = least.min(cross_section_clearance(&a.loop_free, p, d));
-        }
-    }
-    least
-}
-
 /// Distance from segment `a b` to the grown block, by dense sampling.
 fn block_distance(a: P3, b: P3) -> f64 {
     let mut least = f64::INFINITY;

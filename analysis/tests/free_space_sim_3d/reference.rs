@@ -4,6 +4,11 @@
 //! its boundary. Written apart from the analysis (which certifies segments
 //! by cones, never by hulls).
 
+// Shared by two test binaries; each uses part of it.
+#![allow(dead_code)]
+
+use phd_analysis::free_space::SpatialAnalysis;
+
 pub type P3 = [f64; 3];
 
 /// Crossings farther than this from the path point do not bound its
@@ -105,4 +110,26 @@ pub fn cross_section_clearance(demos: &[Vec<P3>], p: P3, d: P3) -> f64 {
             (e[0] * (-a[1]) - e[1] * (-a[0])) / e[0].hypot(e[1])
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The least clearance along `path`, sampled every 0.25 mm, outside the
+/// analysis's start and target zones (where the buffer is waived, §2.2.5).
+pub fn min_clearance(a: &SpatialAnalysis, path: &[P3]) -> f64 {
+    let mut least = f64::INFINITY;
+    for w in path.windows(2) {
+        let d = sub(w[1], w[0]);
+        let n = (dot(d, d).sqrt() / 0.25).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let p = [w[0][0] + t * d[0], w[0][1] + t * d[1], w[0][2] + t * d[2]];
+            if a.zones
+                .iter()
+                .any(|&(c, r)| dot(sub(p, c), sub(p, c)).sqrt() < r)
+            {
+                continue;
+            }
+            least = least.min(cross_section_clearance(&a.loop_free, p, d));
+        }
+    }
+    least
 }
