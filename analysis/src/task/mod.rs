@@ -8,7 +8,9 @@
 //! Analysis does no IO: the caller reads the demonstrations, hands a
 //! progress callback, and prints the returned tree.
 
+mod ending;
 mod envelope;
+mod motion;
 mod subtask;
 
 pub use envelope::{envelope, windowed_speeds, Envelope};

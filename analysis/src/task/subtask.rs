@@ -6,22 +6,22 @@
 use nalgebra::{Matrix3, Vector3};
 use phd_compiler::syntax::ast::Evidence;
 use phd_compiler::syntax::ast::{
-    Direction, EvidenceEntry, Guarded, Item, Move, MoveTarget, Predicate, PredicateKind,
-    SubtaskItem, TaskItem, Until,
+    Direction, EvidenceEntry, Guarded, Item, Move, MoveTarget, SubtaskItem, TaskItem,
 };
 use phd_compiler::syntax::build::{
-    block, commented, evidence_entry, ident, item, quantity, significant, to_step, vector,
-    vector_quantity,
+    block, commented, evidence_entry, ident, item, quantity, to_step, vector,
 };
 use phd_compiler::Span;
 use phd_demo::Demonstration;
 
+use super::ending::{ending, Ending};
 use super::envelope::windowed_speeds;
+use super::motion::{plan_with_buffer, surface_path};
 use super::TaskOptions;
 use crate::contact::{analyze_contact_state, Configuration, StateSamples};
-use crate::free_space::{guarded_subtask, plan_free_motion};
+use crate::free_space::guarded_subtask;
 use crate::segmentation::Segmentation;
-use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
+use crate::termination::SubtaskSamples;
 
 /// Less travel than this (in every demonstration) is no motion: a pause,
 /// or the gripper closing.
@@ -88,18 +88,16 @@ fn contact_name(configuration: Configuration, index: usize) -> String {
     format!("{kind}_{}", index + 1)
 }
 
+/// How far the part got from where the segment started, mm.
 fn travel_mm(samples: &[phd_demo::Sample]) -> f64 {
-    match (samples.first(), samples.last()) {
-        (Some(a), Some(b)) => {
-            let d = Vector3::from(b.position_mm) - Vector3::from(a.position_mm);
-            let furthest = samples
-                .iter()
-                .map(|s| (Vector3::from(s.position_mm) - Vector3::from(a.position_mm)).norm())
-                .fold(0.0, f64::max);
-            d.norm().max(furthest)
-        }
-        _ => 0.0,
-    }
+    let Some(first) = samples.first() else {
+        return 0.0;
+    };
+    let start = Vector3::from(first.position_mm);
+    samples
+        .iter()
+        .map(|s| (Vector3::from(s.position_mm) - start).norm())
+        .fold(0.0, f64::max)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -217,11 +215,6 @@ pub(super) fn build(
                 SubtaskItem::Evidence(e) => {
                     evidence.extend(e.entries.into_iter().filter(|x| x.key.name != "demos"))
                 }
-                // Points that round to the same micrometre say nothing twice.
-                SubtaskItem::Path(mut path) => {
-                    path.points.dedup_by(|a, b| a.components == b.components);
-                    body.push(item(SubtaskItem::Path(path)));
-                }
                 other => body.push(item(other)),
             }
         }
@@ -241,76 +234,20 @@ pub(super) fn build(
             range: r.clone(),
         })
         .collect();
-    let (until, until_evidence, description, force_floor_n) = if last && kind == SubtaskKind::Free {
-        target_region(&parts)
-    } else {
-        let mut term_opts = opts.termination;
-        term_opts.gravity = opts.gravity;
-        let t =
-            learn_termination(&subtask_samples, &frame, &term_opts).map_err(|e| e.to_string())?;
-        let t = match t {
-            // The last state ends where the demonstrations ended, against
-            // whatever stopped them; on a misaligned workpiece that is
-            // nearer or farther than the mean distance. The distance becomes
-            // a bound past every demonstration, and the guard below (the
-            // push along the motion) ends the subtask at the stop.
-            Termination::Distance {
-                direction_world,
-                distance_mm,
-                end_spread_mm,
-            } if last => {
-                notes.push(format!(
-                    "The demonstrations ended here after {distance_mm:.0} ± {:.0} mm: the distance is a bound, the stop ends it.",
-                    end_spread_mm / 2.0
-                ));
-                Termination::Distance {
-                    direction_world,
-                    distance_mm: distance_mm + 2.0 * end_spread_mm.max(5.0),
-                    end_spread_mm,
-                }
-            }
-            other => other,
-        };
-        let floor = match &t {
-            Termination::Condition {
-                signal: phd_compiler::syntax::ast::Signal::Force,
-                threshold,
-                ..
-            } => *threshold,
-            _ => 0.0,
-        };
-        let mut until = termination::until_clause(&t);
-        let mut floor = floor;
-        if let Termination::Distance {
-            direction_world, ..
-        } = &t
-        {
-            // Type 2 ends by distance because nothing detectable marks the
-            // end (§5.2). On a misaligned workpiece the next contact can
-            // come first: a push along the motion above anything the
-            // demonstrations felt here ends the subtask there, rather than
-            // the supervisor stopping the task.
-            let guard = force_guard_n(&parts, direction_world, &opts.gravity);
-            until.predicates.push(Predicate {
-                kind: PredicateKind::Component {
-                    signal: phd_compiler::syntax::ast::Signal::Force,
-                    direction: Some(Direction::Vector(vector(&rounded_direction(
-                        direction_world,
-                    )))),
-                    comparison: phd_compiler::syntax::ast::Comparison::Gt,
-                    threshold: quantity(guard, "N"),
-                },
-                span: Span::DETACHED,
-            });
-            floor = floor.max(guard);
-        }
-        (
-            until,
-            termination::evidence_entries(&t),
-            describe(&t),
-            floor,
-        )
-    };
+    let Ending {
+        until,
+        evidence: until_evidence,
+        description,
+        force_floor_n,
+    } = ending(
+        &subtask_samples,
+        &parts,
+        &frame,
+        last && kind == SubtaskKind::Free,
+        last,
+        opts,
+        &mut notes,
+    )?;
     body.push(item(SubtaskItem::Until(until)));
     for e in until_evidence {
         if !evidence.iter().any(|x| x.key.name == e.key.name) {
@@ -348,83 +285,6 @@ pub(super) fn build(
     }))
 }
 
-/// One constraint surface: the shortest path inside X_A, the region the
-/// demonstrations sweep on the detected surface (eq. 3.15, §3.5.2.1), found
-/// by the planar free-space planner with the contact analysis's buffer b, in
-/// surface coordinates relative to where contact was made.
-fn surface_path(
-    analysis: &crate::contact::ContactAnalysis,
-    opts: &TaskOptions,
-) -> Result<phd_compiler::syntax::ast::Path, String> {
-    let view = analysis
-        .one_surface
-        .as_ref()
-        .ok_or("the state is not read as one surface")?;
-    let planar: Vec<Demonstration> = view
-        .paths
-        .iter()
-        .map(|p| Demonstration {
-            name: p.demo.clone(),
-            samples: p
-                .points_mm
-                .iter()
-                .enumerate()
-                .map(|(i, xz)| phd_demo::Sample {
-                    t_s: i as f64,
-                    position_mm: [xz[0], xz[1], 0.0],
-                    force_n: [0.0; 3],
-                    grip_closed: true,
-                })
-                .collect(),
-        })
-        .collect();
-    let mut config = opts.free_motion.clone();
-    config.buffer_mm = opts.contact.buffer_mm;
-    config.dimension = crate::free_space::Dimension::Planar;
-    let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
-    Ok(phd_compiler::syntax::ast::Path {
-        points: plan
-            .path_mm
-            .iter()
-            .map(|p| vector(&[to_step(p[0], 0.1), to_step(p[1], 0.1)]))
-            .collect(),
-        unit: phd_compiler::syntax::build::unit("mm"),
-        frame: Some(ident("surface")),
-        buffer: quantity(plan.buffer_mm, "mm"),
-        span: Span::DETACHED,
-    })
-}
-
-/// The free-motion plan with the configured buffer, or, where the
-/// demonstrations run closer together than it allows, the widest of b/2,
-/// b/4, b/8 that fits (§3.5.2.1: the buffer may be lowered where the region
-/// is narrower).
-fn plan_with_buffer(
-    parts: &[Demonstration],
-    mut config: crate::free_space::FreeMotionConfig,
-) -> Result<crate::free_space::FreeMotionPlan, String> {
-    let mut last = None;
-    for _ in 0..4 {
-        match plan_free_motion(parts, &config) {
-            Ok(plan) => return Ok(plan),
-            // The 3D method cannot advance when no cross-section keeps the
-            // buffer: the same narrowness, found while stepping.
-            Err(
-                crate::free_space::FreeSpaceError::BufferTooWide { .. }
-                | crate::free_space::FreeSpaceError::NoPath { .. },
-            ) => {
-                last = Some(config.buffer_mm);
-                config.buffer_mm /= 2.0;
-            }
-            Err(e) => return Err(e.to_string()),
-        }
-    }
-    Err(format!(
-        "the demonstrations run too close together for any buffer (tried down to {} mm)",
-        last.unwrap_or(config.buffer_mm)
-    ))
-}
-
 fn kind_text(kind: SubtaskKind) -> &'static str {
     match kind {
         SubtaskKind::Free => "free motion",
@@ -435,41 +295,6 @@ fn kind_text(kind: SubtaskKind) -> &'static str {
             "one or two constraint surfaces (ambiguous, §3.5.2.3)"
         }
     }
-}
-
-fn describe(t: &Termination) -> String {
-    match t {
-        Termination::Condition {
-            signal,
-            detectability,
-            ..
-        } => {
-            let what = match signal {
-                phd_compiler::syntax::ast::Signal::Force => "force",
-                phd_compiler::syntax::ast::Signal::Velocity => "velocity",
-            };
-            format!("ends on a {what} threshold (type 1, detectability {detectability:.2})")
-        }
-        Termination::Distance { distance_mm, .. } => {
-            format!("ends by distance, {distance_mm:.0} mm (type 2)")
-        }
-    }
-}
-
-/// The guard of a distance termination: a quarter above the largest push
-/// along the motion any demonstration made in the subtask, and at least
-/// 1 N above it (force noise), rounded up to 0.5 N.
-fn force_guard_n(
-    parts: &[Demonstration],
-    direction: &Vector3<f64>,
-    gravity: &crate::contact::GravityLoad,
-) -> f64 {
-    let steady = parts
-        .iter()
-        .flat_map(|p| p.samples.iter())
-        .map(|s| gravity.contact_force(s.force_n).dot(direction))
-        .fold(0.0, f64::max);
-    ((steady * 1.25).max(steady + 1.0) * 2.0).ceil() / 2.0
 }
 
 fn mean_motion(parts: &[Demonstration]) -> Vector3<f64> {
@@ -484,41 +309,6 @@ fn mean_motion(parts: &[Demonstration]) -> Vector3<f64> {
     sum.try_normalize(1e-9).unwrap_or_else(Vector3::x)
 }
 
-fn rounded_direction(v: &Vector3<f64>) -> [f64; 3] {
+pub(super) fn rounded_direction(v: &Vector3<f64>) -> [f64; 3] {
     [to_step(v.x, 0.01), to_step(v.y, 0.01), to_step(v.z, 0.01)]
-}
-
-/// The end of a task in free motion: the target region from the spread of
-/// the demonstrated end points (type 2, §5.2).
-fn target_region(parts: &[Demonstration]) -> (Until, Vec<EvidenceEntry>, String, f64) {
-    let ends: Vec<Vector3<f64>> = parts
-        .iter()
-        .filter_map(|p| p.samples.last().map(|s| Vector3::from(s.position_mm)))
-        .collect();
-    let centre = ends.iter().sum::<Vector3<f64>>() / ends.len().max(1) as f64;
-    let spread = ends.iter().map(|e| (e - centre).norm()).fold(0.0, f64::max);
-    let radius = significant(spread.max(1.0), 2).ceil();
-    let until = Until {
-        predicates: vec![Predicate {
-            kind: PredicateKind::Within {
-                radius: quantity(radius, "mm"),
-                center: vector_quantity(
-                    &[
-                        to_step(centre.x, 0.1),
-                        to_step(centre.y, 0.1),
-                        to_step(centre.z, 0.1),
-                    ],
-                    "mm",
-                ),
-            },
-            span: Span::DETACHED,
-        }],
-        span: Span::DETACHED,
-    };
-    (
-        until,
-        vec![evidence_entry("end_spread", to_step(spread, 0.1), "mm")],
-        format!("ends in the target region, {radius} mm round the mean end (type 2)"),
-        0.0,
-    )
 }

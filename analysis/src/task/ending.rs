@@ -1,0 +1,179 @@
+//! How a subtask ends (thesis ch. 5), as its `until` clause: the learned
+//! termination condition, with two rules of the assembly on top of a
+//! distance (type 2) ending, and the target region that ends a task in free
+//! motion.
+
+use nalgebra::{Matrix3, Vector3};
+use phd_compiler::syntax::ast::{
+    Comparison, Direction, EvidenceEntry, Predicate, PredicateKind, Signal, Until,
+};
+use phd_compiler::syntax::build::{
+    evidence_entry, quantity, significant, to_step, vector, vector_quantity,
+};
+use phd_compiler::Span;
+use phd_demo::Demonstration;
+
+use super::subtask::rounded_direction;
+use super::TaskOptions;
+use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
+
+/// The `until` clause of a subtask and what it says.
+pub(super) struct Ending {
+    pub until: Until,
+    pub evidence: Vec<EvidenceEntry>,
+    /// For the script's comment and `phd analyze`'s summary.
+    pub description: String,
+    /// The largest force the clause waits for, N.
+    pub force_floor_n: f64,
+}
+
+/// The ending of one subtask: the target region when it ends the task in
+/// free motion (`target`), else the learned termination; `last` says it is
+/// the task's last subtask. Notes for the script's comment go to `notes`.
+pub(super) fn ending(
+    subtask_samples: &[SubtaskSamples<'_>],
+    parts: &[Demonstration],
+    frame: &Matrix3<f64>,
+    target: bool,
+    last: bool,
+    opts: &TaskOptions,
+    notes: &mut Vec<String>,
+) -> Result<Ending, String> {
+    if target {
+        return Ok(target_region(parts));
+    }
+    let mut term_opts = opts.termination;
+    term_opts.gravity = opts.gravity;
+    let t = learn_termination(subtask_samples, frame, &term_opts).map_err(|e| e.to_string())?;
+    let t = match t {
+        // The last state ends where the demonstrations ended, against
+        // whatever stopped them; on a misaligned workpiece that is nearer or
+        // farther than the mean distance. The distance becomes a bound past
+        // every demonstration, and the guard below (the push along the
+        // motion) ends the subtask at the stop.
+        Termination::Distance {
+            direction_world,
+            distance_mm,
+            end_spread_mm,
+        } if last => {
+            notes.push(format!(
+                "The demonstrations ended here after {distance_mm:.0} ± {:.0} mm: the distance is a bound, the stop ends it.",
+                end_spread_mm / 2.0
+            ));
+            Termination::Distance {
+                direction_world,
+                distance_mm: distance_mm + 2.0 * end_spread_mm.max(5.0),
+                end_spread_mm,
+            }
+        }
+        other => other,
+    };
+    let mut force_floor_n = match &t {
+        Termination::Condition {
+            signal: Signal::Force,
+            threshold,
+            ..
+        } => *threshold,
+        _ => 0.0,
+    };
+    let mut until = termination::until_clause(&t);
+    if let Termination::Distance {
+        direction_world, ..
+    } = &t
+    {
+        // Type 2 ends by distance because nothing detectable marks the end
+        // (§5.2). On a misaligned workpiece the next contact can come
+        // first: a push along the motion above anything the demonstrations
+        // felt here ends the subtask there, rather than the supervisor
+        // stopping the task.
+        let guard = force_guard_n(parts, direction_world, &opts.gravity);
+        until.predicates.push(Predicate {
+            kind: PredicateKind::Component {
+                signal: Signal::Force,
+                direction: Some(Direction::Vector(vector(&rounded_direction(
+                    direction_world,
+                )))),
+                comparison: Comparison::Gt,
+                threshold: quantity(guard, "N"),
+            },
+            span: Span::DETACHED,
+        });
+        force_floor_n = force_floor_n.max(guard);
+    }
+    Ok(Ending {
+        until,
+        evidence: termination::evidence_entries(&t),
+        description: describe(&t),
+        force_floor_n,
+    })
+}
+
+fn describe(t: &Termination) -> String {
+    match t {
+        Termination::Condition {
+            signal,
+            detectability,
+            ..
+        } => {
+            let what = match signal {
+                Signal::Force => "force",
+                Signal::Velocity => "velocity",
+            };
+            format!("ends on a {what} threshold (type 1, detectability {detectability:.2})")
+        }
+        Termination::Distance { distance_mm, .. } => {
+            format!("ends by distance, {distance_mm:.0} mm (type 2)")
+        }
+    }
+}
+
+/// The guard of a distance termination: a quarter above the largest push
+/// along the motion any demonstration made in the subtask, and at least
+/// 1 N above it (force noise), rounded up to 0.5 N.
+fn force_guard_n(
+    parts: &[Demonstration],
+    direction: &Vector3<f64>,
+    gravity: &crate::contact::GravityLoad,
+) -> f64 {
+    let steady = parts
+        .iter()
+        .flat_map(|p| p.samples.iter())
+        .map(|s| gravity.contact_force(s.force_n).dot(direction))
+        .fold(0.0, f64::max);
+    ((steady * 1.25).max(steady + 1.0) * 2.0).ceil() / 2.0
+}
+
+/// The end of a task in free motion: the target region from the spread of
+/// the demonstrated end points (type 2, §5.2).
+fn target_region(parts: &[Demonstration]) -> Ending {
+    let ends: Vec<Vector3<f64>> = parts
+        .iter()
+        .filter_map(|p| p.samples.last().map(|s| Vector3::from(s.position_mm)))
+        .collect();
+    let centre = ends.iter().sum::<Vector3<f64>>() / ends.len().max(1) as f64;
+    let spread = ends.iter().map(|e| (e - centre).norm()).fold(0.0, f64::max);
+    let radius = significant(spread.max(1.0), 2).ceil();
+    let until = Until {
+        predicates: vec![Predicate {
+            kind: PredicateKind::Within {
+                radius: quantity(radius, "mm"),
+                center: vector_quantity(
+                    &[
+                        to_step(centre.x, 0.1),
+                        to_step(centre.y, 0.1),
+                        to_step(centre.z, 0.1),
+                    ],
+                    "mm",
+                ),
+            },
+            span: Span::DETACHED,
+        }],
+        span: Span::DETACHED,
+    };
+    Ending {
+        until,
+        evidence: vec![evidence_entry("end_spread", to_step(spread, 0.1), "mm")],
+        description: format!("ends in the target region, {radius} mm round the mean end (type 2)"),
+        force_floor_n: 0.0,
+    }
+}

@@ -1,0 +1,87 @@
+//! The motion of a subtask where it is not a straight `move`: the free-space
+//! planner, in space (free motion) or on the detected surface (X_A of one
+//! constraint surface).
+
+use phd_compiler::syntax::ast::Path;
+use phd_compiler::syntax::build::{ident, quantity, to_step, unit, vector};
+use phd_compiler::Span;
+use phd_demo::Demonstration;
+
+use super::TaskOptions;
+use crate::free_space::{
+    plan_free_motion, Dimension, FreeMotionConfig, FreeMotionPlan, FreeSpaceError,
+};
+
+/// One constraint surface: the shortest path inside X_A, the region the
+/// demonstrations sweep on the detected surface (eq. 3.15, §3.5.2.1), found
+/// by the planar free-space planner with the contact analysis's buffer b, in
+/// surface coordinates relative to where contact was made.
+pub(super) fn surface_path(
+    analysis: &crate::contact::ContactAnalysis,
+    opts: &TaskOptions,
+) -> Result<Path, String> {
+    let view = analysis
+        .one_surface
+        .as_ref()
+        .ok_or("the state is not read as one surface")?;
+    let planar: Vec<Demonstration> = view
+        .paths
+        .iter()
+        .map(|p| Demonstration {
+            name: p.demo.clone(),
+            samples: p
+                .points_mm
+                .iter()
+                .enumerate()
+                .map(|(i, xz)| phd_demo::Sample {
+                    t_s: i as f64,
+                    position_mm: [xz[0], xz[1], 0.0],
+                    force_n: [0.0; 3],
+                    grip_closed: true,
+                })
+                .collect(),
+        })
+        .collect();
+    let mut config = opts.free_motion.clone();
+    config.buffer_mm = opts.contact.buffer_mm;
+    config.dimension = Dimension::Planar;
+    let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
+    Ok(Path {
+        points: plan
+            .path_mm
+            .iter()
+            .map(|p| vector(&[to_step(p[0], 0.1), to_step(p[1], 0.1)]))
+            .collect(),
+        unit: unit("mm"),
+        frame: Some(ident("surface")),
+        buffer: quantity(plan.buffer_mm, "mm"),
+        span: Span::DETACHED,
+    })
+}
+
+/// The free-motion plan with the configured buffer, or, where the
+/// demonstrations run closer together than it allows, the widest of b/2,
+/// b/4, b/8 that fits (§3.5.2.1: the buffer may be lowered where the region
+/// is narrower).
+pub(super) fn plan_with_buffer(
+    parts: &[Demonstration],
+    mut config: FreeMotionConfig,
+) -> Result<FreeMotionPlan, String> {
+    let mut last = None;
+    for _ in 0..4 {
+        match plan_free_motion(parts, &config) {
+            Ok(plan) => return Ok(plan),
+            // The 3D method cannot advance when no cross-section keeps the
+            // buffer: the same narrowness, found while stepping.
+            Err(FreeSpaceError::BufferTooWide { .. } | FreeSpaceError::NoPath { .. }) => {
+                last = Some(config.buffer_mm);
+                config.buffer_mm /= 2.0;
+            }
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    Err(format!(
+        "the demonstrations run too close together for any buffer (tried down to {} mm)",
+        last.unwrap_or(config.buffer_mm)
+    ))
+}
