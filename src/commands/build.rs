@@ -36,14 +36,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let Some(urdf_path) = &args.robot.robot else {
         bail!("`phd build` needs `--robot URDF` to check that every position is reachable");
     };
-    let profile = match &args.profile {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            Profile::from_toml_str(&text, &p.display().to_string())?
-        }
-        None => Profile::rv_m1(),
-    };
+    let profile = profile_of(args.profile.as_deref())?;
     let color = std::io::stderr().is_terminal();
     let name = args.file.display().to_string();
     // The backend checks the target itself, with the profile's knowledge
@@ -107,4 +100,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             Ok(ExitCode::from(1))
         }
     }
+}
+
+/// The target profile of `--profile FILE`, or the built-in RV-M1 one.
+pub fn profile_of(path: Option<&std::path::Path>) -> Result<Profile> {
+    Ok(match path {
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            Profile::from_toml_str(&text, &p.display().to_string())?
+        }
+        None => Profile::rv_m1(),
+    })
 }

@@ -52,29 +52,54 @@ impl Target {
     }
 }
 
+/// The robot model and target capabilities a script is checked against,
+/// read once from the command line's files.
+pub struct LoadedRobot {
+    /// URDF text and its name for messages.
+    urdf: Option<(String, String)>,
+    base: Option<String>,
+    tip: Option<String>,
+    target: Option<Capabilities>,
+}
+
+impl LoadedRobot {
+    pub fn load(robot: &RobotArgs) -> Result<LoadedRobot> {
+        let urdf = match &robot.robot {
+            Some(p) => Some((
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+                p.display().to_string(),
+            )),
+            None => None,
+        };
+        Ok(LoadedRobot {
+            urdf,
+            base: robot.base.clone(),
+            tip: robot.tip.clone(),
+            target: robot.target.map(Target::capabilities),
+        })
+    }
+
+    pub fn against(&self) -> Against<'_> {
+        Against {
+            urdf: self.urdf.as_ref().map(|(text, origin)| {
+                (
+                    text.as_str(),
+                    origin.as_str(),
+                    self.base.as_deref(),
+                    self.tip.as_deref(),
+                )
+            }),
+            target: self.target.as_ref(),
+        }
+    }
+}
+
 /// Parses and checks one script; returns its source and all diagnostics.
 pub fn check_file(path: &Path, robot: &RobotArgs) -> Result<(String, Vec<Diagnostic>)> {
     let source =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let urdf = match &robot.robot {
-        Some(p) => Some((
-            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-            p.display().to_string(),
-        )),
-        None => None,
-    };
-    let target = robot.target.map(Target::capabilities);
-    let against = Against {
-        urdf: urdf.as_ref().map(|(text, origin)| {
-            (
-                text.as_str(),
-                origin.as_str(),
-                robot.base.as_deref(),
-                robot.tip.as_deref(),
-            )
-        }),
-        target: target.as_ref(),
-    };
+    let loaded = LoadedRobot::load(robot)?;
+    let against = loaded.against();
     let diagnostics = check_all(&source, &against);
     Ok((source, diagnostics))
 }

@@ -84,7 +84,7 @@ pub fn write_demonstrations(
             &out.join(format!("{name}.truth.json")),
             &sim.truth.to_json(),
         )?;
-        lengths.push(path_length(&sim.truth.true_position_mm));
+        lengths.push(crate::report::polyline_mm(&sim.truth.true_position_mm));
         if !sim.reached_goal {
             failed += 1;
             let why = sim
@@ -102,18 +102,6 @@ pub fn write_demonstrations(
 
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
-fn path_length(points: &[[f64; 3]]) -> f64 {
-    points
-        .windows(2)
-        .map(|w| {
-            (0..3)
-                .map(|k| (w[1][k] - w[0][k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .sum()
 }
 
 #[cfg(test)]

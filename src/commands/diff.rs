@@ -5,10 +5,8 @@
 //! status 0 when the scripts mean the same, 1 when they differ, 2 when one
 //! cannot be read or parsed.
 
-use super::check::{RobotArgs, Target};
+use super::check::{LoadedRobot, RobotArgs};
 use anyhow::{Context, Result};
-use phd_compiler::check::robot::Capabilities;
-use phd_compiler::check::Against;
 use phd_compiler::diagnostics::render_all;
 use phd_compiler::diff::{diff_against, render_text, DiffError, Side};
 use std::io::IsTerminal;
@@ -44,26 +42,9 @@ fn read(path: &Path) -> Result<String> {
 fn compare(a: &Path, b: &Path, json: bool, robot: &RobotArgs) -> Result<(u8, String)> {
     let (source_a, source_b) = (read(a)?, read(b)?);
     let (name_a, name_b) = (a.display().to_string(), b.display().to_string());
-    let urdf = match &robot.robot {
-        Some(p) => Some((read(p)?, p.display().to_string())),
-        None => None,
-    };
-    // The same profiles as `phd check --target`.
-    let target = robot.target.map(|t| match t {
-        Target::Lcm => Capabilities::lcm(),
-        Target::Movemaster => Capabilities::contact_inputs_only("movemaster"),
-    });
-    let against = Against {
-        urdf: urdf.as_ref().map(|(text, origin)| {
-            (
-                text.as_str(),
-                origin.as_str(),
-                robot.base.as_deref(),
-                robot.tip.as_deref(),
-            )
-        }),
-        target: target.as_ref(),
-    };
+    // The same model and profiles as `phd check`.
+    let loaded = LoadedRobot::load(robot)?;
+    let against = loaded.against();
     let d = match diff_against(&source_a, &source_b, &against) {
         Ok(d) => d,
         Err(DiffError::Syntax { side, diagnostics }) => {

@@ -3,9 +3,9 @@
 //! and a report of the failing line on error), then starts it with `RN`.
 //! `--dry-run` prints what would be sent.
 
+use super::build::profile_of;
 use anyhow::{bail, Context, Result};
 use phd_targets::movemaster::{serial, upload};
-use phd_targets::Profile;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
@@ -34,14 +34,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let file = std::fs::read_to_string(&args.file)
         .with_context(|| format!("reading {}", args.file.display()))?;
-    let profile = match &args.profile {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            Profile::from_toml_str(&text, &p.display().to_string())?
-        }
-        None => Profile::rv_m1(),
-    };
+    let profile = profile_of(args.profile.as_deref())?;
     let name = args.file.display();
     if args.dry_run {
         let s = &profile.serial;
