@@ -77,7 +77,7 @@ fn metadata_number(file: &phd_demo::DemoFile, key: &str, shown: &str) -> Result<
 
 /// The tool's weight on the sensor, from the CSV metadata (the same in every
 /// file, or the analysis would mix recordings).
-fn gravity_of(files: &[phd_demo::DemoFile]) -> Result<GravityLoad> {
+pub(super) fn gravity_of(files: &[phd_demo::DemoFile]) -> Result<GravityLoad> {
     let mut load: Option<GravityLoad> = None;
     for f in files {
         let name = &f.demonstration.name;

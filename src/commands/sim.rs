@@ -196,9 +196,10 @@ fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
             );
         }
     }
+    let files = super::demo_dir::read(dir)?;
     let mut demos = Vec::new();
-    for file in super::demo_dir::read(dir)? {
-        let demo = file.demonstration;
+    for file in &files {
+        let demo = file.demonstration.clone();
         let sidecar = dir.join(format!("{}.truth.json", demo.name));
         let misalignment = match std::fs::read_to_string(&sidecar) {
             Ok(text) => Some(
@@ -209,7 +210,35 @@ fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
         };
         demos.push((demo, misalignment));
     }
-    best_demonstration(&demos, cell, config).map_err(|e| anyhow!("{}: {e}", dir.display()))
+    let mut choice =
+        best_demonstration(&demos, cell, config).map_err(|e| anyhow!("{}: {e}", dir.display()))?;
+    // The replay's contact states, for measuring its constraint force as
+    // the analysis measures f_max: the demonstrations segmented as
+    // `phd analyze` segments them.
+    let only: Vec<phd_demo::Demonstration> = demos.into_iter().map(|(d, _)| d).collect();
+    let segmentation = phd_analysis::segmentation::SegmentationOptions {
+        gravity: super::analyze::gravity_of(&files)?,
+        ..Default::default()
+    };
+    match phd_analysis::segmentation::segment(&only, &segmentation) {
+        Ok(s) => {
+            let i = s.demos.iter().position(|n| *n == choice.replay.name);
+            let demo = only.iter().find(|d| d.name == choice.replay.name);
+            if let (Some(i), Some(demo)) = (i, demo) {
+                let t0 = demo.samples.first().map_or(0.0, |s| s.t_s);
+                choice.replay.state_starts_s = s.segments[i]
+                    .iter()
+                    .skip(1)
+                    .filter_map(|seg| demo.samples.get(seg.start).map(|s| s.t_s - t0))
+                    .collect();
+            }
+        }
+        Err(e) => eprintln!(
+            "warning: {}: the demonstrations do not segment ({e}); the replay's constraint force is measured as one state",
+            dir.display()
+        ),
+    }
+    Ok(choice)
 }
 
 struct Report<'a> {
@@ -231,7 +260,7 @@ impl Report<'_> {
     fn criteria_text(&self) -> String {
         let force = match self.criteria.f_max_n {
             Some(f) if self.f_max_from_evidence => {
-                format!("peak constraint force <= {f} N (largest f_max evidence)")
+                format!("peak constraint force <= {f} N (largest f_max evidence; measured per contact state as the analysis measures f_max)")
             }
             Some(f) => {
                 format!("peak constraint force <= {f} N (supervise limit, no f_max evidence)")
@@ -371,6 +400,7 @@ fn method_json(name: &str, records: &[TrialRecord]) -> Value {
                 "end_mm": r.end_mm,
                 "peak_force_n": r.peak_force_n,
                 "peak_constraint_force_n": r.peak_constraint_force_n,
+                "peak_cycle_constraint_force_n": r.peak_cycle_constraint_force_n,
                 "peak_during": r.peak_during,
                 "time_s": r.time_s,
             })

@@ -19,11 +19,15 @@
 //!    `f_max` evidence of the script, else its `supervise` force limit,
 //!    else unbounded. The thesis's f_max is the largest *constraint* force
 //!    of the demonstrations (§3.6: 12 N, beside a largest total force of
-//!    16 N, the `supervise` limit), so the measured force is split as in
-//!    eq. 3.5–3.6: friction f_f = (fᵀv̂)v̂ along the motion, constraint
-//!    f_c = f − f_f; when the sphere is not moving (< 1 mm/s) all of f
-//!    counts. The total force is bounded by the `supervise` limit through
-//!    condition 1; both peaks are recorded.
+//!    16 N, the `supervise` limit), as the analysis measures it: eq.
+//!    3.5–3.6 (friction f_f = (fᵀv̂)v̂ along the motion, constraint
+//!    f_c = f − f_f) on the moving samples inside each contact state. The
+//!    robot's run is measured by that same estimator ([`StateForces`]:
+//!    sampled at the world's sensor rate, split at the subtasks), not by a
+//!    stricter one than the humans were. The total force of every cycle is
+//!    bounded by the `supervise` limit through condition 1. Both cycle
+//!    peaks (total, and constraint with all of f counted at rest) are
+//!    recorded beside it.
 //!
 //! The executor and robot are called in lock step exactly as
 //! [`crate::node::run_lockstep`] calls them over a memq bus (robot steps,
@@ -35,7 +39,7 @@ mod measures;
 pub mod replay;
 pub mod statistics;
 
-pub use measures::{ForcePeaks, Release};
+pub use measures::{ForcePeaks, Release, StateForces};
 
 use nalgebra::Vector3;
 use phd_compiler::plan::{Plan, Step};
@@ -165,8 +169,12 @@ pub struct TrialRecord {
     pub end_mm: [f64; 3],
     /// Peak magnitude of the contact force, N.
     pub peak_force_n: f64,
-    /// Peak magnitude of its constraint part (eq. 3.6), N.
+    /// Peak constraint force (eq. 3.6) as the analysis measures f_max
+    /// ([`StateForces`]), N: the success criterion.
     pub peak_constraint_force_n: f64,
+    /// Peak magnitude of the constraint part over every cycle, all of f
+    /// counted when not moving (< 1 mm/s), N: reported, not judged.
+    pub peak_cycle_constraint_force_n: f64,
     /// The subtask running when the constraint force peaked (empty for
     /// the replay).
     pub peak_during: String,
@@ -187,15 +195,14 @@ impl TrialRecord {
         outcome: String,
         goal_error_mm: f64,
         peaks: &ForcePeaks,
+        constraint_force_n: f64,
         cycles: u64,
         rate_hz: f64,
         criteria: &Criteria,
     ) -> TrialRecord {
         let success = ended_normally
             && goal_error_mm <= criteria.goal_tolerance_mm
-            && criteria
-                .f_max_n
-                .is_none_or(|f| peaks.constraint_force_n <= f);
+            && criteria.f_max_n.is_none_or(|f| constraint_force_n <= f);
         let r = phd_sim::geometry::rotation_xyz_deg(misalignment.rotation_deg);
         let cos = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
         TrialRecord {
@@ -209,7 +216,8 @@ impl TrialRecord {
             goal_error_mm,
             end_mm: [0.0; 3],
             peak_force_n: peaks.force_n,
-            peak_constraint_force_n: peaks.constraint_force_n,
+            peak_constraint_force_n: constraint_force_n,
+            peak_cycle_constraint_force_n: peaks.constraint_force_n,
             peak_during: String::new(),
             time_s: cycles as f64 / rate_hz,
             cycles,
@@ -267,18 +275,17 @@ pub fn task_trial(
     let mut robot = cell.robot(misalignment);
     let dt_s = 1.0 / config.rate_hz;
     let mut peaks = ForcePeaks::default();
+    let mut states = StateForces::new(cell.world.spec.sample_rate_hz);
     let mut release = Release::default();
-    // Subtasks that had ended when the force peaked: the next one ran.
-    let mut ended_at_peak = 0;
     let mut cycles = 0;
     while cycles < max_cycles {
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
         release.observe(&state);
-        if peaks.observe(&state, dt_s) {
-            ended_at_peak = executor.ended.len();
-        }
+        let _ = peaks.observe(&state, dt_s);
+        // The subtask running: one contact state each.
+        states.observe(executor.ended.len(), cycles as f64 * dt_s, &state);
         executor.receive(channels::ROBOT_STATE, &state.encode());
         let out = executor.cycle(time_us);
         if let Some(command) = &out.command {
@@ -295,7 +302,8 @@ pub fn task_trial(
         Step::Subtask(s) => Some(s.name.clone()),
         Step::Grip { .. } => None,
     });
-    let peak_during = subtasks.nth(ended_at_peak).unwrap_or_default();
+    let (constraint_force_n, peak_state) = states.peak();
+    let peak_during = peak_state.and_then(|i| subtasks.nth(i)).unwrap_or_default();
     let mut record = TrialRecord::judged(
         index,
         config.seed.wrapping_add(index as u64),
@@ -307,6 +315,7 @@ pub fn task_trial(
         ),
         goal_error_mm,
         &peaks,
+        constraint_force_n,
         cycles,
         config.rate_hz,
         criteria,

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use phd_compiler::plan::Supervision;
 use phd_demo::{Demonstration, Misalignment};
 
-use super::{Cell, Criteria, ForcePeaks, Release, TrialConfig, TrialRecord};
+use super::{Cell, Criteria, ForcePeaks, Release, StateForces, TrialConfig, TrialRecord};
 use crate::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
 use crate::safety::check_envelope;
 
@@ -52,6 +52,10 @@ pub struct Replay {
     /// Smoothed sphere positions, world frame.
     positions_mm: Vec<Vector3<f64>>,
     grip_closed: Vec<bool>,
+    /// Start times of the demonstration's contact states after its start,
+    /// s (its segmentation; empty: one state), so the replay's constraint
+    /// force is measured per state as the task's is per subtask.
+    pub state_starts_s: Vec<f64>,
 }
 
 impl Replay {
@@ -85,7 +89,13 @@ impl Replay {
             times_s,
             positions_mm,
             grip_closed: demo.samples.iter().map(|s| s.grip_closed).collect(),
+            state_starts_s: Vec::new(),
         })
+    }
+
+    /// The demonstration's contact state at `t_s` after its start.
+    pub fn state_at(&self, t_s: f64) -> usize {
+        self.state_starts_s.partition_point(|&s| s <= t_s)
     }
 
     /// The world-frame reference and gripper at time `t_s` after the start
@@ -182,6 +192,7 @@ pub fn replay_trial(
     let end_s = replay.duration_s + replay_config.hold_s;
     let max_cycles = (end_s * config.rate_hz).ceil() as u64;
     let mut peaks = ForcePeaks::default();
+    let mut states = StateForces::new(cell.world.spec.sample_rate_hz);
     let mut release = Release::default();
     let mut stop = None;
     let mut cycles = 0;
@@ -202,6 +213,8 @@ pub fn replay_trial(
         let state = robot.step(time_us, dt_s);
         let force_n = Vector3::from(state.wrench.force_n).norm();
         let _ = peaks.observe(&state, dt_s);
+        let t_s = cycles as f64 * dt_s;
+        states.observe(replay.state_at(t_s), t_s, &state);
         release.observe(&state);
         if let Some(reason) = check_envelope(&force_only, force_n, 0.0) {
             stop = Some(reason);
@@ -222,6 +235,7 @@ pub fn replay_trial(
         outcome,
         goal_error_mm,
         &peaks,
+        states.peak().0,
         cycles,
         config.rate_hz,
         criteria,
