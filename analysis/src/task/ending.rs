@@ -17,6 +17,10 @@ use super::subtask::rounded_direction;
 use super::TaskOptions;
 use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
 
+/// The last state's distance bound, as a multiple of the longest
+/// demonstrated distance.
+const LAST_STATE_BOUND: f64 = 1.5;
+
 /// The `until` clause of a subtask and what it says.
 pub(super) struct Ending {
     pub until: Until,
@@ -47,10 +51,15 @@ pub(super) fn ending(
     let t = learn_termination(subtask_samples, frame, &term_opts).map_err(|e| e.to_string())?;
     let t = match t {
         // The last state ends where the demonstrations ended, against
-        // whatever stopped them; on a misaligned workpiece that is nearer or
-        // farther than the mean distance. The distance becomes a bound past
-        // every demonstration, and the guard below (the push along the
-        // motion) ends the subtask at the stop.
+        // whatever stopped them (ch. 5 gives the task's last state no
+        // termination of its own). On a misaligned workpiece the stop is
+        // nearer or farther than the demonstrated distance, by more than
+        // their spread: the humans adapted the end of the state before, a
+        // distance-ended state of the robot does not (an end 170 mm away
+        // on a piece turned 5° is 15 mm off along the next edge). So the
+        // distance becomes only a bound, half again past the longest
+        // demonstration, and the guard below (the push along the motion)
+        // ends the subtask at the stop.
         Termination::Distance {
             direction_world,
             distance_mm,
@@ -62,7 +71,7 @@ pub(super) fn ending(
             ));
             Termination::Distance {
                 direction_world,
-                distance_mm: distance_mm + 2.0 * end_spread_mm.max(5.0),
+                distance_mm: LAST_STATE_BOUND * (distance_mm + end_spread_mm / 2.0),
                 end_spread_mm,
             }
         }

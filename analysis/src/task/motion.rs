@@ -14,11 +14,13 @@ use crate::free_space::{
 
 /// One constraint surface: the shortest path inside X_A, the region the
 /// demonstrations sweep on the detected surface (eq. 3.15, §3.5.2.1), found
-/// by the planar free-space planner with the contact analysis's buffer b, in
-/// surface coordinates relative to where contact was made.
+/// by the planar free-space planner with the buffer `buffer_mm` (the
+/// contact analysis's b), in surface coordinates relative to where contact
+/// was made.
 pub(super) fn surface_path(
     analysis: &crate::contact::ContactAnalysis,
     opts: &TaskOptions,
+    buffer_mm: f64,
 ) -> Result<Path, String> {
     let view = analysis
         .one_surface
@@ -43,7 +45,7 @@ pub(super) fn surface_path(
         })
         .collect();
     let mut config = opts.free_motion.clone();
-    config.buffer_mm = opts.contact.buffer_mm;
+    config.buffer_mm = buffer_mm;
     config.dimension = Dimension::Planar;
     let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
     Ok(Path {
