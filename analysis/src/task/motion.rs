@@ -2,6 +2,7 @@
 //! planner, in space (free motion) or on the detected surface (X_A of one
 //! constraint surface).
 
+use phd_compiler::plan::{constraint_frame, FrameKind};
 use phd_compiler::syntax::ast::Path;
 use phd_compiler::syntax::build::{ident, quantity, to_step, unit, vector};
 use phd_compiler::Span;
@@ -48,11 +49,32 @@ pub(super) fn surface_path(
     config.buffer_mm = buffer_mm;
     config.dimension = Dimension::Planar;
     let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
+    // The analysis's surface coordinates have x along the state's mean
+    // displacement; the script's `surface(normal n)` frame has x along the
+    // world x made perpendicular to n (grammar/LANGUAGE.md, Frames). Both
+    // have y = n and z = x × y, so the points turn about n by the angle
+    // between the two x axes.
+    let c = analysis
+        .compliance
+        .as_ref()
+        .ok_or("the state has no compliance")?;
+    let script = constraint_frame(FrameKind::Surface, Some(c.nominal_force_direction), None);
+    let (x_s, z_s) = (
+        script.matrix().column(0).into_owned(),
+        script.matrix().column(2).into_owned(),
+    );
+    let in_script = |p: &[f64]| {
+        let w = c.frame.x * p[0] + c.frame.z * p[1];
+        [w.dot(&x_s), w.dot(&z_s)]
+    };
     Ok(Path {
         points: plan
             .path_mm
             .iter()
-            .map(|p| vector(&[to_step(p[0], 0.1), to_step(p[1], 0.1)]))
+            .map(|p| {
+                let q = in_script(p);
+                vector(&[to_step(q[0], 0.1), to_step(q[1], 0.1)])
+            })
             .collect(),
         unit: unit("mm"),
         frame: Some(ident("surface")),
