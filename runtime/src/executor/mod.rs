@@ -20,7 +20,7 @@ use crate::messages::{
 use crate::safety::{check_envelope, StopReason, Watchdog};
 use command::Impedance;
 use motion::Trajectory;
-use termination::{first_holding, Measured, VelocityEstimate};
+use termination::{Armed, Measured, VelocityEstimate};
 
 /// Tuning of the executor; the defaults suit a 1 kHz loop.
 #[derive(Debug, Clone)]
@@ -122,6 +122,8 @@ struct Running {
     start_mm: Vector3<f64>,
     state: TaskState,
     reference_mm: Vector3<f64>,
+    /// The `until` predicates that may fire, from the first measurement.
+    armed: Option<Armed>,
 }
 
 /// The executor of one plan.
@@ -347,6 +349,7 @@ impl Executor {
             start_mm,
             state,
             reference_mm: start_mm,
+            armed: None,
         }
     }
 
@@ -386,7 +389,10 @@ impl Executor {
                     start_mm: running.start_mm,
                     elapsed_s,
                 };
-                if let Some(i) = first_holding(&subtask.until, &measured) {
+                let armed = running
+                    .armed
+                    .get_or_insert_with(|| Armed::at_start(&subtask.until, &measured));
+                if let Some(i) = armed.first_firing(&subtask.until, &measured) {
                     return StepProgress::Ended(Some(i));
                 }
                 *s_mm += *speed_mm_s * dt;

@@ -60,10 +60,50 @@ pub fn holds(termination: &Termination, m: &Measured) -> bool {
     }
 }
 
-/// Index of the first predicate that holds (the first to hold ends the
-/// subtask; `or` is a list).
-pub fn first_holding(until: &[Termination], m: &Measured) -> Option<usize> {
-    until.iter().position(|t| holds(t, m))
+/// Whether a predicate detects a transition: a force or velocity component
+/// (type 1, §5.2: a change from the steady state of the subtask, eq. 5.1).
+/// Distance, time and target regions are places, not transitions.
+pub fn is_transition(termination: &Termination) -> bool {
+    matches!(
+        termination,
+        Termination::Force { .. } | Termination::Velocity { .. }
+    )
+}
+
+/// Which predicates of a subtask may end it. A transition predicate ends
+/// the subtask when it *becomes* true: one that already holds when the
+/// subtask starts (the contact the previous subtask ended on still
+/// pressing, a velocity condition on a robot at rest) is armed only once
+/// it has stopped holding. The others end it whenever they hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Armed(Vec<bool>);
+
+impl Armed {
+    /// The predicates as the subtask starts, measured `m`.
+    pub fn at_start(until: &[Termination], m: &Measured) -> Armed {
+        Armed(
+            until
+                .iter()
+                .map(|t| !(is_transition(t) && holds(t, m)))
+                .collect(),
+        )
+    }
+
+    /// The first armed predicate that holds; arms those that do not hold.
+    pub fn first_firing(&mut self, until: &[Termination], m: &Measured) -> Option<usize> {
+        let mut fired = None;
+        for (i, t) in until.iter().enumerate() {
+            let h = holds(t, m);
+            match self.0.get_mut(i) {
+                Some(armed) if *armed && h => {
+                    fired = fired.or(Some(i));
+                }
+                Some(armed) if !h => *armed = true,
+                _ => {}
+            }
+        }
+        fired
+    }
 }
 
 /// A first-order low-pass on finite differences of position, over the
@@ -158,7 +198,47 @@ mod tests {
             threshold_s: 2.0,
         };
         assert!(!holds(&t, &m));
-        assert_eq!(first_holding(&[t, d(10.01), w], &m), Some(2));
+        // The first to hold ends the subtask (`or` is a list).
+        let until = [t, d(10.01), w];
+        assert_eq!(
+            Armed::at_start(&until, &m).first_firing(&until, &m),
+            Some(2)
+        );
+    }
+
+    #[test]
+    fn a_transition_already_true_at_the_start_waits_until_it_was_false() {
+        let force_above = |threshold_n| Termination::Force {
+            direction: Some(Vector3::new(0.0, 0.0, -1.0)),
+            comparison: Comparison::AtLeast,
+            threshold_n,
+        };
+        let at = |fz_n: f64, x_mm: f64| Measured {
+            position_mm: Vector3::new(x_mm, 0.0, 0.0),
+            force_n: Vector3::new(0.0, 0.0, fz_n),
+            velocity_mm_s: Vector3::zeros(),
+            start_mm: Vector3::zeros(),
+            elapsed_s: 0.0,
+        };
+        let until = [
+            force_above(1.0),
+            Termination::Distance {
+                comparison: Comparison::AtLeast,
+                threshold_mm: 50.0,
+            },
+        ];
+        // Starts pressing down 2 N (the contact the last subtask ended on).
+        let mut armed = Armed::at_start(&until, &at(-2.0, 0.0));
+        assert_eq!(armed.first_firing(&until, &at(-2.0, 1.0)), None);
+        // Lifts off: armed; touches down again: fires.
+        assert_eq!(armed.first_firing(&until, &at(0.0, 5.0)), None);
+        assert_eq!(armed.first_firing(&until, &at(-1.2, 9.0)), Some(0));
+        // A place is not a transition: the distance ends it whenever it holds.
+        let mut armed = Armed::at_start(&until, &at(-2.0, 60.0));
+        assert_eq!(armed.first_firing(&until, &at(-2.0, 60.0)), Some(1));
+        // Not holding at the start: a plain threshold.
+        let mut armed = Armed::at_start(&until, &at(0.0, 0.0));
+        assert_eq!(armed.first_firing(&until, &at(-1.0, 1.0)), Some(0));
     }
 
     #[test]
