@@ -58,6 +58,9 @@ pub fn stiffness_in_frame(diagonal_n_per_mm: [f64; 3], frame: &Matrix3<f64>) -> 
     frame * d * frame.transpose()
 }
 
+/// A half-space within this gap of the sphere (mm) is a contact it touches.
+const TOUCHING_GAP_MM: f64 = 1e-6;
+
 /// A linearised non-penetration constraint `aᵀx ≥ b`.
 #[derive(Debug, Clone, Copy)]
 struct HalfSpace {
@@ -131,10 +134,59 @@ impl Scene {
         let halves = unique;
         let k_inv = stiffness.try_inverse().unwrap_or_else(Matrix3::identity);
 
-        let (x_free, active, mut lambda) = frictionless(&halves, x_ref, stiffness, &k_inv);
+        // A sphere sliding under friction lags its reference by μλ/k, so a
+        // contact that the reference has passed may still lie ahead of the
+        // sphere. First the step on the contacts the sphere already
+        // touches; only if that runs into another piece does the sphere
+        // reach it in this step. (Solving with every piece the reference
+        // penetrates would pull the sphere onto the new contact a lag
+        // early, and drop the friction at that moment.)
+        let touching: Vec<HalfSpace> = halves
+            .iter()
+            .filter(|h| h.a.dot(&x_prev) - h.b <= TOUCHING_GAP_MM)
+            .copied()
+            .collect();
+        let sliding_on =
+            (self.friction > 0.0 && !touching.is_empty() && touching.len() < halves.len())
+                .then(|| self.frictional(&touching, x_prev, x_ref, stiffness, &k_inv))
+                .filter(|(x, _, _)| halves.iter().all(|h| h.a.dot(x) >= h.b - 1e-9));
+        let (x, rows, lambda) = sliding_on
+            .unwrap_or_else(|| self.frictional(&halves, x_prev, x_ref, stiffness, &k_inv));
+        let environment = stiffness * (x - x_ref);
+        let contacts: Vec<Contact> = rows
+            .iter()
+            .zip(&lambda)
+            .filter(|(_, &l)| l > 1e-9)
+            .map(|(h, &l)| Contact {
+                piece: h.piece,
+                normal: h.a,
+                normal_force_n: l,
+            })
+            .collect();
+        let normal_part: Vec3 = contacts.iter().map(|c| c.normal * c.normal_force_n).sum();
+        StepResult {
+            position_mm: x,
+            environment_force_n: environment,
+            friction_force_n: environment - normal_part,
+            contacts,
+        }
+    }
+
+    /// The step against the half-spaces `halves`: the frictionless point
+    /// and its active set, then friction on that set. Returns the position,
+    /// the active half-spaces and their normal forces λ.
+    fn frictional(
+        &self,
+        halves: &[HalfSpace],
+        x_prev: Vec3,
+        x_ref: Vec3,
+        stiffness: &Matrix3<f64>,
+        k_inv: &Matrix3<f64>,
+    ) -> (Vec3, Vec<HalfSpace>, Vec<f64>) {
+        let (x_free, active, mut lambda) = frictionless(halves, x_ref, stiffness, k_inv);
+        let rows: Vec<HalfSpace> = active.iter().map(|&j| halves[j]).collect();
         let mut x = x_free;
-        if !active.is_empty() && self.friction > 0.0 {
-            let rows: Vec<HalfSpace> = active.iter().map(|&j| halves[j]).collect();
+        if !rows.is_empty() && self.friction > 0.0 {
             let mut c_last = f64::NAN;
             for _ in 0..4 {
                 let c = self.friction * lambda.iter().map(|l| l.max(0.0)).sum::<f64>();
@@ -152,24 +204,7 @@ impl Scene {
                 lambda = normal_forces(&rows, &(stiffness * (x - x_ref)));
             }
         }
-        let environment = stiffness * (x - x_ref);
-        let contacts: Vec<Contact> = active
-            .iter()
-            .zip(&lambda)
-            .filter(|(_, &l)| l > 1e-9)
-            .map(|(&j, &l)| Contact {
-                piece: halves[j].piece,
-                normal: halves[j].a,
-                normal_force_n: l,
-            })
-            .collect();
-        let normal_part: Vec3 = contacts.iter().map(|c| c.normal * c.normal_force_n).sum();
-        StepResult {
-            position_mm: x,
-            environment_force_n: environment,
-            friction_force_n: environment - normal_part,
-            contacts,
-        }
+        (x, rows, lambda)
     }
 }
 
@@ -357,4 +392,78 @@ fn null_space(rows: &[HalfSpace]) -> Vec<Vec3> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A floor (top z = 0) and a wall whose face is x = 50, sphere radius 10.
+    fn floor_and_wall(mu: f64) -> Scene {
+        let floor = ConvexPolyhedron::cuboid(
+            Vec3::new(-500.0, -500.0, -50.0),
+            Vec3::new(500.0, 500.0, 0.0),
+        )
+        .expect("floor");
+        let wall = ConvexPolyhedron::cuboid(
+            Vec3::new(50.0, -500.0, -50.0),
+            Vec3::new(100.0, 500.0, 100.0),
+        )
+        .expect("wall");
+        Scene {
+            pieces: vec![floor, wall],
+            sphere_radius_mm: 10.0,
+            friction: mu,
+        }
+    }
+
+    #[test]
+    fn a_part_sliding_into_a_wall_keeps_its_friction_lag_until_it_touches() {
+        // Pressed down with 6 N and dragged along +x by a 1 N/mm spring,
+        // the sphere slides a lag of μ·6/k = 2.4 mm behind the hand (eq.
+        // 3.7), so it meets the wall (centre at x = 40) only when the hand
+        // is at 42.4 mm, and the force along x never drops below μ·6 N.
+        let (mu, k, press) = (0.4, 1.0, 6.0);
+        let scene = floor_and_wall(mu);
+        let kk = Matrix3::identity() * k;
+        let lag = mu * press / k;
+        let wall_x = 40.0;
+        let mut x = Vec3::new(0.0, 0.0, 10.0);
+        let mut hand = Vec3::new(0.0, 0.0, 10.0 - press / k);
+        let mut touched_at = None;
+        while hand.x < 50.0 {
+            let next = hand + Vec3::new(0.5, 0.0, 0.0);
+            let r = scene.settle(x, hand, next, &kk, 0.5);
+            assert!(
+                (r.position_mm.x - x.x) <= 0.5 + 1e-9,
+                "the sphere moved {} mm in a 0.5 mm step",
+                r.position_mm.x - x.x
+            );
+            x = r.position_mm;
+            hand = next;
+            let f_x = -r.environment_force_n.x;
+            if hand.x > lag + 1.0 {
+                assert!(f_x >= mu * press - 1e-6, "hand {}: force {f_x} N", hand.x);
+            }
+            let on_wall = r.contacts.iter().any(|c| c.piece == 1);
+            if on_wall && touched_at.is_none() {
+                touched_at = Some(hand.x);
+            }
+            if !on_wall && hand.x > lag + 1.0 {
+                assert!(
+                    (x.x - (hand.x - lag)).abs() < 1e-6,
+                    "lag at hand {}",
+                    hand.x
+                );
+            }
+        }
+        let touched = touched_at.expect("reaches the wall");
+        assert!(
+            (wall_x + lag - 1e-6..wall_x + lag + 0.5 + 1e-6).contains(&touched),
+            "touched with the hand at {touched}, expected {}",
+            wall_x + lag
+        );
+        // Pressed on past the touch: the force along x is k (h − x).
+        assert!((x.x - wall_x).abs() < 1e-6);
+    }
 }
