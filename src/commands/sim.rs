@@ -61,6 +61,13 @@ pub struct Args {
     /// Threads running trials (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Draw misalignments in the world's full ranges even when the
+    /// demonstrations (with ground truth) show a narrower one. By default
+    /// trials stay within the demonstrated range (per axis, the largest
+    /// misalignment of any demonstration): the thesis guarantees success
+    /// only for misalignment no larger than the demonstrations saw.
+    #[arg(long)]
+    world_range: bool,
     /// The robot model (URDF) the script is checked against first.
     #[arg(long)]
     robot: Option<PathBuf>,
@@ -93,7 +100,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             .then(|| std::fs::read_to_string(p).map_err(|e| e.to_string()))
     })
     .map_err(|e| anyhow!(e))?;
-    let cell = Cell::of(world);
+    let mut cell = Cell::of(world);
     let criteria = Criteria::of(&plan, &cell);
     let config = TrialConfig {
         rate_hz: args.rate_hz,
@@ -103,9 +110,19 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         stiffness_n_per_mm: args.replay_stiffness_n_per_mm,
         ..ReplayConfig::default()
     };
-    let choice = match (args.baseline, &args.demos) {
-        (Some(Baseline::Replay), Some(dir)) => Some(choose(dir, &cell, &replay_config)?),
-        _ => None,
+    let (choice, demonstrated) = match (args.baseline, &args.demos) {
+        (Some(Baseline::Replay), Some(dir)) => {
+            let (choice, range) = choose(dir, &cell, &replay_config)?;
+            (Some(choice), range)
+        }
+        _ => (None, None),
+    };
+    let range = match demonstrated {
+        Some(r) if !args.world_range => {
+            cell.world.spec.workpiece.misalignment = r;
+            "demonstrated"
+        }
+        _ => "world",
     };
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
@@ -167,6 +184,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         wall_s,
         baseline: choice.as_ref().zip(baseline_records.as_deref()),
         replay_config,
+        range,
     };
     match args.json.as_deref() {
         Some(p) if p == Path::new("-") => println!("{:#}", report.json()),
@@ -182,7 +200,30 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 
 /// Reads the demonstrations of `dir` with their ground-truth
 /// misalignments and picks the best one.
-fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
+/// The per-axis largest misalignment of the demonstrations, when every one
+/// has ground truth.
+fn demonstrated_range(
+    demos: &[(phd_demo::Demonstration, Option<phd_demo::Misalignment>)],
+) -> Option<phd_sim::world::PoseSpec> {
+    let mut range = phd_sim::world::PoseSpec {
+        translation_mm: [0.0; 3],
+        rotation_deg: [0.0; 3],
+    };
+    for (_, m) in demos {
+        let m = (*m)?;
+        for i in 0..3 {
+            range.translation_mm[i] = range.translation_mm[i].max(m.translation_mm[i].abs());
+            range.rotation_deg[i] = range.rotation_deg[i].max(m.rotation_deg[i].abs());
+        }
+    }
+    (!demos.is_empty()).then_some(range)
+}
+
+fn choose(
+    dir: &Path,
+    cell: &Cell,
+    config: &ReplayConfig,
+) -> Result<(Choice, Option<phd_sim::world::PoseSpec>)> {
     let world_file = dir.join("world.toml");
     if let Ok(text) = std::fs::read_to_string(&world_file) {
         let theirs = phd_sim::World::from_toml_str(&text, &world_file.display().to_string())
@@ -210,6 +251,7 @@ fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
         };
         demos.push((demo, misalignment));
     }
+    let range = demonstrated_range(&demos);
     let mut choice =
         best_demonstration(&demos, cell, config).map_err(|e| anyhow!("{}: {e}", dir.display()))?;
     // The replay's contact states, for measuring its constraint force as
@@ -238,7 +280,7 @@ fn choose(dir: &Path, cell: &Cell, config: &ReplayConfig) -> Result<Choice> {
             dir.display()
         ),
     }
-    Ok(choice)
+    Ok((choice, range))
 }
 
 struct Report<'a> {
@@ -254,6 +296,8 @@ struct Report<'a> {
     wall_s: f64,
     baseline: Option<(&'a Choice, &'a [TrialRecord])>,
     replay_config: ReplayConfig,
+    /// Which misalignment range the trials drew from.
+    range: &'static str,
 }
 
 impl Report<'_> {
@@ -284,6 +328,13 @@ impl Report<'_> {
             self.config.rate_hz,
             self.criteria_text()
         );
+        let r = self.cell.world.spec.workpiece.misalignment;
+        out.push_str(&format!(
+            "misalignment uniform in the {} range: ±{:?} mm, ±{:?} deg\n\n",
+            self.range,
+            r.translation_mm.map(|v| (v * 10.0).round() / 10.0),
+            r.rotation_deg.map(|v| (v * 100.0).round() / 100.0)
+        ));
         out.push_str(&format!(
             "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n",
             "method", "success", "95% CI (Wilson)", "peak |f| N", "peak |f_c| N", "time s"
@@ -363,6 +414,11 @@ impl Report<'_> {
             "success_definition": self.criteria_text(),
             "goal_tolerance_mm": self.criteria.goal_tolerance_mm,
             "f_max_n": self.criteria.f_max_n,
+            "misalignment_range": {
+                "from": self.range,
+                "translation_mm": self.cell.world.spec.workpiece.misalignment.translation_mm,
+                "rotation_deg": self.cell.world.spec.workpiece.misalignment.rotation_deg,
+            },
             "wall_s": self.wall_s,
             "threads": self.threads,
             "methods": methods,

@@ -10,9 +10,10 @@ pub mod command;
 pub mod motion;
 mod status;
 pub mod termination;
+pub mod two_stage;
 
-use nalgebra::Vector3;
-use phd_compiler::plan::{Plan, Step, Subtask};
+use nalgebra::{Rotation3, Vector3};
+use phd_compiler::plan::{Motion, Plan, Step, Subtask};
 
 use crate::messages::{
     channels, ComplianceCommand, DecodeError, Message, RobotState, TaskState, TaskStatus,
@@ -21,6 +22,7 @@ use crate::safety::{check_envelope, StopReason, Watchdog};
 use command::Impedance;
 use motion::Trajectory;
 use termination::{Armed, Measured, VelocityEstimate};
+use two_stage::TwoStage;
 
 /// Tuning of the executor; the defaults suit a 1 kHz loop.
 #[derive(Debug, Clone)]
@@ -109,6 +111,7 @@ enum Active {
         trajectory: Trajectory,
         s_mm: f64,
         speed_mm_s: f64,
+        two_stage: Option<TwoStage>,
     },
     Grip {
         close: bool,
@@ -338,6 +341,7 @@ impl Executor {
                         trajectory,
                         s_mm: 0.0,
                         speed_mm_s: s.speed_mm_s.unwrap_or(self.config.default_speed_mm_s),
+                        two_stage: TwoStage::of(&s),
                     },
                     state,
                 )
@@ -378,7 +382,7 @@ impl Executor {
                     trajectory,
                     s_mm,
                     speed_mm_s,
-                    ..
+                    two_stage,
                 },
                 Step::Subtask(subtask),
             ) => {
@@ -394,6 +398,19 @@ impl Executor {
                     .get_or_insert_with(|| Armed::at_start(&subtask.until, &measured));
                 if let Some(i) = armed.first_firing(&subtask.until, &measured) {
                     return StepProgress::Ended(Some(i));
+                }
+                // eq. 3.36: past d_start the detected direction replaces
+                // the nominal one.
+                if let Some(direction) = two_stage
+                    .as_mut()
+                    .and_then(|t| t.observe(running.start_mm, measured.position_mm))
+                {
+                    *trajectory = Trajectory::new(
+                        &Motion::Along { direction },
+                        running.start_mm,
+                        &Rotation3::identity(),
+                        true,
+                    );
                 }
                 *s_mm += *speed_mm_s * dt;
                 let (reference, past_end) = trajectory.at(*s_mm);
