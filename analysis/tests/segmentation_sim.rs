@@ -242,22 +242,28 @@ fn assert_within(world: &str, errors: &[BoundaryError]) {
 #[test]
 fn corner_has_the_six_states_of_fig_4_10_in_order_with_boundaries_near_the_truth() {
     let mut all_errors = Vec::new();
+    let mut worst = 0.0f64;
     for seed in CI_SEEDS {
         let sets = simulate("corner", seed);
         let seg = run(&sets).unwrap_or_else(|e| panic!("corner seed {seed}: {e}"));
         assert!(seg.segments.iter().all(|s| s.len() == 6), "seed {seed}");
         all_errors.extend(check_structure("corner", seed, &sets, &seg));
-        // Fig. 4.10's directions, within 8° (the workpiece turns by up to
-        // 6° about z): state 2 pushes along the ramp normal and slides down
-        // it, 3 and 6 run along x, 4 along y, 5 pushes along −z. Whether
-        // each single demonstration passes the constancy tests is the
-        // contact analysis's pooled decision, not checked here.
-        let near = |d: Option<Vector3<f64>>, want: Vector3<f64>, what: &str| {
-            let d = d.unwrap_or_else(|| panic!("seed {seed}: no {what}"));
-            let angle = d.angle(&want.normalize()).to_degrees();
-            assert!(angle < 8.0, "seed {seed}: {what} {d:?} is {angle:.1}° off");
-        };
-        for demo in &seg.segments {
+        // Fig. 4.10's directions on each demonstration's own workpiece (the
+        // sidecar's misalignment turns it by up to 6° about z), within the
+        // thesis's 5° mean-angle threshold (§4.4): state 2 pushes along the
+        // ramp normal and slides down it, 3 and 6 run along x, 4 along y,
+        // 5 pushes along −z. Whether each single demonstration passes the
+        // constancy tests is the contact analysis's pooled decision, not
+        // checked here.
+        let world = worlds::builtin("corner").expect("built-in world");
+        for (demo, (_, truth)) in seg.segments.iter().zip(&sets) {
+            let r = world.workpiece_pose(&truth.misalignment).rotation;
+            let mut near = |d: Option<Vector3<f64>>, want: Vector3<f64>, what: &str| {
+                let d = d.unwrap_or_else(|| panic!("seed {seed}: no {what}"));
+                let angle = d.angle(&(r * want).normalize()).to_degrees();
+                assert!(angle < 5.0, "seed {seed}: {what} {d:?} is {angle:.1}° off");
+                worst = worst.max(angle);
+            };
             assert!(!demo[0].contact);
             near(
                 demo[1].force_direction,
@@ -275,6 +281,7 @@ fn corner_has_the_six_states_of_fig_4_10_in_order_with_boundaries_near_the_truth
             near(demo[5].motion_direction, Vector3::x(), "back edge motion");
         }
     }
+    eprintln!("corner: largest direction error against the sidecar truth {worst:.1}°");
     assert_within("corner", &all_errors);
 }
 

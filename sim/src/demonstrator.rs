@@ -39,6 +39,10 @@ pub struct Simulated {
     pub min_clearance_mm: f64,
     /// Why the demonstration stopped early, if it did.
     pub failure: Option<String>,
+    /// Per task phase, the sample at which the human acted on its ending
+    /// (the first sample of the next phase): after a new contact, the end
+    /// of the reaction time, not the touch the labels change at.
+    pub responses: Vec<usize>,
 }
 
 /// `count` demonstrations of a world, deterministic for `seed`.
@@ -85,6 +89,7 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
         counts: Vec::new(),
         truth_x: Vec::new(),
         min_clearance: f64::INFINITY,
+        responses: Vec::new(),
     };
     let failure = run.perform();
     let goal = Vec3::from(spec.task.goal);
@@ -118,13 +123,19 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
         goal_error_mm,
         min_clearance_mm: run.min_clearance,
         failure,
+        responses: run.responses,
     }
 }
 
 /// How a phase ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Ending {
-    Contact(Vec3),
+    /// A new contact: its normal, and where the part was when the human
+    /// felt it.
+    Contact {
+        normal: Vec3,
+        at: Vec3,
+    },
     Other,
 }
 
@@ -147,6 +158,7 @@ pub(crate) struct Run<'w> {
     pub(crate) counts: Vec<u8>,
     pub(crate) truth_x: Vec<[f64; 3]>,
     pub(crate) min_clearance: f64,
+    pub(crate) responses: Vec<usize>,
 }
 
 impl Run<'_> {
@@ -163,7 +175,10 @@ impl Run<'_> {
         for (i, phase) in task.phases.iter().enumerate() {
             let next_label = task.phases.get(i + 1).map_or(phase.label, |p| p.label);
             match self.phase(phase, next_label, ending) {
-                Ok(e) => ending = e,
+                Ok(e) => {
+                    ending = e;
+                    self.responses.push(self.samples.len());
+                }
                 Err(why) => return Some(format!("phase {i} (label {}): {why}", phase.label)),
             }
         }

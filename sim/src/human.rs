@@ -6,6 +6,9 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// Range of the reaction to a new contact, s (see [`Chance::reaction_s`]).
+pub const REACTION_S: [f64; 2] = [0.15, 0.25];
+
 /// Random source of one demonstration.
 #[derive(Debug, Clone)]
 pub struct Chance {
@@ -39,6 +42,18 @@ impl Chance {
     /// Integer uniform in lo..=hi.
     pub fn int(&mut self, lo: usize, hi: usize) -> usize {
         lo + (self.rng.random::<f64>() * (hi - lo + 1) as f64) as usize % (hi - lo + 1)
+    }
+
+    /// The time from feeling a new contact to acting on it, s. Until then
+    /// the hand goes on as it moved, so the force into the contact grows as
+    /// K v_ref t: the model of thesis §5.3 (eq. 5.2, 5.3), whose
+    /// termination region runs from the touch to this response. Simple
+    /// reaction times of adults to a touch or a sound are 0.15–0.22 s
+    /// (sensory and neural transmission ~0.03 s, central processing
+    /// 0.07–0.09 s, muscle 0.03–0.04 s; Laming 1968: ~0.22 s); a blindfolded
+    /// demonstrator who must also choose the next motion is no faster.
+    pub fn reaction_s(&mut self) -> f64 {
+        self.uniform(REACTION_S[0], REACTION_S[1])
     }
 
     /// Standard normal (Box–Muller).

@@ -4,6 +4,12 @@
 //! while the push builds up, pauses, steering through via points), ended by
 //! the phase's termination: new contact (thesis type 1), distance (type 2),
 //! loss of contact, or the last via point.
+//!
+//! As the thesis models the demonstrator at the end of a subtask (§5.3,
+//! eq. 5.2–5.3), the hand goes on at its reference speed for a reaction
+//! time after it feels a new contact (human.rs), pressing into it, and
+//! slows into a distance it knows. The labels change at the touch (the
+//! contact state); the next phase starts at the response.
 
 use crate::demonstrator::{Ending, Run, PHASE_TIMEOUT_S};
 use crate::geometry::{rotation_xyz_deg, Vec3};
@@ -38,11 +44,29 @@ impl Run<'_> {
         let distance = p.distance_mm + self.chance.symmetric(p.distance_spread_mm);
         let mut released = 0;
         let mut seen_contact = false;
+        // The new contact, once felt: when its reaction is over (s).
+        let mut felt: Option<(f64, Ending)> = None;
         // Returns Some(ending) when the phase's termination holds now.
         let mut check = |run: &mut Run, moved: f64| -> Option<Ending> {
             travelled += moved;
             match p.until.as_str() {
-                "contact" => run.touching(group).map(Ending::Contact),
+                "contact" => {
+                    // The human goes on as before for a reaction time after
+                    // the touch (human.rs), pressing into what it met; the
+                    // part is in the new contact state from the touch on.
+                    if felt.is_none() {
+                        felt = run.touching(group).map(|normal| {
+                            let at = run.x;
+                            (
+                                run.t + run.chance.reaction_s(),
+                                Ending::Contact { normal, at },
+                            )
+                        });
+                    }
+                    let (over_t, ending) = felt?;
+                    run.relabel(next_label);
+                    (run.t >= over_t - 1e-9).then_some(ending)
+                }
                 "distance" => (travelled >= distance).then_some(Ending::Other),
                 "release" => {
                     // Only a contact held in this phase can be lost.
@@ -59,7 +83,7 @@ impl Run<'_> {
             }
         };
         let label_for = |e: &Option<Ending>| match e {
-            Some(Ending::Contact(_)) if contact_ends => next_label,
+            Some(Ending::Contact { .. }) if contact_ends => next_label,
             _ => p.label,
         };
 
@@ -136,7 +160,7 @@ impl Run<'_> {
             );
             direction = Some(turn * d);
         }
-        if let (true, Ending::Contact(normal)) = (p.bounce, before) {
+        if let (true, Ending::Contact { normal, .. }) = (p.bounce, before) {
             if self.chance.chance(0.5) {
                 let lift = self.chance.uniform(1.5, 3.0);
                 let n = self.chance.int(2, 4);
@@ -155,14 +179,28 @@ impl Run<'_> {
             .chance(0.25)
             .then(|| self.chance.uniform(0.5, 2.5));
         let pause_len = self.chance.uniform(0.3, 0.7);
-        let offset0 = self.h - self.x;
-        let mut base = self.x;
+        // After a new contact the hand eases back from its press to where
+        // the contact was felt while the new push builds up: pressing on for
+        // the reaction time may have slid the part along a surface (down
+        // the ramp into the obtuse corner it slides along the floor, off
+        // the ramp), and the demonstrator means to move on from the contact.
+        let mut base = match before {
+            Ending::Contact { at, .. } => at,
+            Ending::Other => self.x,
+        };
+        let offset0 = self.h - base;
         let mut via_index = 0;
         let mut via_from = self.x;
         // Heading: the phase direction, or towards the next via point, or
         // past the last via point the last heading.
         let mut last_d = direction.unwrap_or_else(Vec3::zeros);
         let mut moving_t = 0.0;
+        // A demonstrator who stops at a distance it knows slows down into it
+        // (thesis §5.3: for a type 2 termination "the speed of the
+        // demonstrator's reference trajectory will drop"): constant
+        // deceleration over the last `brake_s`, v² ∝ the distance left.
+        let brake_s = (p.until == "distance").then(|| self.chance.uniform(0.2, 0.4));
+        let mut progress = 0.0;
         loop {
             let since = self.t - start_t;
             let ramp = (since / hesitate).min(1.0);
@@ -171,11 +209,12 @@ impl Run<'_> {
             let offset = offset0 * (1.0 - ramp) + push_now * ramp;
             if ramp >= 1.0 {
                 let paused = pause_at.is_some_and(|a| moving_t >= a && moving_t < a + pause_len);
-                let speed = if paused {
-                    0.0
-                } else {
-                    p.speed_mm_per_s * self.character.speed_at(self.t)
-                };
+                let cruise = p.speed_mm_per_s * self.character.speed_at(self.t);
+                let braking = brake_s.map_or(1.0, |t_b| {
+                    let left = (distance - progress).max(0.0);
+                    (left / (0.5 * cruise * t_b)).sqrt().clamp(0.1, 1.0)
+                });
+                let speed = if paused { 0.0 } else { cruise * braking };
                 moving_t += self.dt;
                 let mut d = last_d;
                 if via_index < via.len() {
@@ -207,6 +246,7 @@ impl Run<'_> {
             }
             let before_x = self.x;
             self.advance(base + offset, p.label);
+            progress += (self.x - before_x).norm();
             let end = check(self, (self.x - before_x).norm());
             if let Some(e) = end {
                 self.relabel(label_for(&Some(e)));

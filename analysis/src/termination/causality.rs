@@ -16,9 +16,22 @@
 //! K absorbs a change of the reference speed along the motion (the hand
 //! stopping, or ramping up the next push) and the fit never stops holding.
 //! [`StiffnessModel::Isotropic`] (K = k I, seven unknowns) keeps the model
-//! of AV.1–AV.3 but removes that freedom; the termination analysis uses it.
+//! of AV.1–AV.3 but removes that freedom; the termination analysis uses it,
+//! fitted with the noise of the position weighed as well as that of the
+//! force ([`super::arm_fit`]): least squares with the position among the
+//! knowns shrinks k to a fraction of the arm's and ends the region at the
+//! touch. On the corner task (30 sets) the symmetric least-squares region
+//! gave states 1–5 type 1 in 30, 30, 27, 9, 14 sets, the weighted one in
+//! 30, 30, 30, 0, 29 (the thesis: 1–3 type 1, 4 type 2).
+//!
+//! Growing the fit from δd_tr before the end, a failure before the segment
+//! ends means the demonstrator changed action within δd_tr (a turn, a
+//! resumed motion): the region restarts there, as App. II starts a new
+//! segment where its fit fails.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+use super::arm_fit::{ArmFit, ArmNoise};
 
 /// Columns of the design matrix: c (3), d (3), k_xx, k_xy, k_xz, k_yy,
 /// k_yz, k_zz (eq. AV.9; the isotropic model uses k_xx for k and leaves the
@@ -237,6 +250,18 @@ pub struct RegionOptions {
     /// cannot respond to a termination condition instantaneously").
     pub min_after_end_s: f64,
     pub stiffness: StiffnessModel,
+    /// The range of human arm stiffness the isotropic fit considers, N/mm.
+    pub arm_stiffness_n_per_mm: [f64; 2],
+}
+
+impl RegionOptions {
+    fn arm_noise(&self) -> ArmNoise {
+        ArmNoise {
+            force_n: self.force_noise_n,
+            position_mm: self.position_noise_mm,
+            stiffness_n_per_mm: self.arm_stiffness_n_per_mm,
+        }
+    }
 }
 
 /// The termination region of the subtask `range` of one demonstration
@@ -254,7 +279,8 @@ pub fn termination_region(
 ) -> TerminationRegion {
     let n = positions_mm.len().min(forces_n.len()).min(times_s.len());
     let last = range.end.min(n).saturating_sub(1).max(range.start);
-    let start = lead_in_start(positions_mm, range.start, last, opts.lead_in_mm);
+    let lead_in = lead_in_start(positions_mm, range.start, last, opts.lead_in_mm);
+    let mut start = lead_in;
     // At least through the first sample of the next subtask, and 4 samples
     // (12 unknowns, 3 equations each) so the fit is determined.
     let t_last = times_s.get(last).copied().unwrap_or(0.0);
@@ -262,26 +288,28 @@ pub fn termination_region(
         + 1
         + times_s[(last + 1).min(n)..n]
             .partition_point(|&t| t <= t_last + opts.min_after_end_s + 1e-9);
-    let min_end = (last + 2).max(reaction_end).max(start + 4).min(n);
+    let min_end_from = |start: usize| (last + 2).max(reaction_end).max(start + 4).min(n);
+    let mut min_end = min_end_from(start);
     let limit_t = t_last + opts.max_after_end_s;
-    let mut fit = HumanComplianceFit::new(opts.stiffness);
+    let mut fit = RegionFit::new(opts);
     let mut end = start;
     let mut model_broke = false;
-    for k in start..n {
+    for k in lead_in..n {
         if k >= min_end && times_s[k] > limit_t {
             break;
         }
         let mut grown = fit.clone();
         grown.push(times_s[k], positions_mm[k], forces_n[k]);
-        let holds = k < min_end
-            || grown.model().is_some_and(|m| {
-                let sigma = (opts.force_noise_n.powi(2)
-                    + m.stiffness_n_per_mm.norm_squared() / 3.0 * opts.position_noise_mm.powi(2))
-                .sqrt();
-                m.residual_n2
-                    <= residual_threshold_n2(k + 1 - start, opts.stiffness.unknowns(), sigma)
-            });
-        if !holds {
+        if k <= last && !grown.holds(opts) {
+            // The demonstrator changed action within δd_tr of the end (a
+            // pause, a turn): the constant action that meets the contact
+            // starts here, as App. II starts a new segment where the fit
+            // fails.
+            start = k;
+            min_end = min_end_from(start);
+            grown = RegionFit::new(opts);
+            grown.push(times_s[k], positions_mm[k], forces_n[k]);
+        } else if k >= min_end && !grown.holds(opts) {
             model_broke = true;
             break;
         }
@@ -291,8 +319,53 @@ pub fn termination_region(
     TerminationRegion {
         start,
         end,
-        model: fit.model(),
+        model: fit.model(opts),
         model_broke,
+    }
+}
+
+/// The fit a region grows: AV.9 by least squares (symmetric K), or the
+/// noise-weighted fit of one stiffness ([`ArmFit`]).
+#[derive(Debug, Clone)]
+enum RegionFit {
+    Av9(Box<HumanComplianceFit>),
+    Weighted(ArmFit),
+}
+
+impl RegionFit {
+    fn new(opts: &RegionOptions) -> RegionFit {
+        match opts.stiffness {
+            StiffnessModel::Symmetric => {
+                RegionFit::Av9(Box::new(HumanComplianceFit::new(opts.stiffness)))
+            }
+            StiffnessModel::Isotropic => RegionFit::Weighted(ArmFit::new()),
+        }
+    }
+
+    fn push(&mut self, t_s: f64, x: Vector3<f64>, f: Vector3<f64>) {
+        match self {
+            RegionFit::Av9(fit) => fit.push(t_s, x, f),
+            RegionFit::Weighted(fit) => fit.push(t_s, x, f),
+        }
+    }
+
+    fn holds(&self, opts: &RegionOptions) -> bool {
+        match self {
+            RegionFit::Av9(fit) => fit.model().is_some_and(|m| {
+                let sigma = (opts.force_noise_n.powi(2)
+                    + m.stiffness_n_per_mm.norm_squared() / 3.0 * opts.position_noise_mm.powi(2))
+                .sqrt();
+                m.residual_n2 <= residual_threshold_n2(fit.samples(), UNKNOWNS, sigma)
+            }),
+            RegionFit::Weighted(fit) => fit.holds(&opts.arm_noise()),
+        }
+    }
+
+    fn model(&self, opts: &RegionOptions) -> Option<ComplianceModel> {
+        match self {
+            RegionFit::Av9(fit) => fit.model(),
+            RegionFit::Weighted(fit) => fit.model(&opts.arm_noise()),
+        }
     }
 }
 

@@ -9,6 +9,7 @@
 //! demonstration's samples and that subtask's range, and turns the result
 //! into AST nodes with [`until_clause`] and [`evidence_entries`].
 
+pub mod arm_fit;
 pub mod causality;
 pub mod clause;
 pub mod detectability;
@@ -45,9 +46,15 @@ pub struct TerminationOptions {
     /// Backward window of the velocity estimate, s.
     pub velocity_window_s: f64,
     /// δd_tr (§5.3): the termination region starts this far before the
-    /// segment end, mm. A few times the position noise, so that noise alone
-    /// does not start it early.
+    /// segment end, mm. The approach over it is what pins v_ref in the
+    /// human model: from n samples over δd_tr with position noise σ_n the
+    /// speed is known to about σ_n √(12/n) / δd_tr, 30 % at 5 mm (five
+    /// samples at 40 mm/s and 37 Hz), 10 % at 10 mm. With 5 mm the model
+    /// also explained the first samples of the next subtask on the corner
+    /// task, and a distance-ended subtask took the next push for its end.
     pub lead_in_mm: f64,
+    /// Below this speed the part is at rest, mm/s (§4.4: 5 mm/s).
+    pub rest_speed_mm_per_s: f64,
     /// Noise of the force sensor (σ), N.
     pub force_noise_n: f64,
     /// Noise of the position measurement (σ_n), mm; thesis §4.4: 1.0 mm.
@@ -62,6 +69,11 @@ pub struct TerminationOptions {
     pub motion_direction_mm: f64,
     /// The human model of the termination region (see [`causality`]).
     pub stiffness_model: StiffnessModel,
+    /// The human arm's stiffness lies in this range, N/mm (the isotropic
+    /// model, [`arm_fit`]). Measured hand stiffness is 0.1–1 N/mm relaxed
+    /// (Mussa-Ivaldi, Hogan & Bizzi 1985, J. Neurosci. 5(10)) and a few
+    /// times that with co-contraction.
+    pub arm_stiffness_n_per_mm: [f64; 2],
     /// Add the force along the direction of motion at the end of the
     /// subtask to the frame's axes as a candidate.
     pub motion_candidate: bool,
@@ -72,13 +84,15 @@ impl Default for TerminationOptions {
         TerminationOptions {
             gravity: GravityLoad::NONE,
             velocity_window_s: 0.25,
-            lead_in_mm: 5.0,
+            lead_in_mm: 10.0,
+            rest_speed_mm_per_s: 5.0,
             force_noise_n: 0.2,
             position_noise_mm: 1.0,
             max_after_end_s: 1.5,
             min_after_end_s: 0.0,
             motion_direction_mm: 20.0,
             stiffness_model: StiffnessModel::Isotropic,
+            arm_stiffness_n_per_mm: [0.1, 3.0],
             motion_candidate: true,
         }
     }
@@ -201,6 +215,7 @@ pub fn analyze_termination(
         max_after_end_s: opts.max_after_end_s,
         min_after_end_s: opts.min_after_end_s,
         stiffness: opts.stiffness_model,
+        arm_stiffness_n_per_mm: opts.arm_stiffness_n_per_mm,
     };
     let regions: Vec<TerminationRegion> = subtask
         .iter()
@@ -215,11 +230,20 @@ pub fn analyze_termination(
                     .iter()
                     .position(|x| x.grip_closed != held)
                     .unwrap_or(s.samples.len() - s.range.end);
+            // A rest within δd_tr of the end (a pause) is a change of
+            // action (§5.3: constant K and v_ref): the region starts after
+            // the last one. At rest as the segmentation has it (§4.4).
+            let moving_from = (s.range.start..s.range.end - 1)
+                .rev()
+                .find(|&k| {
+                    sig.velocity_mm_per_s[k].is_some_and(|v| v.norm() < opts.rest_speed_mm_per_s)
+                })
+                .map_or(s.range.start, |k| k + 1);
             causality::termination_region(
                 &sig.position_mm[..stop],
                 &sig.force_n[..stop],
                 &sig.t_s[..stop],
-                s.range.clone(),
+                moving_from..s.range.end,
                 &region_opts,
             )
         })
