@@ -6,6 +6,26 @@
 use nalgebra::{Rotation3, Vector3};
 use phd_compiler::plan::{Motion, PointFrame};
 
+/// The polyline from the robot's start onto a path. A world path begins
+/// where the demonstrations began; a robot the previous subtask carried
+/// past that point (over the edge it slid up, say) joins the first segment
+/// where it passes nearest instead of going back along it, which would drag
+/// it across what it just left. Constraint-frame paths start at the robot.
+fn joined(start_mm: Vector3<f64>, frame: PointFrame, path: Vec<Vector3<f64>>) -> Vec<Vector3<f64>> {
+    let mut points = vec![start_mm];
+    match (frame, path.as_slice()) {
+        (PointFrame::World, [a, b, rest @ ..]) => {
+            let ab = b - a;
+            let u = ((start_mm - a).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+            points.push(a + ab * u);
+            points.push(*b);
+            points.extend_from_slice(rest);
+        }
+        _ => points.extend(path),
+    }
+    points
+}
+
 /// A polyline walked at constant speed from its first point.
 #[derive(Debug, Clone)]
 pub struct Trajectory {
@@ -38,9 +58,8 @@ impl Trajectory {
                 points_mm,
                 ..
             } => {
-                let mut pts = vec![start_mm];
-                pts.extend(points_mm.iter().map(|p| place(*pf, p)));
-                (pts, extend)
+                let placed: Vec<Vector3<f64>> = points_mm.iter().map(|p| place(*pf, p)).collect();
+                (joined(start_mm, *pf, placed), extend)
             }
             // A direction walked without end: its "last segment" is itself.
             Motion::Along { direction } => (vec![start_mm, start_mm + direction], true),
@@ -115,6 +134,30 @@ mod tests {
 
     fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
         Vector3::new(x, y, z)
+    }
+
+    #[test]
+    fn a_robot_past_the_first_point_joins_the_first_segment() {
+        let motion = Motion::Path {
+            frame: PointFrame::World,
+            points_mm: vec![v(0.0, 0.0, 0.0), v(20.0, 0.0, 10.0), v(40.0, 0.0, 10.0)],
+            buffer_mm: 1.0,
+        };
+        // Starts 8 mm along x, 1 mm below the first segment: joins it at
+        // its projection (x = 6.4 + 1.6 = 8 → u = 0.36, (7.2, 0, 3.6)), and
+        // never goes back to the first point.
+        let t = Trajectory::new(&motion, v(8.0, 0.0, 3.0), &Rotation3::identity(), false);
+        let ab = v(20.0, 0.0, 10.0);
+        let u = v(8.0, 0.0, 3.0).dot(&ab) / ab.norm_squared();
+        let join = ab * u;
+        assert!((t.at((join - v(8.0, 0.0, 3.0)).norm()).0 - join).norm() < 1e-9);
+        let before_join = (0..=100)
+            .map(|k| t.at(k as f64 * 0.5).0.x)
+            .fold(f64::INFINITY, f64::min);
+        assert!(before_join >= join.x.min(8.0) - 1e-9, "{before_join}");
+        // A robot at the first point walks the path as written.
+        let t = Trajectory::new(&motion, v(0.0, 0.0, 0.0), &Rotation3::identity(), false);
+        assert!((t.length_mm() - (500f64.sqrt() + 20.0)).abs() < 1e-9);
     }
 
     #[test]
