@@ -388,3 +388,42 @@ fn control_rate_sweep() {
         }
     }
 }
+
+#[test]
+fn the_demonstrated_range_is_the_span_of_the_demonstrations_and_draws_stay_in_it() {
+    use phd_demo::Misalignment;
+    use phd_runtime::evaluation::MisalignmentRange;
+    let m = |t: [f64; 3], r: [f64; 3]| Misalignment {
+        translation_mm: t,
+        rotation_deg: r,
+    };
+    let shown = [
+        m([-5.0, 2.0, 0.0], [0.5, -0.25, 1.0]),
+        m([8.0, -4.0, 1.0], [-0.1, 0.86, -1.3]),
+        m([1.0, 0.0, -2.0], [0.2, 0.0, 2.2]),
+    ];
+    let r = MisalignmentRange::spanned(&shown).expect("range");
+    assert_eq!(r.low, m([-5.0, -4.0, -2.0], [-0.1, -0.25, -1.3]));
+    assert_eq!(r.high, m([8.0, 2.0, 1.0], [0.5, 0.86, 2.2]));
+    assert!(MisalignmentRange::spanned(&[]).is_none());
+    // 2,000 draws: inside every interval, and reaching near both ends.
+    let draws: Vec<Misalignment> = (0..2000).map(|s| r.draw(s)).collect();
+    for i in 0..3 {
+        let t: Vec<f64> = draws.iter().map(|d| d.translation_mm[i]).collect();
+        let a: Vec<f64> = draws.iter().map(|d| d.rotation_deg[i]).collect();
+        for (v, lo, hi) in [
+            (&t, r.low.translation_mm[i], r.high.translation_mm[i]),
+            (&a, r.low.rotation_deg[i], r.high.rotation_deg[i]),
+        ] {
+            let (min, max) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            assert!(min >= lo && max <= hi, "{min}..{max} outside {lo}..{hi}");
+            assert!(min - lo < 0.01 * (hi - lo) && hi - max < 0.01 * (hi - lo));
+        }
+    }
+    // The same seed draws the same misalignment.
+    assert_eq!(r.draw(42), r.draw(42));
+}

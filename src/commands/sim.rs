@@ -12,8 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use phd_runtime::evaluation::replay::{best_demonstration, replay_trial, Choice, ReplayConfig};
 use phd_runtime::evaluation::statistics::Summary;
 use phd_runtime::evaluation::{
-    f_max_evidence_n, run_trials, task_trial, Cell, Criteria, TrialConfig, TrialRecord,
-    EVALUATION_RATE_HZ,
+    f_max_evidence_n, run_trials, task_trial, Cell, Criteria, MisalignmentRange, TrialConfig,
+    TrialRecord, EVALUATION_RATE_HZ,
 };
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -63,9 +63,9 @@ pub struct Args {
     threads: Option<usize>,
     /// Draw misalignments in the world's full ranges even when the
     /// demonstrations (with ground truth) show a narrower one. By default
-    /// trials stay within the demonstrated range (per axis, the largest
-    /// misalignment of any demonstration): the thesis guarantees success
-    /// only for misalignment no larger than the demonstrations saw.
+    /// trials stay within the demonstrated range (per axis, the interval
+    /// the demonstrations' misalignments span): the thesis guarantees
+    /// success only for misalignment no larger than the demonstrations saw.
     #[arg(long)]
     world_range: bool,
     /// The robot model (URDF) the script is checked against first.
@@ -119,7 +119,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let range = match demonstrated {
         Some(r) if !args.world_range => {
-            cell.world.spec.workpiece.misalignment = r;
+            cell.range = Some(r);
             "demonstrated"
         }
         _ => "world",
@@ -200,30 +200,20 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 
 /// Reads the demonstrations of `dir` with their ground-truth
 /// misalignments and picks the best one.
-/// The per-axis largest misalignment of the demonstrations, when every one
-/// has ground truth.
+/// The per-axis intervals the demonstrations' misalignments span, when
+/// every one has ground truth.
 fn demonstrated_range(
     demos: &[(phd_demo::Demonstration, Option<phd_demo::Misalignment>)],
-) -> Option<phd_sim::world::PoseSpec> {
-    let mut range = phd_sim::world::PoseSpec {
-        translation_mm: [0.0; 3],
-        rotation_deg: [0.0; 3],
-    };
-    for (_, m) in demos {
-        let m = (*m)?;
-        for i in 0..3 {
-            range.translation_mm[i] = range.translation_mm[i].max(m.translation_mm[i].abs());
-            range.rotation_deg[i] = range.rotation_deg[i].max(m.rotation_deg[i].abs());
-        }
-    }
-    (!demos.is_empty()).then_some(range)
+) -> Option<MisalignmentRange> {
+    let ms: Option<Vec<phd_demo::Misalignment>> = demos.iter().map(|(_, m)| *m).collect();
+    MisalignmentRange::spanned(&ms?)
 }
 
 fn choose(
     dir: &Path,
     cell: &Cell,
     config: &ReplayConfig,
-) -> Result<(Choice, Option<phd_sim::world::PoseSpec>)> {
+) -> Result<(Choice, Option<MisalignmentRange>)> {
     let world_file = dir.join("world.toml");
     if let Ok(text) = std::fs::read_to_string(&world_file) {
         let theirs = phd_sim::World::from_toml_str(&text, &world_file.display().to_string())
@@ -301,6 +291,44 @@ struct Report<'a> {
 }
 
 impl Report<'_> {
+    /// Per-axis (low, high) translation (mm) and rotation (deg) the trials
+    /// drew from.
+    fn range_bounds(&self) -> ([[f64; 2]; 3], [[f64; 2]; 3]) {
+        match &self.cell.range {
+            Some(r) => (
+                std::array::from_fn(|i| [r.low.translation_mm[i], r.high.translation_mm[i]]),
+                std::array::from_fn(|i| [r.low.rotation_deg[i], r.high.rotation_deg[i]]),
+            ),
+            None => {
+                let w = self.cell.world.spec.workpiece.misalignment;
+                (
+                    w.translation_mm.map(|v| [-v, v]),
+                    w.rotation_deg.map(|v| [-v, v]),
+                )
+            }
+        }
+    }
+
+    fn range_text(&self) -> String {
+        let (t, r) = self.range_bounds();
+        let list = |v: [[f64; 2]; 3], digits: usize| {
+            v.iter()
+                .map(|[lo, hi]| format!("{lo:.digits$}..{hi:.digits$}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        format!(
+            "translation [{}] mm, rotation [{}] deg",
+            list(t, 1),
+            list(r, 2)
+        )
+    }
+
+    fn range_json(&self) -> Value {
+        let (t, r) = self.range_bounds();
+        json!({ "from": self.range, "translation_mm": t, "rotation_deg": r })
+    }
+
     fn criteria_text(&self) -> String {
         let force = match self.criteria.f_max_n {
             Some(f) if self.f_max_from_evidence => {
@@ -328,12 +356,10 @@ impl Report<'_> {
             self.config.rate_hz,
             self.criteria_text()
         );
-        let r = self.cell.world.spec.workpiece.misalignment;
         out.push_str(&format!(
-            "misalignment uniform in the {} range: ±{:?} mm, ±{:?} deg\n\n",
+            "misalignment uniform in the {} range: {}\n\n",
             self.range,
-            r.translation_mm.map(|v| (v * 10.0).round() / 10.0),
-            r.rotation_deg.map(|v| (v * 100.0).round() / 100.0)
+            self.range_text()
         ));
         out.push_str(&format!(
             "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n",
@@ -414,11 +440,7 @@ impl Report<'_> {
             "success_definition": self.criteria_text(),
             "goal_tolerance_mm": self.criteria.goal_tolerance_mm,
             "f_max_n": self.criteria.f_max_n,
-            "misalignment_range": {
-                "from": self.range,
-                "translation_mm": self.cell.world.spec.workpiece.misalignment.translation_mm,
-                "rotation_deg": self.cell.world.spec.workpiece.misalignment.rotation_deg,
-            },
+            "misalignment_range": self.range_json(),
             "wall_s": self.wall_s,
             "threads": self.threads,
             "methods": methods,
