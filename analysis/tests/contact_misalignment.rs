@@ -54,6 +54,17 @@ fn state<'a>(demo: &'a Demonstration, truth: &GroundTruth, label: u8) -> &'a [Sa
     &demo.samples[first..=last]
 }
 
+/// The samples of a state's label that touch exactly two faces: the edge
+/// as such. After a touch the simulated hand presses on for its reaction
+/// time and can slide the part a little off one face (real for μ = 0.45),
+/// and a state's last samples can touch the next face too.
+fn on_edge(demo: &Demonstration, truth: &GroundTruth, label: u8) -> Vec<Sample> {
+    (0..truth.labels.len())
+        .filter(|&i| truth.labels[i] == label && truth.contact_count.get(i) == Some(&2))
+        .map(|i| demo.samples[i])
+        .collect()
+}
+
 fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.normalize()
         .dot(&b.normalize())
@@ -176,11 +187,23 @@ fn run_with(seeds: impl Iterator<Item = u64>, noise_free: bool) -> Sweep {
         let truth: Vec<(&Demonstration, &GroundTruth)> =
             demos.iter().map(|(d, t)| (d, t)).collect();
         for (label, dir, edge) in STATES {
+            // Noise-free, the exactness test: edges as such.
+            let cut: Vec<Vec<Sample>> = demos
+                .iter()
+                .map(|(d, t)| {
+                    if noise_free && edge {
+                        on_edge(d, t, label)
+                    } else {
+                        state(d, t, label).to_vec()
+                    }
+                })
+                .collect();
             let states: Vec<StateSamples<'_>> = demos
                 .iter()
-                .map(|(d, t)| StateSamples {
+                .zip(&cut)
+                .map(|((d, _), samples)| StateSamples {
                     demo: &d.name,
-                    samples: state(d, t, label),
+                    samples,
                 })
                 .collect();
             match analyze_contact_state(&states, &opts) {
