@@ -13,6 +13,7 @@
 use nalgebra::Vector3;
 
 use super::primary::LineAccumulator;
+use super::touch::{touch_onset, TouchSearch};
 use crate::contact::forces::ContactSample;
 
 /// Parameters of the search.
@@ -36,6 +37,13 @@ pub struct RefineParams {
     pub turn_angle_rad: f64,
     /// Travel below which a stretch of positions has no direction, mm.
     pub min_travel_mm: f64,
+    /// How a touch is told from the force at a stop (touch.rs).
+    pub touch: TouchSearch,
+    /// How far before the stop found from the positions the touch may
+    /// lie, samples.
+    pub touch_back_samples: usize,
+    /// How far after it, samples.
+    pub touch_ahead_samples: usize,
 }
 
 /// The refined cut between a subtask starting at `start` and the next one
@@ -137,73 +145,26 @@ fn turning_stop(
         // for the stillness that the next motion leaves.
         let c = stop_onset(samples, first, e0.max(s0 + 1));
         if turns(samples, start, c, e0, next_end, p) {
-            let f = force_near(samples, start + min_len, c, next_end, p.min_change_n);
-            return Some(f.unwrap_or(c));
+            // The positions carry 0.8 mm of noise against a stop of a mm
+            // a sample; the force along the motion tells the instant of a
+            // touch to a fraction of a sample (touch.rs). A stop that no
+            // touch explains (a distance reached) stays where it is.
+            let before = start.max(c.saturating_sub(p.steady_samples));
+            let touch = motion_direction(samples, before, c, p).and_then(|d| {
+                touch_onset(
+                    samples,
+                    &d,
+                    start + min_len,
+                    c.saturating_sub(p.touch_back_samples),
+                    c + p.touch_ahead_samples,
+                    next_end,
+                    &p.touch,
+                )
+            });
+            return Some(touch.unwrap_or(c));
         }
     }
     None
-}
-
-/// The onset of the force change at a stop found at `c` from the
-/// positions, if it lies within a few samples of it. The force tells the
-/// instant better: the friction of the motion vanishes and a new surface
-/// pushes back from the first touch, while the positions carry 0.8 mm of
-/// noise against a part that may still settle by a fraction of a mm.
-fn force_near(
-    samples: &[ContactSample],
-    first: usize,
-    c: usize,
-    next_end: usize,
-    min_jump_n: f64,
-) -> Option<usize> {
-    let a = first.max(c.saturating_sub(8));
-    let b = (c + 4).min(next_end);
-    if b < a + 5 {
-        return None;
-    }
-    let (f, jump) = step_onset(samples, a, b);
-    // Only a jump of the force marks an instant (the friction vanishing, a
-    // surface pushing back); a gradual turn of the push does not.
-    (f + 4 >= c && f <= c + 2 && jump >= min_jump_n).then_some(f)
-}
-
-/// The onset c in `a..b` of a change of the force that may jump and then
-/// drift: f = f₀ before c, f₁ + (k − c) s from c on, per component with c
-/// shared, fitted by least squares; with the size of the jump |f₁ − f₀|, N.
-fn step_onset(samples: &[ContactSample], a: usize, b: usize) -> (usize, f64) {
-    let mut best = (f64::INFINITY, a + 1, 0.0);
-    for c in (a + 1)..b.saturating_sub(1) {
-        let mut sse = 0.0;
-        let mut jump = Vector3::zeros();
-        for axis in 0..3 {
-            let mut normal = nalgebra::Matrix3::<f64>::zeros();
-            let mut rhs = Vector3::zeros();
-            let mut syy = 0.0;
-            for (k, sample) in samples.iter().enumerate().take(b).skip(a) {
-                let x = if k >= c {
-                    Vector3::new(0.0, 1.0, (k - c) as f64)
-                } else {
-                    Vector3::new(1.0, 0.0, 0.0)
-                };
-                let y = sample.force_n[axis];
-                normal += x * x.transpose();
-                rhs += x * y;
-                syy += y * y;
-            }
-            match normal.try_inverse() {
-                Some(inv) => {
-                    let beta = inv * rhs;
-                    sse += syy - beta.dot(&rhs);
-                    jump[axis] = beta[1] - beta[0];
-                }
-                None => sse = f64::INFINITY,
-            }
-        }
-        if sse < best.0 {
-            best = (sse, c, jump.norm());
-        }
-    }
-    (best.1, best.2)
 }
 
 /// The motion before `c` and after `e` differ in direction.
@@ -215,29 +176,33 @@ fn turns(
     next_end: usize,
     p: &RefineParams,
 ) -> bool {
-    let direction = |a: usize, b: usize| -> Option<Vector3<f64>> {
-        if b < a + 4 {
-            return None;
-        }
-        let travel = (samples[b - 1].position_mm - samples[a].position_mm).norm();
-        if travel < p.min_travel_mm {
-            return None;
-        }
-        let mut line = LineAccumulator::new();
-        (a..b).for_each(|k| line.push(&samples[k].position_mm));
-        let d = line.fit().1;
-        // Oriented along the travel.
-        let sign = d
-            .dot(&(samples[b - 1].position_mm - samples[a].position_mm))
-            .signum();
-        Some(d * sign)
-    };
-    let before = direction(start.max(c.saturating_sub(p.steady_samples)), c);
-    let after = direction(e, (e + p.steady_samples).min(next_end));
+    let before = motion_direction(samples, start.max(c.saturating_sub(p.steady_samples)), c, p);
+    let after = motion_direction(samples, e, (e + p.steady_samples).min(next_end), p);
     match (before, after) {
         (Some(b), Some(a)) => b.dot(&a).clamp(-1.0, 1.0).acos() > p.turn_angle_rad,
         _ => false,
     }
+}
+
+/// The direction of the least-squares line through the positions of
+/// `a..b`, oriented along the travel; `None` when they barely move.
+fn motion_direction(
+    samples: &[ContactSample],
+    a: usize,
+    b: usize,
+    p: &RefineParams,
+) -> Option<Vector3<f64>> {
+    if b < a + 4 {
+        return None;
+    }
+    let travel = samples[b - 1].position_mm - samples[a].position_mm;
+    if travel.norm() < p.min_travel_mm {
+        return None;
+    }
+    let mut line = LineAccumulator::new();
+    (a..b).for_each(|k| line.push(&samples[k].position_mm));
+    let d = line.fit().1;
+    Some(d * d.dot(&travel).signum())
 }
 
 /// The onset of the largest force change in `lo..hi`.
@@ -368,6 +333,13 @@ mod tests {
             stop_speed_mm_per_s: 10.0,
             turn_angle_rad: 0.5,
             min_travel_mm: 3.0,
+            touch: TouchSearch {
+                before_samples: 6,
+                reaction_samples: 4,
+                min_rise_n: 1.0,
+            },
+            touch_back_samples: 4,
+            touch_ahead_samples: 2,
         };
         for cut in [52, 60, 70] {
             assert_eq!(refine(&samples, 0, cut, 80, 5, &p), 40, "cut {cut}");
@@ -387,6 +359,13 @@ mod tests {
             stop_speed_mm_per_s: 10.0,
             turn_angle_rad: 0.5,
             min_travel_mm: 3.0,
+            touch: TouchSearch {
+                before_samples: 6,
+                reaction_samples: 4,
+                min_rise_n: 1.0,
+            },
+            touch_back_samples: 4,
+            touch_ahead_samples: 2,
         };
         assert_eq!(refine(&samples, 0, 45, 60, 5, &p), 45);
     }

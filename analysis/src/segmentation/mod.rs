@@ -15,6 +15,7 @@ pub mod boundary;
 pub mod contact_runs;
 pub mod primary;
 pub mod secondary;
+pub mod touch;
 
 use std::fmt;
 
@@ -322,6 +323,15 @@ pub(crate) fn samples_in(p: &Prepared, seconds: f64) -> usize {
     ((seconds / period).round() as usize).max(1)
 }
 
+/// The shortest time a demonstrator takes to react to a touch, s: for that
+/// long the hand presses on into what it met (§5.3; simple reaction times
+/// to touch are 0.1–0.2 s).
+const REACTION_S: f64 = 0.1;
+/// The old state's force trend before a touch that its fit uses, s: short
+/// enough for a swinging push (Fig. 3.13, periods of a second) to bend it
+/// little.
+const TOUCH_TREND_S: f64 = 0.15;
+
 /// The preliminary segmentation (§4.2.1) of one demonstration, as
 /// `(start, end, contact)` in task-span indices.
 fn preliminary(
@@ -338,6 +348,13 @@ fn preliminary(
         stop_speed_mm_per_s: 2.0 * opts.rest_speed_mm_per_s,
         turn_angle_rad: opts.turn_angle_rad,
         min_travel_mm: 3.0 * opts.position_noise_sigma_mm,
+        touch: touch::TouchSearch {
+            before_samples: samples_in(p, TOUCH_TREND_S),
+            reaction_samples: samples_in(p, REACTION_S),
+            min_rise_n: 1.0,
+        },
+        touch_back_samples: 4,
+        touch_ahead_samples: 2,
     };
     let mut out = Vec::new();
     for (s, e, contact) in contact_runs::runs(&p.contact) {
