@@ -5,7 +5,9 @@
 //! The part usually stops where it meets a new surface (§4.2.1: "possible
 //! (and indeed likely)"), and a demonstrator who ends a subtask by distance
 //! stops before turning: the cut moves back to the onset of the first stop
-//! before it after which the motion turns; without a stop, to the corner
+//! before it after which the motion turns, or to the touch in that stop
+//! when the force along the motion shows one (touch.rs; a stop at a
+//! distance shows none); without a stop, to the corner
 //! where the path turns; otherwise to the onset of the largest change of
 //! the measured force, which a new contact causes within a few samples
 //! (Fig. 4.1b).
@@ -40,10 +42,10 @@ pub struct RefineParams {
     /// How a touch is told from the force at a stop (touch.rs).
     pub touch: TouchSearch,
     /// How far before the stop found from the positions the touch may
-    /// lie, samples.
+    /// lie, samples; it may lie anywhere in the stop after it (a pause
+    /// before the touch, or a part the press slid along the new surface,
+    /// merges two stops into one).
     pub touch_back_samples: usize,
-    /// How far after it, samples.
-    pub touch_ahead_samples: usize,
 }
 
 /// The refined cut between a subtask starting at `start` and the next one
@@ -156,7 +158,7 @@ fn turning_stop(
                     &d,
                     start + min_len,
                     c.saturating_sub(p.touch_back_samples),
-                    c + p.touch_ahead_samples,
+                    e0.max(c + 1),
                     next_end,
                     &p.touch,
                 )
@@ -339,7 +341,6 @@ mod tests {
                 min_rise_n: 1.0,
             },
             touch_back_samples: 4,
-            touch_ahead_samples: 2,
         };
         for cut in [52, 60, 70] {
             assert_eq!(refine(&samples, 0, cut, 80, 5, &p), 40, "cut {cut}");
@@ -365,7 +366,6 @@ mod tests {
                 min_rise_n: 1.0,
             },
             touch_back_samples: 4,
-            touch_ahead_samples: 2,
         };
         assert_eq!(refine(&samples, 0, 45, 60, 5, &p), 45);
     }

@@ -354,7 +354,6 @@ fn preliminary(
             min_rise_n: 1.0,
         },
         touch_back_samples: 4,
-        touch_ahead_samples: 2,
     };
     let mut out = Vec::new();
     for (s, e, contact) in contact_runs::runs(&p.contact) {

@@ -38,8 +38,14 @@ pub struct TouchSearch {
 /// (sample indices; the touch happens between the vertex's samples, and
 /// the first sample after it is the first in contact), for a part that
 /// moved along `direction` before it. Fits use samples in `first..end`.
-/// `None` when the force along the motion does not rise by
-/// `min_rise_n` beyond its trend.
+/// `None` when the force along the motion nowhere starts to rise by
+/// `min_rise_n` over the reaction time.
+///
+/// A stop may hold more than the touch (a pause before it, the press and
+/// the easing back after it): the first vertex from `lo` on whose own
+/// neighbourhood shows the rise is taken, and then placed to a tenth of a
+/// sample by one fit over a window that is the same for every vertex
+/// tried.
 pub fn touch_onset(
     samples: &[ContactSample],
     direction: &Vector3<f64>,
@@ -49,37 +55,48 @@ pub fn touch_onset(
     end: usize,
     s: &TouchSearch,
 ) -> Option<usize> {
-    let a = first.max(lo.saturating_sub(s.before_samples));
-    let b = end.min(hi + s.reaction_samples + 1).min(samples.len());
-    if b < a + s.before_samples.min(3) + s.reaction_samples.min(3) || hi < lo {
-        return None;
-    }
-    let along: Vec<f64> = samples[a..b]
+    let end = end.min(samples.len());
+    let along: Vec<f64> = samples[..end]
         .iter()
         .map(|x| x.force_n.dot(direction))
         .collect();
-    // Vertices on a grid of a tenth of a sample: the touch falls anywhere
-    // between two samples, and the first sample in contact is the one after.
+    let lo = lo.max(first + s.before_samples.min(3));
+    let hi = hi.min(end.saturating_sub(s.reaction_samples.min(3) + 1));
+    let window = |v: usize, half: usize| {
+        let a = first.max(v.saturating_sub(s.before_samples + half));
+        (a, end.min(v + s.reaction_samples + half + 1))
+    };
+    let reaction = s.reaction_samples as f64;
+    // A touch: the force along the motion grows after the vertex, and
+    // faster than before it.
+    let rises = |fit: Option<(f64, f64, f64)>| {
+        fit.is_some_and(|(_, after, change)| {
+            let before = after - change;
+            after * reaction >= s.min_rise_n
+                && change * reaction >= s.min_rise_n
+                && before * reaction > -s.min_rise_n
+        })
+    };
+    let near = (lo..=hi).find(|&v| {
+        let (a, b) = window(v, 0);
+        rises(broken_line(&along[a..b], a, v as f64))
+    })?;
+    // Within a sample or two of it, on one window.
+    let (lo, hi) = (near.saturating_sub(2).max(lo), (near + 2).min(hi));
+    let (a, b) = window(near, 2);
     let steps = (hi - lo) * 10;
-    let mut best: Option<(f64, f64, f64)> = None;
-    for i in 0..=steps {
-        let vertex = lo as f64 + i as f64 / 10.0;
-        let Some((sse, rise_per_sample)) = broken_line(&along, a, vertex) else {
-            continue;
-        };
-        if best.is_none_or(|(e, _, _)| sse < e) {
-            best = Some((sse, vertex, rise_per_sample));
-        }
-    }
-    let (_, vertex, rise) = best?;
-    let rise_n = rise * s.reaction_samples as f64;
-    (rise_n >= s.min_rise_n).then(|| (vertex.floor() as usize + 1).min(end.saturating_sub(1)))
+    let (vertex, fit) = (0..=steps)
+        .map(|i| lo as f64 + i as f64 / 10.0)
+        .filter_map(|v| broken_line(&along[a..b], a, v).map(|fit| (v, fit)))
+        .min_by(|x, y| x.1 .0.total_cmp(&y.1 .0))?;
+    rises(Some(fit)).then(|| (vertex.floor() as usize + 1).min(end.saturating_sub(1)))
 }
 
 /// Least-squares continuous broken line y = c₀ + c₁ min(k − v, 0) +
 /// c₂ max(k − v, 0) through `y` (sample k = `a` + index) with its vertex at
-/// `v`: the squared residual and the change of slope c₂ − c₁.
-fn broken_line(y: &[f64], a: usize, vertex: f64) -> Option<(f64, f64)> {
+/// `v`: the squared residual, the slope after the vertex c₂ and the change
+/// of slope c₂ − c₁.
+fn broken_line(y: &[f64], a: usize, vertex: f64) -> Option<(f64, f64, f64)> {
     let mut normal = Matrix3::<f64>::zeros();
     let mut rhs = Vector3::zeros();
     let mut syy = 0.0;
@@ -91,7 +108,7 @@ fn broken_line(y: &[f64], a: usize, vertex: f64) -> Option<(f64, f64)> {
         syy += v * v;
     }
     let beta = normal.try_inverse()? * rhs;
-    Some((syy - beta.dot(&rhs), beta[2] - beta[1]))
+    Some((syy - beta.dot(&rhs), beta[2], beta[2] - beta[1]))
 }
 
 #[cfg(test)]
@@ -160,6 +177,55 @@ mod tests {
         let samples = wall_at_40_3();
         assert_eq!(
             touch_onset(&samples, &Vector3::y(), 0, 35, 45, 60, &SEARCH),
+            None
+        );
+    }
+
+    #[test]
+    fn a_pause_before_the_touch_is_passed_over() {
+        // Friction 2.4 N along the motion; a pause from sample 20 (the hand
+        // stops and the part sticks, the compliant hand still holding most
+        // of its push: 2.2 N), the hand going on from 44 (back to 2.4 N),
+        // the floor met at t = 46.6: the first sample in contact is 47,
+        // though the stop began at 20. (A hand that relaxed in the pause
+        // and pushed again to break the sticking would look like a touch
+        // where it started again, two samples early here.)
+        let samples: Vec<ContactSample> = (0..70)
+            .map(|k| {
+                let t = k as f64;
+                let along = match k {
+                    0..=19 => 2.4,
+                    20..=43 => 2.2,
+                    _ => 2.4 + 1.0 * (t - 46.6).max(0.0),
+                };
+                sample(k, Vector3::new(along.min(9.0), 0.3, -6.0))
+            })
+            .collect();
+        let got = touch_onset(&samples, &Vector3::x(), 0, 16, 60, 70, &SEARCH);
+        assert_eq!(got, Some(47));
+    }
+
+    #[test]
+    fn the_end_of_a_push_that_eases_off_is_no_touch() {
+        // At rest after a distance: the push along the old motion eases
+        // from 5 N to 0.4 N over 6 samples (the next subtask's push builds
+        // up) and then creeps up by 0.4 N a sample: its slope turns
+        // upwards, but a part at rest whose force was falling met nothing.
+        let samples: Vec<ContactSample> = (0..50)
+            .map(|k| {
+                let t = k as f64;
+                let along = if k < 20 {
+                    5.0
+                } else if k < 26 {
+                    5.0 - 0.77 * (t - 19.0)
+                } else {
+                    0.4 + 0.4 * (t - 26.0).min(3.0)
+                };
+                sample(k, Vector3::new(0.0, along, -6.0))
+            })
+            .collect();
+        assert_eq!(
+            touch_onset(&samples, &Vector3::y(), 0, 10, 40, 50, &SEARCH),
             None
         );
     }
