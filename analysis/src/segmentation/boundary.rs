@@ -14,6 +14,7 @@
 
 use nalgebra::Vector3;
 
+use super::braking::rest_onset;
 use super::primary::LineAccumulator;
 use super::touch::{touch_onset, TouchSearch};
 use crate::contact::forces::ContactSample;
@@ -46,6 +47,8 @@ pub struct RefineParams {
     /// before the touch, or a part the press slid along the new surface,
     /// merges two stops into one).
     pub touch_back_samples: usize,
+    /// The longest deceleration into a stop at a distance, samples.
+    pub max_braking_samples: usize,
 }
 
 /// The refined cut between a subtask starting at `start` and the next one
@@ -163,7 +166,19 @@ fn turning_stop(
                     &p.touch,
                 )
             });
-            return Some(touch.unwrap_or(c));
+            // A stop that no touch explains is where the demonstrator meant
+            // to stop, and it may have slowed into it (braking.rs).
+            let rest = || {
+                rest_onset(
+                    samples,
+                    first,
+                    e0.max(c + 1),
+                    c.saturating_sub(2),
+                    e0.max(c + 1),
+                    p.max_braking_samples,
+                )
+            };
+            return Some(touch.or_else(rest).unwrap_or(c));
         }
     }
     None
@@ -341,6 +356,7 @@ mod tests {
                 min_rise_n: 1.0,
             },
             touch_back_samples: 4,
+            max_braking_samples: 18,
         };
         for cut in [52, 60, 70] {
             assert_eq!(refine(&samples, 0, cut, 80, 5, &p), 40, "cut {cut}");
@@ -366,6 +382,7 @@ mod tests {
                 min_rise_n: 1.0,
             },
             touch_back_samples: 4,
+            max_braking_samples: 18,
         };
         assert_eq!(refine(&samples, 0, 45, 60, 5, &p), 45);
     }

@@ -12,6 +12,7 @@
 //! cut, since no new information is acquired.
 
 pub mod boundary;
+pub mod braking;
 pub mod contact_runs;
 pub mod primary;
 pub mod secondary;
@@ -332,6 +333,10 @@ const REACTION_S: f64 = 0.1;
 /// little.
 const TOUCH_TREND_S: f64 = 0.15;
 
+/// The longest a demonstrator takes to slow into a stop at a distance it
+/// knows, s.
+const MAX_BRAKING_S: f64 = 0.5;
+
 /// The preliminary segmentation (§4.2.1) of one demonstration, as
 /// `(start, end, contact)` in task-span indices.
 fn preliminary(
@@ -354,6 +359,7 @@ fn preliminary(
             min_rise_n: 1.0,
         },
         touch_back_samples: 4,
+        max_braking_samples: samples_in(p, MAX_BRAKING_S),
     };
     let mut out = Vec::new();
     for (s, e, contact) in contact_runs::runs(&p.contact) {
