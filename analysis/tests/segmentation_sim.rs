@@ -22,7 +22,12 @@
 //! held-out seeds 5001–5050 were run once at the end, with the same result
 //! (no structure failure in either world, the same boundary figures):
 //! `PHD_SWEEP_SEEDS=5001-5050 cargo test -p phd-analysis --test
-//! segmentation_sim -- --ignored --nocapture`.
+//! segmentation_sim -- --ignored --nocapture`. Since the simulated human
+//! presses on after a touch and slows into a distance, the boundaries are
+//! refined from the force along the motion (touch.rs) and a braking fit
+//! (braking.rs), developed on 2001–2005 and 3001–3050; on 5001–5050, corner
+//! contact boundaries over 50 ms: 9 of 2,000; distance-ended over 150 ms:
+//! 12 of 500.
 
 use nalgebra::Vector3;
 use phd_analysis::contact::GravityLoad;
@@ -194,9 +199,10 @@ fn check_structure(
 /// (corner.toml: `until = "distance"`): the simulator changes the label when
 /// the simulated human decides the distance is reached, and the part has
 /// begun to slow several samples before (the push swings into the wall,
-/// the friction grows) and creeps on after. The segmentation finds the end
-/// of the motion from the positions, on average 55–65 ms before the label
-/// (see the sweep), so this boundary is held to 150 ms, not 50 ms.
+/// the friction grows, the human slows into the distance) and creeps on
+/// after, or sticks and slips. The segmentation finds the end of the
+/// motion from the positions, on average 45–65 ms before the label (see
+/// the sweep), so this boundary is held to 150 ms, not 50 ms.
 fn distance_ended(world: &str, e: &BoundaryError) -> bool {
     world == "corner" && e.ends == 3
 }
