@@ -5,11 +5,12 @@
 //! The part usually stops where it meets a new surface (§4.2.1: "possible
 //! (and indeed likely)"), and a demonstrator who ends a subtask by distance
 //! stops before turning: the cut moves back to the onset of the first stop
-//! before it after which the motion turns, or to the touch in that stop
-//! when the force along the motion shows one (touch.rs; a stop at a
-//! distance shows none); without a stop, to the corner
-//! where the path turns; otherwise to the onset of the largest change of
-//! the measured force, which a new contact causes within a few samples
+//! before it after which the motion turns: to the touch in that stop when
+//! the force along the motion shows one (touch.rs), else to where the part
+//! came to rest (braking.rs: a stop at a distance shows no touch, and the
+//! demonstrator slows into it); without a stop, to the corner where the
+//! path turns; otherwise to the onset of the largest change of the
+//! measured force, which a new contact causes within a few samples
 //! (Fig. 4.1b).
 
 use nalgebra::Vector3;

@@ -3,7 +3,9 @@
 //! and opening, free motion and contact from the force magnitude after
 //! gravity removal with bounces merged (§4.4), each contact run cut by the
 //! loop of Fig. 4.2 (v̂ or f̂_c constant, the sticking test 4.1–4.3 at rest),
-//! the cuts moved to the onset of the force change that caused them, and a
+//! the cuts moved back to where the state really ended (boundary.rs: the
+//! first sample of a new contact, touch.rs, or where a part slowed into a
+//! distance came to rest, braking.rs), and a
 //! secondary segmentation (§4.3) so that every demonstration has the same
 //! sequence of subtasks, or an error naming where two of them part.
 //!
