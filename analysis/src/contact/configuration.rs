@@ -106,8 +106,14 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
     let force_constant = mean_beta_rad.is_some_and(|b| b < opts.mean_angle_threshold_rad);
 
     // The line through the samples in contact: a bounce at the first
-    // contact lifts off the constraint and would tilt a short line.
-    let points: Vec<Vector3<f64>> = if in_contact.len() >= 3 {
+    // contact lifts off the constraint and would tilt a short line. So
+    // would a roll over the edge where the contact ends: there the force
+    // turns with the contact normal, so samples whose force points well
+    // away from the state's usual direction are left out of the line.
+    let steady = steady_force(&in_contact);
+    let points: Vec<Vector3<f64>> = if steady.len() >= 3 {
+        steady.iter().map(|s| s.position_mm).collect()
+    } else if in_contact.len() >= 3 {
         in_contact.iter().map(|s| s.position_mm).collect()
     } else {
         samples.iter().map(|s| s.position_mm).collect()
@@ -147,6 +153,43 @@ pub fn test_demo(samples: &[ContactSample], opts: &ConfigurationOptions) -> Demo
         motion_straight: straight,
     }
 }
+
+/// The samples whose measured force points near the state's usual
+/// direction: within three median deviations of the direction of the
+/// summed force, and never closer than [`STEADY_FORCE_MIN_DEG`]. Where the
+/// demonstrator sweeps the push (an edge, Fig. 3.13) or friction turns with
+/// a curved path, the median deviation is large and so is the limit: only
+/// a contact normal turning through tens of degrees is cut.
+fn steady_force<'a>(samples: &[&'a ContactSample]) -> Vec<&'a ContactSample> {
+    let Some(mean) = samples
+        .iter()
+        .map(|s| s.force_n)
+        .sum::<Vector3<f64>>()
+        .try_normalize(1e-12)
+    else {
+        return samples.to_vec();
+    };
+    let angle = |s: &ContactSample| {
+        s.force_n
+            .try_normalize(1e-12)
+            .map_or(std::f64::consts::PI, |u| {
+                u.dot(&mean).clamp(-1.0, 1.0).acos()
+            })
+    };
+    let mut angles: Vec<f64> = samples.iter().map(|s| angle(s)).collect();
+    angles.sort_by(f64::total_cmp);
+    let median = angles[angles.len() / 2];
+    let limit = (3.0 * median).max(STEADY_FORCE_MIN_DEG.to_radians());
+    samples
+        .iter()
+        .copied()
+        .filter(|s| angle(s) <= limit)
+        .collect()
+}
+
+/// The smallest angle [`steady_force`] cuts at: a few times the direction
+/// noise of a loaded sample (0.15 N on 5 N is 1.7°).
+const STEADY_FORCE_MIN_DEG: f64 = 5.0;
 
 /// A least-squares straight line through a set of points.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -296,5 +339,58 @@ pub fn classify(
                 .map(|(n, t)| (n.clone(), t.line_error_mm2 / t.line_threshold_mm2))
                 .collect(),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A slide up a face (x = −10, 1 mm/sample at 37 Hz) pressed with
+    /// (−5, 0, 2) N — normal plus friction — then a roll over the top edge
+    /// (a quarter circle of radius 10 about (0, 0, 60)) where the force turns
+    /// with the contact normal to straight down.
+    fn slide_then_roll() -> Vec<ContactSample> {
+        let sample = |k: usize, p: Vector3<f64>, f: Vector3<f64>| ContactSample {
+            t_s: k as f64 / 37.0,
+            position_mm: p,
+            force_n: f,
+            velocity_mm_per_s: Vector3::zeros(),
+            friction_n: Vector3::zeros(),
+            constraint_n: f,
+            moving: false,
+        };
+        let mut out: Vec<ContactSample> = (0..60)
+            .map(|k| {
+                sample(
+                    k,
+                    Vector3::new(-10.0, 0.0, k as f64),
+                    Vector3::new(-5.0, 0.0, 2.0),
+                )
+            })
+            .collect();
+        for j in 1..=7 {
+            let a = j as f64 / 7.0 * std::f64::consts::FRAC_PI_2;
+            let p = Vector3::new(-10.0 * a.cos(), 0.0, 60.0 + 10.0 * a.sin());
+            let f = -5.0 * Vector3::new(a.cos(), 0.0, a.sin());
+            out.push(sample(60 + j, p, f));
+        }
+        out
+    }
+
+    #[test]
+    fn a_roll_over_the_edge_where_the_contact_ends_does_not_turn_the_line() {
+        let samples = slide_then_roll();
+        let opts = ConfigurationOptions {
+            position_noise_sigma_mm: 0.8,
+            ..ConfigurationOptions::default()
+        };
+        let t = test_demo(&samples, &opts);
+        let tilt_deg = t.line_direction.angle(&Vector3::z()).to_degrees();
+        assert!(tilt_deg < 0.01, "line turned {tilt_deg} deg by the roll");
+        // The independent check that the roll matters: a line through every
+        // sample turns by far more.
+        let all: Vec<Vector3<f64>> = samples.iter().map(|s| s.position_mm).collect();
+        assert!(fit_line(&all).direction.angle(&Vector3::z()).to_degrees() > 0.5);
     }
 }
