@@ -31,7 +31,9 @@ pub struct Args {
     /// Write every message of the run to this LCM event log.
     #[arg(long)]
     record: Option<PathBuf>,
-    /// Control rate, Hz.
+    /// Control rate, Hz. At 1 kHz run it real-time scheduled (`chrt -f 50
+    /// phd run …`): without it a loaded machine misses deadlines
+    /// (runtime/README.md has the figures).
     #[arg(long, default_value_t = 1000.0)]
     rate_hz: f64,
     /// A robot state older than this many cycles is a safe stop.
