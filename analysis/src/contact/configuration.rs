@@ -352,13 +352,8 @@ mod tests {
     /// with the contact normal to straight down.
     fn slide_then_roll() -> Vec<ContactSample> {
         let sample = |k: usize, p: Vector3<f64>, f: Vector3<f64>| ContactSample {
-            t_s: k as f64 / 37.0,
             position_mm: p,
-            force_n: f,
-            velocity_mm_per_s: Vector3::zeros(),
-            friction_n: Vector3::zeros(),
-            constraint_n: f,
-            moving: false,
+            ..ContactSample::with_force(k as f64 / 37.0, f, false)
         };
         let mut out: Vec<ContactSample> = (0..60)
             .map(|k| {

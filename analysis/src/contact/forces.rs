@@ -35,6 +35,22 @@ impl GravityLoad {
     }
 }
 
+/// A sample for unit tests: at the origin, the whole force constraint force.
+#[cfg(test)]
+impl ContactSample {
+    pub(crate) fn with_force(t_s: f64, force_n: Vector3<f64>, moving: bool) -> ContactSample {
+        ContactSample {
+            t_s,
+            position_mm: Vector3::zeros(),
+            force_n,
+            velocity_mm_per_s: Vector3::zeros(),
+            friction_n: Vector3::zeros(),
+            constraint_n: force_n,
+            moving,
+        }
+    }
+}
+
 /// Thresholds of the pre-processing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceOptions {

@@ -322,14 +322,26 @@ mod tests {
     use super::*;
 
     fn sample(k: usize, f: Vector3<f64>) -> ContactSample {
-        ContactSample {
-            t_s: k as f64 / 37.0,
-            position_mm: Vector3::zeros(),
-            force_n: f,
-            velocity_mm_per_s: Vector3::zeros(),
-            friction_n: Vector3::zeros(),
-            constraint_n: f,
-            moving: false,
+        ContactSample::with_force(k as f64 / 37.0, f, false)
+    }
+
+    /// 37 Hz demonstration-like settings.
+    fn params() -> RefineParams {
+        RefineParams {
+            window_samples: 40,
+            half_width: 3,
+            min_change_n: 1.0,
+            steady_samples: 15,
+            stop_speed_mm_per_s: 10.0,
+            turn_angle_rad: 0.5,
+            min_travel_mm: 3.0,
+            touch: TouchSearch {
+                before_samples: 6,
+                reaction_samples: 4,
+                min_rise_n: 1.0,
+            },
+            touch_back_samples: 4,
+            max_braking_samples: 18,
         }
     }
 
@@ -343,22 +355,7 @@ mod tests {
                 sample(k, Vector3::new(ramp.min(6.0), 0.0, -3.0))
             })
             .collect();
-        let p = RefineParams {
-            window_samples: 40,
-            half_width: 3,
-            min_change_n: 1.0,
-            steady_samples: 15,
-            stop_speed_mm_per_s: 10.0,
-            turn_angle_rad: 0.5,
-            min_travel_mm: 3.0,
-            touch: TouchSearch {
-                before_samples: 6,
-                reaction_samples: 4,
-                min_rise_n: 1.0,
-            },
-            touch_back_samples: 4,
-            max_braking_samples: 18,
-        };
+        let p = params();
         for cut in [52, 60, 70] {
             assert_eq!(refine(&samples, 0, cut, 80, 5, &p), 40, "cut {cut}");
         }
@@ -369,22 +366,7 @@ mod tests {
         let samples: Vec<ContactSample> = (0..60)
             .map(|k| sample(k, Vector3::new(0.0, 0.0, -3.0)))
             .collect();
-        let p = RefineParams {
-            window_samples: 40,
-            half_width: 3,
-            min_change_n: 1.0,
-            steady_samples: 15,
-            stop_speed_mm_per_s: 10.0,
-            turn_angle_rad: 0.5,
-            min_travel_mm: 3.0,
-            touch: TouchSearch {
-                before_samples: 6,
-                reaction_samples: 4,
-                min_rise_n: 1.0,
-            },
-            touch_back_samples: 4,
-            max_braking_samples: 18,
-        };
+        let p = params();
         assert_eq!(refine(&samples, 0, 45, 60, 5, &p), 45);
     }
 }

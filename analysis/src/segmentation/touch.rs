@@ -116,15 +116,7 @@ mod tests {
     use super::*;
 
     fn sample(k: usize, f: Vector3<f64>) -> ContactSample {
-        ContactSample {
-            t_s: k as f64 / 37.0,
-            position_mm: Vector3::zeros(),
-            force_n: f,
-            velocity_mm_per_s: Vector3::zeros(),
-            friction_n: Vector3::zeros(),
-            constraint_n: f,
-            moving: true,
-        }
+        ContactSample::with_force(k as f64 / 37.0, f, true)
     }
 
     const SEARCH: TouchSearch = TouchSearch {
