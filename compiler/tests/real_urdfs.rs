@@ -30,8 +30,7 @@ fn every_model_checks_a_simple_task() {
                     None,
                     &parsed.file,
                 )
-                .err()
-                .expect("E0404");
+                .expect_err("E0404");
                 assert_eq!(d.code, Code::RobotModel);
                 assert!(path.ends_with("k_sample.urdf"), "{}: {e}", path.display());
                 assert!(

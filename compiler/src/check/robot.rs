@@ -337,7 +337,7 @@ fn sensing(out: &mut Vec<Diagnostic>, s: &Subtask, t: &Capabilities, span: Span)
         let missing = match term {
             Termination::Force { .. } if !t.senses_force && !t.contact_input => Some("force"),
             Termination::Velocity { .. }
-                if !t.senses_velocity && !(t.contact_input && contact_loss(s, term)) =>
+                if !(t.senses_velocity || t.contact_input && contact_loss(s, term)) =>
             {
                 Some("velocity")
             }

@@ -39,6 +39,9 @@ pub struct Supervision {
     pub max_speed_mm_s: Option<f64>,
 }
 
+// A plan holds a few dozen steps at most: boxing the subtask would save
+// nothing worth an indirection in every match over the plan.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum Step {
     Subtask(Subtask),

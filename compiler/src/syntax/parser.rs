@@ -283,7 +283,6 @@ where
 fn comply<'t, 's: 't, I>() -> impl Parser<'t, I, Comply, Err<'t, 's>> + Clone + 't
 where
     I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
-    's: 't,
 {
     let frame_arg = ident()
         .then(vector())
