@@ -24,6 +24,9 @@ use phd_analysis::contact::{
 use phd_demo::{Demonstration, GroundTruth, Sample};
 use phd_sim::{demonstrate, worlds};
 
+mod support;
+use support::{angle_deg, quantile, state};
+
 /// Corner's states: label, true direction in the workpiece frame, and
 /// whether it is an edge (compared by v̂) or a surface (by f̂_c, which
 /// pushes against the outward normal). State 1, the ramp walked straight,
@@ -48,12 +51,6 @@ fn true_rotation(t: &GroundTruth) -> Rotation3<f64> {
         * Rotation3::from_euler_angles(0.0, 0.0, NOMINAL_YAW_DEG.to_radians())
 }
 
-fn state<'a>(demo: &'a Demonstration, truth: &GroundTruth, label: u8) -> &'a [Sample] {
-    let first = truth.labels.iter().position(|&l| l == label).unwrap_or(0);
-    let last = truth.labels.iter().rposition(|&l| l == label).unwrap_or(0);
-    &demo.samples[first..=last]
-}
-
 /// The samples of a state's label that touch exactly two faces: the edge
 /// as such. After a touch the simulated hand presses on for its reaction
 /// time and can slide the part a little off one face (real for μ = 0.45),
@@ -63,14 +60,6 @@ fn on_edge(demo: &Demonstration, truth: &GroundTruth, label: u8) -> Vec<Sample> 
         .filter(|&i| truth.labels[i] == label && truth.contact_count.get(i) == Some(&2))
         .map(|i| demo.samples[i])
         .collect()
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.normalize()
-        .dot(&b.normalize())
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees()
 }
 
 /// One demonstration in one state.
@@ -224,13 +213,6 @@ fn run_with(seeds: impl Iterator<Item = u64>, noise_free: bool) -> Sweep {
         }
     }
     sweep
-}
-
-fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(((v.len().max(1) - 1) as f64 * q).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
 }
 
 /// Per state: (median φ_i error, 95 % φ_i error, share within 0.2°, median

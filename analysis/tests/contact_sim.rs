@@ -12,6 +12,9 @@ use phd_analysis::contact::{
 use phd_demo::{Demonstration, GroundTruth, Sample};
 use phd_sim::{demonstrate, worlds, World};
 
+mod support;
+use support::{angle_deg, quantile};
+
 /// What each labelled state of `corner` is, in the workpiece frame.
 #[derive(Clone, Copy)]
 enum Truth {
@@ -88,14 +91,6 @@ fn state_samples<'a>(demo: &'a Demonstration, truth: &GroundTruth, label: u8) ->
         }
     }
     &demo.samples[best.0..best.1.min(demo.samples.len())]
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.normalize()
-        .dot(&b.normalize())
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees()
 }
 
 /// Per demonstration: the detected direction's angle to the true one, and
@@ -248,13 +243,6 @@ fn run_seeds(
         }
     }
     tally
-}
-
-fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(((v.len().max(1) - 1) as f64 * q).round() as usize)
-        .copied()
-        .unwrap_or(f64::NAN)
 }
 
 /// The simulator's `corner` world: 0.8 mm position noise, 0.15 N force

@@ -15,8 +15,10 @@ use phd_compiler::syntax::ast::{
     UnitName, Vector,
 };
 use phd_compiler::{Code, Span};
-use phd_demo::{Demonstration, GroundTruth, Sample};
 use phd_sim::{demonstrate, worlds};
+
+mod support;
+use support::state;
 
 const D: Span = Span::DETACHED;
 
@@ -36,13 +38,6 @@ fn mm(value: f64) -> Quantity {
         }),
         span: D,
     }
-}
-
-/// The samples labelled `label` (each corner state is one run).
-fn state<'a>(demo: &'a Demonstration, truth: &GroundTruth, label: u8) -> &'a [Sample] {
-    let first = truth.labels.iter().position(|&l| l == label).unwrap_or(0);
-    let last = truth.labels.iter().rposition(|&l| l == label).unwrap_or(0);
-    &demo.samples[first..=last]
 }
 
 /// Corner's five contact states, analysed over 10 demonstrations.

@@ -11,6 +11,9 @@ use phd_demo::Sample;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+mod support;
+use support::angle_deg;
+
 const RATE_HZ: f64 = 37.0; // §3.6
 const TOOL_MASS_KG: f64 = 0.25;
 const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
@@ -178,14 +181,6 @@ fn options(noise: Noise) -> ContactOptions {
     };
     o.configuration.position_noise_sigma_mm = noise.position_mm;
     o
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    a.normalize()
-        .dot(&b.normalize())
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees()
 }
 
 /// The largest error over demonstrations of (a) the detected direction

@@ -28,6 +28,9 @@ use std::ops::Range;
 mod termination_ast;
 use termination_ast::assert_prints_parses_and_checks;
 
+mod support;
+use support::angle_deg;
+
 /// The CI seeds (looked at while these tests were written; the sweep used
 /// 3001–3030, and 7001–7030 were run once at the end, held out).
 const CI_SEEDS: [u64; 4] = [2001, 2002, 2003, 2004];
@@ -209,13 +212,6 @@ fn report(s: &Set, seed: u64) -> Vec<TerminationAnalysis> {
             a
         })
         .collect()
-}
-
-fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-    (a.dot(b) / (a.norm() * b.norm()))
-        .clamp(-1.0, 1.0)
-        .acos()
-        .to_degrees()
 }
 
 fn nominal(v: Vector3<f64>) -> Vector3<f64> {
