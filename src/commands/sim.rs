@@ -117,13 +117,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }
         _ => (None, None),
     };
-    let range = match demonstrated {
-        Some(r) if !args.world_range => {
-            cell.range = Some(r);
-            "demonstrated"
-        }
-        _ => "world",
-    };
+    if !args.world_range {
+        cell.range = demonstrated;
+    }
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
@@ -184,7 +180,6 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         wall_s,
         baseline: choice.as_ref().zip(baseline_records.as_deref()),
         replay_config,
-        range,
     };
     match args.json.as_deref() {
         Some(p) if p == Path::new("-") => println!("{:#}", report.json()),
@@ -286,8 +281,6 @@ struct Report<'a> {
     wall_s: f64,
     baseline: Option<(&'a Choice, &'a [TrialRecord])>,
     replay_config: ReplayConfig,
-    /// Which misalignment range the trials drew from.
-    range: &'static str,
 }
 
 impl Report<'_> {
@@ -309,6 +302,15 @@ impl Report<'_> {
         }
     }
 
+    /// Which misalignment range the trials drew from.
+    fn range_name(&self) -> &'static str {
+        if self.cell.range.is_some() {
+            "demonstrated"
+        } else {
+            "world"
+        }
+    }
+
     fn range_text(&self) -> String {
         let (t, r) = self.range_bounds();
         let list = |v: [[f64; 2]; 3], digits: usize| {
@@ -326,7 +328,7 @@ impl Report<'_> {
 
     fn range_json(&self) -> Value {
         let (t, r) = self.range_bounds();
-        json!({ "from": self.range, "translation_mm": t, "rotation_deg": r })
+        json!({ "from": self.range_name(), "translation_mm": t, "rotation_deg": r })
     }
 
     fn criteria_text(&self) -> String {
@@ -358,7 +360,7 @@ impl Report<'_> {
         );
         out.push_str(&format!(
             "misalignment uniform in the {} range: {}\n\n",
-            self.range,
+            self.range_name(),
             self.range_text()
         ));
         out.push_str(&format!(

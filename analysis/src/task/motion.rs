@@ -15,14 +15,14 @@ use crate::free_space::{
 
 /// One constraint surface: the shortest path inside X_A, the region the
 /// demonstrations sweep on the detected surface (eq. 3.15, §3.5.2.1), found
-/// by the planar free-space planner with the buffer `buffer_mm` (the
-/// contact analysis's b), in surface coordinates relative to where contact
-/// was made.
+/// by the planar free-space planner with the contact buffer b or, where the
+/// region is narrower, the widest of b/2, b/4, b/8 that fits
+/// ([`plan_with_buffer`]), in surface coordinates relative to where contact
+/// was made. Returns the path and the buffer it keeps, mm.
 pub(super) fn surface_path(
     analysis: &crate::contact::ContactAnalysis,
     opts: &TaskOptions,
-    buffer_mm: f64,
-) -> Result<Path, String> {
+) -> Result<(Path, f64), String> {
     let view = analysis
         .one_surface
         .as_ref()
@@ -46,9 +46,9 @@ pub(super) fn surface_path(
         })
         .collect();
     let mut config = opts.free_motion.clone();
-    config.buffer_mm = buffer_mm;
+    config.buffer_mm = opts.contact.buffer_mm;
     config.dimension = Dimension::Planar;
-    let plan = plan_free_motion(&planar, &config).map_err(|e| e.to_string())?;
+    let plan = plan_with_buffer(&planar, config)?;
     // The analysis's surface coordinates have x along the state's mean
     // displacement; the script's `surface(normal n)` frame has x along the
     // world x made perpendicular to n (grammar/LANGUAGE.md, Frames). Both
@@ -67,7 +67,7 @@ pub(super) fn surface_path(
         let w = c.frame.x * p[0] + c.frame.z * p[1];
         [w.dot(&x_s), w.dot(&z_s)]
     };
-    Ok(Path {
+    let path = Path {
         points: plan
             .path_mm
             .iter()
@@ -80,7 +80,8 @@ pub(super) fn surface_path(
         frame: Some(ident("surface")),
         buffer: quantity(plan.buffer_mm, "mm"),
         span: Span::DETACHED,
-    })
+    };
+    Ok((path, plan.buffer_mm))
 }
 
 /// The free-motion plan with the configured buffer, or, where the

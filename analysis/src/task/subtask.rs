@@ -166,50 +166,34 @@ pub(super) fn build(
             .unwrap_or_else(Matrix3::identity);
         let motion = match crate::contact::motion(&analysis) {
             Some(m) => SubtaskItem::Move(m),
-            // One surface: the shortest path in X_A with the buffer b, else
-            // with the widest of b/2, b/4, b/8 that fits (§3.5.2.1: the
-            // buffer may be lowered where the region is narrower), the
+            // One surface: the shortest path in X_A with the buffer b, or
+            // the widest of b/2, b/4, b/8 that fits (§3.5.2.1), the
             // compliance re-derived for that b (eq. 3.26 depends on it).
-            None => {
-                let mut path = surface_path(&analysis, opts, contact_opts.buffer_mm);
-                for _ in 0..3 {
-                    if path.is_ok() {
-                        break;
-                    }
-                    contact_opts.buffer_mm /= 2.0;
-                    analysis =
-                        analyze_contact_state(&states, &contact_opts).map_err(|e| e.to_string())?;
-                    path = surface_path(&analysis, opts, contact_opts.buffer_mm);
-                }
-                match path {
-                    Ok(path) => {
-                        if contact_opts.buffer_mm < opts.contact.buffer_mm {
-                            notes.push(format!(
-                                "X_A is too narrow for a {} mm buffer: lowered to {} mm (§3.5.2.1), the stiffness bounds with it.",
-                                opts.contact.buffer_mm, contact_opts.buffer_mm
-                            ));
-                        }
-                        SubtaskItem::Path(path)
-                    }
-                    // Why is in the planner's error; the script says what
-                    // the robot does instead.
-                    Err(_) => {
-                        contact_opts.buffer_mm = opts.contact.buffer_mm;
+            None => match surface_path(&analysis, opts) {
+                Ok((path, buffer_mm)) => {
+                    if buffer_mm < contact_opts.buffer_mm {
+                        notes.push(format!(
+                            "X_A is too narrow for a {} mm buffer: lowered to {buffer_mm} mm (§3.5.2.1), the stiffness bounds with it.",
+                            contact_opts.buffer_mm
+                        ));
+                        contact_opts.buffer_mm = buffer_mm;
                         analysis = analyze_contact_state(&states, &contact_opts)
                             .map_err(|e| e.to_string())?;
-                        notes.push(format!(
-                            "No path in X_A keeps even a {} mm buffer: along the mean direction.",
-                            opts.contact.buffer_mm / 8.0
-                        ));
-                        SubtaskItem::Move(Move {
-                            target: MoveTarget::Along(Direction::Vector(vector(
-                                &rounded_direction(&mean_motion(&parts)),
-                            ))),
-                            span: Span::DETACHED,
-                        })
                     }
+                    SubtaskItem::Path(path)
                 }
-            }
+                // Why is in the planner's error; the script says what the
+                // robot does instead.
+                Err(e) => {
+                    notes.push(format!("No path in X_A: {e}; along the mean direction."));
+                    SubtaskItem::Move(Move {
+                        target: MoveTarget::Along(Direction::Vector(vector(&rounded_direction(
+                            &mean_motion(&parts),
+                        )))),
+                        span: Span::DETACHED,
+                    })
+                }
+            },
         };
         if let Some(comply) = crate::contact::comply_block(&analysis) {
             body.push(item(SubtaskItem::Comply(comply)));

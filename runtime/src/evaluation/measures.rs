@@ -81,8 +81,7 @@ impl ForcePeaks {
     const MOVING_MM_S: f64 = 1.0;
 
     /// Takes one state: position and contact force, `dt_s` after the last.
-    /// Returns whether the constraint force reached a new peak.
-    pub fn observe(&mut self, state: &RobotState, dt_s: f64) -> bool {
+    pub fn observe(&mut self, state: &RobotState, dt_s: f64) {
         let p = Vector3::from(state.pose.position_mm);
         let f = Vector3::from(state.wrench.force_n);
         let v = self
@@ -97,9 +96,7 @@ impl ForcePeaks {
             f
         };
         self.force_n = self.force_n.max(f.norm());
-        let higher = f_c.norm() > self.constraint_force_n;
         self.constraint_force_n = self.constraint_force_n.max(f_c.norm());
-        higher
     }
 }
 

@@ -346,7 +346,7 @@ pub fn task_trial(
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
         release.observe(&state);
-        let _ = peaks.observe(&state, dt_s);
+        peaks.observe(&state, dt_s);
         // The subtask running: one contact state each.
         states.observe(executor.ended.len(), cycles as f64 * dt_s, &state);
         executor.receive(channels::ROBOT_STATE, &state.encode());

@@ -212,7 +212,7 @@ pub fn replay_trial(
         robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
         let state = robot.step(time_us, dt_s);
         let force_n = Vector3::from(state.wrench.force_n).norm();
-        let _ = peaks.observe(&state, dt_s);
+        peaks.observe(&state, dt_s);
         let t_s = cycles as f64 * dt_s;
         states.observe(replay.state_at(t_s), t_s, &state);
         release.observe(&state);
