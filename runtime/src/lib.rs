@@ -1,16 +1,20 @@
-//! LCM message types, the executor state machine and safety supervision,
-//! the simulated robot node, and the loops that run them on a bus.
+//! What runs next to a robot: the LCM message types, the bus, the executor
+//! state machine, safety supervision, the real-time loops, and the robot
+//! side of the protocol ([`robot::Robot`]) that a simulated robot and a
+//! real arm's driver implement.
 //!
-//! Architecture invariant: all LCM transport stays behind one bus module
+//! Architecture invariants: it depends on the compiler's plan and nothing
+//! else of ours (no simulator, no analysis, no evaluation; a test in the
+//! root package reads `cargo metadata` and enforces it), so it deploys on a
+//! robot PC alone. All LCM transport stays behind one bus module
 //! ([`bus`]); the only `unsafe` code of the workspace is its FFI to liblcm.
-//! The executor and the simulated robot do no I/O themselves: they take
-//! received bytes and return what to publish, so [`node`] can run them in
-//! real time on one bus each, or in lock-step on one shared bus.
+//! The executor does no I/O itself: it takes received bytes and returns
+//! what to publish, so [`node`] can run it in real time, or phd-eval in
+//! lock-step with a simulated robot.
 
 pub mod bus;
-pub mod evaluation;
 pub mod executor;
 pub mod messages;
 pub mod node;
+pub mod robot;
 pub mod safety;
-pub mod sim_robot;

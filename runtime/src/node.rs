@@ -1,7 +1,6 @@
-//! Running the executor and the simulated robot on a bus: in real time, one
-//! bus per node (`phd run`, `phd sim-robot`, across processes over udpm), or
-//! in lock-step on one shared bus with a simulated clock (tests: memq is
-//! one queue per LCM instance, so both nodes share it in one thread).
+//! Running the executor and a robot on a bus in real time, one bus per node
+//! (`phd run`, `phd sim-robot`, across processes over udpm). The lock-step
+//! loop with a simulated clock lives in phd-eval.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -9,8 +8,8 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use crate::bus::{Bus, BusError};
 use crate::executor::{Executor, Outcome};
-use crate::messages::{channels, Message, RobotState, TaskState, TaskStatus};
-use crate::sim_robot::SimRobot;
+use crate::messages::{channels, Message, TaskState, TaskStatus};
+use crate::robot::Robot;
 
 /// A flag set by Ctrl-C (SIGINT/SIGTERM). Installing a second handler in
 /// one process fails; the error says so.
@@ -30,86 +29,12 @@ pub fn utime_now() -> i64 {
 }
 
 /// Hands every queued message to `take`.
-fn drain(bus: &mut Bus, mut take: impl FnMut(&str, &[u8])) -> Result<(), BusError> {
+pub fn drain(bus: &mut Bus, mut take: impl FnMut(&str, &[u8])) -> Result<(), BusError> {
     bus.poll()?;
     while let Some(event) = bus.try_recv() {
         take(&event.channel, &event.data);
     }
     Ok(())
-}
-
-/// What the lock-step harness does with the robot's state this cycle (the
-/// fault tests use it to play a broken robot).
-#[derive(Debug, Clone)]
-pub enum Tamper {
-    Publish,
-    /// Publish this state instead.
-    Replace(RobotState),
-    /// Publish these bytes instead.
-    Bytes(Vec<u8>),
-    /// Publish nothing.
-    Drop,
-}
-
-/// How a lock-step run went.
-#[derive(Debug, Clone)]
-pub struct LockstepReport {
-    pub outcome: Option<Outcome>,
-    pub cycles: u64,
-    /// Every status the executor published.
-    pub statuses: Vec<TaskStatus>,
-}
-
-/// Runs executor and robot alternately on one bus, at the executor's rate
-/// on a simulated clock, until the run ends or `max_cycles`. The bus
-/// carries every message (so [`Bus::record`] logs the run).
-pub fn run_lockstep(
-    bus: &mut Bus,
-    executor: &mut Executor,
-    robot: &mut SimRobot,
-    max_cycles: u64,
-    mut tamper: impl FnMut(u64, &RobotState) -> Tamper,
-) -> Result<LockstepReport, BusError> {
-    let _state = bus.subscribe(channels::ROBOT_STATE)?;
-    let _command = bus.subscribe(channels::COMPLIANCE_COMMAND)?;
-    let dt_s = 1.0 / executor.config().rate_hz;
-    let mut statuses = Vec::new();
-    let mut cycles = 0;
-    while cycles < max_cycles {
-        cycles += 1;
-        let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
-        let state = robot.step(time_us, dt_s);
-        match tamper(cycles, &state) {
-            Tamper::Publish => bus.publish(channels::ROBOT_STATE, &state)?,
-            Tamper::Replace(other) => bus.publish(channels::ROBOT_STATE, &other)?,
-            Tamper::Bytes(bytes) => bus.publish_bytes(channels::ROBOT_STATE, &bytes)?,
-            Tamper::Drop => {}
-        }
-        drain(bus, |c, d| {
-            executor.receive(c, d);
-            robot.receive(c, d);
-        })?;
-        let out = executor.cycle(time_us);
-        if let Some(command) = &out.command {
-            bus.publish(channels::COMPLIANCE_COMMAND, command)?;
-        }
-        if let Some(status) = out.status {
-            bus.publish(channels::TASK_STATUS, &status)?;
-            statuses.push(status);
-        }
-        drain(bus, |c, d| {
-            executor.receive(c, d);
-            robot.receive(c, d);
-        })?;
-        if out.outcome.is_some() {
-            break;
-        }
-    }
-    Ok(LockstepReport {
-        outcome: executor.outcome().cloned(),
-        cycles,
-        statuses,
-    })
 }
 
 /// Timing of a real-time loop, µs.
@@ -210,12 +135,12 @@ pub fn run_executor(
     }
 }
 
-/// Runs the simulated robot in real time at `rate_hz` until `stop` is set,
+/// Runs a robot in real time at `rate_hz` until `stop` is set,
 /// `max_duration` passes, or (with `until_task_ends`) a task status says the
 /// run ended. Returns its timing (one entry per state published).
-pub fn run_sim_robot(
+pub fn run_robot<R: Robot>(
     bus: &mut Bus,
-    robot: &mut SimRobot,
+    robot: &mut R,
     rate_hz: f64,
     stop: &AtomicBool,
     max_duration: Duration,
@@ -227,7 +152,7 @@ pub fn run_sim_robot(
     let dt_s = period.as_secs_f64();
     let start = Instant::now();
     let ended = std::cell::Cell::new(false);
-    let take = |robot: &mut SimRobot, c: &str, d: &[u8]| {
+    let take = |robot: &mut R, c: &str, d: &[u8]| {
         if c == channels::TASK_STATUS {
             if let Ok(s) = TaskStatus::decode(d) {
                 ended.set(

@@ -9,9 +9,9 @@
 use super::check::{RobotArgs, Target};
 use anyhow::{anyhow, bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use phd_runtime::evaluation::replay::{best_demonstration, replay_trial, Choice, ReplayConfig};
-use phd_runtime::evaluation::statistics::Summary;
-use phd_runtime::evaluation::{
+use phd_eval::replay::{best_demonstration, replay_trial, Choice, ReplayConfig};
+use phd_eval::statistics::Summary;
+use phd_eval::{
     f_max_evidence_n, run_trials, task_trial, Cell, Criteria, MisalignmentRange, TrialConfig,
     TrialRecord, EVALUATION_RATE_HZ,
 };

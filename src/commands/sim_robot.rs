@@ -5,9 +5,9 @@
 //! the executor's task.
 
 use anyhow::{anyhow, Result};
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::bus::Bus;
-use phd_runtime::node::{run_sim_robot, stop_on_ctrl_c};
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use phd_runtime::node::{run_robot, stop_on_ctrl_c};
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     );
     let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
     let mut bus = Bus::new(&args.lcm)?;
-    let stats = run_sim_robot(
+    let stats = run_robot(
         &mut bus,
         &mut robot,
         args.rate_hz,

@@ -9,10 +9,10 @@ mod support;
 
 use nalgebra::Vector3;
 use phd_demo::Misalignment;
+use phd_eval::lockstep::{run_lockstep, Tamper};
+use phd_eval::sim_robot::SimRobot;
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, Outcome};
-use phd_runtime::node::{run_lockstep, Tamper};
-use phd_runtime::sim_robot::SimRobot;
 use support::*;
 
 const MAX_CYCLES: u64 = 120_000;

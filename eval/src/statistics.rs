@@ -3,7 +3,7 @@
 //! 0 or N successes, where the normal approximation collapses to a point),
 //! and medians and maxima of peak force and time.
 
-use super::TrialRecord;
+use crate::trial::TrialRecord;
 
 /// z of a two-sided 95 % normal interval.
 pub const Z_95: f64 = 1.959_963_984_540_054;

@@ -11,9 +11,12 @@ use nalgebra::Vector3;
 use phd_compiler::plan::Supervision;
 use phd_demo::{Demonstration, Misalignment};
 
-use super::{Cell, Criteria, ForcePeaks, Release, StateForces, TrialConfig, TrialRecord};
-use crate::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
-use crate::safety::check_envelope;
+use crate::cell::Cell;
+use crate::measures::{ForcePeaks, Release, StateForces};
+use crate::trial::{Criteria, TrialConfig, TrialRecord};
+use phd_runtime::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
+use phd_runtime::robot::Robot;
+use phd_runtime::safety::check_envelope;
 
 /// How the demonstration is played back.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,181 +1,16 @@
-//! Monte Carlo evaluation of a task (`phd sim`): the lowered plan runs
-//! through the executor against the simulated robot once per trial, each
-//! trial on a workpiece misaligned uniformly within the world's ranges from
-//! seed `S + trial index`, beside a baseline that replays the best
-//! demonstration by position against the same misaligned workpieces
-//! ([`replay`]). No I/O: the caller reads the script, world and demos.
-//!
-//! **Success of a trial** (task and baseline alike) means all three of:
-//! 1. the run ends normally: the executor reports `done` (no safe stop, no
-//!    failed subtask); the replay plays to its end without tripping the
-//!    script's `supervise` force limit (its speed limit is the script's,
-//!    not the human's, so the replay is not held to it);
-//! 2. the sphere centre ends within the world's `goal_tolerance_mm` of the
-//!    world's `goal` (a `goal_frame = "workpiece"` goal moves with the
-//!    trial's misalignment). Where the gripper last let go of the part
-//!    (closed, then open) the part stays, so that is where it ends, not
-//!    where the tool retreats to afterwards;
-//! 3. the peak constraint force over the run stays ≤ f_max: the largest
-//!    `f_max` evidence of the script, else its `supervise` force limit,
-//!    else unbounded. The thesis's f_max is the largest *constraint* force
-//!    of the demonstrations (§3.6: 12 N, beside a largest total force of
-//!    16 N, the `supervise` limit), as the analysis measures it: eq.
-//!    3.5–3.6 (friction f_f = (fᵀv̂)v̂ along the motion, constraint
-//!    f_c = f − f_f) on the moving samples inside each contact state. The
-//!    robot's run is measured by that same estimator ([`StateForces`]:
-//!    sampled at the world's sensor rate, split at the subtasks), not by a
-//!    stricter one than the humans were. The total force of every cycle is
-//!    bounded by the `supervise` limit through condition 1. Both cycle
-//!    peaks (total, and constraint with all of f counted at rest) are
-//!    recorded beside it.
-//!
-//! The executor and robot are called in lock step exactly as
-//! [`crate::node::run_lockstep`] calls them over a memq bus (robot steps,
-//! its encoded state goes to the executor, the executor's encoded command
-//! goes to the robot), without the bus: the codecs stay in the loop, and
-//! trials run on several threads (a bus is one per thread).
-
-mod measures;
-pub mod replay;
-pub mod statistics;
-
-pub use measures::{ForcePeaks, Release, StateForces};
+//! One trial of a task: the plan through the executor against the
+//! simulated robot, judged by the success criteria; and many trials on
+//! several threads.
 
 use nalgebra::Vector3;
 use phd_compiler::plan::{Plan, Step};
 use phd_demo::Misalignment;
-use phd_sim::world::PlacementSpec;
-use phd_sim::World;
+use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
+use phd_runtime::messages::{channels, Message};
 
-use crate::executor::{Executor, ExecutorConfig, Outcome};
-use crate::messages::{channels, Message};
-use crate::sim_robot::{SimRobot, SimRobotConfig};
-
-/// The work cell: a world and where it lies in the robot base frame.
-#[derive(Debug, Clone)]
-pub struct Cell {
-    pub world: World,
-    pub placement: PlacementSpec,
-    /// Trials draw their misalignment in these per-axis intervals (the
-    /// range the demonstrations spanned) instead of ± the world's ranges.
-    pub range: Option<MisalignmentRange>,
-}
-
-/// Per-axis intervals of misalignment, relative to the world's nominal
-/// workpiece pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MisalignmentRange {
-    pub low: Misalignment,
-    pub high: Misalignment,
-}
-
-impl MisalignmentRange {
-    /// The smallest per-axis intervals holding every misalignment (None
-    /// for none). The thesis's analysis holds for misalignment no larger
-    /// than the demonstrations saw, measured from their mean (§3.4): a
-    /// symmetric ± of the largest would reach beyond what was shown.
-    pub fn spanned(ms: &[Misalignment]) -> Option<MisalignmentRange> {
-        let first = *ms.first()?;
-        let mut r = MisalignmentRange {
-            low: first,
-            high: first,
-        };
-        for m in ms {
-            for i in 0..3 {
-                r.low.translation_mm[i] = r.low.translation_mm[i].min(m.translation_mm[i]);
-                r.high.translation_mm[i] = r.high.translation_mm[i].max(m.translation_mm[i]);
-                r.low.rotation_deg[i] = r.low.rotation_deg[i].min(m.rotation_deg[i]);
-                r.high.rotation_deg[i] = r.high.rotation_deg[i].max(m.rotation_deg[i]);
-            }
-        }
-        Some(r)
-    }
-
-    /// A misalignment uniform in the intervals, from `seed`.
-    pub fn draw(&self, seed: u64) -> Misalignment {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let mut pick = |lo: f64, hi: f64| {
-            if hi > lo {
-                rng.random_range(lo..=hi)
-            } else {
-                lo
-            }
-        };
-        let mut m = Misalignment::default();
-        for i in 0..3 {
-            m.translation_mm[i] = pick(self.low.translation_mm[i], self.high.translation_mm[i]);
-        }
-        for i in 0..3 {
-            m.rotation_deg[i] = pick(self.low.rotation_deg[i], self.high.rotation_deg[i]);
-        }
-        m
-    }
-}
-
-impl Cell {
-    /// The world at its own `[placement]`.
-    pub fn of(world: World) -> Cell {
-        let placement = world.spec.placement;
-        Cell {
-            world,
-            placement,
-            range: None,
-        }
-    }
-
-    /// A simulated robot in this cell on a workpiece with `misalignment`.
-    pub fn robot(&self, misalignment: Misalignment) -> SimRobot {
-        SimRobot::new(
-            &self.world,
-            SimRobotConfig {
-                misalignment: Some(misalignment),
-                world_origin_mm: self.placement.origin_mm,
-                world_yaw_deg: self.placement.yaw_deg,
-                ..SimRobotConfig::default()
-            },
-        )
-    }
-
-    /// The misalignment of trial seed `seed`: uniform in the cell's
-    /// [`MisalignmentRange`] if it has one, else in ± the world's ranges,
-    /// drawn exactly as `phd sim-robot --seed` draws it.
-    pub fn misalignment(&self, seed: u64) -> Misalignment {
-        if let Some(range) = &self.range {
-            return range.draw(seed);
-        }
-        SimRobot::new(
-            &self.world,
-            SimRobotConfig {
-                seed,
-                ..SimRobotConfig::default()
-            },
-        )
-        .misalignment()
-    }
-
-    /// A world-frame point in the goal's frame (the misaligned workpiece
-    /// frame for a `goal_frame = "workpiece"` goal).
-    pub fn in_goal_frame_mm(&self, world_mm: Vector3<f64>, m: &Misalignment) -> Vector3<f64> {
-        if self.world.spec.task.goal_frame == "workpiece" {
-            let pose = self.world.workpiece_pose(m);
-            pose.rotation.transpose() * (world_mm - pose.translation)
-        } else {
-            world_mm
-        }
-    }
-
-    /// The goal of the sphere centre, world frame, for a misalignment.
-    pub fn goal_world_mm(&self, misalignment: &Misalignment) -> Vector3<f64> {
-        let task = &self.world.spec.task;
-        let goal = Vector3::from(task.goal);
-        if task.goal_frame == "workpiece" {
-            self.world.workpiece_pose(misalignment).apply(&goal)
-        } else {
-            goal
-        }
-    }
-}
+use crate::cell::Cell;
+use crate::measures::{ForcePeaks, Release, StateForces};
+use phd_runtime::robot::Robot;
 
 /// The success criteria of one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -250,7 +85,7 @@ impl TrialRecord {
     /// A record with the magnitudes of `misalignment` and the success
     /// decided by `criteria`.
     #[allow(clippy::too_many_arguments)]
-    fn judged(
+    pub(crate) fn judged(
         index: usize,
         seed: u64,
         misalignment: Misalignment,

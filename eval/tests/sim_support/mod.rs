@@ -6,8 +6,8 @@
 use nalgebra::Vector3;
 use phd_compiler::plan::Plan;
 use phd_demo::Misalignment;
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::executor::{Executor, ExecutorConfig};
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
 use phd_sim::World;
 
 /// The corner world's origin in the RV-M1 base frame, as its `[placement]`

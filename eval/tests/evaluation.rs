@@ -8,12 +8,12 @@
 use nalgebra::Vector3;
 use phd_compiler::plan::Plan;
 use phd_demo::{Demonstration, GroundTruth, Misalignment};
+use phd_eval::lockstep::{run_lockstep, Tamper};
+use phd_eval::replay::{best_demonstration, replay_trial, Replay, ReplayConfig};
+use phd_eval::statistics::{wilson_interval, Summary, Z_95};
+use phd_eval::{run_trials, task_trial, Cell, Criteria, TrialConfig, TrialRecord};
 use phd_runtime::bus::Bus;
-use phd_runtime::evaluation::replay::{best_demonstration, replay_trial, Replay, ReplayConfig};
-use phd_runtime::evaluation::statistics::{wilson_interval, Summary, Z_95};
-use phd_runtime::evaluation::{run_trials, task_trial, Cell, Criteria, TrialConfig, TrialRecord};
 use phd_runtime::executor::{Executor, ExecutorConfig};
-use phd_runtime::node::{run_lockstep, Tamper};
 
 fn root(path: &str) -> String {
     format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))
@@ -392,7 +392,7 @@ fn control_rate_sweep() {
 #[test]
 fn the_demonstrated_range_is_the_span_of_the_demonstrations_and_draws_stay_in_it() {
     use phd_demo::Misalignment;
-    use phd_runtime::evaluation::MisalignmentRange;
+    use phd_eval::MisalignmentRange;
     let m = |t: [f64; 3], r: [f64; 3]| Misalignment {
         translation_mm: t,
         rotation_deg: r,

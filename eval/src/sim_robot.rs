@@ -1,4 +1,4 @@
-//! The simulated robot node: phd-sim's quasi-static compliant robot (thesis
+//! The simulated robot: phd-sim's quasi-static compliant robot (thesis
 //! App. IV, f = K (x_ref − x) with Coulomb friction against the workpiece)
 //! driven by compliance commands, against a world whose workpiece is placed
 //! with a random misalignment. Like the executor it does no I/O: `receive`
@@ -10,8 +10,9 @@ use phd_sim::{Compliance, CompliantRobot, World};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::executor::command::rotation_of;
-use crate::messages::{channels, ComplianceCommand, Message, Pose, RobotState, Wrench};
+use phd_runtime::executor::command::rotation_of;
+use phd_runtime::messages::{channels, ComplianceCommand, Message, Pose, RobotState, Wrench};
+use phd_runtime::robot::Robot;
 
 /// How the simulated robot is set up.
 #[derive(Debug, Clone)]
@@ -126,10 +127,12 @@ impl SimRobot {
     pub fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
         self.yaw.transpose() * (base_mm - self.origin_mm)
     }
+}
 
-    /// Takes one received message; compliance commands are decoded (the
-    /// newest wins), undecodable ones counted.
-    pub fn receive(&mut self, channel: &str, data: &[u8]) {
+impl Robot for SimRobot {
+    /// Compliance commands are decoded (the newest wins), undecodable ones
+    /// counted.
+    fn receive(&mut self, channel: &str, data: &[u8]) {
         if channel != channels::COMPLIANCE_COMMAND {
             return;
         }
@@ -142,8 +145,12 @@ impl SimRobot {
         }
     }
 
+    fn ignored(&self) -> u32 {
+        self.ignored
+    }
+
     /// Steps the robot `dt_s` on the latest command and returns its state.
-    pub fn step(&mut self, time_us: i64, dt_s: f64) -> RobotState {
+    fn step(&mut self, time_us: i64, dt_s: f64) -> RobotState {
         let (reference_world, compliance, close) = match &self.command {
             Some(c) => {
                 let r = rotation_of(&c.frame_pose);
@@ -209,7 +216,7 @@ impl SimRobot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::messages::ComplianceFrame;
+    use phd_runtime::messages::ComplianceFrame;
 
     /// Resting on the top of the obstacles3d block (z = 130, r = 10) with
     /// the reference at the contact point, the robot's law f = K (x_ref −

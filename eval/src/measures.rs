@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use phd_analysis::contact::forces::{constraint_force_max, preprocess, ForceOptions, GravityLoad};
 use phd_demo::Sample;
 
-use crate::messages::RobotState;
+use phd_runtime::messages::RobotState;
 
 /// The robot's run sampled like a demonstration (the world's sensor rate),
 /// split into its contact states (the task's subtasks, or the replayed
@@ -127,7 +127,7 @@ impl Release {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::messages::{Pose, Wrench};
+    use phd_runtime::messages::{Pose, Wrench};
 
     fn state(x_mm: f64, force_n: [f64; 3]) -> RobotState {
         RobotState {

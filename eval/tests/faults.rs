@@ -8,12 +8,12 @@ mod support;
 
 use std::process::Command;
 
+use phd_eval::lockstep::{run_lockstep, LockstepReport, Tamper};
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::bus::{Bus, LogReader};
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
 use phd_runtime::messages::{channels, Message, RobotState, TaskState, TaskStatus};
-use phd_runtime::node::{run_lockstep, LockstepReport, Tamper};
 use phd_runtime::safety::StopReason;
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
 use support::*;
 
 /// The fault starts at this cycle, during the corner task's approach.

@@ -9,7 +9,7 @@
 //! is ignored by default; run it with
 //! `cargo test -p phd-runtime --test executor_netns -- --ignored --nocapture`.
 
-#[path = "peer_support/netns.rs"]
+#[path = "../../runtime/tests/peer_support/netns.rs"]
 mod netns;
 #[path = "sim_support/mod.rs"]
 mod support;
@@ -18,10 +18,10 @@ use std::process::{Output, Stdio};
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
-use phd_runtime::node::{run_executor, run_sim_robot, LoopStats};
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use phd_runtime::node::{run_executor, run_robot, LoopStats};
 use serde_json::{json, Value};
 use support::*;
 
@@ -93,7 +93,7 @@ fn netns_node_child_process() -> Result<(), Box<dyn std::error::Error>> {
                 ..SimRobotConfig::default()
             };
             let mut robot = SimRobot::new(&world, config);
-            let stats = run_sim_robot(
+            let stats = run_robot(
                 &mut bus,
                 &mut robot,
                 rate(),

@@ -7,9 +7,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::executor::{Executor, ExecutorConfig};
 use phd_runtime::messages::{channels, Message, Pose, RobotState};
-use phd_runtime::sim_robot::{SimRobot, SimRobotConfig};
+use phd_runtime::robot::Robot;
 
 const CORNER: &str = include_str!("../../examples/tasks/corner.phd");
 
