@@ -1,11 +1,10 @@
 //! The `phd` command: robot programming by human demonstration.
 //!
-//! Only this package reads files and arguments; every stage is a library.
-//! Each subcommand lives in `src/commands/<name>.rs` with an `Args` struct and
-//! a `run` function.
+//! Each subcommand lives in `src/commands/<name>.rs` with an `Args` struct
+//! and a `run` function that parses, calls one function of the `phd`
+//! library (`src/pipeline/`) and prints.
 
 mod commands;
-mod report;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -62,7 +62,7 @@ fn sim_reports_task_and_replay_as_json_and_table() {
         let seeds: Vec<u64> = trials.iter().filter_map(|t| t["seed"].as_u64()).collect();
         assert_eq!(seeds, [4, 5, 6]);
         for t in trials {
-            assert_eq!(t["misalignment_translation_mm"], 0.0);
+            assert_eq!(t["translation_norm_mm"], 0.0);
             assert!(t["goal_error_mm"].as_f64().expect("a number") <= 15.0);
         }
     }

@@ -110,14 +110,26 @@ fn corner_report_shows_thresholds_and_contact_changes() {
     // last), the replay beyond 2 deg.
     let trial = |i: usize, ok: bool| {
         let r = 0.15 * i as f64;
-        serde_json::json!({"rotation_deg": [0.0, 0.0, r], "misalignment_rotation_deg": r, "success": ok})
+        serde_json::json!({
+            "index": i, "seed": i, "success": ok,
+            "misalignment": {"translation_mm": [0.0, 0.0, 0.0], "rotation_deg": [0.0, 0.0, r]},
+            "translation_norm_mm": 0.0, "rotation_angle_deg": r,
+            "outcome": "done", "goal_error_mm": 0.0, "end_mm": [0.0, 0.0, 0.0],
+            "peak_force_n": 1.0, "peak_constraint_force_n": 1.0,
+            "peak_cycle_constraint_force_n": 1.0, "peak_during": "", "time_s": 1.0,
+            "cycles": 1000,
+        })
     };
     let sim = serde_json::json!({
-        "world": "corner",
-        "trials": 40,
+        "script": "task.phd", "task": "corner", "world": "corner",
+        "placement": {"origin_mm": [0.0, 0.0, 0.0], "yaw_deg": 0.0},
+        "trials": 40, "seed": 0, "rate_hz": 1000.0, "success_definition": "",
+        "goal_tolerance_mm": 3.0, "f_max_n": null, "f_max_from_evidence": false,
+        "misalignment_range": {"from": "world", "translation_mm": [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
+                               "rotation_deg": [[0.0, 0.0], [0.0, 0.0], [0.0, 6.0]]},
         "methods": [
-            {"method": "task", "summary": {"trials": 40}, "trials": (0..40).map(|i| trial(i, i != 39)).collect::<Vec<_>>()},
-            {"method": "replay", "trials": (0..40).map(|i| trial(i, 0.15 * (i as f64) < 2.0)).collect::<Vec<_>>()},
+            {"method": "task", "summary": null, "trials": (0..40).map(|i| trial(i, i != 39)).collect::<Vec<_>>()},
+            {"method": "replay", "summary": null, "trials": (0..40).map(|i| trial(i, 0.15 * (i as f64) < 2.0)).collect::<Vec<_>>()},
         ],
     });
     std::fs::write(dir.join("sim.json"), sim.to_string()).expect("sim.json");
@@ -138,8 +150,11 @@ fn corner_report_shows_thresholds_and_contact_changes() {
         .map(|i| labels(i).iter().position(|&l| l != 0).expect("a contact"))
         .collect();
     let analysis = serde_json::json!({
+        "script": "task.phd",
         "demonstrations": (0..10).map(|i| format!("demo_{i:02}")).collect::<Vec<_>>(),
-        "subtasks": [{"name": "approach", "kind": "free motion",
+        "envelope": {"force_max_n": 16.0, "speed_max_mm_s": 100.0},
+        "subtasks": [{"name": "approach", "kind": "free motion", "termination": "",
+                      "speed_mm_s": 50.0,
                       "ranges": first_contact.iter().map(|&k| [10, k]).collect::<Vec<_>>()}],
     });
     std::fs::write(dir.join("analysis.json"), analysis.to_string()).expect("analysis.json");

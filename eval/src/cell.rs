@@ -27,6 +27,19 @@ pub struct MisalignmentRange {
 }
 
 impl MisalignmentRange {
+    /// ± the world's ranges on every axis.
+    pub fn symmetric(range: &phd_sim::world::PoseSpec) -> MisalignmentRange {
+        let high = Misalignment {
+            translation_mm: range.translation_mm,
+            rotation_deg: range.rotation_deg,
+        };
+        let low = Misalignment {
+            translation_mm: high.translation_mm.map(|v| -v),
+            rotation_deg: high.rotation_deg.map(|v| -v),
+        };
+        MisalignmentRange { low, high }
+    }
+
     /// The smallest per-axis intervals holding every misalignment (None
     /// for none). The thesis's analysis holds for misalignment no larger
     /// than the demonstrations saw, measured from their mean (§3.4): a

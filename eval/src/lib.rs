@@ -36,15 +36,19 @@
 //! trials run on several threads (a bus is one per thread).
 
 pub mod cell;
+pub mod evaluation;
 pub mod lockstep;
 pub mod measures;
 pub mod replay;
+pub mod report;
 pub mod sim_robot;
 pub mod statistics;
 pub mod trial;
 
 pub use cell::{Cell, MisalignmentRange};
+pub use evaluation::{evaluate, Evaluation, Timing};
 pub use measures::{ForcePeaks, Release, StateForces};
+pub use report::{Method, SimReport};
 pub use trial::{
     f_max_evidence_n, f_max_n, run_trials, task_trial, Criteria, TrialConfig, TrialRecord,
     EVALUATION_RATE_HZ,

@@ -8,6 +8,8 @@
 //! stiffness times the penetration.
 
 use nalgebra::Vector3;
+use phd_analysis::contact::GravityLoad;
+use phd_analysis::segmentation::{segment, SegmentationError, SegmentationOptions};
 use phd_compiler::plan::Supervision;
 use phd_demo::{Demonstration, Misalignment};
 
@@ -137,6 +139,72 @@ pub struct Choice {
     pub candidates: usize,
 }
 
+/// No demonstration can be the baseline: none ends at the goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoReplay {
+    pub demonstrations: usize,
+    /// Demonstrations without ground truth, judged against the nominal
+    /// workpiece.
+    pub without_truth: usize,
+    pub tolerance_mm: f64,
+    pub world: String,
+}
+
+impl std::fmt::Display for NoReplay {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "none of the {} demonstrations ends within {} mm of the goal of world `{}`",
+            self.demonstrations, self.tolerance_mm, self.world
+        )?;
+        if self.without_truth > 0 {
+            write!(
+                f,
+                " ({} have no ground-truth sidecar and were judged against the nominal workpiece)",
+                self.without_truth
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for NoReplay {}
+
+/// The best demonstration, split at the contact states the analysis finds
+/// in the whole set (`phd analyze`'s segmentation), so that the replay's
+/// constraint force is measured per state as the analysis measured f_max.
+/// When the set does not segment the replay is measured as one state, and
+/// the second value says why.
+pub fn choose(
+    demos: &[(Demonstration, Option<Misalignment>)],
+    gravity: GravityLoad,
+    cell: &Cell,
+    config: &ReplayConfig,
+) -> Result<(Choice, Option<SegmentationError>), NoReplay> {
+    let mut choice = best_demonstration(demos, cell, config)?;
+    let only: Vec<Demonstration> = demos.iter().map(|(d, _)| d.clone()).collect();
+    let options = SegmentationOptions {
+        gravity,
+        ..Default::default()
+    };
+    match segment(&only, &options) {
+        Ok(s) => {
+            let i = s.demos.iter().position(|n| *n == choice.replay.name);
+            let demo = only.iter().find(|d| d.name == choice.replay.name);
+            if let (Some(i), Some(demo)) = (i, demo) {
+                let t0 = demo.samples.first().map_or(0.0, |s| s.t_s);
+                choice.replay.state_starts_s = s.segments[i]
+                    .iter()
+                    .skip(1)
+                    .filter_map(|seg| demo.samples.get(seg.start).map(|s| s.t_s - t0))
+                    .collect();
+            }
+            Ok((choice, None))
+        }
+        Err(e) => Ok((choice, Some(e))),
+    }
+}
+
 /// The shortest (smoothed path length) demonstration whose smoothed end
 /// lies within the world's goal tolerance of the goal for that
 /// demonstration's misalignment (None: a real demonstration without ground
@@ -145,7 +213,7 @@ pub fn best_demonstration(
     demos: &[(Demonstration, Option<Misalignment>)],
     cell: &Cell,
     config: &ReplayConfig,
-) -> Result<Choice, String> {
+) -> Result<Choice, NoReplay> {
     let tolerance_mm = cell.world.spec.task.goal_tolerance_mm;
     let successful: Vec<Replay> = demos
         .iter()
@@ -159,12 +227,11 @@ pub fn best_demonstration(
     let best = successful
         .into_iter()
         .min_by(|a, b| a.path_length_mm.total_cmp(&b.path_length_mm))
-        .ok_or_else(|| {
-            format!(
-                "none of the {} demonstrations ends within {tolerance_mm} mm of the goal of world `{}`",
-                demos.len(),
-                cell.world.spec.name
-            )
+        .ok_or_else(|| NoReplay {
+            demonstrations: demos.len(),
+            without_truth: demos.iter().filter(|(_, m)| m.is_none()).count(),
+            tolerance_mm,
+            world: cell.world.spec.name.clone(),
         })?;
     Ok(Choice {
         replay: best,

@@ -3,6 +3,8 @@
 //! 0 or N successes, where the normal approximation collapses to a point),
 //! and medians and maxima of peak force and time.
 
+use serde::{Deserialize, Serialize};
+
 use crate::trial::TrialRecord;
 
 /// z of a two-sided 95 % normal interval.
@@ -40,12 +42,12 @@ pub fn median(values: &[f64]) -> Option<f64> {
 }
 
 /// The summary of one method (task or baseline) over its trials.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub trials: usize,
     pub successes: usize,
-    /// 95 % Wilson interval of the success rate.
-    pub success_interval: (f64, f64),
+    /// 95 % Wilson interval of the success rate, (low, high).
+    pub success_ci95: [f64; 2],
     pub peak_force_median_n: f64,
     pub peak_force_max_n: f64,
     pub peak_constraint_force_median_n: f64,
@@ -63,7 +65,8 @@ impl Summary {
         Some(Summary {
             trials: records.len(),
             successes,
-            success_interval: wilson_interval(successes, records.len(), Z_95)?,
+            success_ci95: wilson_interval(successes, records.len(), Z_95)
+                .map(|(lo, hi)| [lo, hi])?,
             peak_force_median_n: median(&forces)?,
             peak_force_max_n: forces.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             peak_constraint_force_median_n: median(&constraint)?,

@@ -7,6 +7,7 @@ use phd_compiler::plan::{Plan, Step};
 use phd_demo::Misalignment;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
 use phd_runtime::messages::{channels, Message};
+use serde::{Deserialize, Serialize};
 
 use crate::cell::Cell;
 use crate::measures::{ForcePeaks, Release, StateForces};
@@ -49,15 +50,16 @@ pub fn f_max_evidence_n(plan: &Plan) -> Option<f64> {
 }
 
 /// One trial of one method.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     pub index: usize,
     pub seed: u64,
+    /// The workpiece's misalignment, per axis.
     pub misalignment: Misalignment,
     /// |translation| of the misalignment, mm.
-    pub translation_mm: f64,
+    pub translation_norm_mm: f64,
     /// Angle of the misalignment rotation (Rz·Ry·Rx), degrees.
-    pub rotation_deg: f64,
+    pub rotation_angle_deg: f64,
     pub success: bool,
     /// How the run ended (`done`, `safe stop: …`, `failed: …`).
     pub outcome: String,
@@ -107,8 +109,8 @@ impl TrialRecord {
             index,
             seed,
             misalignment,
-            translation_mm: Vector3::from(misalignment.translation_mm).norm(),
-            rotation_deg: cos.acos().to_degrees(),
+            translation_norm_mm: Vector3::from(misalignment.translation_mm).norm(),
+            rotation_angle_deg: cos.acos().to_degrees(),
             success,
             outcome,
             goal_error_mm,

@@ -112,7 +112,7 @@ fn obstacles2d_task_succeeds_on_most_trials() {
     // Free motion: any force would be a collision.
     assert!(summary.peak_force_max_n < 1e-9, "{summary:?}");
     // The world has no workpiece to misalign.
-    assert!(records.iter().all(|r| r.translation_mm == 0.0));
+    assert!(records.iter().all(|r| r.translation_norm_mm == 0.0));
 }
 
 /// The same course with its path replaced by the straight line from the
@@ -296,8 +296,8 @@ fn replay_against_a_raised_workpiece_stops_on_over_force() {
         eprintln!(
             "replay {}: |t| {:.1} mm, {:.2} deg: {} {}, peak {:.1} N, goal error {:.1} mm",
             choice.replay.name,
-            r.translation_mm,
-            r.rotation_deg,
+            r.translation_norm_mm,
+            r.rotation_angle_deg,
             r.success,
             r.outcome,
             r.peak_force_n,
@@ -426,4 +426,48 @@ fn the_demonstrated_range_is_the_span_of_the_demonstrations_and_draws_stay_in_it
     }
     // The same seed draws the same misalignment.
     assert_eq!(r.draw(42), r.draw(42));
+}
+
+#[test]
+fn the_report_reads_back_as_written_and_does_not_depend_on_threads() {
+    // sim.json is the one record of an evaluation: what `phd demo` and
+    // `phd report` read must be exactly what `phd sim` wrote, and a run on
+    // one thread must write the same bytes as a run on two.
+    let plan = lower(&read("examples/tasks/obstacles2d.phd"));
+    let cell = cell("obstacles2d");
+    let choice = best_demonstration(&demos("obstacles2d"), &cell, &ReplayConfig::default())
+        .expect("a replay");
+    let run = |threads| {
+        let e = phd_eval::Evaluation {
+            script: "obstacles2d.phd",
+            plan: &plan,
+            cell: &cell,
+            trials: 3,
+            config: TrialConfig {
+                rate_hz: 250.0,
+                seed: 11,
+            },
+            threads,
+            baseline: Some((&choice, ReplayConfig::default())),
+        };
+        phd_eval::evaluate(&e, &|_| {}).0
+    };
+    let one = run(1);
+    let json = one.to_json();
+    assert_eq!(json, run(2).to_json());
+    let back = phd_eval::SimReport::from_json(&json, "sim.json").expect("reads back");
+    assert_eq!(back, one);
+    assert_eq!(back.methods.len(), 2);
+    let replay = back.method(phd_eval::Method::Replay).expect("replay");
+    assert_eq!(
+        replay.demonstration.as_ref().map(|d| &d.name),
+        Some(&choice.replay.name)
+    );
+    // Per-axis misalignment and its magnitudes are different fields.
+    let value: serde_json::Value = serde_json::from_str(&json).expect("json");
+    let t = &value["methods"][0]["trials"][0];
+    assert!(t["misalignment"]["translation_mm"].is_array(), "{t}");
+    assert!(t["translation_norm_mm"].is_number(), "{t}");
+    let err = phd_eval::SimReport::from_json("{\"methods\": [\n", "cut.json").expect_err("cut");
+    assert!(err.to_string().starts_with("cut.json:2:"), "{err}");
 }

@@ -2,12 +2,11 @@
 //! ranges, agreement with evidence) and, with `--robot`, the checks against
 //! a URDF model and a target profile. One report per problem.
 
-use anyhow::{Context, Result};
-use phd_compiler::check::robot::Capabilities;
-use phd_compiler::check::{check_all, Against};
-use phd_compiler::diagnostics::{render_all, Diagnostic};
+use anyhow::Result;
+use phd::pipeline::check::{check_file, Checked, RobotSpec, Target};
+use phd_compiler::diagnostics::{render_all, Severity};
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -36,90 +35,47 @@ pub struct RobotArgs {
     pub target: Option<Target>,
 }
 
-#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq)]
-pub enum Target {
-    Movemaster,
-    Lcm,
-}
-
-impl Target {
-    fn capabilities(self) -> Capabilities {
-        match self {
-            Target::Lcm => Capabilities::lcm(),
-            // The RV-M1 has no force sensor; its profile maps contact to input bits.
-            Target::Movemaster => Capabilities::contact_inputs_only("movemaster"),
+impl RobotArgs {
+    /// The library's description of the robot, for `target` (the
+    /// command's own `--target` when None).
+    pub fn spec(&self, target: Option<Target>) -> RobotSpec {
+        RobotSpec {
+            urdf: self.robot.clone(),
+            base: self.base.clone(),
+            tip: self.tip.clone(),
+            target: target.or(self.target),
         }
     }
 }
 
-/// The robot model and target capabilities a script is checked against,
-/// read once from the command line's files.
-pub struct LoadedRobot {
-    /// URDF text and its name for messages.
-    urdf: Option<(String, String)>,
-    base: Option<String>,
-    tip: Option<String>,
-    target: Option<Capabilities>,
-}
-
-impl LoadedRobot {
-    pub fn load(robot: &RobotArgs) -> Result<LoadedRobot> {
-        let urdf = match &robot.robot {
-            Some(p) => Some((
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
-                p.display().to_string(),
-            )),
-            None => None,
-        };
-        Ok(LoadedRobot {
-            urdf,
-            base: robot.base.clone(),
-            tip: robot.tip.clone(),
-            target: robot.target.map(Target::capabilities),
-        })
-    }
-
-    pub fn against(&self) -> Against<'_> {
-        Against {
-            urdf: self.urdf.as_ref().map(|(text, origin)| {
-                (
-                    text.as_str(),
-                    origin.as_str(),
-                    self.base.as_deref(),
-                    self.tip.as_deref(),
-                )
-            }),
-            target: self.target.as_ref(),
-        }
-    }
-}
-
-/// Parses and checks one script; returns its source and all diagnostics.
-pub fn check_file(path: &Path, robot: &RobotArgs) -> Result<(String, Vec<Diagnostic>)> {
-    let source =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let loaded = LoadedRobot::load(robot)?;
-    let against = loaded.against();
-    let diagnostics = check_all(&source, &against);
-    Ok((source, diagnostics))
+/// Prints the reports of a script that does not check and "`FILE`: not
+/// `verb`"; the exit code to return.
+pub fn refuse(checked: &Checked, verb: &str) -> ExitCode {
+    let color = std::io::stderr().is_terminal();
+    eprint!(
+        "{}",
+        render_all(&checked.diagnostics, &checked.name, &checked.source, color)
+    );
+    eprintln!("{}: not {verb}", checked.name);
+    ExitCode::from(1)
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     let color = std::io::stderr().is_terminal();
     let mut failed = 0;
     for path in &args.files {
-        let (source, diagnostics) = check_file(path, &args.robot)?;
-        let name = path.display().to_string();
-        eprint!("{}", render_all(&diagnostics, &name, &source, color));
-        let errors = diagnostics
+        let c = check_file(path, &args.robot.spec(None))?;
+        eprint!("{}", render_all(&c.diagnostics, &c.name, &c.source, color));
+        let errors = c
+            .diagnostics
             .iter()
-            .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
+            .filter(|d| d.severity == Severity::Error)
             .count();
         if errors > 0 {
             failed += 1;
-            eprintln!("{name}: {errors} error(s)");
+            eprintln!("{}: {errors} error(s)", c.name);
         } else {
-            eprintln!("{name}: ok");
+            eprintln!("{}: ok", c.name);
         }
     }
     Ok(if failed > 0 {
@@ -127,26 +83,4 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
-}
-
-/// Checks a script against `robot` and lowers it: the plan and its source,
-/// or, when the check finds errors, `Err` with the exit code after printing
-/// the reports and "`FILE`: not `verb`".
-pub fn checked_plan(
-    path: &Path,
-    robot: &RobotArgs,
-    verb: &str,
-) -> Result<std::result::Result<(String, phd_compiler::plan::Plan), ExitCode>> {
-    let (source, diagnostics) = check_file(path, robot)?;
-    let name = path.display().to_string();
-    if phd_compiler::diagnostics::has_errors(&diagnostics) {
-        let color = std::io::stderr().is_terminal();
-        eprint!("{}", render_all(&diagnostics, &name, &source, color));
-        eprintln!("{name}: not {verb}");
-        return Ok(Err(ExitCode::from(1)));
-    }
-    let parsed = phd_compiler::parse(&source);
-    let plan = phd_compiler::plan::lower(&parsed.file, &source)
-        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-    Ok(Ok((source, plan)))
 }

@@ -3,8 +3,10 @@
 //! CSV per demonstration plus a `.truth.json` sidecar with the ground truth,
 //! and a copy of the world as `world.toml`.
 
-use anyhow::{bail, Context, Result};
-use std::path::{Path, PathBuf};
+use anyhow::{bail, Result};
+use phd::pipeline::demonstrate::write_demonstrations;
+use phd::pipeline::world::resolve;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -25,20 +27,12 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (world, text) = phd_sim::worlds::resolve(&args.world, |p| {
-        let path = Path::new(p);
-        path.is_file()
-            .then(|| std::fs::read_to_string(path).map_err(|e| e.to_string()))
-    })
-    .map_err(anyhow::Error::msg)?;
+    let (world, text) = resolve(&args.world)?;
     if args.count == 0 {
         bail!("--count must be at least 1");
     }
     let written = write_demonstrations(&world, &text, args.count, args.seed, &args.out)?;
-    let lengths = written.lengths_mm;
-    let failed = written.failed;
-    let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
-    let min = lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let (mean, min) = (written.mean_mm(), written.shortest_mm());
     println!(
         "wrote {} demonstrations of `{}` (seed {}) to {}: path length mean {mean:.0} mm, shortest {min:.0} mm",
         args.count,
@@ -46,62 +40,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.seed,
         args.out.display()
     );
-    if failed > 0 {
-        eprintln!("{failed} demonstration(s) did not reach the goal");
+    for (name, why) in &written.failures {
+        eprintln!("warning: {name}: {why}");
+    }
+    if !written.failures.is_empty() {
+        eprintln!(
+            "{} demonstration(s) did not reach the goal",
+            written.failures.len()
+        );
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// What [`write_demonstrations`] wrote.
-#[derive(Debug, Clone)]
-pub struct Written {
-    /// Noise-free path length of every demonstration, mm.
-    pub lengths_mm: Vec<f64>,
-    /// Demonstrations that did not reach the goal (each warned about).
-    pub failed: usize,
-}
-
-/// Simulates `count` demonstrations of `world` (its TOML `text` is copied as
-/// `world.toml`) into `out`: one CSV and one ground-truth sidecar each.
-pub fn write_demonstrations(
-    world: &phd_sim::World,
-    text: &str,
-    count: usize,
-    seed: u64,
-    out: &Path,
-) -> Result<Written> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    write(&out.join("world.toml"), text)?;
-    let mut failed = 0;
-    let mut lengths = Vec::new();
-    for index in 0..count {
-        let sim = phd_sim::simulate(world, seed, index);
-        let name = &sim.demonstration.name;
-        let csv = phd_demo::write_csv(&sim.demonstration, &phd_sim::csv_metadata(&sim.truth));
-        write(&out.join(format!("{name}.csv")), &csv)?;
-        write(
-            &out.join(format!("{name}.truth.json")),
-            &sim.truth.to_json(),
-        )?;
-        lengths.push(crate::report::polyline_mm(&sim.truth.true_position_mm));
-        if !sim.reached_goal {
-            failed += 1;
-            let why = sim
-                .failure
-                .clone()
-                .unwrap_or_else(|| format!("ended {:.1} mm from the goal", sim.goal_error_mm));
-            eprintln!("warning: {name}: {why}");
-        }
-    }
-    Ok(Written {
-        lengths_mm: lengths,
-        failed,
-    })
-}
-
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }
 
 #[cfg(test)]

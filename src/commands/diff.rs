@@ -5,8 +5,9 @@
 //! status 0 when the scripts mean the same, 1 when they differ, 2 when one
 //! cannot be read or parsed.
 
-use super::check::{LoadedRobot, RobotArgs};
+use super::check::RobotArgs;
 use anyhow::{Context, Result};
+use phd::pipeline::check::LoadedRobot;
 use phd_compiler::diagnostics::render_all;
 use phd_compiler::diff::{diff_against, render_text, DiffError, Side};
 use std::io::IsTerminal;
@@ -43,7 +44,7 @@ fn compare(a: &Path, b: &Path, json: bool, robot: &RobotArgs) -> Result<(u8, Str
     let (source_a, source_b) = (read(a)?, read(b)?);
     let (name_a, name_b) = (a.display().to_string(), b.display().to_string());
     // The same model and profiles as `phd check`.
-    let loaded = LoadedRobot::load(robot)?;
+    let loaded = LoadedRobot::load(&robot.spec(None))?;
     let against = loaded.against();
     let d = match diff_against(&source_a, &source_b, &against) {
         Ok(d) => d,

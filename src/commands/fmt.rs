@@ -2,8 +2,8 @@
 
 use anyhow::{Context, Result};
 use phd_compiler::diagnostics::{has_errors, render_all};
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -40,7 +40,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                 status = ExitCode::from(1);
             }
         } else {
-            write_atomically(path, &formatted)?;
+            phd::pipeline::files::write_atomically(path, &formatted)?;
             eprintln!("formatted {name}");
         }
     }
@@ -53,24 +53,4 @@ fn unified_diff(name: &str, old: &str, new: &str) -> String {
         .context_radius(3)
         .header(name, &format!("{name} (formatted)"))
         .to_string()
-}
-
-/// Writes to a temporary file beside `path`, then renames it over `path`,
-/// so a crash never leaves a half-written script.
-pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("creating a file in {}", dir.display()))?;
-    tmp.write_all(contents.as_bytes())?;
-    tmp.as_file().sync_all()?;
-    if let Ok(meta) = std::fs::metadata(path) {
-        // Keep the original file's permissions.
-        let _ = std::fs::set_permissions(tmp.path(), meta.permissions());
-    }
-    tmp.persist(path)
-        .with_context(|| format!("replacing {}", path.display()))?;
-    Ok(())
 }

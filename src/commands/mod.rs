@@ -4,7 +4,6 @@ pub mod analyze;
 pub mod build;
 pub mod check;
 pub mod demo;
-mod demo_dir;
 pub mod demonstrate;
 pub mod diff;
 pub mod explain;
@@ -15,3 +14,13 @@ pub mod run;
 pub mod send;
 pub mod sim;
 pub mod sim_robot;
+
+/// A clap value parser for a finite number above zero (rates, stiffnesses):
+/// a bad flag is refused where it enters, naming the flag.
+pub fn positive_number(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a finite number above zero, not {v}")),
+        Err(e) => Err(e.to_string()),
+    }
+}

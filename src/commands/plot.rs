@@ -17,7 +17,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     let mut files = Vec::new();
-    for demo in super::demo_dir::read(&args.dir)? {
+    for demo in phd::pipeline::folder::read_csvs(&args.dir)? {
         let mass: f64 = demo
             .metadata
             .get("tool_mass_kg")

@@ -4,8 +4,9 @@
 //! safely (Ctrl-C is a safe stop). `--record` writes the run as an LCM
 //! event log.
 
-use super::check::{RobotArgs, Target};
+use super::check::refuse;
 use anyhow::{anyhow, Context, Result};
+use phd::pipeline::check::{check_file, RobotSpec, Target};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
 use phd_runtime::node::{run_executor, stop_on_ctrl_c};
@@ -34,7 +35,7 @@ pub struct Args {
     /// Control rate, Hz. At 1 kHz run it real-time scheduled (`chrt -f 50
     /// phd run …`): without it a loaded machine misses deadlines
     /// (runtime/README.md has the figures).
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = super::positive_number)]
     rate_hz: f64,
     /// A robot state older than this many cycles is a safe stop.
     #[arg(long, default_value_t = 20)]
@@ -42,23 +43,17 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let robot = RobotArgs {
-        robot: Some(args.robot.clone()),
+    let robot = RobotSpec {
+        urdf: Some(args.robot.clone()),
         base: args.base.clone(),
         tip: args.tip.clone(),
         target: Some(Target::Lcm),
     };
-    let name = args.file.display().to_string();
-    let (_, plan) = match super::check::checked_plan(&args.file, &robot, "run")? {
-        Ok(checked) => checked,
-        Err(code) => return Ok(code),
+    let checked = check_file(&args.file, &robot)?;
+    let Some(plan) = checked.plan()? else {
+        return Ok(refuse(&checked, "run"));
     };
-    if !(args.rate_hz.is_finite() && args.rate_hz > 0.0) {
-        return Err(anyhow!(
-            "--rate-hz must be a positive number, not {}",
-            args.rate_hz
-        ));
-    }
+    let name = checked.name;
     let config = ExecutorConfig {
         rate_hz: args.rate_hz,
         watchdog_cycles: args.watchdog_cycles,

@@ -3,8 +3,8 @@
 //! and a report of the failing line on error), then starts it with `RN`.
 //! `--dry-run` prints what would be sent.
 
-use super::build::profile_of;
 use anyhow::{bail, Context, Result};
+use phd::pipeline::check::profile_of;
 use phd_targets::movemaster::{serial, upload};
 use std::path::PathBuf;
 use std::process::ExitCode;

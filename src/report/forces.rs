@@ -93,7 +93,7 @@ fn window(
 pub fn profile(a: &Artefacts, i: usize) -> Chart {
     let d = &a.demos[i];
     let placement = a.placement();
-    let gravity = d.gravity();
+    let gravity = d.gravity;
     let samples = &d.file.demonstration.samples;
     // Contact force in the base frame, the script's frame.
     let force: Vec<(f64, [f64; 3])> = samples

@@ -144,7 +144,7 @@ fn demos_table(out: &mut String, a: &Artefacts) {
     );
     for d in &a.demos {
         let s = &d.file.demonstration.samples;
-        let g = d.gravity();
+        let g = d.gravity;
         let peak = s
             .iter()
             .map(|s| g.contact_force(s.force_n).norm())
@@ -295,11 +295,7 @@ fn success_section(out: &mut String, a: &Artefacts, plots: &mut Plots) {
     let measure = success::measure(value);
     let all = success::trials(value, measure);
     if all.is_empty() {
-        let _ = writeln!(
-            out,
-            r#"<p class="note">{}: no trials with <code>misalignment_rotation_deg</code> and <code>success</code>.</p>"#,
-            escape(file)
-        );
+        let _ = writeln!(out, r#"<p class="note">{}: no trials.</p>"#, escape(file));
         return;
     }
     let edges = success::edges(&all, 6);

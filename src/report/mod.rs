@@ -6,7 +6,7 @@
 //! success-versus-misalignment curve of the task against the replay
 //! baseline, and a summary table.
 //!
-//! The command reads the files (`commands/report.rs`); this module only
+//! The pipeline reads the files (`pipeline/report.rs`); this module only
 //! computes and draws from what it is handed.
 
 mod forces;
@@ -14,68 +14,17 @@ mod html;
 mod success;
 mod views;
 
-use phd_analysis::contact::GravityLoad;
+use crate::pipeline::analyze::AnalysisSummary;
 use phd_analysis::free_space::{
     analyse_planar, plan_free_motion, FreeMotionConfig, FreeMotionPlan,
 };
 use phd_compiler::plan::{Motion, Plan, PointFrame, Step, Subtask};
-use phd_demo::{DemoFile, Demonstration, GroundTruth};
+use phd_demo::Demonstration;
+use phd_eval::SimReport;
 use phd_sim::world::PlacementSpec;
 use phd_sim::World;
 
-/// One demonstration of the folder, with its ground truth if it has one.
-#[derive(Debug, Clone)]
-pub struct Demo {
-    pub file: DemoFile,
-    pub truth: Option<GroundTruth>,
-}
-
-impl Demo {
-    pub fn name(&self) -> &str {
-        &self.file.demonstration.name
-    }
-
-    /// The tool weight to remove from the forces: from the ground truth, else
-    /// the CSV's `tool_mass_kg` / `gravity_m_per_s2` metadata, else none.
-    pub fn gravity(&self) -> GravityLoad {
-        if let Some(t) = &self.truth {
-            return GravityLoad {
-                tool_mass_kg: t.tool_mass_kg,
-                gravity_m_per_s2: t.gravity_m_per_s2,
-            };
-        }
-        let meta = &self.file.metadata;
-        let mass = meta.get("tool_mass_kg").and_then(|m| m.parse().ok());
-        let g = meta.get("gravity_m_per_s2").and_then(|g| {
-            let v: Vec<f64> = g.split(',').filter_map(|c| c.trim().parse().ok()).collect();
-            (v.len() == 3).then(|| [v[0], v[1], v[2]])
-        });
-        GravityLoad {
-            tool_mass_kg: mass.unwrap_or(0.0),
-            gravity_m_per_s2: g.unwrap_or(GravityLoad::NONE.gravity_m_per_s2),
-        }
-    }
-
-    /// The free-motion samples: `segment` (the analysis's range of the
-    /// free-motion subtask) when known, else the first contact state when
-    /// the truth labels it, else the whole demonstration.
-    pub fn free_motion_part(&self, segment: Option<std::ops::Range<usize>>) -> Demonstration {
-        let d = &self.file.demonstration;
-        let range = segment.unwrap_or_else(|| {
-            let end = self
-                .truth
-                .as_ref()
-                .filter(|t| t.labels.len() == d.samples.len())
-                .and_then(|t| t.labels.iter().position(|&l| l != t.labels[0]))
-                .unwrap_or(d.samples.len());
-            0..end
-        });
-        Demonstration {
-            name: d.name.clone(),
-            samples: d.samples[range].to_vec(),
-        }
-    }
-}
+pub use crate::pipeline::folder::Demo;
 
 /// Everything `phd report` draws from.
 #[derive(Debug, Clone)]
@@ -87,11 +36,11 @@ pub struct Artefacts {
     /// `task.phd` as shown in messages, and its lowered plan.
     pub task_file: String,
     pub plan: Plan,
-    /// `sim.json` as shown, and its contents (read loosely).
-    pub sim: Option<(String, serde_json::Value)>,
+    /// `sim.json` as shown, and its contents.
+    pub sim: Option<(String, SimReport)>,
     /// `analysis.json` (what `phd analyze --json` and `phd demo` write):
     /// the sample range of every subtask in every demonstration.
-    pub analysis: Option<serde_json::Value>,
+    pub analysis: Option<AnalysisSummary>,
 }
 
 impl Artefacts {
@@ -109,20 +58,15 @@ impl Artefacts {
     /// demonstrations in the order of its `demonstrations`).
     pub fn segment(&self, name: &str, demo: usize) -> Option<std::ops::Range<usize>> {
         let a = self.analysis.as_ref()?;
-        let listed = a.get("demonstrations")?.as_array()?.get(demo)?.as_str()?;
-        if listed != self.demos.get(demo)?.name() {
+        if a.demonstrations.get(demo)? != self.demos.get(demo)?.name() {
             return None;
         }
-        let subtask = a
-            .get("subtasks")?
-            .as_array()?
+        let [start, end] = *a
+            .subtasks
             .iter()
-            .find(|s| s.get("name").and_then(|n| n.as_str()) == Some(name))?;
-        let range = subtask.get("ranges")?.as_array()?.get(demo)?.as_array()?;
-        let (start, end) = (
-            range.first()?.as_u64()? as usize,
-            range.get(1)?.as_u64()? as usize,
-        );
+            .find(|s| s.name == name)?
+            .ranges
+            .get(demo)?;
         let len = self.demos[demo].file.demonstration.samples.len();
         (start < end && end <= len).then_some(start..end)
     }

@@ -1,18 +1,12 @@
 //! The success-versus-misalignment curve of `sim.json` (the Monte Carlo
-//! result of `phd sim`): per method (task, replay baseline), the success
-//! rate in bins of the misalignment's rotation magnitude, with the number of
-//! trials in each bin.
-//!
-//! `sim.json` is read loosely: every array of objects that carry a boolean
-//! `success` and a rotation magnitude (`misalignment_rotation_deg`, as
-//! `phd sim --json` writes it, or a scalar `rotation_deg`) is one method's
-//! trials, named by a `method` field of the enclosing object or the nearest
-//! enclosing key that is not a generic container name.
+//! result of `phd sim`, a [`SimReport`]): per method (task, replay
+//! baseline), the success rate in bins of the misalignment's rotation
+//! magnitude, with the number of trials in each bin.
 
+use phd_eval::SimReport;
 use phd_sim::plot::chart::{nice_ticks, Chart, Style};
-use serde_json::Value;
 
-/// One method's trials: (rotation magnitude in degrees, success).
+/// One method's trials: (misalignment magnitude, success).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trials {
     pub method: String,
@@ -34,8 +28,6 @@ impl Bin {
     }
 }
 
-const GENERIC: [&str; 5] = ["trials", "records", "results", "runs", "methods"];
-
 /// Which magnitude of the misalignment the curve is drawn against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Measure {
@@ -46,14 +38,6 @@ pub enum Measure {
 }
 
 impl Measure {
-    /// The magnitude's key in `phd sim --json`, and a scalar fallback.
-    fn keys(self) -> [&'static str; 2] {
-        match self {
-            Measure::Rotation => ["misalignment_rotation_deg", "rotation_deg"],
-            Measure::Translation => ["misalignment_translation_mm", "translation_mm"],
-        }
-    }
-
     pub fn axis_label(self) -> &'static str {
         match self {
             Measure::Rotation => "misalignment rotation magnitude (deg)",
@@ -71,109 +55,57 @@ impl Measure {
 }
 
 /// The rotation when any trial was rotated, else the translation.
-pub fn measure(value: &Value) -> Measure {
-    let rotated = trials(value, Measure::Rotation)
+pub fn measure(report: &SimReport) -> Measure {
+    let rotated = report
+        .methods
         .iter()
-        .any(|t| t.trials.iter().any(|p| p.0 > 0.0));
-    if !rotated && !trials(value, Measure::Translation).is_empty() {
-        Measure::Translation
-    } else {
+        .flat_map(|m| &m.trials)
+        .any(|t| t.rotation_angle_deg > 0.0);
+    if rotated {
         Measure::Rotation
+    } else {
+        Measure::Translation
     }
 }
 
-/// Every trial list in `value`, against `measure`.
-pub fn trials(value: &Value, measure: Measure) -> Vec<Trials> {
-    let mut out = Vec::new();
-    collect(value, measure, &mut Vec::new(), &mut out);
-    // The task first, then the others by name, whatever the key order.
-    out.sort_by(|a, b| (a.method != "task", &a.method).cmp(&(b.method != "task", &b.method)));
-    out
+/// Every method's trials against `measure`, the task first.
+pub fn trials(report: &SimReport, measure: Measure) -> Vec<Trials> {
+    report
+        .methods
+        .iter()
+        .map(|m| Trials {
+            method: m.method.name().to_string(),
+            trials: m
+                .trials
+                .iter()
+                .map(|t| {
+                    let x = match measure {
+                        Measure::Rotation => t.rotation_angle_deg,
+                        Measure::Translation => t.translation_norm_mm,
+                    };
+                    (x, t.success)
+                })
+                .collect(),
+        })
+        .collect()
 }
 
-fn as_trial(v: &Value, measure: Measure) -> Option<(f64, bool)> {
-    let o = v.as_object()?;
-    // `rotation_deg` is the per-axis vector in `phd sim --json`; its
-    // magnitude is `misalignment_rotation_deg` (likewise translation).
-    let [magnitude, fallback] = measure.keys();
-    let value = o
-        .get(magnitude)
-        .and_then(Value::as_f64)
-        .or_else(|| o.get(fallback).and_then(Value::as_f64))?;
-    Some((value, o.get("success")?.as_bool()?))
-}
-
-fn collect(value: &Value, measure: Measure, path: &mut Vec<String>, out: &mut Vec<Trials>) {
-    match value {
-        Value::Array(items) => {
-            let parsed: Vec<(f64, bool)> =
-                items.iter().filter_map(|v| as_trial(v, measure)).collect();
-            if !parsed.is_empty() && parsed.len() == items.len() {
-                let method = path
-                    .iter()
-                    .rev()
-                    .find(|k| !GENERIC.contains(&k.as_str()) && k.parse::<usize>().is_err())
-                    .cloned()
-                    .unwrap_or_else(|| format!("method {}", out.len() + 1));
-                out.push(Trials {
-                    method,
-                    trials: parsed,
-                });
-                return;
-            }
-            for (i, item) in items.iter().enumerate() {
-                // A list of methods may name each in a `method`/`name` field.
-                let name = item
-                    .get("method")
-                    .or_else(|| item.get("name"))
-                    .and_then(Value::as_str)
-                    .map_or_else(|| i.to_string(), str::to_string);
-                path.push(name);
-                collect(item, measure, path, out);
-                path.pop();
-            }
-        }
-        Value::Object(map) => {
-            for (k, v) in map {
-                path.push(k.clone());
-                collect(v, measure, path, out);
-                path.pop();
-            }
-        }
-        _ => {}
-    }
-}
-
-/// Per method, its summary as `phd sim --json` writes it (`methods[]`
-/// with `method` and `summary`): trials, successes, rate with its 95 %
-/// interval, peak force, time. Missing fields stay empty.
-pub fn summaries(value: &Value) -> Vec<[String; 6]> {
-    let Some(methods) = value.get("methods").and_then(Value::as_array) else {
-        return Vec::new();
-    };
-    methods
+/// Per method with a summary: trials, successes, rate with its 95 %
+/// interval, peak force, time, as table cells.
+pub fn summaries(report: &SimReport) -> Vec<[String; 6]> {
+    report
+        .methods
         .iter()
         .filter_map(|m| {
-            let name = m.get("method")?.as_str()?.to_string();
-            let s = m.get("summary").filter(|s| s.is_object())?;
-            let f = |k: &str| s.get(k).and_then(Value::as_f64);
-            let ci = s
-                .get("success_ci95")
-                .and_then(Value::as_array)
-                .and_then(|c| Some((c.first()?.as_f64()?, c.get(1)?.as_f64()?)));
-            let text = |v: Option<f64>, digits: usize| {
-                v.map_or_else(|| "–".to_string(), |v| format!("{v:.digits$}"))
-            };
+            let s = m.summary.as_ref()?;
+            let [lo, hi] = s.success_ci95;
             Some([
-                name,
-                format!("{}/{}", text(f("successes"), 0), text(f("trials"), 0)),
-                text(f("success_rate").map(|r| 100.0 * r), 1),
-                ci.map_or_else(
-                    || "–".to_string(),
-                    |(lo, hi)| format!("{:.1} – {:.1}", 100.0 * lo, 100.0 * hi),
-                ),
-                text(f("peak_force_max_n"), 2),
-                text(f("time_median_s"), 2),
+                m.method.name().to_string(),
+                format!("{}/{}", s.successes, s.trials),
+                format!("{:.1}", 100.0 * s.success_rate()),
+                format!("{:.1} – {:.1}", 100.0 * lo, 100.0 * hi),
+                format!("{:.2}", s.peak_force_max_n),
+                format!("{:.2}", s.time_median_s),
             ])
         })
         .collect()
@@ -271,71 +203,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn finds_methods_and_bins_them() {
-        let v: Value = serde_json::from_str(
-            r#"{"world": "corner",
-                "task": {"summary": {"trials": 4}, "trials": [
-                    {"rotation_deg": 0.5, "success": true},
-                    {"rotation_deg": 1.5, "success": true},
-                    {"rotation_deg": 2.5, "success": false},
-                    {"rotation_deg": 2.0, "success": true}]},
-                "baseline": {"trials": [
-                    {"rotation_deg": 0.5, "success": true},
-                    {"rotation_deg": 2.5, "success": false}]}}"#,
-        )
-        .expect("json");
-        let t = trials(&v, Measure::Rotation);
-        let names: Vec<&str> = t.iter().map(|t| t.method.as_str()).collect();
-        assert_eq!(names, ["task", "baseline"]);
-        let e = edges(&t, 5);
+    fn bins_put_an_edge_in_the_upper_bin() {
+        let t = Trials {
+            method: "task".into(),
+            trials: vec![(0.5, true), (1.5, true), (2.5, false), (2.0, true)],
+        };
+        let e = edges(std::slice::from_ref(&t), 5);
         assert_eq!(e, vec![0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
-        let b = bins(&t[0], &e);
+        let b = bins(&t, &e);
         // 0.5 → [0.5, 1), 1.5 → [1.5, 2), 2.0 and 2.5 in their own bins.
         let counts: Vec<usize> = b.iter().map(|b| b.trials).collect();
         assert_eq!(counts, [0, 1, 0, 1, 1, 1]);
         assert_eq!(b[5].rate(), Some(0.0));
         assert_eq!(b[4].rate(), Some(1.0));
-    }
-
-    #[test]
-    fn reads_the_phd_sim_format() {
-        // As src/commands/sim.rs writes it: methods with per-axis rotations.
-        let v: Value = serde_json::from_str(
-            r#"{"trials": 2, "methods": [
-                {"method": "task", "summary": {"trials": 2}, "trials": [
-                    {"rotation_deg": [0.1, 0.2, 3.0], "misalignment_rotation_deg": 3.01, "success": true},
-                    {"rotation_deg": [0.0, 0.0, 1.0], "misalignment_rotation_deg": 1.0, "success": false}]},
-                {"method": "replay", "trials": [
-                    {"rotation_deg": [0.0, 0.0, 1.0], "misalignment_rotation_deg": 1.0, "success": false}]}]}"#,
-        )
-        .expect("json");
-        let t = trials(&v, Measure::Rotation);
-        assert_eq!(t.len(), 2);
-        assert_eq!(t[0].method, "task");
-        assert_eq!(t[0].trials, vec![(3.01, true), (1.0, false)]);
-        assert_eq!(t[1].method, "replay");
-    }
-
-    #[test]
-    fn summaries_as_phd_sim_writes_them() {
-        let v: Value = serde_json::from_str(
-            r#"{"methods": [{"method": "task", "summary": {"trials": 40, "successes": 39,
-                "success_rate": 0.975, "success_ci95": [0.871, 0.996],
-                "peak_force_max_n": 11.5, "time_median_s": 20.25}, "trials": []},
-                {"method": "replay", "summary": null, "trials": []}]}"#,
-        )
-        .expect("json");
-        let s = summaries(&v);
-        assert_eq!(s.len(), 1, "a method without a summary is left out");
-        assert_eq!(
-            s[0],
-            ["task", "39/40", "97.5", "87.1 – 99.6", "11.50", "20.25"].map(String::from)
-        );
-    }
-
-    #[test]
-    fn nothing_without_trials() {
-        let v: Value = serde_json::from_str(r#"{"task": {"success_rate": 1.0}}"#).expect("json");
-        assert!(trials(&v, Measure::Rotation).is_empty());
     }
 }

@@ -1,0 +1,135 @@
+//! Monte Carlo evaluation of a checked script (`phd sim`): N misaligned
+//! workpieces of a world, beside the replay baseline on the same N, into
+//! one [`SimReport`]. The success definition is phd-eval's module doc.
+
+use anyhow::{anyhow, bail, Result};
+use phd_compiler::plan::Plan;
+use phd_eval::replay::{choose, Choice, ReplayConfig};
+use phd_eval::{
+    evaluate, Cell, Evaluation, Method, MisalignmentRange, SimReport, Timing, TrialConfig,
+};
+use std::path::PathBuf;
+
+use super::folder::DemoFolder;
+
+/// What to evaluate.
+#[derive(Debug, Clone)]
+pub struct SimOptions {
+    /// The script as the user named it.
+    pub script: String,
+    /// A built-in world or a world file.
+    pub world: String,
+    pub trials: usize,
+    pub config: TrialConfig,
+    /// The demonstrations: their misalignments bound the trials' range
+    /// (unless `world_range`), and the replay baseline is chosen among them
+    /// when `replay` is set.
+    pub demos: Option<PathBuf>,
+    pub replay: Option<ReplayConfig>,
+    pub world_range: bool,
+    pub threads: usize,
+}
+
+/// What came of it.
+#[derive(Debug, Clone)]
+pub struct Evaluated {
+    pub report: SimReport,
+    pub timing: Timing,
+    /// Things the user should know (a folder recorded in another world, a
+    /// replay measured as one contact state).
+    pub warnings: Vec<String>,
+}
+
+fn validate(opts: &SimOptions) -> Result<()> {
+    if !(opts.config.rate_hz.is_finite() && opts.config.rate_hz > 0.0) {
+        bail!(
+            "the control rate must be a positive number, not {}",
+            opts.config.rate_hz
+        );
+    }
+    if let Some(r) = &opts.replay {
+        if !(r.stiffness_n_per_mm.is_finite() && r.stiffness_n_per_mm > 0.0) {
+            bail!("the replay stiffness must be a positive number");
+        }
+        if opts.demos.is_none() {
+            bail!("the replay baseline needs the demonstrations");
+        }
+    }
+    if opts.trials == 0 {
+        bail!("at least one trial is needed");
+    }
+    Ok(())
+}
+
+/// The demonstrated range and, if asked for, the baseline.
+fn from_demos(
+    opts: &SimOptions,
+    cell: &Cell,
+    warnings: &mut Vec<String>,
+) -> Result<(Option<MisalignmentRange>, Option<Choice>)> {
+    let Some(dir) = &opts.demos else {
+        return Ok((None, None));
+    };
+    let folder = DemoFolder::read(dir)?;
+    if let Some(theirs) = &folder.world {
+        if theirs.spec.name != cell.world.spec.name {
+            warnings.push(format!(
+                "{} was recorded in world `{}`, evaluated in `{}`",
+                dir.display(),
+                theirs.spec.name,
+                cell.world.spec.name
+            ));
+        }
+    }
+    let range = folder
+        .misalignments()
+        .and_then(|m| MisalignmentRange::spanned(&m));
+    let Some(replay) = &opts.replay else {
+        return Ok((range, None));
+    };
+    let (choice, unsegmented) = choose(
+        &folder.with_misalignments(),
+        folder.gravity()?,
+        cell,
+        replay,
+    )
+    .map_err(|e| anyhow!("{}: {e}", dir.display()))?;
+    if let Some(e) = unsegmented {
+        warnings.push(format!(
+            "{}: the demonstrations do not segment ({e}); the replay's constraint force is measured as one state",
+            dir.display()
+        ));
+    }
+    Ok((range, Some(choice)))
+}
+
+/// Runs the evaluation of `plan`; `progress` is called once per trial.
+pub fn run(
+    opts: &SimOptions,
+    plan: &Plan,
+    progress: &(dyn Fn(Method) + Sync),
+) -> Result<Evaluated> {
+    validate(opts)?;
+    let (world, _) = super::world::resolve(&opts.world)?;
+    let mut cell = Cell::of(world);
+    let mut warnings = Vec::new();
+    let (range, choice) = from_demos(opts, &cell, &mut warnings)?;
+    if !opts.world_range {
+        cell.range = range;
+    }
+    let evaluation = Evaluation {
+        script: &opts.script,
+        plan,
+        cell: &cell,
+        trials: opts.trials,
+        config: opts.config,
+        threads: opts.threads,
+        baseline: choice.as_ref().zip(opts.replay),
+    };
+    let (report, timing) = evaluate(&evaluation, progress);
+    Ok(Evaluated {
+        report,
+        timing,
+        warnings,
+    })
+}

@@ -1,0 +1,202 @@
+//! A folder of demonstrations, as `phd demonstrate` writes it: every
+//! `*.csv` in name order, each with its `.truth.json` ground-truth sidecar
+//! where there is one, and the world they were recorded in (`world.toml`)
+//! where there is one.
+
+use anyhow::{bail, Context, Result};
+use phd_analysis::contact::GravityLoad;
+use phd_demo::{DemoFile, Demonstration, GroundTruth, Misalignment};
+use std::path::{Path, PathBuf};
+
+/// One demonstration of the folder, with its ground truth if it has one.
+#[derive(Debug, Clone)]
+pub struct Demo {
+    pub file: DemoFile,
+    pub truth: Option<GroundTruth>,
+    /// The tool weight to remove from its forces: from the ground truth,
+    /// else the CSV's metadata.
+    pub gravity: GravityLoad,
+}
+
+impl Demo {
+    pub fn new(file: DemoFile, truth: Option<GroundTruth>) -> Result<Demo> {
+        let gravity = match &truth {
+            Some(t) => GravityLoad {
+                tool_mass_kg: t.tool_mass_kg,
+                gravity_m_per_s2: t.gravity_m_per_s2,
+            },
+            None => gravity_of(std::slice::from_ref(&file))?,
+        };
+        Ok(Demo {
+            file,
+            truth,
+            gravity,
+        })
+    }
+
+    pub fn name(&self) -> &str {
+        &self.file.demonstration.name
+    }
+
+    /// The free-motion samples: `segment` (the analysis's range of the
+    /// free-motion subtask) when known, else the first contact state when
+    /// the truth labels it, else the whole demonstration.
+    pub fn free_motion_part(&self, segment: Option<std::ops::Range<usize>>) -> Demonstration {
+        let d = &self.file.demonstration;
+        let range = segment.unwrap_or_else(|| {
+            let end = self
+                .truth
+                .as_ref()
+                .filter(|t| t.labels.len() == d.samples.len())
+                .and_then(|t| t.labels.iter().position(|&l| l != t.labels[0]))
+                .unwrap_or(d.samples.len());
+            0..end
+        });
+        Demonstration {
+            name: d.name.clone(),
+            samples: d.samples[range].to_vec(),
+        }
+    }
+}
+
+/// The folder's contents.
+#[derive(Debug, Clone)]
+pub struct DemoFolder {
+    pub dir: PathBuf,
+    pub demos: Vec<Demo>,
+    /// `world.toml`, read.
+    pub world: Option<phd_sim::World>,
+}
+
+impl DemoFolder {
+    /// Reads every CSV of `dir` (in name order), its sidecars and world.
+    pub fn read(dir: &Path) -> Result<DemoFolder> {
+        let demos = read_csvs(dir)?
+            .into_iter()
+            .map(|file| {
+                let truth =
+                    read_truth(&dir.join(format!("{}.truth.json", file.demonstration.name)))?;
+                Demo::new(file, truth)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let world_path = dir.join("world.toml");
+        let world = if world_path.is_file() {
+            Some(super::world::read(&world_path)?)
+        } else {
+            None
+        };
+        Ok(DemoFolder {
+            dir: dir.to_path_buf(),
+            demos,
+            world,
+        })
+    }
+
+    pub fn files(&self) -> Vec<DemoFile> {
+        self.demos.iter().map(|d| d.file.clone()).collect()
+    }
+
+    pub fn demonstrations(&self) -> Vec<Demonstration> {
+        self.demos
+            .iter()
+            .map(|d| d.file.demonstration.clone())
+            .collect()
+    }
+
+    /// Each demonstration with the misalignment its ground truth records.
+    pub fn with_misalignments(&self) -> Vec<(Demonstration, Option<Misalignment>)> {
+        self.demos
+            .iter()
+            .map(|d| {
+                (
+                    d.file.demonstration.clone(),
+                    d.truth.as_ref().map(|t| t.misalignment),
+                )
+            })
+            .collect()
+    }
+
+    /// The misalignments of every demonstration, when every one has ground
+    /// truth.
+    pub fn misalignments(&self) -> Option<Vec<Misalignment>> {
+        self.demos
+            .iter()
+            .map(|d| d.truth.as_ref().map(|t| t.misalignment))
+            .collect()
+    }
+
+    /// The tool's weight on the sensor, from the CSV metadata (the same in
+    /// every file, or the analysis would mix recordings).
+    pub fn gravity(&self) -> Result<GravityLoad> {
+        gravity_of(&self.files())
+    }
+}
+
+/// Reads every demonstration CSV of `dir`, in name order.
+pub fn read_csvs(dir: &Path) -> Result<Vec<DemoFile>> {
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read directory {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        bail!("no .csv demonstrations in {}", dir.display());
+    }
+    paths
+        .iter()
+        .map(|p| {
+            let shown = p.display().to_string();
+            let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
+            Ok(phd_demo::read_csv_from(file, &shown)?)
+        })
+        .collect()
+}
+
+fn read_truth(path: &Path) -> Result<Option<GroundTruth>> {
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    Ok(Some(GroundTruth::from_json(&text, &shown)?))
+}
+
+fn metadata_number(file: &DemoFile, key: &str, shown: &str) -> Result<Option<Vec<f64>>> {
+    file.metadata
+        .get(key)
+        .map(|v| {
+            v.split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<Vec<f64>, _>>()
+                .map_err(|_| anyhow::anyhow!("{shown}: metadata `{key}: {v}` is not a number list"))
+        })
+        .transpose()
+}
+
+/// The tool's weight on the sensor, from the CSV metadata (the same in every
+/// file, or the analysis would mix recordings).
+pub fn gravity_of(files: &[DemoFile]) -> Result<GravityLoad> {
+    let mut load: Option<GravityLoad> = None;
+    for f in files {
+        let name = &f.demonstration.name;
+        let mass = metadata_number(f, "tool_mass_kg", name)?.and_then(|v| v.first().copied());
+        let g = metadata_number(f, "gravity_m_per_s2", name)?;
+        let this = GravityLoad {
+            tool_mass_kg: mass.unwrap_or(0.0),
+            gravity_m_per_s2: match g.as_deref() {
+                Some([x, y, z]) => [*x, *y, *z],
+                Some(_) => bail!("{name}: gravity_m_per_s2 needs 3 numbers"),
+                None => [0.0, 0.0, -9.81],
+            },
+        };
+        match load {
+            None => load = Some(this),
+            Some(l) if l != this => {
+                bail!("{name}: tool mass or gravity differs from the other demonstrations")
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(load.unwrap_or(GravityLoad::NONE))
+}

@@ -1,0 +1,15 @@
+//! The pipeline as library functions, one module per step: the commands in
+//! `src/commands/` parse arguments, call one of these and print; `phd demo`
+//! chains them directly. This is where files are read and written: the
+//! stage crates below do no I/O.
+
+pub mod analyze;
+pub mod check;
+pub mod demo;
+pub mod demonstrate;
+pub mod evaluate;
+pub mod files;
+pub mod folder;
+pub mod report;
+pub mod simulated_run;
+pub mod world;

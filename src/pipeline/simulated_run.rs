@@ -1,0 +1,79 @@
+//! One run of a checked script over LCM against the simulated robot, in
+//! lock-step on an in-process `memq://` bus (nothing on the network), with
+//! every message recorded as an LCM event log: what `phd demo` shows a new
+//! user before any Monte Carlo.
+
+use anyhow::{Context, Result};
+use phd_compiler::plan::Plan;
+use phd_eval::lockstep::{run_lockstep, Tamper};
+use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
+use phd_eval::{Cell, Release};
+use phd_runtime::bus::Bus;
+use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
+use std::path::Path;
+
+/// How the run went.
+#[derive(Debug, Clone)]
+pub struct SimulatedRun {
+    pub outcome: Option<Outcome>,
+    pub cycles: u64,
+    /// (subtask, cycle it ended).
+    pub ended: Vec<(String, u64)>,
+    /// Where the part ended, from the goal, mm.
+    pub goal_error_mm: f64,
+    pub goal_tolerance_mm: f64,
+    pub misalignment: phd_demo::Misalignment,
+}
+
+impl SimulatedRun {
+    /// Done, and the part at the goal.
+    pub fn succeeded(&self) -> bool {
+        self.outcome == Some(Outcome::Done) && self.goal_error_mm <= self.goal_tolerance_mm
+    }
+}
+
+/// Runs `plan` in `world` (at its placement) on the workpiece misaligned by
+/// `seed`, recording to `log`.
+pub fn run(world: &phd_sim::World, plan: Plan, seed: u64, log: &Path) -> Result<SimulatedRun> {
+    let cell = Cell::of(world.clone());
+    let misalignment = cell.misalignment(seed);
+    let mut robot = SimRobot::new(
+        world,
+        SimRobotConfig {
+            misalignment: Some(misalignment),
+            world_origin_mm: cell.placement.origin_mm,
+            world_yaw_deg: cell.placement.yaw_deg,
+            ..SimRobotConfig::default()
+        },
+    );
+    let mut bus = Bus::new("memq://")?;
+    let _ = std::fs::remove_file(log);
+    bus.record(log)
+        .with_context(|| format!("recording to {}", log.display()))?;
+    let mut executor = Executor::new(plan, ExecutorConfig::default());
+    let max_cycles = 600_000; // ten minutes at 1 kHz
+    let mut release = Release::default();
+    let report = run_lockstep(
+        &mut bus,
+        &mut executor,
+        &mut robot,
+        max_cycles,
+        |_, state| {
+            release.observe(state);
+            Tamper::Publish
+        },
+    )?;
+    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
+    Ok(SimulatedRun {
+        outcome: report.outcome,
+        cycles: report.cycles,
+        ended: executor
+            .ended
+            .iter()
+            .map(|e| (e.name.clone(), e.cycle))
+            .collect(),
+        goal_error_mm: (end_world - cell.goal_world_mm(&misalignment)).norm(),
+        goal_tolerance_mm: world.spec.task.goal_tolerance_mm,
+        misalignment,
+    })
+}
