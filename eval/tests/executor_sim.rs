@@ -7,99 +7,11 @@
 #[path = "sim_support/mod.rs"]
 mod support;
 
+use support::runs::*;
+
 use nalgebra::Vector3;
 use phd_demo::Misalignment;
-use phd_eval::lockstep::{run_lockstep, Tamper};
-use phd_eval::sim_robot::SimRobot;
-use phd_runtime::bus::Bus;
-use phd_runtime::executor::{Executor, Outcome};
 use support::*;
-
-const MAX_CYCLES: u64 = 120_000;
-
-/// The executor, the robot, the world and the largest force magnitude the
-/// robot felt.
-type Run = (Executor, SimRobot, phd_sim::World, f64);
-
-/// Runs the example `task` against the world of the same name, placed by
-/// its `[placement]`; `Err` unless the task ends `Done`.
-fn try_run(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Result<Run, String> {
-    let world = world(task);
-    let mut robot = placed_robot(&world, misalignment, seed);
-    let mut executor = executor(lower(&example(task)));
-    let mut bus = Bus::new("memq://").expect("memq bus");
-    let mut max_force: f64 = 0.0;
-    let report = run_lockstep(&mut bus, &mut executor, &mut robot, MAX_CYCLES, |_, s| {
-        max_force = max_force.max(Vector3::from(s.wrench.force_n).norm());
-        Tamper::Publish
-    })
-    .expect("bus");
-    match report.outcome {
-        Some(Outcome::Done) => Ok((executor, robot, world, max_force)),
-        other => Err(format!("{task}: {other:?}, {:?}", report.statuses.last())),
-    }
-}
-
-fn run(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Run {
-    try_run(task, misalignment, seed).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// Where subtask `name` ended: base frame.
-fn ended_in_base(executor: &Executor, name: &str) -> Vector3<f64> {
-    let e = executor.ended.iter().find(|e| e.name == name);
-    e.unwrap_or_else(|| panic!("{name} did not end"))
-        .position_mm
-}
-
-/// Where subtask `name` ended, in the (misaligned) workpiece frame.
-fn ended_at(
-    executor: &Executor,
-    robot: &SimRobot,
-    world: &phd_sim::World,
-    name: &str,
-) -> Vector3<f64> {
-    in_workpiece(world, robot, ended_in_base(executor, name))
-}
-
-/// The subtask at whose end each example has done its work (the part is
-/// let go after it, or the task ends): there the tool must be within the
-/// world's goal tolerance of its goal.
-const FINAL_SUBTASK: [(&str, &str); 4] = [
-    ("obstacles2d", "course"),
-    ("obstacles3d", "over_obstacle"),
-    ("corner", "to_stop"),
-    ("lid_on_box", "along_top"),
-];
-
-/// Success as the world defines it: the task done, the final subtask's end
-/// within the goal tolerance of the world's goal (in the workpiece frame
-/// when the goal is given there), the force below the task's `supervise`
-/// limit (any force at all in the obstacle courses: free motion).
-fn success(task: &str, misalignment: Option<Misalignment>, seed: u64) -> Result<(), String> {
-    let (executor, robot, world, max_force) = try_run(task, misalignment, seed)?;
-    let (_, last) = FINAL_SUBTASK
-        .iter()
-        .find(|(t, _)| *t == task)
-        .expect("a task of the table");
-    let spec = &world.spec.task;
-    let error = if world.spec.workpiece.pieces.is_empty() {
-        (ended_in_base(&executor, last) - in_base(&world, spec.goal)).norm()
-    } else {
-        (ended_at(&executor, &robot, &world, last) - Vector3::from(spec.goal)).norm()
-    };
-    let force_limit = match task {
-        "obstacles2d" | "obstacles3d" => 1e-9,
-        "corner" => 16.0,
-        _ => 14.0,
-    };
-    if error > spec.goal_tolerance_mm || max_force >= force_limit {
-        return Err(format!(
-            "{task} seed {seed} {:?}: {error:.1} mm from the goal, {max_force:.2} N",
-            robot.misalignment()
-        ));
-    }
-    Ok(())
-}
 
 #[test]
 fn obstacle_courses_end_at_the_world_goal_without_touching_anything() {
@@ -196,71 +108,70 @@ fn lid_on_box_goes_up_the_side_over_the_edge_onto_the_top_to_the_stop() {
     }
 }
 
-/// The success rate of every example over `seeds` misaligned workpieces.
-fn success_rates(seeds: u64) -> Vec<(&'static str, u64, Vec<String>)> {
-    FINAL_SUBTASK
-        .iter()
-        .map(|(task, _)| {
-            let failures: Vec<String> = (0..seeds)
-                .filter_map(|seed| success(task, None, seed).err())
-                .collect();
-            (*task, seeds - failures.len() as u64, failures)
+/// Sixteen corners of the 64 of a 6-axis range: a 2^(6-2) fractional
+/// factorial design (bits 0-3 free; bit 4 = b0^b1^b2, bit 5 = b1^b2^b3), so
+/// each axis is at each bound in 8 runs and every pair of axes meets in all
+/// four sign combinations. All 64: `cargo run -p phd-eval --release
+/// --example range_corners`.
+fn factorial_corners() -> Vec<u32> {
+    (0..16u32)
+        .map(|i| {
+            let b = |k: u32| (i >> k) & 1;
+            i | (b(0) ^ b(1) ^ b(2)) << 4 | (b(1) ^ b(2) ^ b(3)) << 5
         })
         .collect()
 }
 
-/// Corner `i` of the world's misalignment range: bit k of `i` gives the
-/// sign of the k-th bound (translation x, y, z, then rotation x, y, z).
-fn range_corner(task: &str, i: u32) -> Misalignment {
-    let r = world(task).spec.workpiece.misalignment;
-    let bounds = [r.translation_mm, r.rotation_deg].concat();
-    let signed: Vec<f64> = (0..6)
-        .map(|k| {
-            if (i >> k) & 1 == 1 {
-                bounds[k]
-            } else {
-                -bounds[k]
+#[test]
+fn the_design_is_a_balanced_fraction_of_the_corners() {
+    let corners = factorial_corners();
+    let mut distinct = corners.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), 16);
+    for k in 0..6 {
+        let high = corners.iter().filter(|&&i| (i >> k) & 1 == 1).count();
+        assert_eq!(high, 8, "axis {k}");
+        for l in 0..k {
+            for signs in 0..4u32 {
+                let n = corners
+                    .iter()
+                    .filter(|&&i| ((i >> k) & 1) * 2 + ((i >> l) & 1) == signs)
+                    .count();
+                assert_eq!(n, 4, "axes {k}, {l}, signs {signs}");
             }
-        })
-        .collect();
-    Misalignment {
-        translation_mm: [signed[0], signed[1], signed[2]],
-        rotation_deg: [signed[3], signed[4], signed[5]],
-    }
-}
-
-/// The contact tasks at two corners of their worlds' misalignment range,
-/// where the errors the compliance must absorb are largest (+x shift, all
-/// else negative, as where corner's `to_stop` once stopped short; and the
-/// opposite corner); all 64 in the ignored test below.
-#[test]
-fn contact_tasks_succeed_at_corners_of_the_misalignment_range() {
-    for task in ["corner", "lid_on_box"] {
-        for i in [1, 62] {
-            success(task, Some(range_corner(task, i)), 0).unwrap_or_else(|e| panic!("{e}"));
         }
     }
 }
 
+/// The contact tasks at sixteen corners of their worlds' misalignment
+/// range, where the errors the compliance must absorb are largest.
 #[test]
-#[ignore = "64 corners per task: run with --ignored --nocapture"]
-fn contact_tasks_at_every_corner_of_the_misalignment_range() {
-    for task in ["corner", "lid_on_box"] {
-        let failures: Vec<String> = (0..64)
-            .filter_map(|i| success(task, Some(range_corner(task, i)), 0).err())
+fn contact_tasks_succeed_at_sixteen_corners_of_the_misalignment_range() {
+    let corners = factorial_corners();
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let runs: Vec<_> = ["corner", "lid_on_box"]
+            .into_iter()
+            .flat_map(|task| [(task, 0), (task, 1)])
+            .map(|(task, half)| {
+                let corners = &corners;
+                scope.spawn(move || {
+                    corners
+                        .iter()
+                        .skip(half)
+                        .step_by(2)
+                        .filter_map(|&i| {
+                            success(task, Some(range_corner(task, i)), 0)
+                                .err()
+                                .map(|e| format!("corner {i}: {e}"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
             .collect();
-        println!("{task}: {}/64 corners succeed", 64 - failures.len());
-        assert!(failures.is_empty(), "{}", failures.join("\n"));
-    }
-}
-
-#[test]
-#[ignore = "100 seeds per example: run with --ignored --nocapture for the success rates"]
-fn success_rate_of_every_example_over_100_seeds() {
-    for (task, ok, failures) in success_rates(100) {
-        println!("{task}: {ok}/100 succeed");
-        for f in failures.iter().take(3) {
-            println!("  {f}");
-        }
-    }
+        runs.into_iter()
+            .flat_map(|r| r.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -3,6 +3,8 @@
 //! tasks are in the RV-M1 base frame, the worlds in their own).
 #![allow(dead_code)] // each test binary uses a part
 
+pub mod runs;
+
 use nalgebra::Vector3;
 use phd_compiler::plan::Plan;
 use phd_demo::Misalignment;
