@@ -56,6 +56,11 @@ enum Command {
     /// Monte Carlo evaluation of a script on misaligned workpieces, beside
     /// a replay of the best demonstration.
     Sim(commands::sim::Args),
+    /// The whole job on N fresh demonstration sets: how many analyse and
+    /// check, pooled success against the replay baseline, the worst set.
+    Eval(commands::eval::Args),
+    /// Join the reports of `phd eval --shard K/N` runs into one.
+    EvalMerge(commands::eval::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -75,6 +80,8 @@ fn main() -> ExitCode {
         Command::SimRobot(args) => commands::sim_robot::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Sim(args) => commands::sim::run(&args),
+        Command::Eval(args) => commands::eval::run(&args),
+        Command::EvalMerge(args) => commands::eval::merge(&args),
     };
     match result {
         Ok(code) => code,

@@ -41,6 +41,7 @@ pub mod lockstep;
 pub mod measures;
 pub mod replay;
 pub mod report;
+pub mod sets;
 pub mod sim_robot;
 pub mod statistics;
 pub mod trial;

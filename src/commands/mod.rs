@@ -6,6 +6,7 @@ pub mod check;
 pub mod demo;
 pub mod demonstrate;
 pub mod diff;
+pub mod eval;
 pub mod explain;
 pub mod fmt;
 pub mod plot;

@@ -97,6 +97,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             ..ReplayConfig::default()
         }),
         world_range: args.world_range,
+        replay_optional: false,
         threads: args.threads.unwrap_or_else(|| {
             std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
         }),

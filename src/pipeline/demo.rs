@@ -20,7 +20,7 @@ use super::evaluate::SimOptions;
 use super::files::write_atomically;
 
 /// The RV-M1 model, shipped inside the binary so `phd demo` runs anywhere.
-const RV_M1_URDF: &str = include_str!("../../targets/robots/rv_m1.urdf");
+pub const RV_M1_URDF: &str = include_str!("../../targets/robots/rv_m1.urdf");
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -417,6 +417,7 @@ fn monte_carlo(run: &Run<'_>, checked: &Checked) -> Result<StepResult> {
         demos: Some(run.demos_dir()),
         replay: Some(ReplayConfig::default()),
         world_range: false,
+        replay_optional: false,
         threads: std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
     };
     let bar = spinner(run.opts.progress, "monte carlo");

@@ -28,6 +28,9 @@ pub struct SimOptions {
     pub replay: Option<ReplayConfig>,
     pub world_range: bool,
     pub threads: usize,
+    /// Evaluate the task alone when no demonstration can be the baseline
+    /// (the reason goes to [`Evaluated::no_replay`]) instead of failing.
+    pub replay_optional: bool,
 }
 
 /// What came of it.
@@ -38,6 +41,8 @@ pub struct Evaluated {
     /// Things the user should know (a folder recorded in another world, a
     /// replay measured as one contact state).
     pub warnings: Vec<String>,
+    /// Why the baseline did not run, when it was optional and could not.
+    pub no_replay: Option<String>,
 }
 
 fn validate(opts: &SimOptions) -> Result<()> {
@@ -66,6 +71,7 @@ fn from_demos(
     opts: &SimOptions,
     cell: &Cell,
     warnings: &mut Vec<String>,
+    no_replay: &mut Option<String>,
 ) -> Result<(Option<MisalignmentRange>, Option<Choice>)> {
     let Some(dir) = &opts.demos else {
         return Ok((None, None));
@@ -87,13 +93,20 @@ fn from_demos(
     let Some(replay) = &opts.replay else {
         return Ok((range, None));
     };
-    let (choice, unsegmented) = choose(
+    let chosen = choose(
         &folder.with_misalignments(),
         folder.gravity()?,
         cell,
         replay,
-    )
-    .map_err(|e| anyhow!("{}: {e}", dir.display()))?;
+    );
+    let (choice, unsegmented) = match chosen {
+        Ok(c) => c,
+        Err(e) if opts.replay_optional => {
+            *no_replay = Some(e.to_string());
+            return Ok((range, None));
+        }
+        Err(e) => return Err(anyhow!("{}: {e}", dir.display())),
+    };
     if let Some(e) = unsegmented {
         warnings.push(format!(
             "{}: the demonstrations do not segment ({e}); the replay's constraint force is measured as one state",
@@ -113,7 +126,8 @@ pub fn run(
     let (world, _) = super::world::resolve(&opts.world)?;
     let mut cell = Cell::of(world);
     let mut warnings = Vec::new();
-    let (range, choice) = from_demos(opts, &cell, &mut warnings)?;
+    let mut no_replay = None;
+    let (range, choice) = from_demos(opts, &cell, &mut warnings, &mut no_replay)?;
     if !opts.world_range {
         cell.range = range;
     }
@@ -131,5 +145,6 @@ pub fn run(
         report,
         timing,
         warnings,
+        no_replay,
     })
 }

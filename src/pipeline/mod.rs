@@ -11,5 +11,6 @@ pub mod evaluate;
 pub mod files;
 pub mod folder;
 pub mod report;
+pub mod sets;
 pub mod simulated_run;
 pub mod world;
