@@ -1,6 +1,6 @@
 //! `phd analyze` on the demonstrations of every example world writes a
 //! complete script that is in canonical layout and passes `phd check`
-//! against the RV-M1 model (issue 6); the scripts are pinned as snapshots
+//! against the RV-M1 model; the scripts are pinned as snapshots
 //! so a change in what the analysis writes is reviewed like code.
 
 use std::path::{Path, PathBuf};

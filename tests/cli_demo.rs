@@ -1,4 +1,4 @@
-//! `phd demo` end to end in a temporary folder (issue 10): every artefact is
+//! `phd demo` end to end in a temporary folder: every artefact is
 //! checked here on its own terms, not by trusting the demo's summary: the
 //! script parses, is in canonical layout and passes the checks against the
 //! RV-M1 URDF; the Movemaster file is accepted by the emulator's loader; the
