@@ -46,7 +46,7 @@ fn check_script(out: &Path) {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("targets/robots/rv_m1.urdf"),
     )
     .expect("urdf");
-    let caps = phd_compiler::check::robot::Capabilities::lcm();
+    let caps = phd_targets::Target::lcm().capabilities();
     let against = phd_compiler::check::Against {
         urdf: Some((&urdf, "rv_m1.urdf", None, None)),
         target: Some(&caps),

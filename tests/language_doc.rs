@@ -1,13 +1,16 @@
 //! grammar/LANGUAGE.md documents every diagnostic code of the table, and
-//! nothing the table does not have.
+//! nothing the table does not have, and names every retired id.
 
-use phd_compiler::diagnostics::CODES;
+use phd_compiler::diagnostics::{CODES, RETIRED};
 
 #[test]
 fn every_code_is_documented_once() {
     let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/grammar/LANGUAGE.md"))
         .expect("LANGUAGE.md");
-    let rows: Vec<&str> = doc.lines().filter(|l| l.starts_with("| E0")).collect();
+    let rows: Vec<&str> = doc
+        .lines()
+        .filter(|l| l.starts_with("| E0") || l.starts_with("| M0"))
+        .collect();
     for info in CODES {
         let n = rows
             .iter()
@@ -28,6 +31,31 @@ fn every_code_is_documented_once() {
         assert!(
             CODES.iter().any(|c| c.id == id),
             "LANGUAGE.md documents {id}, which the code table lacks"
+        );
+    }
+}
+
+#[test]
+fn every_retired_id_is_listed_with_its_replacement() {
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/grammar/LANGUAGE.md"))
+        .expect("LANGUAGE.md");
+    let para = doc
+        .split("\n\n")
+        .find(|p| p.starts_with("Retired ids"))
+        .expect("a paragraph of retired ids");
+    let para = para.replace('\n', " ");
+    for r in RETIRED {
+        let at = para
+            .find(r.id)
+            .unwrap_or_else(|| panic!("{} not listed", r.id));
+        // The replacement follows the id, in its clause (up to a `;`).
+        let rest = &para[at..];
+        let clause = &rest[..rest.find(';').unwrap_or(rest.len())];
+        assert!(
+            clause.contains(r.now.id()),
+            "{} should say it is {} now",
+            r.id,
+            r.now.id()
         );
     }
 }

@@ -1,9 +1,11 @@
 //! Every diagnostic code has bad scripts in tests/cases/<stage>/<CODE>[-what].phd.
 //! Each runs through the checks of its stage: `syntax` and `check` the
 //! robot-free ones, `robot` also against targets/robots/rv_m1.urdf (or the
-//! `<CODE>.urdf` beside the case), `target` also against the Movemaster's
-//! capabilities. The report must carry the code its file is named after,
-//! and the rendered report is a snapshot beside the source.
+//! `<CODE>.urdf` beside the case), `target` also against the capabilities
+//! of the Movemaster's profile (no force or velocity sensing, contact
+//! inputs). The report must carry the code its file is named after, and the
+//! rendered report is a snapshot beside the source. The backend's own codes
+//! (M00xx) have their cases in targets/tests/cases/diagnostics.
 
 use phd_compiler::check::robot::Capabilities;
 use phd_compiler::check::{check_all, Against};
@@ -51,7 +53,13 @@ fn run_stage(path: &Path, source: &str) -> Vec<Diagnostic> {
         .file_name()
         .and_then(|s| s.to_str())
         .unwrap_or_default();
-    let movemaster = Capabilities::contact_inputs_only("movemaster");
+    // As targets/profiles/rv_m1.toml says; the compiler does not read profiles.
+    let movemaster = Capabilities {
+        name: "movemaster".into(),
+        senses_force: false,
+        contact_input: true,
+        senses_velocity: false,
+    };
     let against = Against {
         urdf: (stage == "robot").then_some((urdf.as_str(), origin, None, None)),
         target: (stage == "target").then_some(&movemaster),
@@ -62,7 +70,7 @@ fn run_stage(path: &Path, source: &str) -> Vec<Diagnostic> {
 #[test]
 fn every_code_has_a_bad_script() {
     let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
-    for info in CODES {
+    for info in CODES.iter().filter(|c| !c.code.is_backend()) {
         assert!(
             covered.iter().any(|c| c == info.id),
             "no tests/cases/*/{}.phd for `{}`",

@@ -79,7 +79,12 @@ fn joint_speed_bound() {
 #[test]
 fn movemaster_reads_contact_loss_from_its_inputs() {
     use phd_compiler::check::robot::{check_target, Capabilities};
-    let movemaster = Capabilities::contact_inputs_only("movemaster");
+    let movemaster = Capabilities {
+        name: "movemaster".into(),
+        senses_force: false,
+        contact_input: true,
+        senses_velocity: false,
+    };
     let script = |comply: &str| {
         format!("task t {{\n  guarded side {{\n{comply}    move along [0, 0, 1]\n    speed 10 mm/s\n    until velocity along [-1, 0, 0] > 6 mm/s\n  }}\n}}\n")
     };

@@ -4,6 +4,7 @@
 //! caller reads; errors name the file and line.
 
 use nalgebra::Vector3;
+use phd_compiler::check::robot::Capabilities;
 use serde::Deserialize;
 
 /// The RV-M1 profile shipped with phd (`targets/profiles/rv_m1.toml`).
@@ -15,6 +16,7 @@ pub struct Profile {
     pub name: String,
     /// The robot name a script must declare (`robot rv_m1`).
     pub robot: String,
+    pub senses: Senses,
     pub serial: Serial,
     pub memory: Memory,
     pub coordinates: Coordinates,
@@ -25,6 +27,18 @@ pub struct Profile {
     pub contact_inputs: Vec<ContactInput>,
     pub guarded: Guarded,
     pub commands: Commands,
+}
+
+/// What the robot itself measures and reports. Contact inputs are listed
+/// apart (`[[contact_inputs]]`): a profile with any can stand them for a
+/// force predicate along their direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Senses {
+    /// The force at the tool (a wrist force/torque sensor, joint torques).
+    pub force: bool,
+    /// The tool's velocity (or a pose fast enough to differentiate).
+    pub velocity: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -154,6 +168,18 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
+/// Parses TOML text into `T`; errors name `file` and the line.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+) -> Result<T, ProfileError> {
+    toml::from_str(text).map_err(|e| ProfileError {
+        file: file.to_string(),
+        line: e.span().map(|s| line_of(text, s.start)),
+        message: e.message().to_string(),
+    })
+}
+
 impl Profile {
     /// The shipped RV-M1 profile.
     pub fn rv_m1() -> Profile {
@@ -164,11 +190,7 @@ impl Profile {
 
     /// Parses and validates a profile; `file` names it in errors.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Profile, ProfileError> {
-        let profile: Profile = toml::from_str(text).map_err(|e| ProfileError {
-            file: file.to_string(),
-            line: e.span().map(|s| line_of(text, s.start)),
-            message: e.message().to_string(),
-        })?;
+        let profile: Profile = parse_toml(text, file)?;
         profile.validate().map_err(|(key, message)| ProfileError {
             file: file.to_string(),
             line: find_key_line(text, key),
@@ -243,6 +265,16 @@ impl Profile {
             return Err(("positions", "memory sizes must be positive".into()));
         }
         Ok(())
+    }
+
+    /// What the checker may assume the robot senses.
+    pub fn capabilities(&self) -> Capabilities {
+        Capabilities {
+            name: self.name.clone(),
+            senses_force: self.senses.force,
+            contact_input: !self.contact_inputs.is_empty(),
+            senses_velocity: self.senses.velocity,
+        }
     }
 
     /// Whether generated files may use this unverified command.

@@ -121,7 +121,7 @@ fn holding_still_lowers_to_a_timer_only_when_the_profile_enables_ti() {
     let ds = common::build_text("wait.phd", text, &profile).expect_err("needs TI");
     assert!(ds
         .iter()
-        .all(|d| d.code == phd_targets::movemaster::MCode::UnverifiedCommand));
+        .all(|d| d.code == phd_compiler::Code::UnverifiedCommand));
     profile.commands.unverified.push("TI".into());
     let file = common::build_text("wait.phd", text, &profile).expect("builds");
     // TI counts tenths of a second (MOVEMASTER.md §2): 2.5 s is TI 25.

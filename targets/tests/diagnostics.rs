@@ -1,61 +1,79 @@
-//! One bad script per Movemaster diagnostic code (tests/cases/diagnostics,
-//! named after the code; a `// profile: key=value` line adjusts the RV-M1
-//! profile): each is reported with exactly that code, and the rendered
-//! report is snapshotted beside the script.
+//! Bad scripts for the Movemaster (tests/cases/diagnostics), each named
+//! after the code it must get (`<CODE>[-what].phd`; a `// profile:
+//! key=value` line adjusts the RV-M1 profile), built as `phd build` builds
+//! them: the compiler's checks against the RV-M1 URDF and the profile's
+//! capabilities, then the backend. Each is reported with that code alone
+//! and a help line; the rendered report is snapshotted beside the script.
+//! Every backend code (M00xx) has a case here; the cases named after
+//! compiler codes are the backend's reports of them.
 
 mod common;
 
-use phd_targets::movemaster::{MCode, MCODES};
+use phd_compiler::diagnostics::{retired, Code, CODES};
+use std::path::PathBuf;
 
-fn adjust(profile: &mut phd_targets::Profile, text: &str) {
-    for tweak in text.lines().filter_map(|l| l.strip_prefix("// profile: ")) {
-        match tweak.split_once('=') {
-            Some(("positions", n)) => profile.memory.positions = n.parse().expect("n"),
-            Some(("program_lines", n)) => profile.memory.program_lines = n.parse().expect("n"),
-            Some(("unverified", "none")) => profile.commands.unverified.clear(),
-            _ => panic!("unknown profile tweak `{tweak}`"),
-        }
-    }
+fn cases() -> Vec<PathBuf> {
+    let dir = common::root().join("targets/tests/cases/diagnostics");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("cases folder")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "phd"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn stem(path: &std::path::Path) -> String {
+    path.file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or_default()
+        .to_string()
+}
+
+fn code_of(path: &std::path::Path) -> String {
+    stem(path).split('-').next().unwrap_or_default().to_string()
 }
 
 #[test]
-fn every_code_has_a_row_and_ids_are_unique() {
-    let codes = [
-        MCode::WrongRobot,
-        MCode::ToolOffset,
-        MCode::StiffnessOutsideBounds,
-        MCode::NoContactInput,
-        MCode::ContactThreshold,
-        MCode::UnverifiedCommand,
-        MCode::UnsupportedTermination,
-        MCode::TooManyPositions,
-        MCode::TooManyLines,
-        MCode::PositionOutOfRange,
-        MCode::Unreachable,
-    ];
-    assert_eq!(codes.len(), MCODES.len());
-    for (i, c) in codes.iter().enumerate() {
-        assert_eq!(c.info().code, *c);
-        assert_eq!(c.id(), format!("M{:04}", i + 1));
+fn every_backend_code_has_a_case_and_no_case_a_retired_id() {
+    let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
+    for info in CODES.iter().filter(|c| c.code.is_backend()) {
+        assert!(
+            covered.iter().any(|c| c == info.id),
+            "no tests/cases/diagnostics/{}.phd for `{}`",
+            info.id,
+            info.title
+        );
+    }
+    for id in &covered {
+        assert!(retired(id).is_none(), "a case is named after retired {id}");
+        assert!(
+            Code::from_id(id).is_some(),
+            "a case is named after unknown {id}"
+        );
     }
 }
 
 #[test]
 fn each_bad_script_gets_its_code() {
-    for info in MCODES {
-        let rel = format!("targets/tests/cases/diagnostics/{}.phd", info.id);
-        let text = common::read(&rel);
-        let mut profile = common::profile();
-        adjust(&mut profile, &text);
-        let name = format!("{}.phd", info.id);
+    for path in cases() {
+        let name = format!("{}.phd", stem(&path));
+        let text = std::fs::read_to_string(&path).expect("readable case");
+        let code = Code::from_id(&code_of(&path)).expect("a known code");
+        let toml =
+            common::tweaks::tweaked_profile(&common::read("targets/profiles/rv_m1.toml"), &text);
+        let profile = phd_targets::Profile::from_toml_str(&toml, &name).expect("tweaked profile");
         let ds = common::build_text(&name, &text, &profile).expect_err(&name);
         assert!(
-            ds.iter().all(|d| d.code == info.code),
+            ds.iter().all(|d| d.code == code),
             "{name}: {:?}",
-            ds.iter().map(|d| d.code).collect::<Vec<_>>()
+            ds.iter().map(|d| d.code.id()).collect::<Vec<_>>()
+        );
+        assert!(
+            ds.iter().all(|d| d.help.is_some()),
+            "{name}: a report without a help line"
         );
         let rendered = common::rendered(&name, &text, &ds);
-        assert!(rendered.contains(&format!("[{}]", info.id)));
-        insta::assert_snapshot!(info.id, format!("{text}\n---\n{rendered}"));
+        insta::assert_snapshot!(stem(&path), format!("{text}\n---\n{rendered}"));
     }
 }

@@ -87,3 +87,29 @@ fn bad_profiles_are_rejected_with_file_and_line() {
     ));
     assert!(e.contains("unit vector"), "{e}");
 }
+
+#[test]
+fn target_capabilities_come_from_the_profiles() {
+    use phd_targets::{LcmProfile, Target};
+    // MOVEMASTER.md §5 (H): no force or torque sensing, encoder positions
+    // only; the profile's contact switches stand for force.
+    let rv_m1 = Target::movemaster().capabilities();
+    assert!(!rv_m1.senses_force && !rv_m1.senses_velocity);
+    assert!(rv_m1.contact_input);
+    // runtime/lcm/robot_state_t.lcm: every state carries the wrench and the
+    // tool pose (the executor estimates velocity from it).
+    let state = common::read("runtime/lcm/robot_state_t.lcm");
+    assert!(state.contains("wrench_t wrench;") && state.contains("pose_t pose;"));
+    let lcm = Target::lcm().capabilities();
+    assert!(lcm.senses_force && lcm.senses_velocity && !lcm.contact_input);
+    assert_eq!(
+        Target::lcm(),
+        Target::Lcm(
+            LcmProfile::from_toml_str(&common::read("targets/profiles/lcm.toml"), "lcm.toml")
+                .expect("lcm profile")
+        )
+    );
+    // A profile without its senses is refused, with the place.
+    let text = common::read("targets/profiles/rv_m1.toml").replace("[senses]", "[sensez]");
+    assert!(error_of(&text).contains("bad.toml"), "{}", error_of(&text));
+}

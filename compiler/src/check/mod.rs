@@ -44,23 +44,44 @@ pub struct Against<'a> {
     pub target: Option<&'a robot::Capabilities>,
 }
 
+/// What [`check_program`] found, and what the backends build on.
+#[derive(Debug)]
+pub struct Checked {
+    pub diagnostics: Vec<Diagnostic>,
+    /// The lowered script, when it passed the robot-free checks.
+    pub plan: Option<crate::plan::Plan>,
+    /// The robot model's chain (without the tool), when one was loaded.
+    pub chain: Option<phd_kinematics::Chain>,
+}
+
 /// Every check, in order: syntax, the robot-free checks, and (when those
 /// pass, so the script lowers) the evidence, robot-model and target checks.
 pub fn check_all(source: &str, against: &Against<'_>) -> Vec<Diagnostic> {
+    check_program(source, against).diagnostics
+}
+
+/// [`check_all`], keeping the plan and the chain for a backend.
+pub fn check_program(source: &str, against: &Against<'_>) -> Checked {
     let parsed = crate::parse(source);
-    let mut diagnostics = parsed.diagnostics;
-    diagnostics.extend(check(&parsed.file));
-    if crate::diagnostics::has_errors(&diagnostics) {
-        return diagnostics;
+    let mut checked = Checked {
+        diagnostics: parsed.diagnostics,
+        plan: None,
+        chain: None,
+    };
+    checked.diagnostics.extend(check(&parsed.file));
+    if crate::diagnostics::has_errors(&checked.diagnostics) {
+        return checked;
     }
     let Ok(plan) = crate::plan::lower(&parsed.file, source) else {
-        return diagnostics;
+        return checked;
     };
+    let diagnostics = &mut checked.diagnostics;
     diagnostics.extend(evidence::check(&parsed.file, &plan));
     if let Some((urdf, origin, base, tip)) = against.urdf {
         match robot::load_chain(urdf, origin, base, tip, &parsed.file) {
             Ok((chain, name)) => {
-                diagnostics.extend(robot::check_robot(&parsed.file, &plan, &chain, &name))
+                diagnostics.extend(robot::check_robot(&parsed.file, &plan, &chain, &name));
+                checked.chain = Some(chain);
             }
             Err(d) => diagnostics.push(d),
         }
@@ -68,7 +89,8 @@ pub fn check_all(source: &str, against: &Against<'_>) -> Vec<Diagnostic> {
     if let Some(t) = against.target {
         diagnostics.extend(robot::check_target(&parsed.file, &plan, t));
     }
-    diagnostics
+    checked.plan = Some(plan);
+    checked
 }
 
 /// Runs the robot-free checks on a parsed file.

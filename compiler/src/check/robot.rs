@@ -11,37 +11,17 @@ use crate::syntax::Span;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use phd_kinematics::{Chain, IkOptions, IkOutcome, IkTarget, RobotModel};
 
-/// What a target can sense and do, from its profile.
+/// What a target can sense. The targets crate builds it from a target
+/// profile (`targets/profiles/*.toml`); the compiler knows no target.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Capabilities {
+    /// The profile's name, for messages.
     pub name: String,
     pub senses_force: bool,
-    /// A binary contact input that a force predicate may stand for.
+    /// A binary contact input that a force predicate may stand for, and
+    /// that tells the loss of a pressed contact.
     pub contact_input: bool,
     pub senses_velocity: bool,
-}
-
-impl Capabilities {
-    /// A position-controlled robot whose only senses are binary contact
-    /// inputs (the Movemaster with its wrist switches).
-    pub fn contact_inputs_only(name: &str) -> Capabilities {
-        Capabilities {
-            name: name.into(),
-            senses_force: false,
-            contact_input: true,
-            senses_velocity: false,
-        }
-    }
-
-    /// The LCM runtime: a robot that reports its wrench and velocity.
-    pub fn lcm() -> Capabilities {
-        Capabilities {
-            name: "lcm".into(),
-            senses_force: true,
-            contact_input: false,
-            senses_velocity: true,
-        }
-    }
 }
 
 /// Loads the chain from URDF text (`origin` names it in messages); a model
@@ -308,36 +288,12 @@ impl SubtaskCheck<'_> {
     }
 }
 
-/// A rising velocity along the direction the compliance presses means the
-/// pressed contact gave way (§5.2): a contact input can tell that, as the
-/// Movemaster backend lowers it (within 10° of the press).
-fn contact_loss(s: &Subtask, term: &Termination) -> bool {
-    let Termination::Velocity {
-        direction: Some(d),
-        comparison,
-        ..
-    } = term
-    else {
-        return false;
-    };
-    let rising = matches!(
-        comparison,
-        crate::plan::Comparison::Above | crate::plan::Comparison::AtLeast
-    );
-    let press = s
-        .compliance
-        .as_ref()
-        .and_then(|c| c.nominal_force_n)
-        .and_then(|f| f.try_normalize(1e-9));
-    rising && press.is_some_and(|p| p.dot(d) >= 10f64.to_radians().cos())
-}
-
 fn sensing(out: &mut Vec<Diagnostic>, s: &Subtask, t: &Capabilities, span: Span) {
     for term in &s.until {
         let missing = match term {
             Termination::Force { .. } if !t.senses_force && !t.contact_input => Some("force"),
             Termination::Velocity { .. }
-                if !(t.senses_velocity || t.contact_input && contact_loss(s, term)) =>
+                if !(t.senses_velocity || t.contact_input && s.is_contact_loss(term)) =>
             {
                 Some("velocity")
             }

@@ -1,7 +1,10 @@
-//! The one table of diagnostic codes. Codes are stable: never renumber or
-//! reuse one. Grouped by stage: E00xx syntax, E01xx names, E02xx units,
-//! E03xx values and geometry (robot model and target codes follow in E04xx
-//! and up).
+//! The one table of diagnostic codes, the compiler's and the targets'.
+//! Codes are stable: never renumber or reuse one. Grouped by stage: E00xx
+//! syntax, E01xx names, E02xx units, E03xx values and geometry, E04xx the
+//! robot model, E05xx what a target can sense, M00xx what the Movemaster
+//! backend (the RV-M1 controller and its profile) cannot do. The compiler
+//! only knows the ids; the targets crate reports the M00xx codes. Ids that
+//! were merged into another code are [`RETIRED`]: they stay reserved.
 
 /// A stable diagnostic code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -30,6 +33,13 @@ pub enum Code {
     RobotModel,
     RobotMismatch,
     TargetCannotSense,
+    ToolOffset,
+    StiffnessOutsideBounds,
+    ContactThreshold,
+    UnverifiedCommand,
+    TooManyPositions,
+    TooManyLines,
+    PositionOutOfRange,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -115,7 +125,7 @@ pub const CODES: &[CodeInfo] = &[
         "A type 1 termination must not fire during the subtask itself (thesis §5.2): its threshold lies above the largest value measured before the transition.",
         "until force along z > 0.5 N with evidence { steady_max 0.6 N }"),
     info(Code::Unreachable, "E0401", "unreachable point",
-        "Every point of a path and of a straight move must be reachable within the joint limits of the robot model.",
+        "Every point of a path and of a straight move must be reachable within the joint limits of the robot model; on a target that holds the tool in one orientation (the Movemaster: pointing down), in that orientation, or the controller rejects the pose (ER 2).",
         "path [[0, 0, 300], [900, 0, 300]] mm buffer 2 mm on an arm of 500 mm reach"),
     info(Code::DroppedOrientation, "E0402", "orientation the arm cannot hold (warning)",
         "An arm with fewer than six joints cannot reach an arbitrary tool orientation; one rotation follows from the position.",
@@ -127,11 +137,66 @@ pub const CODES: &[CodeInfo] = &[
         "The URDF could not give one kinematic chain: a parse error, an unknown link, or several chains to choose from (name --base and --tip).",
         "phd check task.phd --robot two_arms.urdf"),
     info(Code::RobotMismatch, "E0405", "script written for another robot",
-        "The script's `robot` names a different robot than the URDF; its numbers were made for that one.",
+        "The script's `robot` names a different robot than the URDF or the target profile; its numbers were made for that one, and the profile describes what that one lacks.",
         "robot rv_m1 checked against panda.urdf"),
-    info(Code::TargetCannotSense, "E0501", "the target cannot sense what a predicate needs",
-        "The target profile says what the robot can sense; a force predicate on a robot without force sensing never fires unless a contact input stands for it.",
+    info(Code::TargetCannotSense, "E0501", "the target cannot sense or test what a subtask needs",
+        "The target profile says what the robot can sense. A predicate on a quantity it cannot sense never fires. On the Movemaster a force (a predicate or a nominal force) needs a contact input along it, a velocity lowers only as the loss of the pressed contact, and otherwise only distance, a target region the motion ends in and (holding still) time end a subtask.",
         "until velocity along x < 5 mm/s on the Movemaster"),
+    info(Code::ToolOffset, "M0002", "tool offset the controller cannot hold",
+        "`TL` takes a whole tool length in mm along the tool axis; an offset across the axis or a fraction would move the tool point somewhere else.",
+        "tool gripper at [5, 0, 110.5] mm"),
+    info(Code::StiffnessOutsideBounds, "M0003", "passive wrist stiffness outside the comply bounds",
+        "A position-controlled robot cannot change its stiffness: the passive wrist must already satisfy the bounds the thesis derives (eq. 3.26, 3.29, 3.33), or the task can jam or lose contact.",
+        "stiffness y <= 0.22 N/mm   (the RV-M1 wrist is 1.5 N/mm)"),
+    info(Code::ContactThreshold, "M0005", "contact input trips at the wrong force",
+        "A switch that trips above the script's threshold fires too late; one that trips at or below the demonstrated steady-state maximum fires during the previous contact state (thesis §5.2).",
+        "until force along [-1, 0, 0] > 2 N   (the switch trips at 2.4 N)"),
+    info(Code::UnverifiedCommand, "M0006", "needs a command the profile does not enable",
+        "`TB`, `GT`, `ED` and `TI` were not seen in any real client (MOVEMASTER.md); a profile must list them under `commands.unverified` before generated files use them.",
+        "until force … > 2 N   (with `unverified = []`)"),
+    info(Code::TooManyPositions, "M0008", "too many positions",
+        "The controller stores a fixed number of positions (629 on the RV-M1).",
+        "a path of 700 points"),
+    info(Code::TooManyLines, "M0009", "program too long",
+        "The controller stores a fixed number of program lines; guarded moves take two lines per step.",
+        "until distance >= 5000 mm in 1 mm steps"),
+    info(Code::PositionOutOfRange, "M0010", "position outside the controller's coordinate range",
+        "`PD` arguments beyond the controller's ranges are a position error (ER 2); a profile may narrow them below what the arm reaches.",
+        "move to [300, 0, 100] mm   (with `x_mm = [-700, 250]` in the profile)"),
+];
+
+/// An id that was merged into another code. It is never given a new
+/// meaning; `phd explain` answers it with the code that replaced it.
+#[derive(Debug)]
+pub struct Retired {
+    pub id: &'static str,
+    pub now: Code,
+    pub title: &'static str,
+}
+
+/// The retired ids: the Movemaster backend's codes whose meaning the
+/// compiler's codes already had.
+pub const RETIRED: &[Retired] = &[
+    Retired {
+        id: "M0001",
+        now: Code::RobotMismatch,
+        title: "script is for another robot (than the profile's)",
+    },
+    Retired {
+        id: "M0004",
+        now: Code::TargetCannotSense,
+        title: "no contact input along the force direction",
+    },
+    Retired {
+        id: "M0007",
+        now: Code::TargetCannotSense,
+        title: "termination the robot cannot test",
+    },
+    Retired {
+        id: "M0011",
+        now: Code::Unreachable,
+        title: "position unreachable with the tool pointing down",
+    },
 ];
 
 impl Code {
@@ -145,12 +210,23 @@ impl Code {
         self.info().id
     }
 
+    /// The code with this id (not a retired one).
     pub fn from_id(id: &str) -> Option<Code> {
         CODES
             .iter()
             .find(|c| c.id.eq_ignore_ascii_case(id))
             .map(|c| c.code)
     }
+
+    /// Reported by a target's backend (M00xx), not by the compiler.
+    pub fn is_backend(self) -> bool {
+        self.id().starts_with('M')
+    }
+}
+
+/// The retired id `id`, if it is one.
+pub fn retired(id: &str) -> Option<&'static Retired> {
+    RETIRED.iter().find(|r| r.id.eq_ignore_ascii_case(id))
 }
 
 #[cfg(test)]
@@ -166,10 +242,28 @@ mod tests {
 
     #[test]
     fn ids_are_unique_and_well_formed() {
-        let mut ids: Vec<_> = CODES.iter().map(|c| c.id).collect();
+        let mut ids: Vec<_> = CODES
+            .iter()
+            .map(|c| c.id)
+            .chain(RETIRED.iter().map(|r| r.id))
+            .collect();
         ids.sort();
         ids.dedup();
-        assert_eq!(ids.len(), CODES.len());
-        assert!(ids.iter().all(|id| id.len() == 5 && id.starts_with('E')));
+        assert_eq!(
+            ids.len(),
+            CODES.len() + RETIRED.len(),
+            "an id is live and retired, or twice"
+        );
+        assert!(ids.iter().all(|id| id.len() == 5
+            && (id.starts_with('E') || id.starts_with('M'))
+            && id[1..].bytes().all(|b| b.is_ascii_digit())));
+    }
+
+    #[test]
+    fn retired_ids_point_at_live_codes() {
+        for r in RETIRED {
+            assert!(Code::from_id(r.id).is_none(), "{} is retired", r.id);
+            assert_eq!(retired(r.id).map(|r| r.now), Some(r.now));
+        }
     }
 }

@@ -5,7 +5,7 @@
 mod codes;
 mod render;
 
-pub use codes::{Code, CodeInfo, CODES};
+pub use codes::{retired, Code, CodeInfo, Retired, CODES, RETIRED};
 pub use render::{render, render_all};
 
 use crate::syntax::Span;

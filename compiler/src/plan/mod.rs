@@ -3,9 +3,11 @@
 //! frames are resolved to rotations, directions to world unit vectors.
 //! The Movemaster backend and the runtime executor consume only this.
 
+mod contact;
 mod frames;
 mod lower;
 
+pub use contact::CONTACT_LOSS_MAX_ANGLE_DEG;
 pub use frames::constraint_frame;
 pub use lower::{lower, LowerError};
 

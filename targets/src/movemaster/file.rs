@@ -5,14 +5,13 @@
 //! script and profile always give the same bytes (no time, no paths, no
 //! hash-map order).
 
-use super::codes::MCode;
 use super::command::Command;
-use super::diagnostic::MDiagnostic;
 use super::fnv::fnv1a_64;
 use super::lower::{lower, Lowered, Op};
 use super::reach::Arm;
 use crate::profile::Profile;
 use phd_compiler::plan::Plan;
+use phd_compiler::{Code, Diagnostic};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -59,16 +58,23 @@ fn number(lowered: &Lowered) -> (Vec<(u32, Command)>, Comments) {
     (lines, comments)
 }
 
-/// Builds the command file for a plan, or says what the robot cannot do.
-/// `script_name` is how the header names the script (a file name, not a
-/// path, so the bytes do not depend on where it was built).
-pub fn command_file(
+/// A plan lowered and numbered: what the controller would store.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    lowered: Lowered,
+    lines: Vec<(u32, Command)>,
+    comments: Comments,
+}
+
+/// Lowers and numbers a plan, or says what the robot cannot do: every
+/// check of the backend, short of writing the file. `script_name` names
+/// the script in the subtask comments.
+pub fn program(
     plan: &Plan,
-    script_name: &str,
-    script_text: &str,
     profile: &Profile,
     arm: Option<&Arm>,
-) -> Result<String, Vec<MDiagnostic>> {
+    script_name: &str,
+) -> Result<Program, Vec<Diagnostic>> {
     let lowered = lower(plan, profile, arm, script_name)?;
     let (lines, comments) = number(&lowered);
     let limit = profile
@@ -76,9 +82,8 @@ pub fn command_file(
         .program_lines
         .min(profile.memory.max_line_number);
     if lines.len() as u32 > limit {
-        return Err(vec![MDiagnostic::new(
-            MCode::TooManyLines,
-            None,
+        return Err(vec![Diagnostic::error(
+            Code::TooManyLines,
             format!(
                 "the program needs {} lines; the controller stores {limit}",
                 lines.len()
@@ -88,6 +93,40 @@ pub fn command_file(
             "lengthen `guarded.step_mm` or shorten `guarded.max_travel_mm` in the profile",
         )]);
     }
+    Ok(Program {
+        lowered,
+        lines,
+        comments,
+    })
+}
+
+/// Builds the command file for a plan, or says what the robot cannot do.
+/// `script_name` is how the header names the script (a file name, not a
+/// path, so the bytes do not depend on where it was built).
+pub fn command_file(
+    plan: &Plan,
+    script_name: &str,
+    script_text: &str,
+    profile: &Profile,
+    arm: Option<&Arm>,
+) -> Result<String, Vec<Diagnostic>> {
+    let program = program(plan, profile, arm, script_name)?;
+    Ok(write(&program, plan, script_name, script_text, profile))
+}
+
+/// The file's text for a program.
+pub(crate) fn write(
+    program: &Program,
+    plan: &Plan,
+    script_name: &str,
+    script_text: &str,
+    profile: &Profile,
+) -> String {
+    let Program {
+        lowered,
+        lines,
+        comments,
+    } = program;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -112,11 +151,11 @@ pub fn command_file(
         let _ = writeln!(out, "{}", Command::PositionDefine(*n, *pose));
     }
     let _ = writeln!(out, "{COMMENT} program");
-    for (n, cmd) in &lines {
+    for (n, cmd) in lines {
         for c in comments.get(n).into_iter().flatten() {
             let _ = writeln!(out, "{COMMENT} {c}");
         }
         let _ = writeln!(out, "{n} {cmd}");
     }
-    Ok(out)
+    out
 }

@@ -5,13 +5,18 @@
 //! passive wrist pressed to its nominal force. What the robot cannot do is
 //! a diagnostic, never dropped.
 
-use super::codes::MCode;
 use super::command::{Command, Hand, Pose};
-use super::diagnostic::MDiagnostic;
 use super::reach::Arm;
 use crate::profile::Profile;
 use nalgebra::Vector3;
+use phd_compiler::check::robot::same_robot;
 use phd_compiler::plan::{Plan, Source, Step};
+use phd_compiler::{Code, Diagnostic, Span};
+
+/// The script span of a plan element, for a diagnostic's label.
+pub(super) fn span(source: Source) -> Span {
+    Span::new(source.start as usize..source.end as usize)
+}
 
 /// A jump target before line numbers are assigned.
 pub type Label = usize;
@@ -48,7 +53,7 @@ pub(super) struct Lowering<'a> {
     pub script_name: &'a str,
     pub ops: Vec<Op>,
     pub positions: Vec<(u32, Pose)>,
-    pub diagnostics: Vec<MDiagnostic>,
+    pub diagnostics: Vec<Diagnostic>,
     pub(super) labels: usize,
     pub(super) hand: Hand,
     pub(super) speed: Option<u8>,
@@ -68,20 +73,20 @@ impl<'a> Lowering<'a> {
 
     /// Records that an unverified command is needed here.
     pub fn need(&mut self, mnemonic: &str, source: Source) {
+        let at = span(source);
         if !self.profile.allows(mnemonic)
             && !self.diagnostics.iter().any(|d| {
-                d.code == MCode::UnverifiedCommand
-                    && d.source == Some(source)
+                d.code == Code::UnverifiedCommand
+                    && d.primary_span().same_location(at)
                     && d.message.contains(mnemonic)
             })
         {
             self.diagnostics.push(
-                MDiagnostic::new(
-                    MCode::UnverifiedCommand,
-                    Some(source),
+                Diagnostic::error(
+                    Code::UnverifiedCommand,
                     format!("this subtask needs `{mnemonic}`, which the profile does not enable"),
                 )
-                .with_label(match mnemonic {
+                .with_label(at, match mnemonic {
                     "TB" => "a guarded move tests a contact input after each step",
                     "GT" => "a guarded move that runs out jumps to the failure end",
                     "TI" => "holding still lowers to a timer",
@@ -109,15 +114,18 @@ impl<'a> Lowering<'a> {
         for (i, (axis, r)) in ranges.iter().enumerate() {
             if pose[i] < r[0] || pose[i] > r[1] {
                 self.diagnostics.push(
-                    MDiagnostic::new(
-                        MCode::PositionOutOfRange,
-                        Some(source),
+                    Diagnostic::error(
+                        Code::PositionOutOfRange,
                         format!(
                             "{axis} = {:.1} mm is outside the controller's range {:.0}..{:.0} mm",
                             pose[i], r[0], r[1]
                         ),
                     )
-                    .with_label("this point"),
+                    .with_label(span(source), "this point")
+                    .with_help(format!(
+                        "keep the point within the profile's `coordinates` ranges (profile `{}`), or move the work",
+                        self.profile.name
+                    )),
                 );
             }
         }
@@ -125,27 +133,28 @@ impl<'a> Lowering<'a> {
         if let Some(arm) = self.arm.filter(|_| self.diagnostics.len() == before) {
             if let Err(why) = arm.joints_for(&pose, None) {
                 self.diagnostics.push(
-                    MDiagnostic::new(
-                        MCode::Unreachable,
-                        Some(source),
+                    Diagnostic::error(
+                        Code::Unreachable,
                         format!("[{:.1}, {:.1}, {:.1}] mm is unreachable with the tool pointing down: {why}", p.x, p.y, p.z),
                     )
-                    .with_label("this point"),
+                    .with_label(span(source), "this point")
+                    .with_note("the controller holds the tool pointing down (the profile's `tool_pitch_deg`)")
+                    .with_help("move the point inside the arm's workspace with the tool pointing down, or check the tool length and the URDF"),
                 );
             }
         }
         let n = self.positions.len() as u32 + 1;
         if n == self.profile.memory.positions + 1 {
             self.diagnostics.push(
-                MDiagnostic::new(
-                    MCode::TooManyPositions,
-                    Some(source),
+                Diagnostic::error(
+                    Code::TooManyPositions,
                     format!(
                         "the program needs more than the controller's {} positions",
                         self.profile.memory.positions
                     ),
                 )
-                .with_label("position 1 past the limit"),
+                .with_label(span(source), "position 1 past the limit")
+                .with_help("give paths fewer points, or split the task into several programs"),
             );
         }
         self.positions.push((n, pose));
@@ -205,7 +214,7 @@ pub fn lower(
     profile: &Profile,
     arm: Option<&Arm>,
     script_name: &str,
-) -> Result<Lowered, Vec<MDiagnostic>> {
+) -> Result<Lowered, Vec<Diagnostic>> {
     let mut l = Lowering {
         profile,
         arm,
@@ -224,11 +233,19 @@ pub fn lower(
         Step::Subtask(t) => t.source,
         Step::Grip { source, .. } => *source,
     });
-    if plan.robot.as_deref().is_some_and(|r| r != profile.robot) {
-        l.diagnostics.push(
-            MDiagnostic::new(
-                MCode::WrongRobot,
-                first,
+    // The plan keeps no span for `robot` and `tool`: point at the first step.
+    let at_first = |d: Diagnostic| match first {
+        Some(s) => d.with_label(span(s), "the task starts here"),
+        None => d,
+    };
+    if plan
+        .robot
+        .as_deref()
+        .is_some_and(|r| !same_robot(r, &profile.robot))
+    {
+        l.diagnostics.push(at_first(
+            Diagnostic::error(
+                Code::RobotMismatch,
                 format!(
                     "the script is for `{}`; profile `{}` is for robot `{}`",
                     plan.robot.as_deref().unwrap_or(""),
@@ -240,22 +257,21 @@ pub fn lower(
                 "write `robot {}` or choose another target",
                 profile.robot
             )),
-        );
+        ));
     }
     let t = plan.tool_offset_mm;
     let tool_length_mm = t.z.round() as i32;
     if t.x.abs() > 1e-9 || t.y.abs() > 1e-9 || (t.z - t.z.round()).abs() > 1e-9 {
-        l.diagnostics.push(
-            MDiagnostic::new(
-                MCode::ToolOffset,
-                first,
+        l.diagnostics.push(at_first(
+            Diagnostic::error(
+                Code::ToolOffset,
                 format!(
                     "the tool offset [{}, {}, {}] mm is not a whole length along the tool axis",
                     t.x, t.y, t.z
                 ),
             )
             .with_help("`TL` takes whole millimetres along the flange z axis: use [0, 0, L] mm"),
-        );
+        ));
     }
     let g = &profile.grip;
     l.cmd(Command::GripForce(

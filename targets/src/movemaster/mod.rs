@@ -2,10 +2,8 @@
 //! command files, and an emulator of the controller that rejects what the
 //! controller would reject and runs programs against a workcell.
 
-pub mod codes;
 pub mod command;
 pub mod controller;
-pub mod diagnostic;
 pub mod emulator;
 pub mod execute;
 pub mod file;
@@ -17,9 +15,7 @@ pub mod serial;
 mod termination;
 pub mod upload;
 
-pub use codes::{MCode, MCodeInfo, MCODES};
 pub use command::{parse_command, Command, Hand, Pose};
-pub use diagnostic::{render, render_all, MDiagnostic};
-pub use file::command_file;
+pub use file::{command_file, program, Program};
 pub use reach::Arm;
 pub use termination::Tests;

@@ -3,13 +3,12 @@
 //! tests for guarded motion, relative steps in the constraint frame for
 //! paths given relative to the subtask's start.
 
-use super::codes::MCode;
 use super::command::Command;
-use super::diagnostic::MDiagnostic;
-use super::lower::{Lowering, Op};
+use super::lower::{span, Lowering, Op};
 use super::termination::tests_for;
 use nalgebra::Vector3;
 use phd_compiler::plan::{Motion, PointFrame, Subtask};
+use phd_compiler::{Code, Diagnostic};
 
 impl Lowering<'_> {
     pub(super) fn subtask(&mut self, s: &Subtask, at: &mut Option<Vector3<f64>>) {
@@ -146,12 +145,12 @@ impl Lowering<'_> {
 
     fn unknown_direction(&mut self, s: &Subtask) {
         self.diagnostics.push(
-            MDiagnostic::new(
-                MCode::UnsupportedTermination,
-                Some(s.source),
+            Diagnostic::error(
+                Code::TargetCannotSense,
                 "a guarded move needs a known direction: a path of at least two points, or `move along`",
             )
-            .with_label("the direction of this move is only known at run time"),
+            .with_label(span(s.source), "the direction of this move is only known at run time")
+            .with_help("give the path its start point, or `move along` the direction of the contact"),
         );
     }
 }

@@ -68,9 +68,10 @@ impl Arm {
                 let fk = self.chain.tool_pose_mm(&s.joints);
                 let err = (fk.translation.vector - target.position_mm.coords).norm();
                 let axis = fk.rotation * Vector3::z();
-                if err > 0.1 || axis.dot(&tool_axis(pose)) < (1.0f64).to_radians().cos() {
+                let tilt_deg = axis.angle(&tool_axis(pose)).to_degrees();
+                if err > 0.1 || tilt_deg > 1.0 {
                     return Err(format!(
-                        "the solver's answer misses the pose by {err:.2} mm"
+                        "the nearest joint values miss the point by {err:.2} mm and tilt the tool {tilt_deg:.1}° off its axis"
                     ));
                 }
                 Ok(s.joints)

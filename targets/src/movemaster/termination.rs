@@ -5,14 +5,15 @@
 //! `comply` block lowers only if the wrist's stiffness lies in its bounds,
 //! and its nominal force is reached by pressing into the contact.
 
-use super::codes::MCode;
-use super::diagnostic::MDiagnostic;
-use super::lower::{Lowering, Op};
+use super::lower::{span, Lowering, Op};
 use crate::profile::ContactInput;
 use nalgebra::Vector3;
 use phd_compiler::plan::{Comparison, Motion, Subtask, Termination};
+use phd_compiler::{Code, Diagnostic};
 
-/// A contact input and a plan direction match within this angle.
+/// A contact input and a plan direction match within this angle (the
+/// angle within which a velocity predicate means contact loss, the
+/// compiler's `CONTACT_LOSS_MAX_ANGLE_DEG`, is the same by choice).
 const MATCH_DEG: f64 = 10.0;
 
 /// The tests that end one subtask.
@@ -62,12 +63,11 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
                 (None, None) => "any".into(),
             };
             l.diagnostics.push(
-                MDiagnostic::new(
-                    MCode::StiffnessOutsideBounds,
-                    Some(s.source),
+                Diagnostic::error(
+                    Code::StiffnessOutsideBounds,
                     format!("the passive wrist is {k:.2} N/mm along the frame's {}, outside {bound}", axis_name(i)),
                 )
-                .with_label("this subtask's comply block")
+                .with_label(span(s.source), "this subtask's comply block")
                 .with_note(format!("profile `{}`: wrist stiffness {:?} N/mm along world x, y, z", l.profile.name, l.profile.wrist.stiffness_n_per_mm))
                 .with_help("fit a wrist whose stiffness lies in the bounds, or re-derive the bounds from more demonstrations"),
             );
@@ -90,12 +90,12 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
     };
     if input.trip_force_n > f.norm() {
         l.diagnostics.push(
-            MDiagnostic::new(
-                MCode::ContactThreshold,
-                Some(s.source),
+            Diagnostic::error(
+                Code::ContactThreshold,
                 format!("input bit {} trips at {} N, above the nominal force {:.1} N, so the contact cannot be confirmed", input.bit, input.trip_force_n, f.norm()),
             )
-            .with_label("this subtask's nominal force"),
+            .with_label(span(s.source), "this subtask's nominal force")
+            .with_help("press harder than the switch trips, or fit a more sensitive switch along it"),
         );
         return Err(());
     }
@@ -138,20 +138,25 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
     }))
 }
 
-fn no_input(s: &Subtask, d: &Vector3<f64>, what: &str) -> MDiagnostic {
-    MDiagnostic::new(
-        MCode::NoContactInput,
-        Some(s.source),
+fn no_input(s: &Subtask, d: &Vector3<f64>, what: &str) -> Diagnostic {
+    Diagnostic::error(
+        Code::TargetCannotSense,
         format!("no contact input along [{:.2}, {:.2}, {:.2}] for {what}", d.x, d.y, d.z),
     )
-    .with_label("this subtask")
+    .with_label(span(s.source), "this subtask")
+    .with_note("the controller senses no force: a contact switch on an input bit stands for it")
     .with_help(format!("wire a contact switch along it and map it under `[[contact_inputs]]` (within {MATCH_DEG}°)"))
 }
 
-fn unsupported(s: &Subtask, message: String) -> MDiagnostic {
-    MDiagnostic::new(MCode::UnsupportedTermination, Some(s.source), message)
-        .with_label("this subtask's `until`")
+/// A termination the robot cannot test, and what can end the subtask instead.
+fn unsupported(s: &Subtask, message: impl Into<String>, help: &str) -> Diagnostic {
+    Diagnostic::error(Code::TargetCannotSense, message)
+        .with_label(span(s.source), "this subtask's `until`")
+        .with_help(help.to_string())
 }
+
+const END_OTHERWISE: &str =
+    "end it by a distance, a target region it moves into, or a force along a contact input";
 
 /// Presses for the compliance and turns the `until` into tests; `None`
 /// when a diagnostic was recorded.
@@ -196,12 +201,12 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                         .map(|c| format!("bit {} at {} N", c.bit, c.trip_force_n))
                         .collect();
                     l.diagnostics.push(
-                        MDiagnostic::new(
-                            MCode::ContactThreshold,
-                            Some(s.source),
+                        Diagnostic::error(
+                            Code::ContactThreshold,
                             format!("no contact input trips above the steady-state {steady} N and at most {threshold_n} N ({})", trips.join(", ")),
                         )
-                        .with_label("this subtask's `until`"),
+                        .with_label(span(s.source), "this subtask's `until`")
+                        .with_help("fit a switch that trips in that range and map it under `[[contact_inputs]]`, or re-derive the threshold"),
                     );
                     continue;
                 };
@@ -212,42 +217,33 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             } => {
                 l.diagnostics.push(unsupported(
                     s,
-                    "a force magnitude cannot be tested with directional contact inputs".into(),
+                    "a force magnitude cannot be tested with directional contact inputs",
+                    "give the force predicate a direction (`force along [..]`)",
                 ));
             }
-            Termination::Velocity {
-                direction: Some(d),
-                comparison: Comparison::Above | Comparison::AtLeast,
-                ..
-            } if press
-                .as_ref()
-                .is_some_and(|p| p.direction.dot(d) >= MATCH_DEG.to_radians().cos()) =>
-            {
-                // Pressed along d by the wrist with the reference beyond the
-                // contact, the tool gains velocity along d only when the
-                // constraint gives way (§5.2): the pressed contact is lost.
-                if let Some(p) = &press {
-                    if p.input.trip_force_n < p.force_n {
-                        tests.bits.push((false, p.input.bit));
-                        tests.follow_through_mm =
-                            Some(p.direction * l.profile.guarded.follow_through_mm);
-                    } else {
-                        l.diagnostics.push(unsupported(
-                            s,
-                            format!(
-                                "input bit {} would not be on while pressing {:.1} N",
-                                p.input.bit, p.force_n
-                            ),
-                        ));
-                    }
+            // A velocity lowers only as the loss of the pressed contact
+            // (the compiler's rule): the press's input goes off, then a
+            // follow-through.
+            Termination::Velocity { .. } => match press.as_ref().filter(|_| s.is_contact_loss(t)) {
+                Some(p) if p.input.trip_force_n < p.force_n => {
+                    tests.bits.push((false, p.input.bit));
+                    tests.follow_through_mm =
+                        Some(p.direction * l.profile.guarded.follow_through_mm);
                 }
-            }
-            Termination::Velocity { .. } => {
-                l.diagnostics.push(unsupported(
+                Some(p) => l.diagnostics.push(unsupported(
                     s,
-                    "a velocity predicate lowers only along the direction the wrist presses into a contact".into(),
-                ));
-            }
+                    format!(
+                        "input bit {} would not be on while pressing {:.1} N",
+                        p.input.bit, p.force_n
+                    ),
+                    "press harder than the switch trips, or fit a more sensitive switch along it",
+                )),
+                None => l.diagnostics.push(unsupported(
+                    s,
+                    "a velocity predicate lowers only as a rising velocity along the direction the wrist presses into a contact",
+                    END_OTHERWISE,
+                )),
+            },
             Termination::Distance {
                 comparison: Comparison::Above | Comparison::AtLeast,
                 threshold_mm,
@@ -257,7 +253,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             Termination::Distance { .. } => {
                 l.diagnostics.push(unsupported(
                     s,
-                    "`distance <` cannot end a subtask: it holds from the start".into(),
+                    "`distance <` cannot end a subtask: it holds from the start",
+                    "write `distance >=` for how far the subtask moves",
                 ));
             }
             Termination::Time {
@@ -269,7 +266,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             Termination::Time { .. } => {
                 l.diagnostics.push(unsupported(
                     s,
-                    "time ends only a subtask that holds still (`TI`)".into(),
+                    "time ends only a subtask that holds still (`TI`)",
+                    END_OTHERWISE,
                 ));
             }
             Termination::Within {
@@ -290,7 +288,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                 if !ends_inside {
                     l.diagnostics.push(unsupported(
                         s,
-                        "a target region lowers only when the motion ends inside it".into(),
+                        "a target region lowers only when the motion ends inside it",
+                        "move to a world point inside the region",
                     ));
                 }
             }
@@ -299,7 +298,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
     if matches!(s.motion, Motion::Hold) && tests.time_s.is_none() {
         l.diagnostics.push(unsupported(
             s,
-            "holding still ends only by time on this robot".into(),
+            "holding still ends only by time on this robot",
+            "end it with `until time >= ..`",
         ));
     }
     if l.diagnostics.len() == before
@@ -309,7 +309,8 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
     {
         l.diagnostics.push(unsupported(
             s,
-            "`move along` needs a distance or a contact to end".into(),
+            "`move along` needs a distance or a contact to end",
+            "add `distance >= ..` or a force along a contact input to its `until`",
         ));
     }
     if l.diagnostics.len() > before {

@@ -2,10 +2,13 @@
 #![allow(dead_code)]
 
 pub mod sim_cell;
+pub mod tweaks;
 
+use phd_compiler::diagnostics::render_all;
+use phd_compiler::Diagnostic;
 use phd_kinematics::RobotModel;
-use phd_targets::movemaster::{command_file, render_all, Arm, MDiagnostic};
-use phd_targets::Profile;
+use phd_targets::movemaster::Arm;
+use phd_targets::{Profile, Robot, Script};
 
 pub fn root() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -25,25 +28,25 @@ pub fn arm(tool_length_mm: f64) -> Arm {
     Arm::new(chain, tool_length_mm)
 }
 
-/// Builds a script text with a profile; the tool length comes from the plan.
-pub fn build_text(name: &str, text: &str, profile: &Profile) -> Result<String, Vec<MDiagnostic>> {
-    let parsed = phd_compiler::parse(text);
-    assert!(
-        parsed.diagnostics.is_empty(),
-        "{name}: {:?}",
-        parsed.diagnostics
-    );
-    let plan =
-        phd_compiler::plan::lower(&parsed.file, text).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let arm = arm(plan.tool_offset_mm.z.round());
-    command_file(&plan, name, text, profile, Some(&arm))
+/// Builds a script text with a profile as `phd build` does: the compiler's
+/// checks against the RV-M1 URDF and the profile, then the backend.
+pub fn build_text(name: &str, text: &str, profile: &Profile) -> Result<String, Vec<Diagnostic>> {
+    let urdf = read("targets/robots/rv_m1.urdf");
+    let robot = Robot {
+        urdf: &urdf,
+        origin: "rv_m1.urdf",
+        base: None,
+        tip: None,
+    };
+    let script = Script { name, source: text };
+    phd_targets::build(script, robot, profile).map(|built| built.file)
 }
 
-pub fn build_example(name: &str) -> Result<String, Vec<MDiagnostic>> {
+pub fn build_example(name: &str) -> Result<String, Vec<Diagnostic>> {
     let text = read(&format!("examples/tasks/{name}.phd"));
     build_text(&format!("{name}.phd"), &text, &profile())
 }
 
-pub fn rendered(name: &str, text: &str, ds: &[MDiagnostic]) -> String {
+pub fn rendered(name: &str, text: &str, ds: &[Diagnostic]) -> String {
     render_all(ds, name, text, false)
 }
