@@ -41,6 +41,18 @@ pub struct Senses {
     pub velocity: bool,
 }
 
+impl Senses {
+    /// The checker's view of a profile `name` with these senses.
+    pub fn capabilities(self, name: &str, contact_input: bool) -> Capabilities {
+        Capabilities {
+            name: name.to_string(),
+            senses_force: self.force,
+            contact_input,
+            senses_velocity: self.velocity,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Parity {
@@ -269,12 +281,8 @@ impl Profile {
 
     /// What the checker may assume the robot senses.
     pub fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            name: self.name.clone(),
-            senses_force: self.senses.force,
-            contact_input: !self.contact_inputs.is_empty(),
-            senses_velocity: self.senses.velocity,
-        }
+        self.senses
+            .capabilities(&self.name, !self.contact_inputs.is_empty())
     }
 
     /// Whether generated files may use this unverified command.

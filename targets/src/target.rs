@@ -33,6 +33,8 @@ impl LcmProfile {
 }
 
 /// A target and its profile.
+// One target per command: boxing the larger profile would save nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Target {
     /// Line-numbered command files for the RV-M1 family's controller.
@@ -56,12 +58,7 @@ impl Target {
     pub fn capabilities(&self) -> Capabilities {
         match self {
             Target::Movemaster(p) => p.capabilities(),
-            Target::Lcm(p) => Capabilities {
-                name: p.name.clone(),
-                senses_force: p.senses.force,
-                contact_input: false,
-                senses_velocity: p.senses.velocity,
-            },
+            Target::Lcm(p) => p.senses.capabilities(&p.name, false),
         }
     }
 }
