@@ -103,12 +103,28 @@ fn explain_gives_the_code_table_entry() {
 }
 
 #[test]
-fn explain_knows_the_movemaster_codes() {
-    let out = phd().args(["explain", "M0001"]).output().expect("run");
+fn explain_knows_the_movemaster_codes_and_the_retired_ones() {
+    let explain = |args: &[&str]| {
+        let out = phd().arg("explain").args(args).output().expect("run");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    assert!(explain(&["M0003"]).starts_with("M0003: passive wrist stiffness"));
+    // Merged into E0405 (a script for another robot): the answer says so.
+    let retired = explain(&["M0001"]);
+    assert!(retired.starts_with("M0001: retired"), "{retired}");
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        retired.contains("\nE0405: script written for another robot"),
+        "{retired}"
     );
-    assert!(String::from_utf8_lossy(&out.stdout).starts_with("M0001: "));
+    let list = explain(&[]);
+    assert!(list.lines().any(|l| l.starts_with("M0010  ")), "{list}");
+    assert!(
+        list.lines().any(|l| l.starts_with("M0011  now E0401")),
+        "{list}"
+    );
 }

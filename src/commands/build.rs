@@ -51,7 +51,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     match phd_targets::build(script, robot, profile) {
         Ok(built) => {
-            print_all(&built.warnings, &name, &source, args.brief);
+            // `phd demo` (brief) has shown the check's warnings already.
+            if !args.brief {
+                print_all(&built.warnings, &name, &source, false);
+            }
             let out = args
                 .output
                 .clone()

@@ -3,7 +3,7 @@
 //! backend's M…); a retired id names the code that replaced it.
 
 use anyhow::{bail, Result};
-use phd_compiler::diagnostics::{retired, Code, CODES};
+use phd_compiler::diagnostics::{retired, Code, CODES, RETIRED};
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -16,6 +16,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let Some(id) = &args.code else {
         for c in CODES {
             println!("{}  {}", c.id, c.title);
+        }
+        println!("\nretired (never reused):");
+        for r in RETIRED {
+            println!("{}  now {}: {}", r.id, r.now.id(), r.title);
         }
         return Ok(ExitCode::SUCCESS);
     };
