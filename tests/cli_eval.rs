@@ -68,8 +68,16 @@ fn two_shards_merged_are_the_one_run_and_pool_their_sets() {
         .arg(&merged)
         .output()
         .expect("phd runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(read(&merged), read(&all), "merged shards differ from one run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        read(&merged),
+        read(&all),
+        "merged shards differ from one run"
+    );
 
     // Shard 1/2 holds sets 0 and 2, shard 2/2 set 1.
     let value: serde_json::Value = serde_json::from_str(&read(&a)).expect("json");
@@ -87,15 +95,23 @@ fn two_shards_merged_are_the_one_run_and_pool_their_sets() {
     assert_eq!(sets.len(), 3);
     let (mut ok, mut n) = (0, 0);
     for s in sets {
-        assert_eq!(s["seed"].as_u64(), Some(71 + s["index"].as_u64().expect("index")));
+        assert_eq!(
+            s["seed"].as_u64(),
+            Some(71 + s["index"].as_u64().expect("index"))
+        );
         if s["outcome"]["status"] == "evaluated" {
-            ok += s["outcome"]["task"]["successes"].as_u64().expect("successes");
+            ok += s["outcome"]["task"]["successes"]
+                .as_u64()
+                .expect("successes");
             n += s["outcome"]["task"]["trials"].as_u64().expect("trials");
         }
     }
     assert_eq!(value["totals"]["task"]["successes"].as_u64(), Some(ok));
     assert_eq!(value["totals"]["task"]["trials"].as_u64(), Some(n));
-    assert_eq!(n, 2 * value["totals"]["evaluated"].as_u64().expect("evaluated"));
+    assert_eq!(
+        n,
+        2 * value["totals"]["evaluated"].as_u64().expect("evaluated")
+    );
 
     // The same shard twice would count its sets twice.
     let out = phd()

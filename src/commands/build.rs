@@ -1,12 +1,13 @@
 //! `phd build`: a checked script to a target's program. With `--target
 //! movemaster`, a line-numbered Movemaster command file for the profile's
-//! robot (RV-M1 by default), or the diagnostics of what it cannot do.
+//! robot (RV-M1 by default), or the diagnostics of what it cannot do: the
+//! same checks as `phd check` with the same options (phd_targets::build).
 
 use super::check::{refuse, RobotArgs};
 use anyhow::{bail, Result};
-use phd::pipeline::check::{build_movemaster, profile_of, Built, Target};
+use phd::pipeline::check::{build_movemaster, Built, RobotSpec, Target};
 use phd::pipeline::files::write_atomically;
-use phd_targets::movemaster;
+use phd_compiler::diagnostics::render_all;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,35 +33,28 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if args.robot.robot.is_none() {
         bail!("`phd build` needs `--robot URDF` to check that every position is reachable");
     }
-    let profile = profile_of(args.profile.as_deref())?;
     let name = args.file.display().to_string();
-    match build_movemaster(&args.file, &args.robot.spec(None), &profile)? {
-        Built::File(file) => {
+    let spec = RobotSpec {
+        profile: args.profile.clone(),
+        ..args.robot.spec(None)
+    };
+    match build_movemaster(&args.file, &spec)? {
+        Built::File {
+            file,
+            commands,
+            checked,
+        } => {
+            let color = std::io::stderr().is_terminal();
+            let warnings = &checked.diagnostics;
+            eprint!("{}", render_all(warnings, &name, &checked.source, color));
             let out = args
                 .output
                 .clone()
                 .unwrap_or_else(|| args.file.with_extension("mvm"));
             write_atomically(&out, &file)?;
-            let lines = file.lines().filter(|l| !l.starts_with(';')).count();
-            eprintln!("{name}: wrote {} ({lines} commands)", out.display());
+            eprintln!("{name}: wrote {} ({commands} commands)", out.display());
             Ok(ExitCode::SUCCESS)
         }
-        Built::NotChecked(checked) => Ok(refuse(&checked, "built")),
-        Built::NotBuildable {
-            checked,
-            diagnostics,
-        } => {
-            let color = std::io::stderr().is_terminal();
-            eprint!(
-                "{}",
-                movemaster::render_all(&diagnostics, &name, &checked.source, color)
-            );
-            eprintln!(
-                "{name}: {} error(s), not built for `{}`",
-                diagnostics.len(),
-                profile.name
-            );
-            Ok(ExitCode::from(1))
-        }
+        Built::Refused(checked) => Ok(refuse(&checked, "built")),
     }
 }

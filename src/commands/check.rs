@@ -1,9 +1,10 @@
 //! `phd check`: the robot-free checks (names, units, directions, stiffness
-//! ranges, agreement with evidence) and, with `--robot`, the checks against
-//! a URDF model and a target profile. One report per problem.
+//! ranges, agreement with evidence) and, with `--robot` and `--target`, the
+//! checks against a URDF model and a target profile: every check `phd
+//! build` runs for that target (phd_targets::check). One report per problem.
 
 use anyhow::Result;
-use phd::pipeline::check::{check_file, Checked, RobotSpec, Target};
+use phd::pipeline::check::{check_file_with, Checked, LoadedRobot, RobotSpec, Target};
 use phd_compiler::diagnostics::{render_all, Severity};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -16,6 +17,10 @@ pub struct Args {
     files: Vec<PathBuf>,
     #[command(flatten)]
     robot: RobotArgs,
+    /// The target profile (TOML); default: the one shipped with phd for
+    /// `--target` (targets/profiles/rv_m1.toml or lcm.toml).
+    #[arg(long, requires = "target")]
+    profile: Option<PathBuf>,
 }
 
 /// The robot model and target a script is checked against.
@@ -30,7 +35,7 @@ pub struct RobotArgs {
     /// The chain's tip link, when the URDF has several chains.
     #[arg(long, requires = "robot")]
     pub tip: Option<String>,
-    /// The target whose capabilities the script must fit.
+    /// The target whose profile the script must fit.
     #[arg(long, value_enum)]
     pub target: Option<Target>,
 }
@@ -44,6 +49,7 @@ impl RobotArgs {
             base: self.base.clone(),
             tip: self.tip.clone(),
             target: target.or(self.target),
+            profile: None,
         }
     }
 }
@@ -62,9 +68,13 @@ pub fn refuse(checked: &Checked, verb: &str) -> ExitCode {
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     let color = std::io::stderr().is_terminal();
+    let loaded = LoadedRobot::load(&RobotSpec {
+        profile: args.profile.clone(),
+        ..args.robot.spec(None)
+    })?;
     let mut failed = 0;
     for path in &args.files {
-        let c = check_file(path, &args.robot.spec(None))?;
+        let c = check_file_with(path, &loaded)?;
         eprint!("{}", render_all(&c.diagnostics, &c.name, &c.source, color));
         let errors = c
             .diagnostics

@@ -48,6 +48,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         base: args.base.clone(),
         tip: args.tip.clone(),
         target: Some(Target::Lcm),
+        profile: None,
     };
     let checked = check_file(&args.file, &robot)?;
     let Some(plan) = checked.plan()? else {

@@ -1,14 +1,15 @@
-//! Checking a script against a robot model and a target, lowering it to a
-//! plan, and building it for the Movemaster: the steps `phd check`, `phd
-//! build`, `phd run`, `phd sim` and `phd demo` share.
+//! Checking a script against a robot model and a target profile, lowering
+//! it to a plan, and building it for the Movemaster: the steps `phd check`,
+//! `phd build`, `phd run`, `phd sim`, `phd eval` and `phd demo` share.
+//! Check and build are one path (phd_targets::check / build), so a script
+//! checks for a target exactly when it builds for it.
 
 use anyhow::{anyhow, Context, Result};
-use phd_compiler::check::robot::{load_chain, Capabilities};
-use phd_compiler::check::{check_all, Against};
+use phd_compiler::check::robot::Capabilities;
+use phd_compiler::check::Against;
 use phd_compiler::diagnostics::{has_errors, Diagnostic};
 use phd_compiler::plan::Plan;
-use phd_targets::movemaster::{self, Arm, MDiagnostic};
-use phd_targets::Profile;
+use phd_targets::{LcmProfile, Profile, Robot, Script};
 use std::path::{Path, PathBuf};
 
 /// A target a script can be checked for.
@@ -16,16 +17,6 @@ use std::path::{Path, PathBuf};
 pub enum Target {
     Movemaster,
     Lcm,
-}
-
-impl Target {
-    fn capabilities(self) -> Capabilities {
-        match self {
-            Target::Lcm => Capabilities::lcm(),
-            // The RV-M1 has no force sensor; its profile maps contact to input bits.
-            Target::Movemaster => Capabilities::contact_inputs_only("movemaster"),
-        }
-    }
 }
 
 /// The robot model and target a script is checked against, as named.
@@ -36,48 +27,98 @@ pub struct RobotSpec {
     pub base: Option<String>,
     pub tip: Option<String>,
     pub target: Option<Target>,
+    /// The target's profile (TOML); default: the one shipped for `target`.
+    pub profile: Option<PathBuf>,
 }
 
-/// The robot model and target capabilities, read once.
+/// The target profile of `--profile FILE`, or the built-in RV-M1 one.
+pub fn profile_of(path: Option<&Path>) -> Result<Profile> {
+    Ok(match path {
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            Profile::from_toml_str(&text, &p.display().to_string())?
+        }
+        None => Profile::rv_m1(),
+    })
+}
+
+/// The profile of `target`: from `path`, or the one shipped with phd.
+pub fn target_of(target: Target, path: Option<&Path>) -> Result<phd_targets::Target> {
+    Ok(match (target, path) {
+        (Target::Movemaster, _) => phd_targets::Target::Movemaster(profile_of(path)?),
+        (Target::Lcm, None) => phd_targets::Target::lcm(),
+        (Target::Lcm, Some(p)) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            phd_targets::Target::Lcm(LcmProfile::from_toml_str(&text, &p.display().to_string())?)
+        }
+    })
+}
+
+/// The robot model and target profile, read once from their files.
 #[derive(Debug)]
 pub struct LoadedRobot {
     /// URDF text and its name for messages.
     urdf: Option<(String, String)>,
     base: Option<String>,
     tip: Option<String>,
-    target: Option<Capabilities>,
+    target: Option<phd_targets::Target>,
+    capabilities: Option<Capabilities>,
 }
 
 impl LoadedRobot {
-    pub fn load(robot: &RobotSpec) -> Result<LoadedRobot> {
-        let urdf = match &robot.urdf {
+    pub fn load(spec: &RobotSpec) -> Result<LoadedRobot> {
+        let urdf = match &spec.urdf {
             Some(p) => Some((
                 std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
                 p.display().to_string(),
             )),
             None => None,
         };
+        let target = spec
+            .target
+            .map(|t| target_of(t, spec.profile.as_deref()))
+            .transpose()?;
         Ok(LoadedRobot {
             urdf,
-            base: robot.base.clone(),
-            tip: robot.tip.clone(),
-            target: robot.target.map(Target::capabilities),
+            base: spec.base.clone(),
+            tip: spec.tip.clone(),
+            capabilities: target.as_ref().map(phd_targets::Target::capabilities),
+            target,
         })
     }
 
+    /// The robot model, for phd_targets.
+    pub fn robot(&self) -> Option<Robot<'_>> {
+        self.urdf.as_ref().map(|(urdf, origin)| Robot {
+            urdf,
+            origin,
+            base: self.base.as_deref(),
+            tip: self.tip.as_deref(),
+        })
+    }
+
+    pub fn target(&self) -> Option<&phd_targets::Target> {
+        self.target.as_ref()
+    }
+
+    /// The compiler's view: the model and the target's capabilities.
     pub fn against(&self) -> Against<'_> {
         Against {
-            urdf: self.urdf.as_ref().map(|(text, origin)| {
-                (
-                    text.as_str(),
-                    origin.as_str(),
-                    self.base.as_deref(),
-                    self.tip.as_deref(),
-                )
-            }),
-            target: self.target.as_ref(),
+            urdf: self.robot().map(|r| (r.urdf, r.origin, r.base, r.tip)),
+            target: self.capabilities.as_ref(),
         }
     }
+}
+
+/// How a generated file names the script: its file name, so the bytes do
+/// not depend on the directory the command ran in.
+pub fn script_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// A script read and checked.
@@ -106,12 +147,24 @@ impl Checked {
     }
 }
 
-/// Reads and checks one script.
-pub fn check_file(path: &Path, robot: &RobotSpec) -> Result<Checked> {
-    let source =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let loaded = LoadedRobot::load(robot)?;
-    let diagnostics = check_all(&source, &loaded.against());
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+}
+
+/// Reads and checks one script: every check `build` runs for the target.
+pub fn check_file(path: &Path, spec: &RobotSpec) -> Result<Checked> {
+    check_file_with(path, &LoadedRobot::load(spec)?)
+}
+
+/// [`check_file`] with the model and profile already read.
+pub fn check_file_with(path: &Path, loaded: &LoadedRobot) -> Result<Checked> {
+    let source = read(path)?;
+    let name = script_name(path);
+    let script = Script {
+        name: &name,
+        source: &source,
+    };
+    let diagnostics = phd_targets::check(script, loaded.robot(), loaded.target());
     Ok(Checked {
         name: path.display().to_string(),
         source,
@@ -119,74 +172,55 @@ pub fn check_file(path: &Path, robot: &RobotSpec) -> Result<Checked> {
     })
 }
 
-/// The target profile of `--profile FILE`, or the built-in RV-M1 one.
-pub fn profile_of(path: Option<&Path>) -> Result<Profile> {
-    Ok(match path {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
-            Profile::from_toml_str(&text, &p.display().to_string())?
-        }
-        None => Profile::rv_m1(),
-    })
-}
-
 /// What building for the Movemaster gave.
 #[derive(Debug, Clone)]
 pub enum Built {
-    /// The command file's text.
-    File(String),
-    /// The script does not check against the model.
-    NotChecked(Checked),
-    /// The backend cannot lower it for the profile's robot.
-    NotBuildable {
+    File {
+        file: String,
+        /// Commands in it (lines but comments).
+        commands: usize,
+        /// The script, with the warnings of its checks.
         checked: Checked,
-        diagnostics: Vec<MDiagnostic>,
     },
+    /// Every diagnostic that stops it (what `check_file` reports for the
+    /// same model and profile).
+    Refused(Checked),
 }
 
-/// Builds the Movemaster command file of `script` for `profile`'s robot.
-pub fn build_movemaster(script: &Path, robot: &RobotSpec, profile: &Profile) -> Result<Built> {
-    let Some(urdf_path) = &robot.urdf else {
+/// Builds the Movemaster command file of `script` for the profile of
+/// `spec` (the shipped RV-M1 one by default).
+pub fn build_movemaster(script: &Path, spec: &RobotSpec) -> Result<Built> {
+    let loaded = LoadedRobot::load(&RobotSpec {
+        target: Some(Target::Movemaster),
+        ..spec.clone()
+    })?;
+    let (Some(robot), Some(phd_targets::Target::Movemaster(profile))) =
+        (loaded.robot(), loaded.target())
+    else {
         return Err(anyhow!(
             "building needs a robot model (URDF) to check that every position is reachable"
         ));
     };
-    // The backend checks the target itself, with the profile's knowledge
-    // (contact inputs, the wrist): the checker's generic capability check
-    // would reject a velocity predicate that lowers as a lost contact.
-    let model_only = RobotSpec {
-        target: None,
-        ..robot.clone()
+    let source = read(script)?;
+    let name = script_name(script);
+    let s = Script {
+        name: &name,
+        source: &source,
     };
-    let checked = check_file(script, &model_only)?;
-    let Some(plan) = checked.plan()? else {
-        return Ok(Built::NotChecked(checked));
-    };
-    let parsed = phd_compiler::parse(&checked.source);
-    let urdf = std::fs::read_to_string(urdf_path)
-        .with_context(|| format!("reading {}", urdf_path.display()))?;
-    let (chain, _) = load_chain(
-        &urdf,
-        &urdf_path.display().to_string(),
-        robot.base.as_deref(),
-        robot.tip.as_deref(),
-        &parsed.file,
-    )
-    .map_err(|d| anyhow!("{}: {}", urdf_path.display(), d.message))?;
-    let arm = Arm::new(chain, plan.tool_offset_mm.z.round());
-    // The header names the script by its file name, so the bytes do not
-    // depend on the directory the build ran in.
-    let script_name = script
-        .file_name()
-        .map_or(checked.name.clone(), |n| n.to_string_lossy().into_owned());
-    Ok(
-        match movemaster::command_file(&plan, &script_name, &checked.source, profile, Some(&arm)) {
-            Ok(file) => Built::File(file),
-            Err(diagnostics) => Built::NotBuildable {
-                checked,
-                diagnostics,
+    Ok(match phd_targets::build(s, robot, profile) {
+        Ok(b) => Built::File {
+            file: b.file,
+            commands: b.commands,
+            checked: Checked {
+                name: script.display().to_string(),
+                source,
+                diagnostics: b.warnings,
             },
         },
-    )
+        Err(diagnostics) => Built::Refused(Checked {
+            name: script.display().to_string(),
+            source,
+            diagnostics,
+        }),
+    })
 }

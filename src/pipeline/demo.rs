@@ -144,6 +144,7 @@ impl Run<'_> {
             base: None,
             tip: None,
             target: Some(target),
+            profile: None,
         }
     }
 }
@@ -307,28 +308,17 @@ fn movemaster(run: &Run<'_>, checked: Option<&Checked>) -> Result<StepResult> {
         return Ok(StepResult::new(STEP, Status::Failed, why));
     }
     let profile = phd_targets::Profile::rv_m1();
-    let built = build_movemaster(&run.script(), &run.robot(Target::Movemaster), &profile)?;
-    let file = match built {
-        Built::File(file) => file,
-        Built::NotChecked(c) => {
-            let mut step = StepResult::new(
-                STEP,
-                Status::Failed,
-                "not built: the model check fails".into(),
-            );
-            step.lines = brief(&c);
-            return Ok(step);
-        }
-        Built::NotBuildable { diagnostics, .. } => {
+    let file = match build_movemaster(&run.script(), &run.robot(Target::Movemaster))? {
+        Built::File { file, .. } => file,
+        Built::Refused(c) => {
+            // The script checked against the model for LCM: what stops it
+            // now is what the Movemaster cannot do.
             let mut step = StepResult::new(
                 STEP,
                 Status::NotPossible,
                 "not built: the RV-M1 cannot do this task as analysed (the codes below say why; `phd build` shows them in full)".into(),
             );
-            step.lines = diagnostics
-                .iter()
-                .map(|d| format!("[{}] {}", d.code.id(), d.message))
-                .collect();
+            step.lines = brief(&c);
             return Ok(step);
         }
     };

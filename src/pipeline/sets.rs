@@ -192,6 +192,7 @@ impl Set<'_> {
             base: None,
             tip: None,
             target: Some(Target::Lcm),
+            profile: None,
         }
     }
 }
