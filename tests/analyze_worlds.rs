@@ -77,6 +77,7 @@ fn analyze_and_check(world: &str) -> String {
         String::from_utf8_lossy(&check.stderr)
     );
     let text = std::fs::read_to_string(&script).expect("script");
+    assert_number_policy(world, &text);
     // The provenance comment names a temporary directory for simulated demos.
     text.lines()
         .map(|l| {
@@ -88,6 +89,33 @@ fn analyze_and_check(world: &str) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// Every number in the code of a script (comments aside) follows
+/// grammar/LANGUAGE.md's policy: at most four significant digits for a
+/// stiffness, two decimals for a force, speed or angle, three for the rest
+/// (lengths, directions, unitless numbers), and never `-0`. Read from the
+/// text, so a module that bypassed the builder would show here.
+fn assert_number_policy(world: &str, text: &str) {
+    let number = regex::Regex::new(r"-?\d+(\.\d+)?( N/mm| N\b| mm/s| deg)?").expect("regex");
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or_default();
+        for m in number.captures_iter(code) {
+            let all = m.get(0).map_or("", |x| x.as_str());
+            let digits = all.split(' ').next().unwrap_or_default();
+            assert_ne!(digits, "-0", "{world}: -0 in `{line}`");
+            let decimals = m.get(1).map_or(0, |f| f.as_str().len() - 1);
+            let ok = match m.get(2).map(|u| u.as_str()) {
+                Some(" N/mm") => {
+                    let d = digits.trim_start_matches('-').replace('.', "");
+                    d.trim_start_matches('0').trim_end_matches('0').len() <= 4
+                }
+                Some(_) => decimals <= 2,
+                None => decimals <= 3,
+            };
+            assert!(ok, "{world}: `{all}` breaks the number policy in `{line}`");
+        }
+    }
 }
 
 #[test]

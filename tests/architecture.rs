@@ -12,8 +12,11 @@ use serde_json::Value;
 /// Package name → names of its normal dependencies (build and dev edges
 /// left out: a test may use the simulator, the deployed crate may not).
 fn normal_dependency_graph() -> BTreeMap<String, BTreeSet<String>> {
+    // Only the host's packages: a fresh machine has not downloaded the
+    // Windows-only crates, and --offline must not need them.
     let out = Command::new(env!("CARGO"))
         .args(["metadata", "--format-version", "1", "--offline"])
+        .args(["--filter-platform", &host_triple()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo metadata runs");
@@ -53,6 +56,16 @@ fn normal_dependency_graph() -> BTreeMap<String, BTreeSet<String>> {
         graph.insert(from, deps);
     }
     graph
+}
+
+/// The triple rustc builds for by default, from `rustc -vV`.
+fn host_triple() -> String {
+    let out = Command::new("rustc").arg("-vV").output().expect("rustc -vV runs");
+    let text = String::from_utf8(out.stdout).expect("rustc -vV is UTF-8");
+    text.lines()
+        .find_map(|l| l.strip_prefix("host: "))
+        .expect("rustc -vV names its host")
+        .to_string()
 }
 
 /// Everything `root` depends on, directly or not.

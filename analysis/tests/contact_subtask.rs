@@ -71,7 +71,9 @@ fn corner_analyses(seed: u64) -> Vec<(u8, ContactAnalysis)> {
 /// the surface standing in for the free-space planner's when the contact
 /// analysis has none to say), its evidence.
 fn subtask(label: u8, a: &ContactAnalysis) -> Guarded {
-    let comply = comply_block(a).expect("a contact state has a comply block");
+    let comply = comply_block(a)
+        .expect("the evidence as printed yields bounds")
+        .expect("a contact state has a comply block");
     let mut items = vec![Item::new(SubtaskItem::Comply(comply), D)];
     items.push(match motion(a) {
         Some(m) => Item::new(SubtaskItem::Move(m), D),
@@ -97,7 +99,7 @@ fn subtask(label: u8, a: &ContactAnalysis) -> Guarded {
     });
     items.push(Item::new(
         SubtaskItem::Evidence(Evidence {
-            entries: evidence_entries(a),
+            entries: evidence_entries(a).expect("finite numbers"),
             span: D,
         }),
         D,

@@ -412,7 +412,7 @@ fn plan_prints_as_a_guarded_subtask_that_parses_back() {
     use phd_compiler::syntax::ast::{Block, File, Item, SubtaskItem, Task, TaskItem};
     use phd_compiler::Span;
     let (_, a) = analysis(2.5);
-    let guarded = guarded_subtask(&a.plan, "approach");
+    let guarded = guarded_subtask(&a.plan, "approach").expect("finite numbers");
     let file = File {
         leading: Vec::new(),
         task: Some(Task {

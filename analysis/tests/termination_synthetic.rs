@@ -7,9 +7,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 use phd_analysis::termination::causality::{residual_threshold_n2, HumanComplianceFit};
+use phd_analysis::termination::clause::separable;
 use phd_analysis::termination::detectability::{detectability, extremes};
 use phd_analysis::termination::{
-    analyze_termination, SubtaskSamples, Termination, TerminationOptions,
+    analyze_termination, until_clause, SubtaskSamples, Termination, TerminationError,
+    TerminationOptions,
 };
 use phd_compiler::syntax::ast::Signal;
 use phd_demo::Sample;
@@ -383,7 +385,11 @@ fn learned_clauses_print_parse_and_check() {
         "{text}"
     );
     assert!(text.contains("steady_max 0.6 N"), "{text}");
-    // A gap finer than the default two decimals is kept apart, not merged.
+    // A gap finer than the printed resolution (0.01 mm/s) would put the
+    // threshold (rounded down, -3.01) below the steady maximum (rounded up,
+    // -3): such a condition is never chosen, and refused if asked for.
+    assert!(!separable(Signal::Velocity, -3.0031, -3.0049));
+    assert!(separable(Signal::Velocity, -2.98, -3.0049));
     let close = Termination::Condition {
         signal: Signal::Velocity,
         direction_world: Vector3::new(-1.0, 0.0, 0.0),
@@ -393,11 +399,10 @@ fn learned_clauses_print_parse_and_check() {
         steady_max: -3.0049,
         transition_min: -3.0031,
     };
-    let text = assert_prints_parses_and_checks(&close);
-    assert!(
-        text.contains(">= -3.003") && text.contains("steady_max -3.0049 mm/s"),
-        "{text}"
-    );
+    assert!(matches!(
+        until_clause(&close),
+        Err(TerminationError::NotSeparable { .. })
+    ));
     let distance = Termination::Distance {
         direction_world: Vector3::new(0.03, 0.99, 0.08).normalize(),
         distance_mm: 41.26,
@@ -405,7 +410,7 @@ fn learned_clauses_print_parse_and_check() {
     };
     let text = assert_prints_parses_and_checks(&distance);
     assert!(
-        text.contains("until distance >= 41.3 mm") && text.contains("end_spread 6 mm"),
+        text.contains("until distance >= 41.26 mm") && text.contains("end_spread 6.04 mm"),
         "{text}"
     );
 }

@@ -4,7 +4,9 @@
 //! Layout: two-space indent; a blank line between task-level statements
 //! except between `robot` and `tool`; a `path`, `until` or `evidence` wider
 //! than [`WIDTH`] columns is broken one point, predicate or entry per line.
-//! Numbers print as the shortest decimal that reads back to the same f64.
+//! Numbers print as the shortest decimal that reads back to the same f64,
+//! and zero as `0` whatever its sign (−0 and 0 compare equal, so
+//! `parse(print(ast)) == ast` still holds).
 
 use crate::syntax::ast::*;
 use std::fmt::Write;
@@ -35,6 +37,9 @@ struct Printer {
 }
 
 pub(crate) fn number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".to_string();
+    }
     format!("{v}")
 }
 

@@ -33,6 +33,8 @@ fn number() -> impl Strategy<Value = f64> {
     prop_oneof![
         (-1000i32..1000).prop_map(f64::from),
         (-1e4f64..1e4),
+        // Printed `0`, read back as +0, which compares equal.
+        Just(-0.0),
         any::<f64>().prop_filter("finite", |v| v.is_finite()),
     ]
 }

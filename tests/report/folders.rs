@@ -88,7 +88,7 @@ pub fn free_motion_folder(
             },
             body: Block::new(
                 vec![Item::new(
-                    TaskItem::Guarded(guarded_subtask(&in_base, "course")),
+                    TaskItem::Guarded(guarded_subtask(&in_base, "course").expect("finite numbers")),
                     d,
                 )],
                 d,

@@ -27,5 +27,5 @@ pub use state::{
     analyze_contact_state, ComplianceResult, ContactAnalysis, ContactError, ContactOptions,
     StateSamples,
 };
-pub use subtask::{comply_block, evidence_entries, motion};
+pub use subtask::{comply_block, evidence_entries, motion, ComplyError};
 pub use views::{ForceBand, OneSurfaceView, SurfacePath, TwoSurfaceView};

@@ -7,67 +7,74 @@
 //! [`SurfacePath`](super::SurfacePath)s. Analysis builds AST nodes with the
 //! detached span; the printer writes them.
 //!
-//! Printed numbers are rounded to four significant digits, and the bounds
-//! are derived again from the rounded evidence and rounded outwards (a lower
-//! bound up, an upper bound down), so the script satisfies exactly the
-//! inequalities the checker derives from what it reads.
+//! Numbers follow the builder's policy (angles 0.01°, lengths 0.001 mm,
+//! forces 0.01 N, μ 0.001, directions 0.001, stiffness four significant
+//! digits). The bounds are derived again from the evidence as printed and
+//! rounded outwards (a lower bound up, an upper bound down), so the script
+//! satisfies exactly the inequalities the checker derives from what it
+//! reads.
+
+use std::fmt;
 
 use nalgebra::Vector3;
 use phd_compiler::syntax::ast::{
     Block, Comparison, Comply, ComplyItem, Direction, EvidenceEntry, ForceMode, Frame, FrameArg,
-    Item, Move, MoveTarget, NominalForce, StiffnessBound, Vector,
+    Item, Move, MoveTarget, NominalForce, StiffnessBound,
 };
-use phd_compiler::syntax::build::{evidence_entry as entry, ident, quantity};
+use phd_compiler::syntax::build::{
+    bound as rounded_bound, direction, evidence_entry as entry, ident, quantity, rounded,
+    BuildError, Measure, Rounding,
+};
 use phd_compiler::Span;
 
-use super::compliance::{derive_bounds, ComplianceEvidence, StiffnessBounds};
+use super::compliance::{derive_bounds, ComplianceError, ComplianceEvidence, StiffnessBounds};
 use super::state::{ComplianceResult, ContactAnalysis};
 
 const D: Span = Span::DETACHED;
-const DIGITS: i32 = 4;
 
-/// `v` to four significant digits, by `round` (nearest, up or down).
-fn significant(v: f64, round: fn(f64) -> f64) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let e = DIGITS - 1 - v.abs().log10().floor() as i32;
-    // An integer divided by a power of ten is the f64 nearest the decimal,
-    // so the printed number reads back as this value.
-    if e >= 0 {
-        let s = 10f64.powi(e);
-        round(v * s) / s
-    } else {
-        let s = 10f64.powi(-e);
-        round(v / s) * s
-    }
+/// Why a contact state's `comply` block cannot be written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ComplyError {
+    /// A number the builder refuses (not finite, a zero direction).
+    Number(BuildError),
+    /// The evidence as printed yields no stiffness (a misalignment that
+    /// rounds to zero where the formula divides by it, an empty range).
+    Compliance(ComplianceError),
 }
 
-fn nearest(v: f64) -> f64 {
-    significant(v, f64::round)
-}
-
-/// A unit direction to four decimals (within the checker's 0.02 of unit
-/// length by far).
-fn vector(v: &Vector3<f64>) -> Vector {
-    let u = v.normalize();
-    Vector {
-        components: u.iter().map(|c| (c * 1e4).round() / 1e4 + 0.0).collect(),
-        span: D,
+impl fmt::Display for ComplyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ComplyError::Number(e) => write!(f, "comply block: {e}"),
+            ComplyError::Compliance(e) => write!(f, "the evidence as printed: {e}"),
+        }
     }
 }
 
-fn frame_arg(name: &str, v: &Vector3<f64>) -> FrameArg {
-    FrameArg {
+impl std::error::Error for ComplyError {}
+
+impl From<BuildError> for ComplyError {
+    fn from(e: BuildError) -> Self {
+        ComplyError::Number(e)
+    }
+}
+
+fn nearest(v: f64, m: Measure) -> Result<f64, BuildError> {
+    rounded(v, m, Rounding::Nearest)
+}
+
+fn frame_arg(name: &str, v: &Vector3<f64>) -> Result<FrameArg, BuildError> {
+    Ok(FrameArg {
         name: ident(name),
-        vector: vector(v),
+        vector: direction(v.as_slice())?,
         span: D,
-    }
+    })
 }
 
 /// The evidence of the state with every number as it will be printed.
-fn printed_evidence(c: &ComplianceResult) -> ComplianceEvidence {
-    match c.evidence {
+fn printed_evidence(c: &ComplianceResult) -> Result<ComplianceEvidence, BuildError> {
+    use Measure::{Angle, Force, Length, Number};
+    Ok(match c.evidence {
         ComplianceEvidence::OneSurface {
             misalignment_deg,
             buffer_mm,
@@ -76,12 +83,12 @@ fn printed_evidence(c: &ComplianceResult) -> ComplianceEvidence {
             f_max_n,
             mu,
         } => ComplianceEvidence::OneSurface {
-            misalignment_deg: nearest(misalignment_deg),
-            buffer_mm: nearest(buffer_mm),
-            d_start_mm: nearest(d_start_mm),
-            d_mm: nearest(d_mm),
-            f_max_n: nearest(f_max_n),
-            mu: nearest(mu),
+            misalignment_deg: nearest(misalignment_deg, Angle)?,
+            buffer_mm: nearest(buffer_mm, Length)?,
+            d_start_mm: nearest(d_start_mm, Length)?,
+            d_mm: nearest(d_mm, Length)?,
+            f_max_n: nearest(f_max_n, Force)?,
+            mu: nearest(mu, Number)?,
         },
         ComplianceEvidence::TwoSurfaces {
             misalignment_deg,
@@ -89,10 +96,10 @@ fn printed_evidence(c: &ComplianceResult) -> ComplianceEvidence {
             d_mm,
             f_max_n,
         } => ComplianceEvidence::TwoSurfaces {
-            misalignment_deg: nearest(misalignment_deg),
-            buffer_angle_deg: nearest(buffer_angle_deg),
-            d_mm: nearest(d_mm),
-            f_max_n: nearest(f_max_n),
+            misalignment_deg: nearest(misalignment_deg, Angle)?,
+            buffer_angle_deg: nearest(buffer_angle_deg, Angle)?,
+            d_mm: nearest(d_mm, Length)?,
+            f_max_n: nearest(f_max_n, Force)?,
         },
         ComplianceEvidence::Ambiguous {
             phi_x_deg,
@@ -102,119 +109,121 @@ fn printed_evidence(c: &ComplianceResult) -> ComplianceEvidence {
             d_mm,
             f_max_n,
         } => ComplianceEvidence::Ambiguous {
-            phi_x_deg: nearest(phi_x_deg),
-            phi_y_deg: nearest(phi_y_deg),
-            phi_z_deg: nearest(phi_z_deg),
-            d_start_mm: nearest(d_start_mm),
-            d_mm: nearest(d_mm),
-            f_max_n: nearest(f_max_n),
+            phi_x_deg: nearest(phi_x_deg, Angle)?,
+            phi_y_deg: nearest(phi_y_deg, Angle)?,
+            phi_z_deg: nearest(phi_z_deg, Angle)?,
+            d_start_mm: nearest(d_start_mm, Length)?,
+            d_mm: nearest(d_mm, Length)?,
+            f_max_n: nearest(f_max_n, Force)?,
         },
-    }
+    })
 }
 
-fn bound(axis: &str, comparison: Comparison, k_n_per_mm: f64) -> StiffnessBound {
-    let value = match comparison {
-        Comparison::Ge | Comparison::Gt => significant(k_n_per_mm, f64::ceil),
-        Comparison::Le | Comparison::Lt => significant(k_n_per_mm, f64::floor),
-        Comparison::Eq => nearest(k_n_per_mm),
+/// A stiffness bound rounded outwards: a lower bound up, an upper bound
+/// down, so the printed bound still satisfies the inequality it comes from.
+fn bound(
+    axis: &str,
+    comparison: Comparison,
+    k_n_per_mm: f64,
+) -> Result<StiffnessBound, BuildError> {
+    let rounding = match comparison {
+        Comparison::Ge | Comparison::Gt => Rounding::Up,
+        Comparison::Le | Comparison::Lt => Rounding::Down,
+        Comparison::Eq => Rounding::Nearest,
     };
-    StiffnessBound {
+    Ok(StiffnessBound {
         axis: ident(axis),
         comparison,
-        value: quantity(value, "N/mm"),
+        value: rounded_bound(k_n_per_mm, Measure::Stiffness, rounding)?,
         span: D,
-    }
+    })
 }
 
 /// The stiffness bounds of each configuration, in the axis names of
 /// grammar/LANGUAGE.md.
-fn stiffness(evidence: &ComplianceEvidence, b: &StiffnessBounds) -> Vec<StiffnessBound> {
+fn stiffness(
+    evidence: &ComplianceEvidence,
+    b: &StiffnessBounds,
+) -> Result<Vec<StiffnessBound>, BuildError> {
     let k = |v: Option<super::compliance::Bound>| v.map(|b| b.stiffness_n_per_mm);
-    let mut out = Vec::new();
-    match evidence {
-        ComplianceEvidence::OneSurface { .. } => {
-            // eq. 3.26 on x and z, eq. 3.29 on y (none when φ_max = 0).
-            if let Some(v) = k(b.x.at_least) {
-                out.push(bound("x", Comparison::Ge, v));
-            }
-            if let Some(v) = k(b.y.at_most) {
-                out.push(bound("y", Comparison::Le, v));
-            }
-            if let Some(v) = k(b.z.at_least) {
-                out.push(bound("z", Comparison::Ge, v));
-            }
-        }
+    let wanted: Vec<(&str, Comparison, Option<f64>)> = match evidence {
+        // eq. 3.26 on x and z, eq. 3.29 on y (none when φ_max = 0).
+        ComplianceEvidence::OneSurface { .. } => vec![
+            ("x", Comparison::Ge, k(b.x.at_least)),
+            ("y", Comparison::Le, k(b.y.at_most)),
+            ("z", Comparison::Ge, k(b.z.at_least)),
+        ],
+        // eq. 3.33, the same on both constrained axes.
         ComplianceEvidence::TwoSurfaces { .. } => {
-            // eq. 3.33, the same on both constrained axes.
-            if let Some(v) = k(b.y.at_most) {
-                out.push(bound("across", Comparison::Le, v));
-            }
+            vec![("across", Comparison::Le, k(b.y.at_most))]
         }
-        ComplianceEvidence::Ambiguous { .. } => {
-            // eq. 3.34/3.35 meet: the two-stage controller's one value
-            // (eq. 3.36); y from eq. 3.33 and the rotation about x.
-            if let Some(v) = k(b.z.at_least) {
-                out.push(bound("z", Comparison::Eq, v));
-            }
-            if let Some(v) = k(b.y.at_most) {
-                out.push(bound("y", Comparison::Le, v));
-            }
-        }
-    }
-    out
+        // eq. 3.34/3.35 meet: the two-stage controller's one value
+        // (eq. 3.36); y from eq. 3.33 and the rotation about x.
+        ComplianceEvidence::Ambiguous { .. } => vec![
+            ("z", Comparison::Eq, k(b.z.at_least)),
+            ("y", Comparison::Le, k(b.y.at_most)),
+        ],
+    };
+    wanted
+        .into_iter()
+        .filter_map(|(axis, c, v)| v.map(|v| bound(axis, c, v)))
+        .collect()
 }
 
 /// The `comply` block of the state: `surface(normal f̂_cⁿ)` for one
 /// constraint, `edge(direction v̂ⁿ, normal θⁿ)` for two, `surface(normal,
 /// direction)` for an ambiguous state; the stiffness bounds and the nominal
-/// force along the frame's normal. `None` in free motion.
-pub fn comply_block(a: &ContactAnalysis) -> Option<Comply> {
-    let c = a.compliance.as_ref()?;
-    let evidence = printed_evidence(c);
-    let bounds = derive_bounds(&evidence).ok()?;
+/// force along the frame's normal. `Ok(None)` when the state has no
+/// compliance (no constraint force: the configuration is free).
+pub fn comply_block(a: &ContactAnalysis) -> Result<Option<Comply>, ComplyError> {
+    let Some(c) = a.compliance.as_ref() else {
+        return Ok(None);
+    };
+    let evidence = printed_evidence(c)?;
+    let bounds = derive_bounds(&evidence).map_err(ComplyError::Compliance)?;
     let (kind, args) = match evidence {
         ComplianceEvidence::OneSurface { .. } => (
             "surface",
-            vec![frame_arg("normal", &c.nominal_force_direction)],
+            vec![frame_arg("normal", &c.nominal_force_direction)?],
         ),
         ComplianceEvidence::TwoSurfaces { .. } => (
             "edge",
             vec![
-                frame_arg("direction", &c.frame.x),
-                frame_arg("normal", &c.nominal_force_direction),
+                frame_arg("direction", &c.frame.x)?,
+                frame_arg("normal", &c.nominal_force_direction)?,
             ],
         ),
         ComplianceEvidence::Ambiguous { .. } => (
             "surface",
             vec![
-                frame_arg("normal", &c.frame.y),
-                frame_arg("direction", &c.frame.x),
+                frame_arg("normal", &c.frame.y)?,
+                frame_arg("direction", &c.frame.x)?,
             ],
         ),
     };
     let mut items = Vec::new();
-    let bounds_list = stiffness(&evidence, &bounds);
+    let bounds_list = stiffness(&evidence, &bounds)?;
     if !bounds_list.is_empty() {
         items.push(Item::new(ComplyItem::Stiffness(bounds_list), D));
     }
     items.push(Item::new(
         ComplyItem::Force(NominalForce {
             // eq. 3.27–3.29 (f_max / 2) or eq. 3.32.
-            magnitude: quantity(nearest(bounds.nominal_force_n), "N"),
+            magnitude: quantity(bounds.nominal_force_n, Measure::Force)?,
             mode: ForceMode::Along,
             direction: Direction::Named(ident("normal")),
             span: D,
         }),
         D,
     ));
-    Some(Comply {
+    Ok(Some(Comply {
         frame: Frame {
             kind: ident(kind),
             args,
             span: D,
         },
         body: Block::new(items, D),
-    })
+    }))
 }
 
 /// The `evidence` entries the bounds come from, under the keys of
@@ -222,12 +231,14 @@ pub fn comply_block(a: &ContactAnalysis) -> Option<Comply> {
 /// `theta_b`, `buffer` (b), `d_start`, `d`, `f_max`, `mu`. An ambiguous
 /// state writes its largest rotation as `misalignment` and φ_x as `theta_b`
 /// (eq. 3.36 takes θ_b = φ_x); the checker does not re-derive that case.
-pub fn evidence_entries(a: &ContactAnalysis) -> Vec<EvidenceEntry> {
-    let mut out = vec![entry("demos", a.tests.len() as f64, "")];
+pub fn evidence_entries(a: &ContactAnalysis) -> Result<Vec<EvidenceEntry>, BuildError> {
+    use Measure::{Angle, Force, Length, Number};
+    let mut out = vec![entry("demos", a.tests.len() as f64, Number)?];
     let Some(c) = a.compliance.as_ref() else {
-        return out;
+        return Ok(out);
     };
-    match printed_evidence(c) {
+    let mu_entry = a.mu.map(|mu| entry("mu", mu, Number)).transpose()?;
+    match printed_evidence(c)? {
         ComplianceEvidence::OneSurface {
             misalignment_deg,
             buffer_mm,
@@ -236,12 +247,12 @@ pub fn evidence_entries(a: &ContactAnalysis) -> Vec<EvidenceEntry> {
             f_max_n,
             mu,
         } => out.extend([
-            entry("misalignment", misalignment_deg, "deg"),
-            entry("buffer", buffer_mm, "mm"),
-            entry("d_start", d_start_mm, "mm"),
-            entry("d", d_mm, "mm"),
-            entry("f_max", f_max_n, "N"),
-            entry("mu", mu, ""),
+            entry("misalignment", misalignment_deg, Angle)?,
+            entry("buffer", buffer_mm, Length)?,
+            entry("d_start", d_start_mm, Length)?,
+            entry("d", d_mm, Length)?,
+            entry("f_max", f_max_n, Force)?,
+            entry("mu", mu, Number)?,
         ]),
         ComplianceEvidence::TwoSurfaces {
             misalignment_deg,
@@ -250,12 +261,12 @@ pub fn evidence_entries(a: &ContactAnalysis) -> Vec<EvidenceEntry> {
             f_max_n,
         } => {
             out.extend([
-                entry("misalignment", misalignment_deg, "deg"),
-                entry("theta_b", buffer_angle_deg, "deg"),
-                entry("d", d_mm, "mm"),
-                entry("f_max", f_max_n, "N"),
+                entry("misalignment", misalignment_deg, Angle)?,
+                entry("theta_b", buffer_angle_deg, Angle)?,
+                entry("d", d_mm, Length)?,
+                entry("f_max", f_max_n, Force)?,
             ]);
-            out.extend(a.mu.map(|mu| entry("mu", nearest(mu), "")));
+            out.extend(mu_entry);
         }
         ComplianceEvidence::Ambiguous {
             phi_x_deg,
@@ -269,17 +280,17 @@ pub fn evidence_entries(a: &ContactAnalysis) -> Vec<EvidenceEntry> {
                 entry(
                     "misalignment",
                     phi_x_deg.max(phi_y_deg).max(phi_z_deg),
-                    "deg",
-                ),
-                entry("theta_b", phi_x_deg, "deg"),
-                entry("d_start", d_start_mm, "mm"),
-                entry("d", d_mm, "mm"),
-                entry("f_max", f_max_n, "N"),
+                    Angle,
+                )?,
+                entry("theta_b", phi_x_deg, Angle)?,
+                entry("d_start", d_start_mm, Length)?,
+                entry("d", d_mm, Length)?,
+                entry("f_max", f_max_n, Force)?,
             ]);
-            out.extend(a.mu.map(|mu| entry("mu", nearest(mu), "")));
+            out.extend(mu_entry);
         }
     }
-    out
+    Ok(out)
 }
 
 /// The motion the contact analysis decides: along the nominal direction v̂ⁿ
@@ -296,21 +307,5 @@ pub fn motion(a: &ContactAnalysis) -> Option<Move> {
                 span: D,
             })
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn four_significant_digits_round_the_asked_way() {
-        assert_eq!(nearest(0.823_456), 0.8235);
-        assert_eq!(significant(0.823_41, f64::ceil), 0.8235);
-        assert_eq!(significant(1.213_49, f64::floor), 1.213);
-        assert_eq!(nearest(189.04), 189.0);
-        assert_eq!(nearest(1234.5), 1235.0);
-        assert_eq!(significant(12_345.0, f64::floor), 12_340.0);
-        assert_eq!(nearest(0.0), 0.0);
     }
 }

@@ -1,55 +1,40 @@
 //! The free-motion plan as a task-AST subtask: `guarded NAME { path [...] mm
 //! buffer b mm  evidence { … } }`. Analysis builds the AST and the printer
 //! writes it, never text by hand. Nodes carry the detached span; their
-//! provenance is the evidence block.
+//! provenance is the evidence block. Coordinates and lengths are rounded by
+//! the builder's policy, to the micrometre: the buffer's margin
+//! (`buffer::BUFFER_MARGIN_MM`) covers that rounding.
 
-use phd_compiler::syntax::ast::{Evidence, Guarded, Path, SubtaskItem, Vector};
-use phd_compiler::syntax::build::{block, evidence_entry, ident, item, quantity, unit};
+use phd_compiler::syntax::ast::{Evidence, Guarded, SubtaskItem};
+use phd_compiler::syntax::build::{block, evidence_entry, ident, item, path, BuildError, Measure};
 use phd_compiler::Span;
 
 use super::FreeMotionPlan;
 
-/// Coordinates and lengths are written to the micrometre: the buffer's
-/// margin (`buffer::BUFFER_MARGIN_MM`) covers the rounding.
-fn micrometres(v: f64) -> f64 {
-    (v * 1000.0).round() / 1000.0
-}
-
 /// The `guarded` subtask for a free-motion plan.
-pub fn guarded_subtask(plan: &FreeMotionPlan, name: &str) -> Guarded {
-    let mut points: Vec<Vector> = plan
-        .path_mm
-        .iter()
-        .map(|p| Vector {
-            components: p.iter().map(|&c| micrometres(c)).collect(),
-            span: Span::DETACHED,
-        })
-        .collect();
-    // Points of a buffer arc that round to the same micrometre say nothing twice.
-    points.dedup_by(|a, b| a.components == b.components);
-    let path = Path {
-        points,
-        unit: unit("mm"),
-        frame: None,
-        buffer: quantity(plan.buffer_mm, "mm"),
-        span: Span::DETACHED,
-    };
+pub fn guarded_subtask(plan: &FreeMotionPlan, name: &str) -> Result<Guarded, BuildError> {
+    let path = path(
+        plan.path_mm.iter().map(|p| p.as_slice()),
+        None,
+        plan.buffer_mm,
+    )?;
     let e = &plan.evidence;
+    let length = |key: &str, v: f64| evidence_entry(key, v, Measure::Length);
     let evidence = Evidence {
         entries: vec![
-            evidence_entry("demos", e.demos as f64, ""),
-            evidence_entry("shortest_demo", micrometres(e.shortest_demo_mm), "mm"),
-            evidence_entry("mean_demo", micrometres(e.mean_demo_mm), "mm"),
-            evidence_entry("path_length", micrometres(e.path_length_mm), "mm"),
-            evidence_entry("min_clearance", micrometres(e.min_clearance_mm), "mm"),
+            evidence_entry("demos", e.demos as f64, Measure::Number)?,
+            length("shortest_demo", e.shortest_demo_mm)?,
+            length("mean_demo", e.mean_demo_mm)?,
+            length("path_length", e.path_length_mm)?,
+            length("min_clearance", e.min_clearance_mm)?,
         ],
         span: Span::DETACHED,
     };
-    Guarded {
+    Ok(Guarded {
         name: ident(name),
         body: block(vec![
             item(SubtaskItem::Path(path)),
             item(SubtaskItem::Evidence(evidence)),
         ]),
-    }
+    })
 }

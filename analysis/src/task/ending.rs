@@ -8,13 +8,12 @@ use phd_compiler::syntax::ast::{
     Comparison, Direction, EvidenceEntry, Predicate, PredicateKind, Signal, Until,
 };
 use phd_compiler::syntax::build::{
-    evidence_entry, quantity, significant, to_step, vector, vector_quantity,
+    bound, direction, evidence_entry, quantity, vector_quantity, BuildError, Measure, Rounding,
 };
 use phd_compiler::Span;
 use phd_demo::Demonstration;
 
-use super::subtask::rounded_direction;
-use super::TaskOptions;
+use super::{SubtaskError, TaskOptions};
 use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
 
 /// The last state's distance bound, as a multiple of the longest
@@ -42,13 +41,13 @@ pub(super) fn ending(
     last: bool,
     opts: &TaskOptions,
     notes: &mut Vec<String>,
-) -> Result<Ending, String> {
+) -> Result<Ending, SubtaskError> {
     if target {
-        return Ok(target_region(parts));
+        return target_region(parts).map_err(SubtaskError::from);
     }
     let mut term_opts = opts.termination;
     term_opts.gravity = opts.gravity;
-    let t = learn_termination(subtask_samples, frame, &term_opts).map_err(|e| e.to_string())?;
+    let t = learn_termination(subtask_samples, frame, &term_opts)?;
     let t = match t {
         // The last state ends where the demonstrations ended, against
         // whatever stopped them (ch. 5 gives the task's last state no
@@ -85,7 +84,7 @@ pub(super) fn ending(
         } => *threshold,
         _ => 0.0,
     };
-    let mut until = termination::until_clause(&t);
+    let mut until = termination::until_clause(&t)?;
     if let Termination::Distance {
         direction_world, ..
     } = &t
@@ -99,11 +98,9 @@ pub(super) fn ending(
         until.predicates.push(Predicate {
             kind: PredicateKind::Component {
                 signal: Signal::Force,
-                direction: Some(Direction::Vector(vector(&rounded_direction(
-                    direction_world,
-                )))),
+                direction: Some(Direction::Vector(direction(direction_world.as_slice())?)),
                 comparison: Comparison::Gt,
-                threshold: quantity(guard, "N"),
+                threshold: quantity(guard, Measure::Force)?,
             },
             span: Span::DETACHED,
         });
@@ -111,7 +108,7 @@ pub(super) fn ending(
     }
     Ok(Ending {
         until,
-        evidence: termination::evidence_entries(&t),
+        evidence: termination::evidence_entries(&t)?,
         description: describe(&t),
         force_floor_n,
     })
@@ -138,7 +135,8 @@ fn describe(t: &Termination) -> String {
 
 /// The guard of a distance termination: a quarter above the largest push
 /// along the motion any demonstration made in the subtask, and at least
-/// 1 N above it (force noise), rounded up to 0.5 N.
+/// 1 N above it (force noise), chosen on a 0.5 N grid rounding up (the
+/// margin only grows).
 fn force_guard_n(
     parts: &[Demonstration],
     direction: &Vector3<f64>,
@@ -153,36 +151,34 @@ fn force_guard_n(
 }
 
 /// The end of a task in free motion: the target region from the spread of
-/// the demonstrated end points (type 2, §5.2).
-fn target_region(parts: &[Demonstration]) -> Ending {
+/// the demonstrated end points (type 2, §5.2): a sphere round their mean
+/// that holds every one of them (its radius rounded up), at least 1 mm.
+fn target_region(parts: &[Demonstration]) -> Result<Ending, BuildError> {
     let ends: Vec<Vector3<f64>> = parts
         .iter()
         .filter_map(|p| p.samples.last().map(|s| Vector3::from(s.position_mm)))
         .collect();
     let centre = ends.iter().sum::<Vector3<f64>>() / ends.len().max(1) as f64;
     let spread = ends.iter().map(|e| (e - centre).norm()).fold(0.0, f64::max);
-    let radius = significant(spread.max(1.0), 2).ceil();
+    let radius = bound(spread.max(1.0), Measure::Length, Rounding::Up)?;
+    let description = format!(
+        "ends in the target region, {:.0} mm round the mean end (type 2)",
+        radius.value
+    );
     let until = Until {
         predicates: vec![Predicate {
             kind: PredicateKind::Within {
-                radius: quantity(radius, "mm"),
-                center: vector_quantity(
-                    &[
-                        to_step(centre.x, 0.1),
-                        to_step(centre.y, 0.1),
-                        to_step(centre.z, 0.1),
-                    ],
-                    "mm",
-                ),
+                radius,
+                center: vector_quantity(centre.as_slice(), Measure::Length)?,
             },
             span: Span::DETACHED,
         }],
         span: Span::DETACHED,
     };
-    Ending {
+    Ok(Ending {
         until,
-        evidence: vec![evidence_entry("end_spread", to_step(spread, 0.1), "mm")],
-        description: format!("ends in the target region, {radius} mm round the mean end (type 2)"),
+        evidence: vec![evidence_entry("end_spread", spread, Measure::Length)?],
+        description,
         force_floor_n: 0.0,
-    }
+    })
 }

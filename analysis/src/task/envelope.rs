@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 use phd_compiler::syntax::ast::{Block, Comparison, Limit, Signal};
-use phd_compiler::syntax::build::{block, commented, quantity};
+use phd_compiler::syntax::build::{block, commented, quantity, BuildError, Measure};
 use phd_demo::Demonstration;
 
 use crate::contact::GravityLoad;
@@ -61,19 +61,25 @@ pub fn envelope(demos: &[Demonstration], gravity: &GravityLoad) -> Envelope {
 
 /// `supervise { force < F N  speed < V mm/s }`: the demonstrated maxima with
 /// a margin, and never below what the script itself commands or waits for
-/// (`floor_force_n`, `floor_speed_mm_s`), which would stop every run.
-pub fn supervise_block(env: &Envelope, floor_force_n: f64, floor_speed_mm_s: f64) -> Block<Limit> {
+/// (`floor_force_n`, `floor_speed_mm_s`), which would stop every run. The
+/// limits are chosen, not measured: whole newtons and tens of mm/s, rounded
+/// up (the margin only grows), so the number policy leaves them as chosen.
+pub fn supervise_block(
+    env: &Envelope,
+    floor_force_n: f64,
+    floor_speed_mm_s: f64,
+) -> Result<Block<Limit>, BuildError> {
     let force = (env.force_max_n * 1.25)
         .max(floor_force_n * 1.25)
         .max(5.0)
         .ceil();
     let speed = ((env.speed_max_mm_s * 1.25).max(floor_speed_mm_s * 1.5) / 10.0).ceil() * 10.0;
-    block(vec![
+    Ok(block(vec![
         commented(
             Limit::Bound {
                 signal: Signal::Force,
                 comparison: Comparison::Lt,
-                threshold: quantity(force, "N"),
+                threshold: quantity(force, Measure::Force)?,
             },
             &format!(
                 "the largest demonstrated contact force was {:.1} N",
@@ -84,14 +90,14 @@ pub fn supervise_block(env: &Envelope, floor_force_n: f64, floor_speed_mm_s: f64
             Limit::Bound {
                 signal: Signal::Velocity,
                 comparison: Comparison::Lt,
-                threshold: quantity(speed, "mm/s"),
+                threshold: quantity(speed, Measure::Speed)?,
             },
             &format!(
                 "the fastest demonstration moved at {:.0} mm/s",
                 env.speed_max_mm_s
             ),
         ),
-    ])
+    ]))
 }
 
 #[cfg(test)]

@@ -10,24 +10,24 @@
 
 mod ending;
 mod envelope;
+mod error;
 mod motion;
 mod subtask;
 
 pub use envelope::{envelope, windowed_speeds, Envelope};
+pub use error::{SubtaskError, TaskError};
 pub use phd_demo::Placement;
 pub use subtask::{SubtaskKind, SubtaskSummary};
 
-use std::fmt;
-
 use phd_compiler::syntax::ast::Grip;
 use phd_compiler::syntax::ast::{File, GripAction, Task, TaskItem, Tool};
-use phd_compiler::syntax::build::{block, comment_lines, ident, item, vector_quantity};
+use phd_compiler::syntax::build::{block, comment_lines, ident, item, vector_quantity, Measure};
 use phd_compiler::Span;
 use phd_demo::Demonstration;
 
 use crate::contact::{ContactOptions, GravityLoad};
 use crate::free_space::FreeMotionConfig;
-use crate::segmentation::{segment, SegmentationError, SegmentationOptions};
+use crate::segmentation::{segment, SegmentationOptions};
 use crate::termination::TerminationOptions;
 
 /// Everything the task analysis can be told.
@@ -66,34 +66,6 @@ pub struct TaskAnalysis {
     pub subtasks: Vec<SubtaskSummary>,
 }
 
-#[derive(Debug, Clone)]
-pub enum TaskError {
-    NoDemonstrations,
-    Segmentation(SegmentationError),
-    /// Subtask `index` (named `name`) could not be analysed.
-    Subtask {
-        index: usize,
-        name: String,
-        reason: String,
-    },
-}
-
-impl fmt::Display for TaskError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            TaskError::NoDemonstrations => write!(f, "no demonstrations to analyse"),
-            TaskError::Segmentation(e) => write!(f, "segmentation: {e}"),
-            TaskError::Subtask {
-                index,
-                name,
-                reason,
-            } => write!(f, "subtask {} (`{name}`): {reason}", index + 1),
-        }
-    }
-}
-
-impl std::error::Error for TaskError {}
-
 /// Analyses the demonstrations of one task into a script.
 pub fn analyze_task(
     demos: &[Demonstration],
@@ -115,7 +87,7 @@ pub fn analyze_task(
     if let Some((name, offset)) = &opts.tool {
         items.push(item(TaskItem::Tool(Tool {
             name: ident(name),
-            offset: vector_quantity(offset, "mm"),
+            offset: vector_quantity(offset, Measure::Length)?,
         })));
     }
     let envelope = envelope::envelope(demos, &opts.gravity);
@@ -158,7 +130,7 @@ pub fn analyze_task(
         &envelope,
         floor_force,
         floor_speed,
-    ))));
+    )?)));
     items.extend(guarded);
     let file = File {
         leading: comment_lines(&opts.provenance),

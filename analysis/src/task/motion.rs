@@ -4,11 +4,10 @@
 
 use phd_compiler::plan::{constraint_frame, FrameKind};
 use phd_compiler::syntax::ast::Path;
-use phd_compiler::syntax::build::{ident, quantity, to_step, unit, vector};
-use phd_compiler::Span;
+use phd_compiler::syntax::build::path;
 use phd_demo::Demonstration;
 
-use super::TaskOptions;
+use super::{SubtaskError, TaskOptions};
 use crate::free_space::{
     plan_free_motion, Dimension, FreeMotionConfig, FreeMotionPlan, FreeSpaceError,
 };
@@ -22,11 +21,11 @@ use crate::free_space::{
 pub(super) fn surface_path(
     analysis: &crate::contact::ContactAnalysis,
     opts: &TaskOptions,
-) -> Result<(Path, f64), String> {
+) -> Result<(Path, f64), SubtaskError> {
     let view = analysis
         .one_surface
         .as_ref()
-        .ok_or("the state is not read as one surface")?;
+        .ok_or(SubtaskError::NotOneSurface)?;
     let planar: Vec<Demonstration> = view
         .paths
         .iter()
@@ -57,7 +56,7 @@ pub(super) fn surface_path(
     let c = analysis
         .compliance
         .as_ref()
-        .ok_or("the state has no compliance")?;
+        .ok_or(SubtaskError::NotOneSurface)?;
     let script = constraint_frame(FrameKind::Surface, Some(c.nominal_force_direction), None);
     let (x_s, z_s) = (
         script.matrix().column(0).into_owned(),
@@ -67,20 +66,12 @@ pub(super) fn surface_path(
         let w = c.frame.x * p[0] + c.frame.z * p[1];
         [w.dot(&x_s), w.dot(&z_s)]
     };
-    let path = Path {
-        points: plan
-            .path_mm
-            .iter()
-            .map(|p| {
-                let q = in_script(p);
-                vector(&[to_step(q[0], 0.1), to_step(q[1], 0.1)])
-            })
-            .collect(),
-        unit: unit("mm"),
-        frame: Some(ident("surface")),
-        buffer: quantity(plan.buffer_mm, "mm"),
-        span: Span::DETACHED,
-    };
+    let points: Vec<[f64; 2]> = plan.path_mm.iter().map(|p| in_script(p)).collect();
+    let path = path(
+        points.iter().map(|p| p.as_slice()),
+        Some("surface"),
+        plan.buffer_mm,
+    )?;
     Ok((path, plan.buffer_mm))
 }
 
@@ -91,7 +82,7 @@ pub(super) fn surface_path(
 pub(super) fn plan_with_buffer(
     parts: &[Demonstration],
     mut config: FreeMotionConfig,
-) -> Result<FreeMotionPlan, String> {
+) -> Result<FreeMotionPlan, SubtaskError> {
     let mut last = None;
     for _ in 0..4 {
         match plan_free_motion(parts, &config) {
@@ -102,11 +93,10 @@ pub(super) fn plan_with_buffer(
                 last = Some(config.buffer_mm);
                 config.buffer_mm /= 2.0;
             }
-            Err(e) => return Err(e.to_string()),
+            Err(e) => return Err(SubtaskError::FreeSpace(e)),
         }
     }
-    Err(format!(
-        "the demonstrations run too close together for any buffer (tried down to {} mm)",
-        last.unwrap_or(config.buffer_mm)
-    ))
+    Err(SubtaskError::NoBufferFits {
+        smallest_mm: last.unwrap_or(config.buffer_mm),
+    })
 }

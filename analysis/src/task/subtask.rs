@@ -4,12 +4,11 @@
 //! condition of ch. 5, with the evidence the checker re-derives from.
 
 use nalgebra::{Matrix3, Vector3};
-use phd_compiler::syntax::ast::Evidence;
 use phd_compiler::syntax::ast::{
-    Direction, EvidenceEntry, Guarded, Item, Move, MoveTarget, SubtaskItem, TaskItem,
+    Direction, Evidence, EvidenceEntry, Guarded, Item, Move, MoveTarget, SubtaskItem, TaskItem,
 };
 use phd_compiler::syntax::build::{
-    block, commented, evidence_entry, ident, item, quantity, to_step, vector,
+    block, commented, direction, evidence_entry, ident, item, quantity, Measure,
 };
 use phd_compiler::Span;
 use phd_demo::Demonstration;
@@ -17,7 +16,7 @@ use phd_demo::Demonstration;
 use super::ending::{ending, Ending};
 use super::envelope::windowed_speeds;
 use super::motion::{plan_with_buffer, surface_path};
-use super::TaskOptions;
+use super::{SubtaskError, TaskOptions};
 use crate::contact::{analyze_contact_state, Configuration, StateSamples};
 use crate::free_space::guarded_subtask;
 use crate::segmentation::Segmentation;
@@ -109,13 +108,35 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The demonstrated speed: median over demonstrations of each one's median.
+/// The demonstrated speed: median over demonstrations of each one's
+/// median. A commanded speed is chosen, not measured: on a 5 mm/s grid, at
+/// least 5 mm/s.
 fn speed_of(parts: &[Demonstration]) -> f64 {
     let per_demo: Vec<f64> = parts
         .iter()
         .map(|d| median(windowed_speeds(d, 0.25)))
         .collect();
-    to_step(median(per_demo), 5.0).max(5.0)
+    ((median(per_demo) / 5.0).round() * 5.0).max(5.0)
+}
+
+/// The body of a subtask before its `speed`, `until` and `evidence`.
+struct Body {
+    items: Vec<Item<SubtaskItem>>,
+    evidence: Vec<EvidenceEntry>,
+    name: String,
+    kind: SubtaskKind,
+    /// The subtask frame (columns x, y, z in the world) the termination is
+    /// learned in.
+    frame: Matrix3<f64>,
+}
+
+/// Adds `entries` whose keys are not there yet.
+fn merge(evidence: &mut Vec<EvidenceEntry>, entries: Vec<EvidenceEntry>) {
+    for e in entries {
+        if !evidence.iter().any(|x| x.key.name == e.key.name) {
+            evidence.push(e);
+        }
+    }
 }
 
 pub(super) fn build(
@@ -124,7 +145,7 @@ pub(super) fn build(
     index: usize,
     count: usize,
     opts: &TaskOptions,
-) -> Result<Option<Built>, String> {
+) -> Result<Option<Built>, SubtaskError> {
     let ranges: Vec<std::ops::Range<usize>> = segmentation
         .segments
         .iter()
@@ -143,101 +164,22 @@ pub(super) fn build(
     }
     let last = index + 1 == count;
     let speed_mm_s = speed_of(&parts);
-    let mut body: Vec<Item<SubtaskItem>> = Vec::new();
     let mut notes: Vec<String> = Vec::new();
-    let mut evidence: Vec<EvidenceEntry> = vec![evidence_entry("demos", demos.len() as f64, "")];
-    let (name, kind, frame) = if is_contact(segmentation, index) {
-        let states: Vec<StateSamples<'_>> = parts
-            .iter()
-            .map(|p| StateSamples {
-                demo: &p.name,
-                samples: &p.samples,
-            })
-            .collect();
-        let mut contact_opts = opts.contact;
-        contact_opts.gravity = opts.gravity;
-        let mut analysis =
-            analyze_contact_state(&states, &contact_opts).map_err(|e| e.to_string())?;
-        let configuration = analysis.configuration;
-        let frame = analysis
-            .compliance
-            .as_ref()
-            .map(|c| Matrix3::from_columns(&[c.frame.x, c.frame.y, c.frame.z]))
-            .unwrap_or_else(Matrix3::identity);
-        let motion = match crate::contact::motion(&analysis) {
-            Some(m) => SubtaskItem::Move(m),
-            // One surface: the shortest path in X_A with the buffer b, or
-            // the widest of b/2, b/4, b/8 that fits (§3.5.2.1), the
-            // compliance re-derived for that b (eq. 3.26 depends on it).
-            None => match surface_path(&analysis, opts) {
-                Ok((path, buffer_mm)) => {
-                    if buffer_mm < contact_opts.buffer_mm {
-                        notes.push(format!(
-                            "X_A is too narrow for a {} mm buffer: lowered to {buffer_mm} mm (§3.5.2.1), the stiffness bounds with it.",
-                            contact_opts.buffer_mm
-                        ));
-                        contact_opts.buffer_mm = buffer_mm;
-                        analysis = analyze_contact_state(&states, &contact_opts)
-                            .map_err(|e| e.to_string())?;
-                    }
-                    SubtaskItem::Path(path)
-                }
-                // Why is in the planner's error; the script says what the
-                // robot does instead.
-                Err(e) => {
-                    notes.push(format!("No path in X_A: {e}; along the mean direction."));
-                    SubtaskItem::Move(Move {
-                        target: MoveTarget::Along(Direction::Vector(vector(&rounded_direction(
-                            &mean_motion(&parts),
-                        )))),
-                        span: Span::DETACHED,
-                    })
-                }
-            },
-        };
-        if let Some(comply) = crate::contact::comply_block(&analysis) {
-            body.push(item(SubtaskItem::Comply(comply)));
-            body.push(item(motion));
-        }
-        for e in crate::contact::evidence_entries(&analysis) {
-            if !evidence.iter().any(|x| x.key.name == e.key.name) {
-                evidence.push(e);
-            }
-        }
-        (
-            contact_name(configuration, index),
-            SubtaskKind::Contact(configuration),
-            frame,
-        )
+    let Body {
+        items: mut body,
+        mut evidence,
+        name,
+        kind,
+        frame,
+    } = if is_contact(segmentation, index) {
+        contact_body(&parts, index, opts, &mut notes)?
     } else {
-        let mut config = opts.free_motion.clone();
-        if opts.free_motion.buffer_mm <= 0.0 {
-            config.buffer_mm = 2.5;
-        }
-        let plan = plan_with_buffer(&parts, config)?;
-        if plan.buffer_mm < opts.free_motion.buffer_mm {
-            notes.push(format!(
-                "The region the demonstrations sweep is too narrow for a {} mm buffer: lowered to {} mm (§2.2.5).",
-                opts.free_motion.buffer_mm,
-                plan.buffer_mm
-            ));
-        }
-        let free = guarded_subtask(&plan, "free");
-        for it in free.body.items {
-            match it.kind {
-                SubtaskItem::Evidence(e) => {
-                    evidence.extend(e.entries.into_iter().filter(|x| x.key.name != "demos"))
-                }
-                other => body.push(item(other)),
-            }
-        }
-        (
-            name_of(segmentation, index, count),
-            SubtaskKind::Free,
-            Matrix3::identity(),
-        )
+        free_body(&parts, segmentation, index, count, opts, &mut notes)?
     };
-    body.push(item(SubtaskItem::Speed(quantity(speed_mm_s, "mm/s"))));
+    body.push(item(SubtaskItem::Speed(quantity(
+        speed_mm_s,
+        Measure::Speed,
+    )?)));
     let subtask_samples: Vec<SubtaskSamples<'_>> = demos
         .iter()
         .zip(&ranges)
@@ -262,11 +204,7 @@ pub(super) fn build(
         &mut notes,
     )?;
     body.push(item(SubtaskItem::Until(until)));
-    for e in until_evidence {
-        if !evidence.iter().any(|x| x.key.name == e.key.name) {
-            evidence.push(e);
-        }
-    }
+    merge(&mut evidence, until_evidence);
     body.push(item(SubtaskItem::Evidence(Evidence {
         entries: evidence,
         span: Span::DETACHED,
@@ -298,6 +236,138 @@ pub(super) fn build(
     }))
 }
 
+/// A contact state (ch. 3): its `comply` block when it has a compliance,
+/// and always its motion.
+fn contact_body(
+    parts: &[Demonstration],
+    index: usize,
+    opts: &TaskOptions,
+    notes: &mut Vec<String>,
+) -> Result<Body, SubtaskError> {
+    let states: Vec<StateSamples<'_>> = parts
+        .iter()
+        .map(|p| StateSamples {
+            demo: &p.name,
+            samples: &p.samples,
+        })
+        .collect();
+    let mut contact_opts = opts.contact;
+    contact_opts.gravity = opts.gravity;
+    let mut analysis = analyze_contact_state(&states, &contact_opts)?;
+    let configuration = analysis.configuration;
+    let frame = analysis
+        .compliance
+        .as_ref()
+        .map(|c| Matrix3::from_columns(&[c.frame.x, c.frame.y, c.frame.z]))
+        .unwrap_or_else(Matrix3::identity);
+    let motion = match crate::contact::motion(&analysis) {
+        Some(m) => SubtaskItem::Move(m),
+        None if configuration == Configuration::Free => {
+            notes.push(
+                "No constraint force in the demonstrations: along their mean direction.".into(),
+            );
+            mean_direction_move(parts)?
+        }
+        None => {
+            let (motion, lowered) = one_surface_motion(&analysis, parts, opts, notes)?;
+            if let Some(buffer_mm) = lowered {
+                // eq. 3.26 depends on b: the compliance for the buffer found.
+                contact_opts.buffer_mm = buffer_mm;
+                analysis = analyze_contact_state(&states, &contact_opts)?;
+            }
+            motion
+        }
+    };
+    let mut items = Vec::new();
+    if let Some(comply) = crate::contact::comply_block(&analysis)? {
+        items.push(item(SubtaskItem::Comply(comply)));
+    }
+    items.push(item(motion));
+    let mut evidence = vec![evidence_entry(
+        "demos",
+        parts.len() as f64,
+        Measure::Number,
+    )?];
+    merge(&mut evidence, crate::contact::evidence_entries(&analysis)?);
+    Ok(Body {
+        items,
+        evidence,
+        name: contact_name(configuration, index),
+        kind: SubtaskKind::Contact(configuration),
+        frame,
+    })
+}
+
+/// One surface: the shortest path in X_A with the buffer b, or the widest
+/// of b/2, b/4, b/8 that fits (§3.5.2.1), with the lowered buffer when it
+/// was lowered. Where the planner finds no path, the robot moves along the
+/// demonstrations' mean direction and the script's comment says why.
+fn one_surface_motion(
+    analysis: &crate::contact::ContactAnalysis,
+    parts: &[Demonstration],
+    opts: &TaskOptions,
+    notes: &mut Vec<String>,
+) -> Result<(SubtaskItem, Option<f64>), SubtaskError> {
+    let asked_mm = opts.contact.buffer_mm;
+    match surface_path(analysis, opts) {
+        Ok((path, buffer_mm)) => {
+            let lowered = (buffer_mm < asked_mm).then(|| {
+                notes.push(format!(
+                    "X_A is too narrow for a {asked_mm} mm buffer: lowered to {buffer_mm} mm (§3.5.2.1), the stiffness bounds with it."
+                ));
+                buffer_mm
+            });
+            Ok((SubtaskItem::Path(path), lowered))
+        }
+        // The planner's own failures have a fallback; anything else (a
+        // number the builder refuses) is an error of the analysis.
+        Err(e @ (SubtaskError::FreeSpace(_) | SubtaskError::NoBufferFits { .. })) => {
+            notes.push(format!("No path in X_A: {e}; along the mean direction."));
+            Ok((mean_direction_move(parts)?, None))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Free motion (ch. 2): the path with the buffer, lowered where the region
+/// is narrower (§2.2.5).
+fn free_body(
+    parts: &[Demonstration],
+    segmentation: &Segmentation,
+    index: usize,
+    count: usize,
+    opts: &TaskOptions,
+    notes: &mut Vec<String>,
+) -> Result<Body, SubtaskError> {
+    let mut config = opts.free_motion.clone();
+    if opts.free_motion.buffer_mm <= 0.0 {
+        config.buffer_mm = 2.5;
+    }
+    let plan = plan_with_buffer(parts, config)?;
+    if plan.buffer_mm < opts.free_motion.buffer_mm {
+        notes.push(format!(
+            "The region the demonstrations sweep is too narrow for a {} mm buffer: lowered to {} mm (§2.2.5).",
+            opts.free_motion.buffer_mm,
+            plan.buffer_mm
+        ));
+    }
+    let mut items = Vec::new();
+    let mut evidence = Vec::new();
+    for it in guarded_subtask(&plan, "free")?.body.items {
+        match it.kind {
+            SubtaskItem::Evidence(e) => evidence.extend(e.entries),
+            other => items.push(item(other)),
+        }
+    }
+    Ok(Body {
+        items,
+        evidence,
+        name: name_of(segmentation, index, count),
+        kind: SubtaskKind::Free,
+        frame: Matrix3::identity(),
+    })
+}
+
 fn kind_text(kind: SubtaskKind) -> &'static str {
     match kind {
         SubtaskKind::Free => "free motion",
@@ -322,6 +392,80 @@ fn mean_motion(parts: &[Demonstration]) -> Vector3<f64> {
     sum.try_normalize(1e-9).unwrap_or_else(Vector3::x)
 }
 
-pub(super) fn rounded_direction(v: &Vector3<f64>) -> [f64; 3] {
-    [to_step(v.x, 0.01), to_step(v.y, 0.01), to_step(v.z, 0.01)]
+/// `move along [mean direction]`: the demonstrations' mean net motion.
+fn mean_direction_move(parts: &[Demonstration]) -> Result<SubtaskItem, SubtaskError> {
+    Ok(SubtaskItem::Move(Move {
+        target: MoveTarget::Along(Direction::Vector(direction(mean_motion(parts).as_slice())?)),
+        span: Span::DETACHED,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::GravityLoad;
+    use phd_demo::Sample;
+
+    fn options() -> TaskOptions {
+        TaskOptions {
+            name: "t".into(),
+            robot: None,
+            tool: None,
+            gravity: GravityLoad::NONE,
+            free_motion: Default::default(),
+            contact: Default::default(),
+            segmentation: Default::default(),
+            termination: Default::default(),
+            provenance: String::new(),
+        }
+    }
+
+    /// A demonstration sliding along x at 20 mm/s and feeling no force.
+    fn unloaded(name: &str, y_mm: f64) -> Demonstration {
+        Demonstration {
+            name: name.into(),
+            samples: (0..60)
+                .map(|i| {
+                    let t = i as f64 / 37.0;
+                    Sample {
+                        t_s: t,
+                        position_mm: [20.0 * t, y_mm, 0.0],
+                        force_n: [0.0; 3],
+                        grip_closed: true,
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// A state the segmentation calls contact but whose demonstrations
+    /// feel no constraint force (configuration free) still moves: along
+    /// the demonstrations' mean direction, as its comment says.
+    #[test]
+    fn a_contact_state_read_as_free_still_gets_its_motion() {
+        let parts = [unloaded("a", 0.0), unloaded("b", 1.0), unloaded("c", -1.0)];
+        let mut notes = Vec::new();
+        let body = contact_body(&parts, 1, &options(), &mut notes).expect("analysed");
+        assert_eq!(body.kind, SubtaskKind::Contact(Configuration::Free));
+        let kinds: Vec<&SubtaskItem> = body.items.iter().map(|i| &i.kind).collect();
+        assert!(
+            !kinds.iter().any(|k| matches!(k, SubtaskItem::Comply(_))),
+            "{kinds:?}"
+        );
+        let moves: Vec<&Vec<f64>> = kinds
+            .iter()
+            .filter_map(|k| match k {
+                SubtaskItem::Move(Move {
+                    target: MoveTarget::Along(Direction::Vector(v)),
+                    ..
+                }) => Some(&v.components),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(moves, [&vec![1.0, 0.0, 0.0]], "{kinds:?}");
+        assert!(
+            notes.iter().any(|n| n.contains("mean direction")),
+            "{notes:?}"
+        );
+    }
 }

@@ -2,115 +2,120 @@
 //! and the `evidence` entries that let the checker re-derive it. Analysis
 //! builds the nodes and the printer writes them, never text by hand.
 //!
-//! Rounding never moves a threshold across the evidence: the printed
-//! threshold is rounded down (it still fires in every demonstration) and the
-//! steady-state maximum up, at the coarsest precision that keeps the first
-//! above the second, so the checker's "threshold above steady_max" holds.
+//! Numbers follow the builder's policy (force 0.01 N, speed 0.01 mm/s),
+//! rounded so that rounding never moves a threshold across the evidence:
+//! the threshold down (it still fires in every demonstration), the
+//! steady-state maximum up. A condition whose two would meet when printed
+//! is not chosen ([`separable`]), so the checker's "threshold above
+//! steady_max" holds of every script.
 
 use phd_compiler::syntax::ast::{
-    Comparison, Direction, EvidenceEntry, EvidenceValue, Predicate, PredicateKind, Quantity,
-    Signal, Until, Vector,
+    Comparison, Direction, EvidenceEntry, Predicate, PredicateKind, Signal, Until,
 };
-use phd_compiler::syntax::build::{ident, quantity};
+use phd_compiler::syntax::build::{
+    bound, direction, evidence_entry, evidence_quantity, quantity, rounded, Measure, Rounding,
+};
 use phd_compiler::Span;
 
-use super::Termination;
+use super::{Termination, TerminationError};
 
 const D: Span = Span::DETACHED;
 
-fn round_to(v: f64, decimals: i32) -> f64 {
-    let s = 10f64.powi(decimals);
-    // `+ 0.0` turns −0 into 0, which prints without a sign.
-    (v * s).round() / s + 0.0
-}
-
-fn unit_of(signal: Signal) -> &'static str {
+fn measure_of(signal: Signal) -> Measure {
     match signal {
-        Signal::Force => "N",
-        Signal::Velocity => "mm/s",
+        Signal::Force => Measure::Force,
+        Signal::Velocity => Measure::Speed,
     }
 }
 
-/// (threshold rounded down, steady maximum rounded up), at the coarsest
-/// of 2–6 decimals that keeps them apart.
-fn printed_bounds(threshold: f64, steady_max: f64) -> (f64, f64) {
-    for decimals in 2..=6 {
-        let s = 10f64.powi(decimals);
-        let th = (threshold * s).floor() / s + 0.0;
-        let st = (steady_max * s).ceil() / s + 0.0;
-        if th > st {
-            return (th, st);
-        }
+/// Whether a type 1 condition survives printing: its threshold (rounded
+/// down, so every demonstration still reaches it) stays above its
+/// steady-state maximum (rounded up, so no demonstration's steady part
+/// exceeds it), so the checker's "threshold above steady_max" (E0307) holds
+/// of what is printed.
+pub fn separable(signal: Signal, threshold: f64, steady_max: f64) -> bool {
+    let m = measure_of(signal);
+    match (
+        rounded(threshold, m, Rounding::Down),
+        rounded(steady_max, m, Rounding::Up),
+    ) {
+        (Ok(th), Ok(st)) => th > st,
+        _ => false,
     }
-    (threshold, steady_max)
+}
+
+/// A type 1 condition's threshold and steady maximum, refused when they
+/// meet at the printed resolution.
+fn check_separable(t: &Termination) -> Result<(), TerminationError> {
+    match *t {
+        Termination::Condition {
+            signal,
+            threshold,
+            steady_max,
+            ..
+        } if !separable(signal, threshold, steady_max) => Err(TerminationError::NotSeparable {
+            signal,
+            threshold,
+            steady_max,
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// The `until` clause of a learned termination.
-pub fn until_clause(t: &Termination) -> Until {
+pub fn until_clause(t: &Termination) -> Result<Until, TerminationError> {
+    check_separable(t)?;
     let kind = match t {
         Termination::Condition {
             signal,
             direction_world,
             threshold,
-            steady_max,
             ..
         } => PredicateKind::Component {
             signal: *signal,
-            direction: Some(Direction::Vector(Vector {
-                components: direction_world.iter().map(|&c| round_to(c, 3)).collect(),
-                span: D,
-            })),
+            direction: Some(Direction::Vector(direction(direction_world.as_slice())?)),
             // The thesis fires when C(t) reaches min C_tr,max; `>=` keeps
             // the demonstration that attains it.
             comparison: Comparison::Ge,
-            threshold: quantity(printed_bounds(*threshold, *steady_max).0, unit_of(*signal)),
+            threshold: bound(*threshold, measure_of(*signal), Rounding::Down)?,
         },
         Termination::Distance { distance_mm, .. } => PredicateKind::Distance {
             comparison: Comparison::Ge,
-            threshold: quantity(round_to(*distance_mm, 1), "mm"),
+            threshold: quantity(*distance_mm, Measure::Length)?,
         },
     };
-    Until {
+    Ok(Until {
         predicates: vec![Predicate { kind, span: D }],
         span: D,
-    }
-}
-
-fn entry(key: &str, value: Quantity) -> EvidenceEntry {
-    EvidenceEntry {
-        key: ident(key),
-        value: EvidenceValue::Scalar(value),
-        span: D,
-    }
+    })
 }
 
 /// The `evidence` entries of a learned termination: `detectability`,
 /// `steady_max`, `transition_min` (type 1) or `end_spread` (type 2). The
 /// caller adds them to the subtask's evidence block beside its other keys.
-pub fn evidence_entries(t: &Termination) -> Vec<EvidenceEntry> {
-    match t {
+pub fn evidence_entries(t: &Termination) -> Result<Vec<EvidenceEntry>, TerminationError> {
+    check_separable(t)?;
+    Ok(match t {
         Termination::Condition {
             signal,
-            threshold,
             detectability,
             steady_max,
             transition_min,
             ..
         } => {
-            let unit = unit_of(*signal);
-            let (_, steady) = printed_bounds(*threshold, *steady_max);
-            let (transition, _) = printed_bounds(*transition_min, *steady_max);
+            let m = measure_of(*signal);
             vec![
-                entry("detectability", quantity(round_to(*detectability, 3), "")),
-                entry("steady_max", quantity(steady, unit)),
-                entry("transition_min", quantity(transition, unit)),
+                evidence_entry("detectability", *detectability, Measure::Number)?,
+                evidence_quantity("steady_max", bound(*steady_max, m, Rounding::Up)?),
+                evidence_quantity("transition_min", bound(*transition_min, m, Rounding::Down)?),
             ]
         }
         Termination::Distance { end_spread_mm, .. } => {
-            vec![entry(
+            vec![evidence_entry(
                 "end_spread",
-                quantity(round_to(*end_spread_mm, 1), "mm"),
-            )]
+                *end_spread_mm,
+                Measure::Length,
+            )?]
         }
-    }
+    })
 }

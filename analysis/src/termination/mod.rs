@@ -18,6 +18,7 @@ pub mod target;
 
 use nalgebra::{Matrix3, Vector3};
 use phd_compiler::syntax::ast::Signal;
+use phd_compiler::syntax::build::BuildError;
 use std::fmt;
 use std::ops::Range;
 
@@ -137,6 +138,23 @@ pub enum TerminationError {
     },
     /// No candidate is valid and the part does not move, so no distance.
     NoMotion,
+    /// A type 1 condition whose threshold (rounded down) and steady-state
+    /// maximum (rounded up) meet at the printed resolution: no script of
+    /// it keeps the threshold above the steady part.
+    NotSeparable {
+        signal: Signal,
+        threshold: f64,
+        steady_max: f64,
+    },
+    /// A number of the clause the builder refuses (not finite, a zero
+    /// direction).
+    Number(BuildError),
+}
+
+impl From<BuildError> for TerminationError {
+    fn from(e: BuildError) -> Self {
+        TerminationError::Number(e)
+    }
 }
 
 impl fmt::Display for TerminationError {
@@ -156,6 +174,19 @@ impl fmt::Display for TerminationError {
                 f,
                 "no signal ends the subtask and the part does not move: no distance target"
             ),
+            TerminationError::NotSeparable {
+                signal,
+                threshold,
+                steady_max,
+            } => write!(
+                f,
+                "the {} threshold {threshold} and the steady-state maximum {steady_max} meet when printed",
+                match signal {
+                    Signal::Force => "force",
+                    Signal::Velocity => "velocity",
+                }
+            ),
+            TerminationError::Number(e) => e.fmt(f),
         }
     }
 }
@@ -267,16 +298,23 @@ pub fn analyze_termination(
             })
             .collect();
     candidates.sort_by(|a, b| b.1.value.total_cmp(&a.1.value));
+    // A condition whose threshold and steady maximum meet at the printed
+    // resolution cannot be written so the checker accepts it; the less
+    // detectable candidates after it come closer still.
     let termination = match candidates.first() {
-        Some((c, d)) if d.value > 0.0 => Termination::Condition {
-            signal: c.signal,
-            direction_world: c.direction_world,
-            rising: c.rising,
-            threshold: d.transition_min,
-            detectability: d.value,
-            steady_max: d.steady_max,
-            transition_min: d.transition_min,
-        },
+        Some((c, d))
+            if d.value > 0.0 && clause::separable(c.signal, d.transition_min, d.steady_max) =>
+        {
+            Termination::Condition {
+                signal: c.signal,
+                direction_world: c.direction_world,
+                rising: c.rising,
+                threshold: d.transition_min,
+                detectability: d.value,
+                steady_max: d.steady_max,
+                transition_min: d.transition_min,
+            }
+        }
         _ => {
             let demos: Vec<(&Signals, Range<usize>)> = signals
                 .iter()

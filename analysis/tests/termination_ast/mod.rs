@@ -42,9 +42,9 @@ fn task_with(t: &Termination) -> File {
             }),
             span: d,
         }),
-        SubtaskItem::Until(until_clause(t)),
+        SubtaskItem::Until(until_clause(t).expect("finite numbers")),
         SubtaskItem::Evidence(Evidence {
-            entries: evidence_entries(t),
+            entries: evidence_entries(t).expect("finite numbers"),
             span: d,
         }),
     ];

@@ -9,8 +9,9 @@ use crate::syntax::ast::{Quantity, UnitName, Vector};
 use crate::syntax::Span;
 use crate::units::{Dimension, Unit};
 
-/// How far a direction's norm may be from 1: scripts print directions to
-/// two decimals (thesis Fig. 4.10 does too), which is good to about 1 %.
+/// How far a direction's norm may be from 1: people write directions to
+/// two decimals (thesis Fig. 4.10 does too), which is good to about 1 %
+/// (the analysis writes three, grammar/LANGUAGE.md).
 pub const UNIT_VECTOR_TOLERANCE: f64 = 0.02;
 
 /// What a place in the script expects of a number.

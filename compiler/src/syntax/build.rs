@@ -1,6 +1,11 @@
 //! Building AST nodes in code (the analysis does, from demonstrations): the
 //! nodes carry [`Span::DETACHED`], since they come from no source text, and
-//! numbers are rounded to what a person reads and edits.
+//! every number goes through the one number policy ([`number`]): rounded by
+//! what it measures, never `-0`, never NaN or infinite.
+
+mod number;
+
+pub use number::{direction_components, rounded, BuildError, Measure, Rounding};
 
 use super::ast::*;
 use super::Span;
@@ -14,46 +19,91 @@ pub fn ident(name: &str) -> Ident {
     }
 }
 
-pub fn unit(text: &str) -> Option<UnitName> {
-    Some(UnitName {
+fn unit(measure: Measure) -> Option<UnitName> {
+    measure.unit().map(|text| UnitName {
         text: text.to_string(),
         span: D,
     })
 }
 
-/// `value unit`; `unit` "" for a unitless number.
-pub fn quantity(value: f64, unit_text: &str) -> Quantity {
-    Quantity {
-        value,
-        unit: if unit_text.is_empty() {
-            None
-        } else {
-            unit(unit_text)
-        },
-        span: D,
-    }
+/// `value unit`, rounded to the nearest value the policy writes.
+pub fn quantity(value: f64, measure: Measure) -> Result<Quantity, BuildError> {
+    bound(value, measure, Rounding::Nearest)
 }
 
-pub fn vector(components: &[f64]) -> Vector {
-    Vector {
-        components: components.to_vec(),
+/// `value unit`, rounded on the side `rounding` asks: a bound or threshold
+/// that must stay on its side of what it was derived from.
+pub fn bound(value: f64, measure: Measure, rounding: Rounding) -> Result<Quantity, BuildError> {
+    Ok(Quantity {
+        value: rounded(value, measure, rounding)?,
+        unit: unit(measure),
         span: D,
-    }
+    })
 }
 
-pub fn vector_quantity(components: &[f64], unit_text: &str) -> VectorQuantity {
-    VectorQuantity {
-        vector: vector(components),
-        unit: unit(unit_text),
+/// A vector of `measure` components (a position, a point of a path).
+pub fn vector(components: &[f64], measure: Measure) -> Result<Vector, BuildError> {
+    Ok(Vector {
+        components: components
+            .iter()
+            .map(|&c| rounded(c, measure, Rounding::Nearest))
+            .collect::<Result<_, _>>()?,
         span: D,
-    }
+    })
+}
+
+/// A unit direction: `components` normalised, each rounded to 0.001.
+pub fn direction(components: &[f64]) -> Result<Vector, BuildError> {
+    Ok(Vector {
+        components: direction_components(components)?,
+        span: D,
+    })
+}
+
+/// `[x, y, z] unit`.
+pub fn vector_quantity(components: &[f64], measure: Measure) -> Result<VectorQuantity, BuildError> {
+    Ok(VectorQuantity {
+        vector: vector(components, measure)?,
+        unit: unit(measure),
+        span: D,
+    })
+}
+
+/// `path [p, ...] mm [in FRAME] buffer b mm`. Points that round to the
+/// same one say nothing twice and are written once.
+pub fn path<'a>(
+    points: impl IntoIterator<Item = &'a [f64]>,
+    frame: Option<&str>,
+    buffer_mm: f64,
+) -> Result<Path, BuildError> {
+    let mut rounded: Vec<Vector> = points
+        .into_iter()
+        .map(|p| vector(p, Measure::Length))
+        .collect::<Result<_, _>>()?;
+    rounded.dedup_by(|a, b| a.components == b.components);
+    Ok(Path {
+        points: rounded,
+        unit: unit(Measure::Length),
+        frame: frame.map(ident),
+        buffer: quantity(buffer_mm, Measure::Length)?,
+        span: D,
+    })
 }
 
 /// `key value unit` in an `evidence` block.
-pub fn evidence_entry(key: &str, value: f64, unit_text: &str) -> EvidenceEntry {
+pub fn evidence_entry(
+    key: &str,
+    value: f64,
+    measure: Measure,
+) -> Result<EvidenceEntry, BuildError> {
+    Ok(evidence_quantity(key, quantity(value, measure)?))
+}
+
+/// `key value unit` of a value already rounded (a directed bound).
+pub fn evidence_quantity(key: &str, value: Quantity) -> EvidenceEntry {
     EvidenceEntry {
         key: ident(key),
-        value: EvidenceValue::Scalar(quantity(value, unit_text)),
+        value: EvidenceValue::Scalar(value),
         span: D,
     }
 }
@@ -84,44 +134,9 @@ pub fn block<K>(items: Vec<Item<K>>) -> Block<K> {
     Block::new(items, D)
 }
 
-/// Rounds to `digits` significant digits (at least the unit's integer part):
-/// what the analysis writes is read and edited by people.
-pub fn significant(value: f64, digits: i32) -> f64 {
-    if value == 0.0 || !value.is_finite() {
-        return value;
-    }
-    let magnitude = value.abs().log10().floor() as i32;
-    let scale = 10f64.powi(digits - 1 - magnitude);
-    (value * scale).round() / scale
-}
-
-/// Rounds to a multiple of `step` (e.g. 0.001 mm).
-pub fn to_step(value: f64, step: f64) -> f64 {
-    let r = (value / step).round() * step;
-    // Keep printed digits short: 0.1 + 0.2 style noise.
-    let decimals = (-step.log10()).ceil().max(0.0) as i32;
-    let scale = 10f64.powi(decimals);
-    (r * scale).round() / scale
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn significant_digits() {
-        assert_eq!(significant(0.81234, 2), 0.81);
-        assert_eq!(significant(1234.5, 2), 1200.0);
-        assert_eq!(significant(-0.0004567, 3), -0.000457);
-        assert_eq!(significant(0.0, 3), 0.0);
-    }
-
-    #[test]
-    fn steps() {
-        assert_eq!(to_step(12.34567, 0.001), 12.346);
-        assert_eq!(to_step(0.30000000000000004, 0.1), 0.3);
-        assert_eq!(to_step(17.0, 5.0), 15.0);
-    }
 
     #[test]
     fn comments_are_line_comments() {
