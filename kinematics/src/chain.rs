@@ -52,6 +52,9 @@ pub struct ChainJoint {
     pub upper: f64,
     /// Velocity limit (rad/s or mm/s); `None` when the URDF gives none (or 0).
     pub velocity_limit: Option<f64>,
+    /// Effort limit (N·m for a rotary joint, N for a prismatic one), as the
+    /// URDF's `<limit effort>`; `None` when it gives none (or 0).
+    pub effort_limit: Option<f64>,
     /// 1-based line of the `<joint>` tag in the URDF text.
     pub line: Option<usize>,
 }
@@ -113,6 +116,11 @@ impl Chain {
     /// Velocity limits (rad/s or mm/s), `None` where the URDF gives none.
     pub fn velocity_limits(&self) -> Vec<Option<f64>> {
         self.joints.iter().map(|j| j.velocity_limit).collect()
+    }
+
+    /// Effort limits (N·m or N), `None` where the URDF gives none.
+    pub fn effort_limits(&self) -> Vec<Option<f64>> {
+        self.joints.iter().map(|j| j.effort_limit).collect()
     }
 
     /// The tool point in the tip frame, mm.

@@ -29,6 +29,7 @@ struct JointRecord {
     lower: f64,
     upper: f64,
     velocity: f64,
+    effort: f64,
     line: Option<usize>,
 }
 
@@ -122,6 +123,7 @@ impl RobotModel {
                 lower: joint.limit.lower,
                 upper: joint.limit.upper,
                 velocity: joint.limit.velocity,
+                effort: joint.limit.effort,
                 line,
             });
         }
@@ -370,6 +372,9 @@ impl RobotModel {
         }
         let velocity_limit = (record.velocity.is_finite() && record.velocity > 0.0)
             .then_some(record.velocity * scale);
+        // Effort is N·m or N in the URDF and here (no length in the unit).
+        let effort_limit =
+            (record.effort.is_finite() && record.effort > 0.0).then_some(record.effort);
         Ok(ChainJoint {
             name: record.name.clone(),
             kind,
@@ -378,6 +383,7 @@ impl RobotModel {
             lower,
             upper,
             velocity_limit,
+            effort_limit,
             line: record.line,
         })
     }

@@ -12,6 +12,7 @@
 //! what to publish, so [`node`] can run it in real time, or phd-eval in
 //! lock-step with a simulated robot.
 
+pub mod arm;
 pub mod bus;
 pub mod executor;
 pub mod messages;

@@ -53,7 +53,7 @@ pub struct LoopStats {
 impl LoopStats {
     /// Records one cycle; returns the next deadline (slots already past
     /// are skipped rather than run in a burst).
-    fn record(
+    pub(crate) fn record(
         &mut self,
         deadline: Instant,
         woke: Instant,
@@ -76,7 +76,7 @@ impl LoopStats {
 
 /// Sleeps until `deadline`: the OS sleep overshoots by tens of µs, so the
 /// last stretch is spent polling the bus (which also keeps it drained).
-fn wait_until(
+pub(crate) fn wait_until(
     bus: &mut Bus,
     deadline: Instant,
     mut take: impl FnMut(&str, &[u8]),
@@ -148,6 +148,10 @@ pub fn run_robot<R: Robot>(
 ) -> Result<LoopStats, BusError> {
     let _command = bus.subscribe(channels::COMPLIANCE_COMMAND)?;
     let _status = bus.subscribe(channels::TASK_STATUS)?;
+    let mut _inputs = Vec::new();
+    for channel in robot.inputs() {
+        _inputs.push(bus.subscribe(channel)?);
+    }
     let period = Duration::from_secs_f64(1.0 / rate_hz);
     let dt_s = period.as_secs_f64();
     let start = Instant::now();
@@ -177,7 +181,12 @@ pub fn run_robot<R: Robot>(
             break;
         }
         let state = robot.step(utime_now(), dt_s);
-        bus.publish(channels::ROBOT_STATE, &state)?;
+        for (channel, bytes) in robot.outgoing() {
+            bus.publish_bytes(channel, &bytes)?;
+        }
+        if robot.has_state() {
+            bus.publish(channels::ROBOT_STATE, &state)?;
+        }
         deadline = stats.record(deadline, woke, Instant::now(), period);
     }
     Ok(stats)

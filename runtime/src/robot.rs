@@ -19,4 +19,17 @@ pub trait Robot {
     fn ignored(&self) -> u32 {
         0
     }
+    /// Channels to hear beyond the compliance command (a real arm's status).
+    fn inputs(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+    /// What to publish after a step besides the state (a real arm's command).
+    fn outgoing(&mut self) -> Vec<(&'static str, Vec<u8>)> {
+        Vec::new()
+    }
+    /// False while the robot does not know its state (a driver before the
+    /// arm's first status): the state `step` returns is then not published.
+    fn has_state(&self) -> bool {
+        true
+    }
 }

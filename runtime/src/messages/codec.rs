@@ -35,6 +35,12 @@ pub enum DecodeError {
         type_name: &'static str,
         offset: usize,
     },
+    /// An array length member (`int32_t num_joints`) that is negative.
+    BadCount {
+        type_name: &'static str,
+        member: &'static str,
+        value: i64,
+    },
     /// An enumeration-like `int8_t` member with a value outside its constants.
     BadEnum {
         type_name: &'static str,
@@ -68,6 +74,11 @@ impl fmt::Display for DecodeError {
             DecodeError::BadString { type_name, offset } => {
                 write!(f, "{type_name}: malformed string at byte {offset}")
             }
+            DecodeError::BadCount {
+                type_name,
+                member,
+                value,
+            } => write!(f, "{type_name}: {member} = {value} is not a valid length"),
             DecodeError::BadEnum {
                 type_name,
                 member,
@@ -193,6 +204,21 @@ impl<'a> Reader<'a> {
         let mut out = [0.0; N];
         for v in &mut out {
             *v = self.f64()?;
+        }
+        Ok(out)
+    }
+    /// A variable-length `double` array of `count` entries, `count` read
+    /// earlier from the member `member` (negative is malformed).
+    pub fn f64_array(&mut self, member: &'static str, count: i32) -> Result<Vec<f64>, DecodeError> {
+        let n = usize::try_from(count).map_err(|_| DecodeError::BadCount {
+            type_name: self.type_name,
+            member,
+            value: count.into(),
+        })?;
+        // No allocation from the count alone: a hostile count fails as truncated.
+        let mut out = Vec::with_capacity(n.min(64));
+        for _ in 0..n {
+            out.push(self.f64()?);
         }
         Ok(out)
     }
