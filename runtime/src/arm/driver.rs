@@ -103,6 +103,21 @@ impl ArmDriver {
         }
     }
 
+    /// The driver for the chain `base`..`tip` of a URDF's text, with the
+    /// script's tool point (flange frame, mm).
+    pub fn from_urdf(
+        arm: ArmKind,
+        urdf: &str,
+        base: Option<&str>,
+        tip: Option<&str>,
+        tool_offset_mm: nalgebra::Vector3<f64>,
+        config: ArmConfig,
+    ) -> Result<Self, phd_kinematics::ModelError> {
+        let chain = phd_kinematics::RobotModel::from_urdf_str(urdf, base, tip)?
+            .with_tool_offset_mm(tool_offset_mm);
+        Ok(ArmDriver::new(arm, chain, config))
+    }
+
     pub fn arm(&self) -> ArmKind {
         self.arm
     }
