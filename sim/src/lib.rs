@@ -3,7 +3,7 @@
 //!
 //! Code map: `geometry` (convex polyhedra, exact closest points), `contact`
 //! (quasi-static sphere contact with Coulomb friction), `world` and `task`
-//! (the TOML world format), `worlds` (the embedded example worlds), `human`,
+//! (the TOML world format), `worlds` (the embedded example worlds), `export` (a scene for another physics engine, in the robot base frame), `human`,
 //! `path`, `phase` and `demonstrator` (the simulated human), `robot` (the
 //! compliant robot of App. IV), `plot` (SVG of demonstrations).
 //!
@@ -12,6 +12,7 @@
 
 pub mod contact;
 pub mod demonstrator;
+pub mod export;
 pub mod geometry;
 pub mod human;
 pub mod path;
