@@ -1,0 +1,388 @@
+#!/usr/bin/env python3
+"""The Drake peer: a KUKA iiwa (or a Franka Panda) simulated by Drake behind
+the arm's own LCM interface, in a scene exported by `phd scene`.
+
+    drake_iiwa.py --scene scene.json [--arm iiwa|panda] [--lock-step]
+                  [--contact-log log.jsonl] [--max-steps N]
+
+The plant is a MultibodyPlant (time_step 0.001 s, hydroelastic_with_fallback)
+with the generated arm model (runtime/peers/models/, the sphere tool welded
+to the flange, its radius the scene's) welded at the world origin, which is
+the robot base frame the scene is written in, and the workpiece's convex
+pieces welded to the world.
+
+The iiwa is wired as Drake's BuildIiwaControl wires its simulated driver
+(manipulation/kuka_iiwa/build_iiwa_control.cc), in torque-only mode:
+SimIiwaDriver adds gravity compensation (the robot side compensates, as
+KUKA's FRI does) to the commanded torque and saturates at the effort limits;
+IIWA_STATUS carries joint_torque_external = the plant's generalized contact
+forces on the arm, low-pass filtered (tau 0.01 s), and, like Drake's,
+joint_torque_commanded/measured negated. IIWA_COMMAND carries torques only.
+
+The Panda has no simulated driver in Drake, so it is built the same way
+from Drake's Panda building blocks (PandaCommandReceiver in torque mode,
+PandaStatusSender) with gravity compensation added on the robot side (libfranka
+expects torques without gravity) and joint_torque_external of the opposite
+sign to the iiwa's (drake-franka-driver forwards libfranka's estimate, whose
+sign is the reverse of the generalized contact force). PANDA_STATUS /
+PANDA_COMMAND; in real time a command whose utime is more than 0.1 s from
+the wall clock is ignored, as drake-franka-driver does.
+
+Lock-step (tests): status at t = 0, then for each command received exactly
+one 1 ms step and one status; deterministic. Real time (demos): one step and
+one status per wall-clock millisecond, the latest command applied. The run
+ends after --max-steps, or --idle-s without a command.
+
+--contact-log writes one JSON line per step: time, joint positions and the
+force and moment (about the sphere centre) the environment exerts on the tool
+from Drake's ContactResults, base frame.
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import re
+import sys
+import tempfile
+import time
+
+import numpy as np
+from pydrake.common.value import AbstractValue  # noqa: F401  (keeps Value bindings loaded)
+from pydrake.geometry import (
+    AddCompliantHydroelasticProperties,
+    AddContactMaterial,
+    AddRigidHydroelasticProperties,
+    CollisionFilterDeclaration,
+    Convex,
+    GeometrySet,
+    ProximityProperties,
+    Role,
+    RoleAssign,
+)
+from pydrake.lcm import DrakeLcm
+from pydrake.manipulation import (
+    IiwaCommandReceiver,
+    IiwaControlMode,
+    IiwaDriver,
+    IiwaStatusSender,
+    PandaCommandReceiver,
+    PandaControlMode,
+    PandaStatusSender,
+    SimIiwaDriver,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder, TriggerType
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.primitives import (
+    Adder,
+    Demultiplexer,
+    FirstOrderLowPassFilter,
+    Gain,
+    Saturation,
+)
+
+from drake import lcmt_iiwa_command, lcmt_iiwa_status, lcmt_panda_command, lcmt_panda_status
+
+MODELS = pathlib.Path(__file__).resolve().parent / "models"
+TIME_STEP_S = 0.001
+EXT_TORQUE_FILTER_S = 0.01  # IiwaDriver's default ext_joint_filter_tau
+# A stiff rubber-like skin on the sphere against rigid pieces.
+SPHERE_MODULUS_PA = 5e6
+DISSIPATION_S_PER_M = 5.0
+
+ARMS = {
+    "iiwa": {"model": "kuka_iiwa_primitive.urdf", "base": "lbr_iiwa_link_0",
+             "status": ("IIWA_STATUS", lcmt_iiwa_status),
+             "command": ("IIWA_COMMAND", lcmt_iiwa_command)},
+    "panda": {"model": "franka_panda_primitive.urdf", "base": "panda_link0",
+              "status": ("PANDA_STATUS", lcmt_panda_status),
+              "command": ("PANDA_COMMAND", lcmt_panda_command)},
+}
+
+
+def model_text(arm, sphere_radius_m):
+    """The arm's URDF with the tool sphere at the scene's radius."""
+    text = (MODELS / ARMS[arm]["model"]).read_text()
+    pattern = r'(<collision name="tool_sphere">.*?<sphere radius=")[^"]*(")'
+    text, n = re.subn(pattern, rf"\g<1>{sphere_radius_m:.9g}\g<2>", text, flags=re.S)
+    if n != 1:
+        sys.exit(f"drake peer: {ARMS[arm]['model']} has no tool_sphere collision")
+    return text
+
+
+def add_arm(plant, arm, text):
+    instance = Parser(plant).AddModelsFromString(text, "urdf")[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(ARMS[arm]["base"], instance))
+    return instance
+
+
+def write_obj(path, piece):
+    lines = [f"v {x / 1000:.12g} {y / 1000:.12g} {z / 1000:.12g}" for x, y, z in piece["vertices_mm"]]
+    lines += ["f " + " ".join(str(i + 1) for i in face) for face in piece["faces"]]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def add_pieces(plant, scene, tmp):
+    friction = CoulombFriction(scene["friction"], scene["friction"])
+    for k, piece in enumerate(scene["pieces"]):
+        obj = pathlib.Path(tmp) / f"piece_{k}.obj"
+        write_obj(obj, piece)
+        shape = Convex(str(obj))
+        props = ProximityProperties()
+        AddRigidHydroelasticProperties(props)
+        AddContactMaterial(dissipation=DISSIPATION_S_PER_M, friction=friction, properties=props)
+        name = f"piece_{k}_{piece['name']}"
+        plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), shape, name, props)
+        plant.RegisterVisualGeometry(plant.world_body(), RigidTransform(), shape, name,
+                                     np.array([0.6, 0.5, 0.4, 1.0]))
+
+
+def tool_contact_properties(plant, scene_graph, instance, scene):
+    """The sphere: compliant hydroelastic with the world's friction; no
+    collisions within the arm (its capsules overlap at the joints)."""
+    tool = plant.GetBodyByName("tool", instance)
+    props = ProximityProperties()
+    radius_m = scene["sphere_radius_mm"] / 1000
+    # Resolution hint = the radius: r/4 was 3x slower for forces within 4 %.
+    AddCompliantHydroelasticProperties(radius_m, SPHERE_MODULUS_PA, props)
+    AddContactMaterial(dissipation=DISSIPATION_S_PER_M,
+                       friction=CoulombFriction(scene["friction"], scene["friction"]),
+                       properties=props)
+    for gid in plant.GetCollisionGeometriesForBody(tool):
+        scene_graph.AssignRole(plant.get_source_id(), gid, props, RoleAssign.kReplace)
+    bodies = [plant.get_body(i) for i in plant.GetBodyIndices(instance)]
+    arm_geometries = plant.CollectRegisteredGeometries(bodies)
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeWithin(arm_geometries))
+    return tool
+
+
+def controller_plant(arm, text):
+    plant = MultibodyPlant(0.0)
+    add_arm(plant, arm, text)
+    plant.Finalize()
+    return plant
+
+
+def wire_iiwa(builder, plant, instance, ctrl, lcm):
+    """Drake's BuildIiwaControl, torque-only, with forced publishing."""
+    driver = builder.AddSystem(SimIiwaDriver(
+        IiwaDriver(control_mode="torque_only", ext_joint_filter_tau=EXT_TORQUE_FILTER_S), ctrl))
+    builder.Connect(plant.get_state_output_port(instance), driver.GetInputPort("state"))
+    builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
+                    driver.GetInputPort("generalized_contact_forces"))
+    builder.Connect(driver.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
+    sub = builder.AddSystem(LcmSubscriberSystem.Make(
+        "IIWA_COMMAND", lcmt_iiwa_command, lcm, use_cpp_serializer=True))
+    receiver = builder.AddSystem(IiwaCommandReceiver(7, IiwaControlMode.kTorqueOnly))
+    builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
+    demux = builder.AddSystem(Demultiplexer(14, 7))
+    builder.Connect(plant.get_state_output_port(instance), demux.get_input_port())
+    builder.Connect(demux.get_output_port(0), receiver.get_position_measured_input_port())
+    builder.Connect(receiver.get_commanded_torque_output_port(), driver.GetInputPort("torque"))
+    sender = builder.AddSystem(IiwaStatusSender(7))
+    builder.Connect(driver.GetOutputPort("position_commanded"),
+                    sender.get_position_commanded_input_port())
+    builder.Connect(driver.GetOutputPort("position_measured"),
+                    sender.get_position_measured_input_port())
+    builder.Connect(driver.GetOutputPort("velocity_estimated"),
+                    sender.get_velocity_estimated_input_port())
+    for out, port in (("torque_commanded", sender.get_torque_commanded_input_port()),
+                      ("torque_measured", sender.get_torque_measured_input_port())):
+        negate = builder.AddSystem(Gain(-1.0, 7))  # negated, as Drake's own wiring
+        builder.Connect(driver.GetOutputPort(out), negate.get_input_port())
+        builder.Connect(negate.get_output_port(), port)
+    builder.Connect(driver.GetOutputPort("torque_external"), sender.get_torque_external_input_port())
+    pub = builder.AddSystem(LcmPublisherSystem.Make(
+        "IIWA_STATUS", lcmt_iiwa_status, lcm, publish_period=0.0, use_cpp_serializer=True,
+        publish_triggers={TriggerType.kForced}))
+    builder.Connect(sender.get_output_port(), pub.get_input_port())
+    return sub, pub
+
+
+def wire_panda(builder, plant, instance, ctrl, lcm):
+    """Drake's Panda command/status blocks with robot-side gravity
+    compensation and saturation at the URDF's effort limits."""
+    sub = builder.AddSystem(LcmSubscriberSystem.Make(
+        "PANDA_COMMAND", lcmt_panda_command, lcm, use_cpp_serializer=True))
+    receiver = builder.AddSystem(PandaCommandReceiver(7, PandaControlMode.kTorque))
+    builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
+    demux = builder.AddSystem(Demultiplexer(14, 7))
+    builder.Connect(plant.get_state_output_port(instance), demux.get_input_port())
+    builder.Connect(demux.get_output_port(0), receiver.get_position_measured_input_port())
+    gravity = builder.AddSystem(InverseDynamics(
+        ctrl, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
+    builder.Connect(plant.get_state_output_port(instance), gravity.GetInputPort("estimated_state"))
+    adder = builder.AddSystem(Adder(2, 7))
+    builder.Connect(gravity.GetOutputPort("generalized_force"), adder.get_input_port(0))
+    builder.Connect(receiver.get_commanded_torque_output_port(), adder.get_input_port(1))
+    limits = np.array([ctrl.get_joint_actuator(i).effort_limit()
+                       for i in ctrl.GetJointActuatorIndices()])
+    saturation = builder.AddSystem(Saturation(-limits, limits))
+    builder.Connect(adder.get_output_port(), saturation.get_input_port())
+    builder.Connect(saturation.get_output_port(), plant.get_actuation_input_port(instance))
+    filt = builder.AddSystem(FirstOrderLowPassFilter(EXT_TORQUE_FILTER_S, 7))
+    builder.Connect(plant.get_generalized_contact_forces_output_port(instance), filt.get_input_port())
+    negate = builder.AddSystem(Gain(-1.0, 7))  # libfranka's sign, opposite to the iiwa's
+    builder.Connect(filt.get_output_port(), negate.get_input_port())
+    sender = builder.AddSystem(PandaStatusSender(7))
+    builder.Connect(demux.get_output_port(0), sender.get_position_commanded_input_port())
+    builder.Connect(demux.get_output_port(0), sender.get_position_measured_input_port())
+    builder.Connect(demux.get_output_port(1), sender.get_velocity_measured_input_port())
+    builder.Connect(receiver.get_commanded_torque_output_port(),
+                    sender.get_torque_commanded_input_port())
+    builder.Connect(saturation.get_output_port(), sender.get_torque_measured_input_port())
+    builder.Connect(negate.get_output_port(), sender.get_torque_external_input_port())
+    pub = builder.AddSystem(LcmPublisherSystem.Make(
+        "PANDA_STATUS", lcmt_panda_status, lcm, publish_period=0.0, use_cpp_serializer=True,
+        publish_triggers={TriggerType.kForced}))
+    builder.Connect(sender.get_output_port(), pub.get_input_port())
+    return sub, pub
+
+
+def build(scene, arm, lcm, tmp):
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(time_step=TIME_STEP_S, contact_model="hydroelastic_with_fallback")
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    text = model_text(arm, scene["sphere_radius_mm"] / 1000)
+    instance = add_arm(plant, arm, text)
+    plant.mutable_gravity_field().set_gravity_vector(np.array(scene["gravity_m_per_s2"]))
+    add_pieces(plant, scene, tmp)
+    tool = tool_contact_properties(plant, scene_graph, instance, scene)
+    plant.Finalize()
+    ctrl = controller_plant(arm, text)
+    ctrl.mutable_gravity_field().set_gravity_vector(np.array(scene["gravity_m_per_s2"]))
+    wire = wire_iiwa if arm == "iiwa" else wire_panda
+    sub, pub = wire(builder, plant, instance, ctrl, lcm)
+    diagram = builder.Build()
+    # The driver keeps a pointer to the controller plant: keep it alive too.
+    diagram._phd_controller_plant = ctrl
+    return diagram, plant, instance, tool, sub, pub
+
+
+def tool_wrench(plant, plant_context, tool):
+    """Force and moment (about the sphere centre) the environment exerts on
+    the tool, world = base frame, from Drake's ContactResults."""
+    results = plant.get_contact_results_output_port().Eval(plant_context)
+    centre = plant.EvalBodyPoseInWorld(plant_context, tool).translation()
+    force, moment = np.zeros(3), np.zeros(3)
+    inspector = None
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        f_on_b = info.contact_force()  # on body B, at the contact point
+        for body, sign in ((info.bodyB_index(), 1.0), (info.bodyA_index(), -1.0)):
+            if body == tool.index():
+                f = sign * f_on_b
+                force += f
+                moment += np.cross(info.contact_point() - centre, f)
+    for i in range(results.num_hydroelastic_contacts()):
+        info = results.hydroelastic_contact_info(i)
+        if inspector is None:
+            inspector = plant.get_geometry_query_input_port().Eval(plant_context).inspector()
+        surface = info.contact_surface()
+        body_m = plant.GetBodyFromFrameId(inspector.GetFrameId(surface.id_M())).index()
+        body_n = plant.GetBodyFromFrameId(inspector.GetFrameId(surface.id_N())).index()
+        spatial = info.F_Ac_W()  # on body A (the body of id_M), at the centroid
+        for body, sign in ((body_m, 1.0), (body_n, -1.0)):
+            if body == tool.index():
+                f = sign * spatial.translational()
+                force += f
+                moment += sign * spatial.rotational() + np.cross(surface.centroid() - centre, f)
+    return force, moment
+
+
+def initial_positions(scene, args):
+    if args.q0:
+        return np.array([float(v) for v in args.q0.split(",")])
+    q = scene.get("robot", {}).get("start_joint_positions_rad")
+    if q is None:
+        sys.exit("drake peer: the scene has no robot start configuration; give --q0")
+    return np.array(q)
+
+
+def run(args):
+    scene = json.loads(pathlib.Path(args.scene).read_text())
+    if scene.get("format") != "phd-scene 1":
+        sys.exit(f"drake peer: {args.scene} is not a phd-scene 1 file")
+    lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
+    with tempfile.TemporaryDirectory() as tmp:
+        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, lcm, tmp)
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, instance, initial_positions(scene, args))
+    simulator.Initialize()
+    pub_context = pub.GetMyContextFromRoot(context)
+    log = open(args.contact_log, "w") if args.contact_log else None
+    received = sub.GetInternalMessageCount()
+    started, steps = time.monotonic(), 0
+    wall_next = time.monotonic()
+
+    def publish_and_log():
+        pub.ForcedPublish(pub_context)
+        if log:
+            f, m = tool_wrench(plant, plant_context, tool)
+            log.write(json.dumps({
+                "time_s": round(context.get_time(), 9),
+                "q_rad": plant.GetPositions(plant_context, instance).tolist(),
+                "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist()}) + "\n")
+
+    publish_and_log()
+    last_command = time.monotonic()
+    while args.max_steps is None or steps < args.max_steps:
+        if args.lock_step:
+            while sub.GetInternalMessageCount() == received:
+                lcm.HandleSubscriptions(10)
+                if time.monotonic() - last_command > args.idle_s:
+                    break
+            if sub.GetInternalMessageCount() == received:
+                break
+            received = sub.GetInternalMessageCount()
+            last_command = time.monotonic()
+        else:
+            wall_next += TIME_STEP_S
+            while True:
+                lcm.HandleSubscriptions(0)
+                if time.monotonic() >= wall_next:
+                    break
+                time.sleep(min(2e-4, max(0.0, wall_next - time.monotonic())))
+            if sub.GetInternalMessageCount() != received:
+                received = sub.GetInternalMessageCount()
+                last_command = time.monotonic()
+            elif time.monotonic() - last_command > args.idle_s:
+                break
+        simulator.AdvanceTo(context.get_time() + TIME_STEP_S)
+        steps += 1
+        publish_and_log()
+    elapsed = time.monotonic() - started
+    if log:
+        log.close()
+    print(json.dumps({"steps": steps, "wall_s": round(elapsed, 3),
+                      "steps_per_s": round(steps / elapsed, 1) if elapsed > 0 else None}))
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--scene", required=True, help="scene.json from `phd scene`")
+    p.add_argument("--arm", choices=sorted(ARMS), default="iiwa")
+    p.add_argument("--lcm", help="LCM URL (default: LCM_DEFAULT_URL)")
+    p.add_argument("--lock-step", action="store_true", help="one step per command")
+    p.add_argument("--max-steps", type=int)
+    p.add_argument("--idle-s", type=float, default=5.0, help="stop after this long without a command")
+    p.add_argument("--q0", help="start joint positions, rad, comma-separated")
+    p.add_argument("--contact-log", help="JSON lines: the tool's contact wrench per step")
+    run(p.parse_args())
+
+
+if __name__ == "__main__":
+    main()
