@@ -341,10 +341,15 @@ def run(args):
     last_command = time.monotonic()
     while args.max_steps is None or steps < args.max_steps:
         if args.lock_step:
+            waited_since = time.monotonic()
             while sub.GetInternalMessageCount() == received:
                 lcm.HandleSubscriptions(10)
                 if time.monotonic() - last_command > args.idle_s:
                     break
+                if time.monotonic() - waited_since > 0.1:
+                    # A controller that started after our status: say it again.
+                    pub.ForcedPublish(pub_context)
+                    waited_since = time.monotonic()
             if sub.GetInternalMessageCount() == received:
                 break
             received = sub.GetInternalMessageCount()
