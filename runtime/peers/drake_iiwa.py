@@ -25,8 +25,8 @@ PandaStatusSender) with gravity compensation added on the robot side (libfranka
 expects torques without gravity) and joint_torque_external of the opposite
 sign to the iiwa's (drake-franka-driver forwards libfranka's estimate, whose
 sign is the reverse of the generalized contact force). PANDA_STATUS /
-PANDA_COMMAND; in real time a command whose utime is more than 0.1 s from
-the wall clock is ignored, as drake-franka-driver does.
+PANDA_COMMAND. (drake-franka-driver also rejects a command whose utime is
+more than 0.1 s from the wall clock; this peer does not check it.)
 
 Lock-step (tests): status at t = 0, then for each command received exactly
 one 1 ms step and one status; deterministic. Real time (demos): one step and
