@@ -324,7 +324,11 @@ def run(args):
     simulator.Initialize()
     pub_context = pub.GetMyContextFromRoot(context)
     log = open(args.contact_log, "w") if args.contact_log else None
-    received = sub.GetInternalMessageCount()
+    # Commands counted by a second subscription to the channel (the
+    # subscriber system's own count is not bound in Python).
+    commands = [0]
+    lcm.Subscribe(ARMS[args.arm]["command"][0], lambda _: commands.__setitem__(0, commands[0] + 1))
+    received = 0
     started, steps = time.monotonic(), 0
     wall_next = time.monotonic()
 
@@ -342,7 +346,7 @@ def run(args):
     while args.max_steps is None or steps < args.max_steps:
         if args.lock_step:
             waited_since = time.monotonic()
-            while sub.GetInternalMessageCount() == received:
+            while commands[0] == received:
                 lcm.HandleSubscriptions(10)
                 if time.monotonic() - last_command > args.idle_s:
                     break
@@ -350,9 +354,9 @@ def run(args):
                     # A controller that started after our status: say it again.
                     pub.ForcedPublish(pub_context)
                     waited_since = time.monotonic()
-            if sub.GetInternalMessageCount() == received:
+            if commands[0] == received:
                 break
-            received = sub.GetInternalMessageCount()
+            received = commands[0]
             last_command = time.monotonic()
         else:
             wall_next += TIME_STEP_S
@@ -361,8 +365,8 @@ def run(args):
                 if time.monotonic() >= wall_next:
                     break
                 time.sleep(min(2e-4, max(0.0, wall_next - time.monotonic())))
-            if sub.GetInternalMessageCount() != received:
-                received = sub.GetInternalMessageCount()
+            if commands[0] != received:
+                received = commands[0]
                 last_command = time.monotonic()
             elif time.monotonic() - last_command > args.idle_s:
                 break
