@@ -301,6 +301,21 @@ def tool_wrench(plant, plant_context, tool):
     return force, moment
 
 
+def dump_hulls(diagram, plant):
+    """The convex hulls Drake built of the pieces, base frame, mm (for the
+    scene round-trip test)."""
+    context = diagram.CreateDefaultContext()
+    inspector = plant.get_geometry_query_input_port().Eval(
+        plant.GetMyContextFromRoot(context)).inspector()
+    pieces = []
+    for gid in plant.GetCollisionGeometriesForBody(plant.world_body()):
+        hull = inspector.GetConvexHull(gid)
+        X = inspector.GetPoseInFrame(gid)
+        pieces.append({"name": inspector.GetName(gid), "vertices_mm": [
+            (1000 * (X @ hull.vertex(i))).tolist() for i in range(hull.num_vertices())]})
+    print(json.dumps({"pieces": pieces}))
+
+
 def initial_positions(scene, args):
     if args.q0:
         return np.array([float(v) for v in args.q0.split(",")])
@@ -317,6 +332,9 @@ def run(args):
     lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
     with tempfile.TemporaryDirectory() as tmp:
         diagram, plant, instance, tool, sub, pub = build(scene, args.arm, lcm, tmp)
+    if args.dump_hulls:
+        dump_hulls(diagram, plant)
+        return
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     plant_context = plant.GetMyMutableContextFromRoot(context)
@@ -390,6 +408,8 @@ def main():
     p.add_argument("--idle-s", type=float, default=5.0, help="stop after this long without a command")
     p.add_argument("--q0", help="start joint positions, rad, comma-separated")
     p.add_argument("--contact-log", help="JSON lines: the tool's contact wrench per step")
+    p.add_argument("--dump-hulls", action="store_true",
+                   help="print the pieces' hulls as Drake built them (JSON) and exit")
     run(p.parse_args())
 
 
