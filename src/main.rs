@@ -48,6 +48,9 @@ enum Command {
     /// Run a checked script against a robot over LCM (compliance commands,
     /// robot state, task status); Ctrl-C stops safely.
     Run(commands::run::Args),
+    /// A world's scene for the Drake peer: the misaligned workpiece in the
+    /// robot base frame and the arm's start configuration (JSON).
+    Scene(commands::scene::Args),
     /// A simulated compliant robot on LCM, against a misaligned world.
     SimRobot(commands::sim_robot::Args),
     /// A self-contained HTML report of an artefact folder: demonstrations,
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Run(args) => commands::run::run(&args),
+        Command::Scene(args) => commands::scene::run(&args),
         Command::SimRobot(args) => commands::sim_robot::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Sim(args) => commands::sim::run(&args),

@@ -100,7 +100,12 @@ fn piece_in_base(
     let faces = shape
         .faces
         .iter()
-        .map(|f| f.vertices.iter().map(|v| nearest(&shape.vertices, v)).collect())
+        .map(|f| {
+            f.vertices
+                .iter()
+                .map(|v| nearest(&shape.vertices, v))
+                .collect()
+        })
         .collect();
     ScenePiece {
         name: piece.name.clone(),

@@ -12,6 +12,7 @@ pub mod fmt;
 pub mod plot;
 pub mod report;
 pub mod run;
+pub mod scene;
 pub mod send;
 pub mod sim;
 pub mod sim_robot;
