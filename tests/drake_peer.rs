@@ -31,8 +31,10 @@ const URL: &str = "udpm://239.255.76.69:7669?ttl=0";
 const CHILD_ENV: &str = "PHD_DRAKE_CONTROLLER_CHILD";
 /// The push of the press, N, down (what the robot exerts on the box).
 const PUSH_N: f64 = 8.0;
-/// Joint damping of the press controller, N·m·s/rad.
-const DAMPING: f64 = 3.0;
+/// Joint damping of the press controller, N·m·s/rad. The command acts one
+/// 1 ms step after the status it answers, so D·dt/I must stay well below 2
+/// (the iiwa's last joint carries 0.001 kg·m²).
+const DAMPING: [f64; 7] = [3.0, 3.0, 3.0, 3.0, 1.0, 0.5, 0.2];
 const PRESS_STEPS: u64 = 1500;
 const DETERMINISM_STEPS: u64 = 300;
 
@@ -194,7 +196,11 @@ fn press_torque(chain: &Chain, s: &Status) -> Vec<f64> {
     let j = jacobian_si(chain, &s.q);
     let push = DVector::from_vec(vec![0.0, 0.0, -PUSH_N, 0.0, 0.0, 0.0]);
     let tau = j.transpose() * push;
-    tau.iter().zip(&s.v).map(|(t, v)| t - DAMPING * v).collect()
+    tau.iter()
+        .zip(&s.v)
+        .zip(DAMPING)
+        .map(|((t, v), d)| t - d * v)
+        .collect()
 }
 
 /// The controller process: answers each new status with a command until
@@ -231,7 +237,7 @@ fn drake_controller_child_process() -> Result<(), Box<dyn std::error::Error>> {
         last = status.utime;
         recorded.extend((event.data.len() as u32).to_be_bytes());
         recorded.extend(&event.data);
-        if status.utime >= steps * 1000 {
+        if status.utime >= steps * 1000 - 500 {
             std::fs::write(&out, &recorded)?;
             return Ok(());
         }
@@ -270,12 +276,20 @@ fn above_the_box(chain: &Chain, scene: &SceneFile, clearance_mm: f64) -> (Vec<f6
     }
 }
 
+/// lid_on_box placed for a 7-axis arm: the box 430-550 mm in front of the
+/// base (the world's own placement is the RV-M1's, too close for the tool
+/// to point down over it).
+const ARM_PLACEMENT: phd_sim::world::PlacementSpec = phd_sim::world::PlacementSpec {
+    origin_mm: [550.0, 0.0, 0.0],
+    yaw_deg: 180.0,
+};
+
 fn lid_on_box_scene(arm: Arm, seed: u64) -> SceneFile {
     let urdf = arm.urdf();
     export(&SceneRequest {
         world: "lid_on_box",
         seed,
-        placement: None,
+        placement: Some(ARM_PLACEMENT),
         urdf: &urdf,
         base: None,
         tip: Some("tool"),
@@ -328,10 +342,14 @@ fn run_press(python: &Path, arm: Arm, steps: u64) -> PeerRun {
             arm.name(),
         ])
         .args(["--lock-step", "--max-steps", &steps.to_string()])
-        .args(["--q0", &q0_text.join(",")])
+        .arg(format!("--q0={}", q0_text.join(",")))
         .args(["--contact-log", &log.display().to_string()])
         .output()
         .expect("peer");
+    let mut controller = controller;
+    if !peer.status.success() {
+        let _ = controller.kill();
+    }
     let controller = controller.wait_with_output().expect("controller output");
     assert!(
         peer.status.success(),

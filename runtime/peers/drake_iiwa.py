@@ -388,8 +388,8 @@ def run(args):
                 last_command = time.monotonic()
             elif time.monotonic() - last_command > args.idle_s:
                 break
-        simulator.AdvanceTo(context.get_time() + TIME_STEP_S)
         steps += 1
+        simulator.AdvanceTo(steps * TIME_STEP_S)  # not a running sum: utime stays exact
         publish_and_log()
     elapsed = time.monotonic() - started
     if log:
