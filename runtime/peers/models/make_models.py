@@ -19,12 +19,14 @@ run time, which fails offline. So this writes self-contained URDFs:
   the flange, `panda_link8`), leaving the 7 joints lcmt_panda_status carries.
 
 Run from anywhere: `python3 runtime/peers/models/make_models.py`; it writes
-kuka_iiwa_primitive.urdf and franka_panda_primitive.urdf beside itself. Only
+kuka_iiwa_primitive.urdf and franka_panda_primitive.urdf beside itself (or
+into the directory given as its argument). Only
 the standard library is used.
 """
 
 import math
 import pathlib
+import sys
 import xml.etree.ElementTree as ET
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -154,7 +156,7 @@ def header_comments(text):
     return "\n".join(out)
 
 
-def make(arm):
+def make(arm, out_dir):
     cfg = ARMS[arm]
     source = (ROBOTS / cfg["source"]).read_text()
     robot = ET.fromstring(source)
@@ -197,10 +199,13 @@ def make(arm):
     )
     text = ('<?xml version="1.0"?>\n' + notice + header_comments(source) + "\n"
             + ET.tostring(robot, encoding="unicode") + "\n")
-    (HERE / cfg["out"]).write_text(text)
-    (HERE / cfg["licence"]).write_text((ROBOTS / "licenses" / cfg["licence"]).read_text())
+    (out_dir / cfg["out"]).write_text(text)
+    (out_dir / cfg["licence"]).write_text((ROBOTS / "licenses" / cfg["licence"]).read_text())
 
 
 if __name__ == "__main__":
+    # An optional directory to write to (the test that the committed files
+    # are current writes elsewhere and compares).
+    out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else HERE
     for arm in ARMS:
-        make(arm)
+        make(arm, out)
