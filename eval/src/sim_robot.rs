@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 
 use phd_runtime::executor::command::rotation_of;
 use phd_runtime::messages::{channels, ComplianceCommand, Message, Pose, RobotState, Wrench};
-use phd_runtime::robot::Robot;
+use phd_runtime::robot::{CommandGate, Robot};
 
 /// How the simulated robot is set up.
 #[derive(Debug, Clone)]
@@ -37,6 +37,9 @@ pub struct SimRobotConfig {
     pub idle_stiffness_n_per_mm: f64,
     pub gripper_open_mm: f64,
     pub gripper_speed_mm_s: f64,
+    /// Commands silent for longer than this drop the robot to a
+    /// zero-force hold where it is (and free it for another executor).
+    pub command_timeout_s: f64,
 }
 
 impl Default for SimRobotConfig {
@@ -51,6 +54,7 @@ impl Default for SimRobotConfig {
             idle_stiffness_n_per_mm: 2.0,
             gripper_open_mm: 30.0,
             gripper_speed_mm_s: 100.0,
+            command_timeout_s: 0.1,
         }
     }
 }
@@ -64,7 +68,9 @@ pub struct SimRobot {
     yaw: Matrix3<f64>,
     misalignment: Misalignment,
     config: SimRobotConfig,
-    command: Option<ComplianceCommand>,
+    gate: CommandGate,
+    /// The gripper as last commanded: a hold keeps it.
+    grip_closed: bool,
     /// Reported tool point, world frame (rate-limited settled position).
     reported_mm: Vector3<f64>,
     sequence: i64,
@@ -104,7 +110,8 @@ impl SimRobot {
             origin_mm,
             yaw,
             misalignment,
-            command: None,
+            gate: CommandGate::new((config.command_timeout_s * 1e6) as i64),
+            grip_closed: false,
             reported_mm: start_world,
             sequence: 0,
             gripper_opening_mm: config.gripper_open_mm,
@@ -123,6 +130,11 @@ impl SimRobot {
         self.yaw * self.reported_mm + self.origin_mm
     }
 
+    /// The robot's half of the control handshake.
+    pub fn gate(&self) -> &CommandGate {
+        &self.gate
+    }
+
     /// A base-frame point in the world frame.
     pub fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
         self.yaw.transpose() * (base_mm - self.origin_mm)
@@ -130,17 +142,17 @@ impl SimRobot {
 }
 
 impl Robot for SimRobot {
-    /// Compliance commands are decoded (the newest wins), undecodable ones
+    /// Compliance commands are decoded and offered to the gate (one
+    /// executor at a time, its sequence advancing), undecodable ones
     /// counted.
     fn receive(&mut self, channel: &str, data: &[u8]) {
         if channel != channels::COMPLIANCE_COMMAND {
             return;
         }
         match ComplianceCommand::decode(data) {
-            Ok(c) if self.command.is_none_or(|old| c.sequence > old.sequence) => {
-                self.command = Some(c)
+            Ok(c) => {
+                self.gate.offer(c);
             }
-            Ok(_) => {}
             Err(_) => self.ignored += 1,
         }
     }
@@ -149,9 +161,16 @@ impl Robot for SimRobot {
         self.ignored
     }
 
-    /// Steps the robot `dt_s` on the latest command and returns its state.
+    fn controller(&self) -> Option<i64> {
+        self.gate.last_controller()
+    }
+
+    /// Steps the robot `dt_s` on the latest command and returns its state;
+    /// without one (none yet, released, timed out) it holds where it is
+    /// with no force.
     fn step(&mut self, time_us: i64, dt_s: f64) -> RobotState {
-        let (reference_world, compliance, close) = match &self.command {
+        self.gate.tick(time_us);
+        let (reference_world, compliance, close) = match self.gate.command() {
             Some(c) => {
                 let r = rotation_of(&c.frame_pose);
                 let frame: Matrix3<f64> = self.yaw.transpose() * r.matrix();
@@ -177,9 +196,10 @@ impl Robot for SimRobot {
                     stiffness_n_per_mm: [self.config.idle_stiffness_n_per_mm; 3],
                     frame: Matrix3::identity(),
                 },
-                false,
+                self.grip_closed,
             ),
         };
+        self.grip_closed = close;
         let state = self.robot.step(reference_world, &compliance);
         let max_step = self.config.max_speed_mm_s * dt_s;
         let gap = state.position_mm - self.reported_mm;
@@ -209,6 +229,7 @@ impl Robot for SimRobot {
             },
             gripper_opening_mm: self.gripper_opening_mm,
             gripper_closed: close && self.gripper_opening_mm <= 1e-9,
+            controller_id: self.gate.controller_id(),
         }
     }
 }

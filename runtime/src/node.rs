@@ -8,11 +8,12 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use crate::bus::{Bus, BusError};
 use crate::executor::{Executor, Outcome};
-use crate::messages::{channels, Message, TaskState, TaskStatus};
+use crate::messages::{channels, ComplianceCommand, Message, TaskState, TaskStatus};
 use crate::robot::Robot;
+use crate::safety::StopReason;
 
-/// A flag set by Ctrl-C (SIGINT/SIGTERM). Installing a second handler in
-/// one process fails; the error says so.
+/// A flag set by SIGINT (Ctrl-C), SIGTERM or SIGHUP. Installing a second
+/// handler in one process fails; the error says so.
 pub fn stop_on_ctrl_c() -> Result<Arc<AtomicBool>, String> {
     let flag = Arc::new(AtomicBool::new(false));
     let set = Arc::clone(&flag);
@@ -95,7 +96,8 @@ fn wait_until(
 
 /// Runs the executor in real time at its rate until the run ends or `stop`
 /// is set (then it stops safely: one last cycle publishes a hold command
-/// and the final status).
+/// and the final status). A panic in a cycle is a safe stop too: the loop
+/// catches it and runs the stopping cycle on the last valid state.
 pub fn run_executor(
     bus: &mut Bus,
     executor: &mut Executor,
@@ -112,7 +114,12 @@ pub fn run_executor(
         if stop.load(Ordering::SeqCst) {
             executor.request_stop();
         }
-        let out = executor.cycle(utime_now());
+        let now = utime_now();
+        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| executor.cycle(now)))
+            .unwrap_or_else(|panic| {
+                executor.force_safe_stop(StopReason::Panicked(panic_message(&*panic)));
+                executor.cycle(now)
+            });
         if let Some(command) = &out.command {
             bus.publish(channels::COMPLIANCE_COMMAND, command)?;
         }
@@ -124,15 +131,55 @@ pub fn run_executor(
         deadline = stats.record(this, woke, done, period);
         if let Some(outcome) = out.outcome {
             // The final status again, for subscribers on a lossy transport.
-            if let Some(status) = out.status {
+            if let Some(status) = &out.status {
                 for _ in 0..3 {
-                    bus.publish(channels::TASK_STATUS, &status)?;
+                    bus.publish(channels::TASK_STATUS, status)?;
                 }
             }
-            bus.poll()?;
+            flush_final(bus, out.command.as_ref(), out.status.as_ref())?;
             return Ok((outcome, stats));
         }
     }
+}
+
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into())
+}
+
+/// Handles the bus until the final command and status have come back on it
+/// (udpm and memq loop a node's own messages back; a recording writes what
+/// comes back), or 250 ms pass: the recorded log then ends with them.
+fn flush_final(
+    bus: &mut Bus,
+    command: Option<&ComplianceCommand>,
+    status: Option<&TaskStatus>,
+) -> Result<(), BusError> {
+    let _own = bus.subscribe(&format!(
+        "{}|{}",
+        channels::COMPLIANCE_COMMAND,
+        channels::TASK_STATUS
+    ))?;
+    let mut command_back = command.is_none();
+    let mut status_back = status.is_none();
+    let deadline = Instant::now() + Duration::from_millis(250);
+    while !(command_back && status_back) && Instant::now() < deadline {
+        bus.handle_timeout(Duration::from_millis(10))?;
+        while let Some(event) = bus.try_recv() {
+            let data = &event.data[..];
+            if event.channel == channels::COMPLIANCE_COMMAND {
+                let back = ComplianceCommand::decode(data).ok();
+                command_back |= back.as_ref() == command;
+            } else if event.channel == channels::TASK_STATUS {
+                let back = TaskStatus::decode(data).ok();
+                status_back |= back.as_ref() == status;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Runs a robot in real time at `rate_hz` until `stop` is set,
@@ -154,13 +201,15 @@ pub fn run_robot<R: Robot>(
     let ended = std::cell::Cell::new(false);
     let take = |robot: &mut R, c: &str, d: &[u8]| {
         if c == channels::TASK_STATUS {
+            // Only the end of the task of the executor it obeyed counts.
             if let Ok(s) = TaskStatus::decode(d) {
                 ended.set(
                     ended.get()
-                        | matches!(
-                            s.state,
-                            TaskState::Done | TaskState::Failed | TaskState::SafeStop
-                        ),
+                        | (robot.controller() == Some(s.executor_id)
+                            && matches!(
+                                s.state,
+                                TaskState::Done | TaskState::Failed | TaskState::SafeStop
+                            )),
                 );
             }
         } else {

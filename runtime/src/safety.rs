@@ -1,9 +1,16 @@
 //! Safety supervision of a run: the plan's `supervise` envelope (force and
-//! speed limits) and the watchdog on robot state. Any violation is a safe
-//! stop with a reason; `supervise` never ends a subtask normally (DESIGN.md,
-//! as ABB RAPID separates FCSupv* from FCCond*).
+//! speed limits), the workspace envelope (`workspace`), the validation of
+//! every robot state (`state`) and the watchdog on robot state. Any
+//! violation is a safe stop with a reason; `supervise` never ends a subtask
+//! normally (DESIGN.md, as ABB RAPID separates FCSupv* from FCCond*).
+
+pub mod state;
+pub mod workspace;
 
 use std::fmt;
+
+pub use state::{check_state, InvalidState, StateLimits};
+pub use workspace::{Bounds, Reach, Workspace};
 
 use phd_compiler::plan::Supervision;
 
@@ -22,6 +29,15 @@ pub enum StopReason {
     OverSpeed { speed_mm_s: f64, limit_mm_s: f64 },
     /// Ctrl-C or another stop request from outside.
     Interrupted,
+    /// A robot state failed validation; the hold is at the last valid one.
+    InvalidState(InvalidState),
+    /// The next reference would leave the workspace envelope.
+    OutsideWorkspace {
+        reference_mm: [f64; 3],
+        envelope: String,
+    },
+    /// The control loop panicked; the hold was sent from the last valid state.
+    Panicked(String),
 }
 
 impl fmt::Display for StopReason {
@@ -56,7 +72,17 @@ impl fmt::Display for StopReason {
                 f,
                 "over-speed: {speed_mm_s:.1} mm/s exceeds the supervised {limit_mm_s} mm/s"
             ),
-            StopReason::Interrupted => write!(f, "interrupted (Ctrl-C)"),
+            StopReason::Interrupted => write!(f, "interrupted (SIGINT, SIGTERM or SIGHUP)"),
+            StopReason::InvalidState(why) => write!(f, "invalid robot state: {why}"),
+            StopReason::OutsideWorkspace {
+                reference_mm: p,
+                envelope,
+            } => write!(
+                f,
+                "workspace: the reference [{:.1}, {:.1}, {:.1}] mm would leave the {envelope}",
+                p[0], p[1], p[2]
+            ),
+            StopReason::Panicked(why) => write!(f, "the control loop panicked: {why}"),
         }
     }
 }
@@ -84,6 +110,11 @@ impl Watchdog {
             cycles_since_fresh: 0,
             repeats_since_fresh: 0,
         }
+    }
+
+    /// Whether a state with this sequence would be fresh.
+    pub fn is_fresh(&self, sequence: i64) -> bool {
+        self.last_sequence.is_none_or(|last| sequence > last)
     }
 
     /// Notes a decoded state's sequence number; true when it is fresh.

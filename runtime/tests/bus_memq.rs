@@ -20,6 +20,7 @@ fn state(sequence: i64) -> RobotState {
         },
         gripper_opening_mm: 20.0,
         gripper_closed: sequence % 2 == 0,
+        controller_id: sequence,
     }
 }
 

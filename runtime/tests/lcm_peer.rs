@@ -74,6 +74,7 @@ fn samples() -> BTreeMap<&'static str, Sample> {
         },
         gripper_opening_mm: 31.5,
         gripper_closed: true,
+        controller_id: -3_000_000_007,
     };
     let command = ComplianceCommand {
         time_us: -5,
@@ -86,6 +87,8 @@ fn samples() -> BTreeMap<&'static str, Sample> {
         damping_n_s_per_mm: [0.02, 0.02, 0.05],
         nominal_force_n: [0.0, 0.0, 6.0],
         gripper_closed: false,
+        executor_id: 0x1234_5678_9abc,
+        release: true,
     };
     let status = TaskStatus {
         time_us: 12,
@@ -97,6 +100,7 @@ fn samples() -> BTreeMap<&'static str, Sample> {
         reason: "force 17.2 N > 16 N (supervise) — Kraft über Grenze".into(),
         ignored_malformed: 1,
         ignored_wrong_fingerprint: -7,
+        executor_id: i64::MIN + 1,
     };
     let demo = DemoSample {
         demonstration: "corner/03".into(),
@@ -162,6 +166,7 @@ fn samples() -> BTreeMap<&'static str, Sample> {
                     "time_us": state.time_us, "sequence": state.sequence, "pose": pose_json(&pose),
                     "wrench": {"force_n": state.wrench.force_n, "torque_n_mm": state.wrench.torque_n_mm},
                     "gripper_opening_mm": 31.5, "gripper_closed": true,
+                    "controller_id": -3_000_000_007_i64,
                 }),
             ),
         ),
@@ -174,7 +179,7 @@ fn samples() -> BTreeMap<&'static str, Sample> {
                     "frame_pose": pose_json(&frame), "stiffness_n_per_mm": [0.8, 1.2, 0.8],
                     "rotational_stiffness_n_mm_per_rad": [5000.0, 5000.0, 1e4],
                     "damping_n_s_per_mm": [0.02, 0.02, 0.05], "nominal_force_n": [0.0, 0.0, 6.0],
-                    "gripper_closed": false,
+                    "gripper_closed": false, "executor_id": 0x1234_5678_9abc_i64, "release": true,
                 }),
             ),
         ),
@@ -186,6 +191,7 @@ fn samples() -> BTreeMap<&'static str, Sample> {
                     "time_us": 12, "sequence": 3, "task": status.task, "subtask_index": 2,
                     "subtask": "slide", "state": 5, "reason": status.reason,
                     "ignored_malformed": 1, "ignored_wrong_fingerprint": -7,
+                    "executor_id": i64::MIN + 1,
                 }),
             ),
         ),

@@ -34,6 +34,7 @@ fn echo_of(command: &ComplianceCommand) -> RobotState {
         },
         gripper_opening_mm: command.stiffness_n_per_mm[1],
         gripper_closed: command.gripper_closed,
+        controller_id: command.executor_id,
     }
 }
 

@@ -87,6 +87,8 @@ pub fn command(
         damping_n_s_per_mm: impedance.stiffness_n_per_mm.map(damping_n_s_per_mm),
         nominal_force_n: impedance.nominal_force_n,
         gripper_closed,
+        executor_id: 0,
+        release: false,
     }
 }
 

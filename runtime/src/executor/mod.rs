@@ -18,7 +18,9 @@ use phd_compiler::plan::{Motion, Plan, Step, Subtask};
 use crate::messages::{
     channels, ComplianceCommand, DecodeError, Message, RobotState, TaskState, TaskStatus,
 };
-use crate::safety::{check_envelope, StopReason, Watchdog};
+use crate::safety::{
+    check_envelope, check_state, Bounds, Reach, StateLimits, StopReason, Watchdog, Workspace,
+};
 use command::Impedance;
 use motion::Trajectory;
 use termination::{Armed, Measured, VelocityEstimate};
@@ -44,6 +46,17 @@ pub struct ExecutorConfig {
     pub velocity_time_constant_s: f64,
     /// Status is published on every change and every this many cycles.
     pub status_every_cycles: u64,
+    /// Who this executor is to the robot (the control handshake): the
+    /// robot obeys one executor id at a time.
+    pub executor_id: i64,
+    /// What a plausible robot state may do between two states.
+    pub state_limits: StateLimits,
+    /// The arm's reach (from its URDF), when known.
+    pub reach: Option<Reach>,
+    /// The workspace box declared for the run; default: derived from the
+    /// plan and the start, grown by `workspace_margin_mm`.
+    pub workspace_bounds: Option<Bounds>,
+    pub workspace_margin_mm: f64,
 }
 
 impl Default for ExecutorConfig {
@@ -59,6 +72,11 @@ impl Default for ExecutorConfig {
             grip_timeout_s: 5.0,
             velocity_time_constant_s: 0.01,
             status_every_cycles: 10,
+            executor_id: 1,
+            state_limits: StateLimits::default(),
+            reach: None,
+            workspace_bounds: None,
+            workspace_margin_mm: 50.0,
         }
     }
 }
@@ -71,6 +89,11 @@ pub enum Outcome {
     /// never closed).
     Failed(String),
     SafeStop(StopReason),
+    /// The robot obeys another executor (`owner`): this one never
+    /// commanded it.
+    Refused {
+        owner: i64,
+    },
 }
 
 impl std::fmt::Display for Outcome {
@@ -79,6 +102,10 @@ impl std::fmt::Display for Outcome {
             Outcome::Done => write!(f, "done"),
             Outcome::Failed(why) => write!(f, "failed: {why}"),
             Outcome::SafeStop(why) => write!(f, "safe stop: {why}"),
+            Outcome::Refused { owner } => write!(
+                f,
+                "refused: the robot is controlled by executor {owner}; it was not commanded"
+            ),
         }
     }
 }
@@ -149,6 +176,13 @@ pub struct Executor {
     ignored_wrong_fingerprint: i32,
     last_ignored: Option<String>,
     stop_requested: bool,
+    /// The envelope, fixed by the first valid state.
+    workspace: Option<Workspace>,
+    /// The first invalid state's fault: a safe stop at the next cycle.
+    fault: Option<StopReason>,
+    invalid_states: u64,
+    /// Another executor the robot says it obeys.
+    refused_by: Option<i64>,
     outcome: Option<Outcome>,
     /// Subtasks that ended, in order.
     pub ended: Vec<Ended>,
@@ -174,6 +208,10 @@ impl Executor {
             ignored_wrong_fingerprint: 0,
             last_ignored: None,
             stop_requested: false,
+            workspace: None,
+            fault: None,
+            invalid_states: 0,
+            refused_by: None,
             outcome: None,
             ended: Vec::new(),
         }
@@ -201,25 +239,36 @@ impl Executor {
         (self.ignored_malformed, self.ignored_wrong_fingerprint)
     }
 
+    /// Robot states refused by validation so far.
+    pub fn invalid_states(&self) -> u64 {
+        self.invalid_states
+    }
+
+    /// The workspace envelope (after the first valid state).
+    pub fn workspace(&self) -> Option<&Workspace> {
+        self.workspace.as_ref()
+    }
+
     /// Asks for a safe stop at the next cycle (Ctrl-C).
     pub fn request_stop(&mut self) {
         self.stop_requested = true;
     }
 
     /// Takes one received message. Robot states are decoded; a malformed
-    /// one or one with the wrong fingerprint is ignored and counted. Other
-    /// channels are not the executor's.
+    /// one or one with the wrong fingerprint is ignored and counted. A
+    /// fresh state is validated before use: an invalid one is a fault (a
+    /// safe stop holding at the last valid state), never the latest state.
+    /// Other channels are not the executor's.
     pub fn receive(&mut self, channel: &str, data: &[u8]) {
         if channel != channels::ROBOT_STATE {
             return;
         }
         match RobotState::decode(data) {
-            Ok(state) => {
-                if self.watchdog.observe(state.sequence) {
-                    self.velocity.update(state.time_us, position(&state));
-                    self.latest = Some(state);
-                }
+            Ok(state) if !self.watchdog.is_fresh(state.sequence) => {
+                self.watchdog.observe(state.sequence);
             }
+            Ok(_) if self.fault.is_some() => self.invalid_states += 1,
+            Ok(state) => self.take_fresh(state),
             Err(e) => {
                 match e {
                     DecodeError::WrongFingerprint { .. } => self.ignored_wrong_fingerprint += 1,
@@ -230,17 +279,54 @@ impl Executor {
         }
     }
 
+    fn take_fresh(&mut self, state: RobotState) {
+        let workspace = self.workspace.unwrap_or_else(|| Workspace {
+            bounds: Some(self.config.workspace_bounds.unwrap_or_else(|| {
+                Workspace::derived_bounds(
+                    &self.plan,
+                    position(&state),
+                    self.config.workspace_margin_mm,
+                )
+            })),
+            reach: self.config.reach,
+        });
+        match check_state(
+            &state,
+            self.latest.as_ref(),
+            &workspace,
+            &self.config.state_limits,
+        ) {
+            Ok(()) => {
+                self.workspace = Some(workspace);
+                self.watchdog.observe(state.sequence);
+                self.velocity.update(state.time_us, position(&state));
+                self.latest = Some(state);
+                if ![0, self.config.executor_id].contains(&state.controller_id) {
+                    self.refused_by.get_or_insert(state.controller_id);
+                }
+            }
+            Err(why) => {
+                self.invalid_states += 1;
+                self.fault = Some(StopReason::InvalidState(why));
+            }
+        }
+    }
+
     /// One control cycle at `time_us` (the executor's clock).
     pub fn cycle(&mut self, time_us: i64) -> CycleOutput {
         self.cycle += 1;
         if self.outcome.is_none() {
-            if let Some(reason) = self.check_safety() {
+            if let Some(owner) = self.refused_by {
+                self.outcome = Some(Outcome::Refused { owner });
+            } else if let Some(reason) = self.check_safety() {
                 self.outcome = Some(Outcome::SafeStop(reason));
             } else if self.latest.is_some() {
                 self.advance();
+                self.check_reference();
             }
         }
-        let command = self.latest.map(|state| {
+        let obeyed = !matches!(self.outcome, Some(Outcome::Refused { .. }));
+        let command = self.latest.filter(|_| obeyed).map(|state| {
             let (reference, impedance) = match (&self.outcome, &self.running) {
                 // Stopped: hold where the robot is, push on nothing.
                 (Some(_), _) | (None, None) => (position(&state), self.impedance.relaxed()),
@@ -248,14 +334,18 @@ impl Executor {
             };
             self.command_sequence += 1;
             let origin = self.running.as_ref().map_or(reference, |r| r.start_mm);
-            command::command(
+            let mut command = command::command(
                 time_us,
                 self.command_sequence,
                 reference,
                 origin,
                 &impedance,
                 self.gripper_closed,
-            )
+            );
+            command.executor_id = self.config.executor_id;
+            // The run is over: the robot may take another executor.
+            command.release = self.outcome.is_some();
+            command
         });
         CycleOutput {
             command,
@@ -264,7 +354,32 @@ impl Executor {
         }
     }
 
+    /// The reference of this cycle must stay inside the envelope.
+    fn check_reference(&mut self) {
+        let (Some(running), Some(workspace)) = (&self.running, &self.workspace) else {
+            return;
+        };
+        if self.outcome.is_none() && !workspace.admits(&running.reference_mm) {
+            let r = running.reference_mm;
+            self.outcome = Some(Outcome::SafeStop(StopReason::OutsideWorkspace {
+                reference_mm: [r.x, r.y, r.z],
+                envelope: workspace.describe(),
+            }));
+        }
+    }
+
+    /// Ends the run in a safe stop from outside the cycle (a panic caught
+    /// by the loop): the next commands hold at the last valid state.
+    pub fn force_safe_stop(&mut self, reason: StopReason) {
+        if self.outcome.is_none() {
+            self.outcome = Some(Outcome::SafeStop(reason));
+        }
+    }
+
     fn check_safety(&mut self) -> Option<StopReason> {
+        if let Some(fault) = self.fault.clone() {
+            return Some(fault);
+        }
         if self.stop_requested {
             return Some(StopReason::Interrupted);
         }

@@ -12,7 +12,7 @@ impl Executor {
         let (index, name) = self.current_step_name();
         let state = match &self.outcome {
             Some(Outcome::Done) => TaskState::Done,
-            Some(Outcome::Failed(_)) => TaskState::Failed,
+            Some(Outcome::Failed(_) | Outcome::Refused { .. }) => TaskState::Failed,
             Some(Outcome::SafeStop(_)) => TaskState::SafeStop,
             None => self
                 .running
@@ -43,6 +43,7 @@ impl Executor {
             reason,
             ignored_malformed: self.ignored_malformed,
             ignored_wrong_fingerprint: self.ignored_wrong_fingerprint,
+            executor_id: self.config.executor_id,
         })
     }
 

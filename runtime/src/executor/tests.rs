@@ -30,6 +30,7 @@ fn floor_robot(command: &ComplianceCommand, sequence: i64, gripper_closed: bool)
         },
         gripper_opening_mm: 0.0,
         gripper_closed,
+        controller_id: 0,
     }
 }
 

@@ -50,6 +50,11 @@ pub struct ComplianceCommand {
     /// The force to hold against the contact (thesis eq. 3.32).
     pub nominal_force_n: [f64; 3],
     pub gripper_closed: bool,
+    /// Who sends it (the control handshake): the robot obeys one id until
+    /// it releases or falls silent for the robot's timeout.
+    pub executor_id: i64,
+    /// The sender's last command: hold here, then obey whoever comes next.
+    pub release: bool,
 }
 
 const fn scalar(name: &'static str, ty: &'static str) -> Field {
@@ -90,6 +95,8 @@ pub static COMPLIANCE_COMMAND_SCHEMA: Schema = Schema {
         vec3("damping_n_s_per_mm"),
         vec3("nominal_force_n"),
         scalar("gripper_closed", "boolean"),
+        scalar("executor_id", "int64_t"),
+        scalar("release", "boolean"),
     ],
 };
 
@@ -107,6 +114,8 @@ impl Message for ComplianceCommand {
         w.f64s(&self.damping_n_s_per_mm);
         w.f64s(&self.nominal_force_n);
         w.bool(self.gripper_closed);
+        w.i64(self.executor_id);
+        w.bool(self.release);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
@@ -130,6 +139,8 @@ impl Message for ComplianceCommand {
             damping_n_s_per_mm: r.f64s()?,
             nominal_force_n: r.f64s()?,
             gripper_closed: r.bool()?,
+            executor_id: r.i64()?,
+            release: r.bool()?,
         })
     }
 }

@@ -14,6 +14,8 @@ pub struct RobotState {
     pub wrench: Wrench,
     pub gripper_opening_mm: f64,
     pub gripper_closed: bool,
+    /// The executor id whose commands the robot obeys (0: none).
+    pub controller_id: i64,
 }
 
 /// runtime/lcm/robot_state_t.lcm
@@ -50,6 +52,11 @@ pub static ROBOT_STATE_SCHEMA: Schema = Schema {
             ty: FieldType::Primitive("boolean"),
             dims: &[],
         },
+        Field {
+            name: "controller_id",
+            ty: FieldType::Primitive("int64_t"),
+            dims: &[],
+        },
     ],
 };
 
@@ -63,6 +70,7 @@ impl Message for RobotState {
         self.wrench.encode_members(w);
         w.f64(self.gripper_opening_mm);
         w.bool(self.gripper_closed);
+        w.i64(self.controller_id);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
@@ -73,6 +81,7 @@ impl Message for RobotState {
             wrench: Wrench::decode_members(r)?,
             gripper_opening_mm: r.f64()?,
             gripper_closed: r.bool()?,
+            controller_id: r.i64()?,
         })
     }
 }

@@ -55,6 +55,8 @@ pub struct TaskStatus {
     pub reason: String,
     pub ignored_malformed: i32,
     pub ignored_wrong_fingerprint: i32,
+    /// The executor that publishes it (`compliance_command_t.executor_id`).
+    pub executor_id: i64,
 }
 
 const fn scalar(name: &'static str, ty: &'static str) -> Field {
@@ -78,6 +80,7 @@ pub static TASK_STATUS_SCHEMA: Schema = Schema {
         scalar("reason", "string"),
         scalar("ignored_malformed", "int32_t"),
         scalar("ignored_wrong_fingerprint", "int32_t"),
+        scalar("executor_id", "int64_t"),
     ],
 };
 
@@ -94,6 +97,7 @@ impl Message for TaskStatus {
         w.string(&self.reason);
         w.i32(self.ignored_malformed);
         w.i32(self.ignored_wrong_fingerprint);
+        w.i64(self.executor_id);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
@@ -118,6 +122,7 @@ impl Message for TaskStatus {
             reason: r.string()?,
             ignored_malformed: r.i32()?,
             ignored_wrong_fingerprint: r.i32()?,
+            executor_id: r.i64()?,
         })
     }
 }

@@ -19,18 +19,18 @@ const LCM_GEN: [(&Schema, u64, u64); 6] = [
     ),
     (
         &robot_state::ROBOT_STATE_SCHEMA,
-        0xfcf5_4597_3320_a585,
-        0x4684_c0d6_5835_4c06,
+        0x5a9e_e08c_9daa_09fa,
+        0x01d7_f6c1_2d48_14f1,
     ),
     (
         &compliance_command::COMPLIANCE_COMMAND_SCHEMA,
-        0xf52d_43be_b04e_9086,
-        0x3fca_3f25_717a_ade0,
+        0xeafb_45f2_1bc7_71fc,
+        0x2b66_438c_486c_70cc,
     ),
     (
         &task_status::TASK_STATUS_SCHEMA,
-        0xe62c_76a6_6250_6be1,
-        0xcc58_ed4c_c4a0_d7c3,
+        0xc2fd_1207_d738_8876,
+        0x85fa_240f_ae71_10ed,
     ),
     (
         &demo_sample::DEMO_SAMPLE_SCHEMA,
@@ -55,9 +55,9 @@ fn base_hashes_and_fingerprints_match_lcm_gen() {
 #[test]
 fn trait_fingerprints_are_the_compile_time_ones() {
     const ROBOT: u64 = RobotState::FINGERPRINT;
-    assert_eq!(ROBOT, 0x4684_c0d6_5835_4c06);
-    assert_eq!(ComplianceCommand::FINGERPRINT, 0x3fca_3f25_717a_ade0);
-    assert_eq!(TaskStatus::FINGERPRINT, 0xcc58_ed4c_c4a0_d7c3);
+    assert_eq!(ROBOT, 0x01d7_f6c1_2d48_14f1);
+    assert_eq!(ComplianceCommand::FINGERPRINT, 0x2b66_438c_486c_70cc);
+    assert_eq!(TaskStatus::FINGERPRINT, 0x85fa_240f_ae71_10ed);
     assert_eq!(DemoSample::FINGERPRINT, 0x7c98_bbb2_04e2_61d2);
 }
 
@@ -87,7 +87,7 @@ fn strings_carry_a_length_that_counts_the_nul() {
     assert_eq!(&bytes[24..31], &[0, 0, 0, 3, b'a', b'b', 0]);
     // then subtask_index (0), the empty subtask string (length 1, NUL).
     assert_eq!(&bytes[31..40], &[0, 0, 0, 0, 0, 0, 0, 1, 0]);
-    assert_eq!(bytes.len(), 8 + 16 + 7 + 4 + 5 + 1 + 5 + 8);
+    assert_eq!(bytes.len(), 8 + 16 + 7 + 4 + 5 + 1 + 5 + 8 + 8);
 }
 
 fn sample_state() -> RobotState {
@@ -104,6 +104,7 @@ fn sample_state() -> RobotState {
         },
         gripper_opening_mm: 31.5,
         gripper_closed: true,
+        controller_id: 7,
     }
 }
 
@@ -143,7 +144,7 @@ fn malformed_messages_are_rejected_with_the_reason() {
     assert!(matches!(
         TaskStatus::decode(&bytes),
         Err(DecodeError::WrongFingerprint {
-            found: 0x4684_c0d6_5835_4c06,
+            found: 0x01d7_f6c1_2d48_14f1,
             ..
         })
     ));
@@ -151,7 +152,8 @@ fn malformed_messages_are_rejected_with_the_reason() {
         RobotState::decode(&bytes[..bytes.len() - 1]),
         Err(DecodeError::Truncated {
             type_name,
-            offset: bytes.len() - 9,
+            // the last member, controller_id: 7 of its 8 bytes are there.
+            offset: bytes.len() - 16,
             needed: 1
         })
     );
