@@ -206,20 +206,24 @@ fn the_ctrl_c_flag_stops_the_real_time_loop_safely() {
         set.store(true, Ordering::SeqCst);
     });
     // No robot: without the flag the startup watchdog would stop it after 2 s.
-    let mut bus = Bus::new("memq://").expect("memq bus");
-    let _status = bus.subscribe(channels::TASK_STATUS).expect("subscribe");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let log = dir.path().join("run.lcmlog");
     let mut executor = executor(lower(&example("obstacles2d")));
     let started = std::time::Instant::now();
-    let (outcome, _) =
-        phd_runtime::node::run_executor(&mut bus, &mut executor, &stop).expect("bus");
+    let (outcome, _) = {
+        let mut bus = Bus::new("memq://").expect("memq bus");
+        bus.record(&log).expect("record");
+        phd_runtime::node::run_executor(&mut bus, &mut executor, &stop).expect("bus")
+    };
     assert_eq!(outcome, Outcome::SafeStop(StopReason::Interrupted));
     assert!(started.elapsed() < std::time::Duration::from_millis(1500));
     setter.join().expect("setter thread");
-    // The final status went out on the bus.
-    let mut last = None;
-    while let Some(event) = bus.try_recv() {
-        last = TaskStatus::decode(&event.data).ok();
-    }
+    // The final status went out on the bus and into the log.
+    let last = LogReader::open(&log)
+        .expect("log")
+        .filter(|e| e.channel == channels::TASK_STATUS)
+        .last()
+        .and_then(|e| TaskStatus::decode(&e.data).ok());
     let last = last.expect("a status on the bus");
     assert_eq!(last.state, TaskState::SafeStop);
     assert!(last.reason.contains("interrupted"), "{}", last.reason);

@@ -182,6 +182,17 @@ fn flush_final(
     Ok(())
 }
 
+/// Whether `status` ends the task of a robot that obeys (or last obeyed)
+/// `controller`: only the end of that executor's task counts, so another
+/// executor's (or a forged) DONE does not stop the robot node.
+pub fn ends_the_task(controller: Option<i64>, status: &TaskStatus) -> bool {
+    controller == Some(status.executor_id)
+        && matches!(
+            status.state,
+            TaskState::Done | TaskState::Failed | TaskState::SafeStop
+        )
+}
+
 /// Runs a robot in real time at `rate_hz` until `stop` is set,
 /// `max_duration` passes, or (with `until_task_ends`) a task status says the
 /// run ended. Returns its timing (one entry per state published).
@@ -201,16 +212,8 @@ pub fn run_robot<R: Robot>(
     let ended = std::cell::Cell::new(false);
     let take = |robot: &mut R, c: &str, d: &[u8]| {
         if c == channels::TASK_STATUS {
-            // Only the end of the task of the executor it obeyed counts.
             if let Ok(s) = TaskStatus::decode(d) {
-                ended.set(
-                    ended.get()
-                        | (robot.controller() == Some(s.executor_id)
-                            && matches!(
-                                s.state,
-                                TaskState::Done | TaskState::Failed | TaskState::SafeStop
-                            )),
-                );
+                ended.set(ended.get() | ends_the_task(robot.controller(), &s));
             }
         } else {
             robot.receive(c, d);
@@ -230,4 +233,28 @@ pub fn run_robot<R: Robot>(
         deadline = stats.record(deadline, woke, Instant::now(), period);
     }
     Ok(stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_obeyed_executors_end_of_task_ends_the_robot_node() {
+        let done = |executor_id| TaskStatus {
+            state: TaskState::Done,
+            executor_id,
+            ..TaskStatus::default()
+        };
+        assert!(ends_the_task(Some(7), &done(7)));
+        assert!(!ends_the_task(Some(7), &done(8)));
+        // Before any executor commanded it, no status ends it.
+        assert!(!ends_the_task(None, &done(0)));
+        let running = TaskStatus {
+            state: TaskState::Comply,
+            executor_id: 7,
+            ..TaskStatus::default()
+        };
+        assert!(!ends_the_task(Some(7), &running));
+    }
 }

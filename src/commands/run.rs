@@ -1,15 +1,19 @@
 //! `phd run`: executes a checked script against a robot that speaks LCM
 //! (or `phd sim-robot`): compliance commands out, robot state in, task
 //! status out, at the control rate, until the task is done, fails or stops
-//! safely (Ctrl-C is a safe stop). `--record` writes the run as an LCM
-//! event log.
+//! safely (SIGINT, SIGTERM and SIGHUP are a safe stop). Every commanded
+//! pose stays inside the arm's reach (from the URDF) and a workspace box
+//! (`--workspace-mm`, or derived from the plan and the start). `--record`
+//! writes the run as an LCM event log.
 
 use super::check::refuse;
 use anyhow::{anyhow, Context, Result};
 use phd::pipeline::check::{check_file, RobotSpec, Target};
+use phd::pipeline::run::{executor_id, reach_of};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
 use phd_runtime::node::{run_executor, stop_on_ctrl_c};
+use phd_runtime::safety::{Bounds, StateLimits};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -35,11 +39,41 @@ pub struct Args {
     /// Control rate, Hz. At 1 kHz run it real-time scheduled (`chrt -f 50
     /// phd run …`): without it a loaded machine misses deadlines
     /// (runtime/README.md has the figures).
-    #[arg(long, default_value_t = 1000.0, value_parser = super::positive_number)]
+    #[arg(long, default_value_t = 1000.0, value_parser = super::control_rate_hz)]
     rate_hz: f64,
     /// A robot state older than this many cycles is a safe stop.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     watchdog_cycles: u64,
+    /// The workspace box in the base frame, `xmin,ymin,zmin,xmax,ymax,zmax`
+    /// mm; default: the plan's points and the start, grown by the plan's
+    /// relative moves and `--workspace-margin-mm`.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        num_args = 1
+    )]
+    workspace_mm: Option<Vec<f64>>,
+    /// Margin of the derived workspace box, mm.
+    #[arg(long, default_value_t = 50.0, value_parser = super::bounded_mm)]
+    workspace_margin_mm: f64,
+    /// The arm's fastest tool speed, mm/s: a robot state that jumps
+    /// farther than this allows is a fault.
+    #[arg(long, default_value_t = 1000.0, value_parser = super::bounded_mm)]
+    max_tool_speed_mm_s: f64,
+}
+
+fn bounds(v: &[f64]) -> Result<Bounds> {
+    let ok = v.len() == 6 && v.iter().all(|c| c.is_finite()) && (0..3).all(|i| v[i] < v[i + 3]);
+    if !ok {
+        return Err(anyhow!(
+            "--workspace-mm needs xmin,ymin,zmin,xmax,ymax,zmax (finite, min < max), not {v:?}"
+        ));
+    }
+    Ok(Bounds {
+        min_mm: nalgebra::Vector3::new(v[0], v[1], v[2]),
+        max_mm: nalgebra::Vector3::new(v[3], v[4], v[5]),
+    })
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -55,9 +89,23 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         return Ok(refuse(&checked, "run"));
     };
     let name = checked.name;
+    let reach = reach_of(
+        &args.robot,
+        args.base.as_deref(),
+        args.tip.as_deref(),
+        plan.tool_offset_mm,
+    )?;
     let config = ExecutorConfig {
         rate_hz: args.rate_hz,
         watchdog_cycles: args.watchdog_cycles,
+        executor_id: executor_id(),
+        reach: Some(reach),
+        workspace_bounds: args.workspace_mm.as_deref().map(bounds).transpose()?,
+        workspace_margin_mm: args.workspace_margin_mm,
+        state_limits: StateLimits {
+            max_tool_speed_mm_s: args.max_tool_speed_mm_s,
+            ..StateLimits::default()
+        },
         ..ExecutorConfig::default()
     };
     let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
@@ -68,10 +116,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let mut executor = Executor::new(plan, config);
     eprintln!(
-        "{name}: running task `{}` on {} at {} Hz",
+        "{name}: running task `{}` on {} at {} Hz as executor {}",
         executor.plan().task,
         args.lcm,
-        args.rate_hz
+        args.rate_hz,
+        executor.config().executor_id
     );
     let (outcome, stats) = run_executor(&mut bus, &mut executor, &stop)?;
     for e in &executor.ended {
@@ -82,13 +131,18 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         );
     }
     let (malformed, foreign) = executor.ignored();
+    if let Some(w) = executor.workspace() {
+        eprintln!("  workspace: {}", w.describe());
+    }
     eprintln!(
-        "{name}: {outcome} ({} cycles, {} missed deadlines, ignored {malformed} malformed and {foreign} wrong-fingerprint messages)",
+        "{name}: {outcome} ({} cycles, {} missed deadlines, ignored {malformed} malformed and {foreign} wrong-fingerprint messages, {} invalid robot states)",
         stats.work_us.len(),
-        stats.missed_deadlines
+        stats.missed_deadlines,
+        executor.invalid_states()
     );
     Ok(match outcome {
         Outcome::Done => ExitCode::SUCCESS,
         Outcome::Failed(_) | Outcome::SafeStop(_) => ExitCode::from(1),
+        Outcome::Refused { .. } => ExitCode::from(3),
     })
 }

@@ -35,11 +35,15 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     start_mm: Option<Vec<f64>>,
     /// State publication rate, Hz.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, value_parser = super::control_rate_hz)]
     rate_hz: f64,
     /// Stop after this long.
-    #[arg(long, default_value_t = 3600.0)]
+    #[arg(long, default_value_t = 3600.0, value_parser = super::positive_number)]
     duration_s: f64,
+    /// Commands silent for longer than this drop the robot to a zero-force
+    /// hold (and free it for another executor), s.
+    #[arg(long, default_value_t = 0.1, value_parser = super::positive_number)]
+    command_timeout_s: f64,
     /// Stop when a task status says the task ended.
     #[arg(long)]
     until_task_ends: bool,
@@ -69,6 +73,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         },
         world_yaw_deg: args.world_yaw_deg.unwrap_or(world.spec.placement.yaw_deg),
         start_mm: args.start_mm.as_deref().map(point).transpose()?,
+        command_timeout_s: args.command_timeout_s,
         ..SimRobotConfig::default()
     };
     let mut robot = SimRobot::new(&world, config);
@@ -88,12 +93,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         Duration::from_secs_f64(args.duration_s),
         args.until_task_ends,
     )?;
+    let gate = robot.gate();
     eprintln!(
-        "sim-robot: {} states published, {} missed deadlines, {} cycles skipped, {} commands ignored",
+        "sim-robot: {} states published, {} missed deadlines, {} cycles skipped, {} commands ignored, {} refused (another executor), {} out of sequence, {} not finite",
         stats.work_us.len(),
         stats.missed_deadlines,
         stats.skipped_cycles,
-        robot.ignored
+        robot.ignored,
+        gate.refused,
+        gate.out_of_sequence,
+        gate.not_finite
     );
     Ok(ExitCode::SUCCESS)
 }

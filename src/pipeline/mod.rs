@@ -11,6 +11,7 @@ pub mod evaluate;
 pub mod files;
 pub mod folder;
 pub mod report;
+pub mod run;
 pub mod sets;
 pub mod simulated_run;
 pub mod world;

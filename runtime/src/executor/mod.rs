@@ -154,6 +154,8 @@ struct Running {
     reference_mm: Vector3<f64>,
     /// The `until` predicates that may fire, from the first measurement.
     armed: Option<Armed>,
+    /// Where this step's references must stay (inside the workspace).
+    bounds: Option<Bounds>,
 }
 
 /// The executor of one plan.
@@ -359,11 +361,22 @@ impl Executor {
         let (Some(running), Some(workspace)) = (&self.running, &self.workspace) else {
             return;
         };
-        if self.outcome.is_none() && !workspace.admits(&running.reference_mm) {
-            let r = running.reference_mm;
+        let r = running.reference_mm;
+        let envelope = if !workspace.admits(&r) {
+            workspace.describe()
+        } else if running.bounds.is_some_and(|b| !b.contains(&r)) {
+            let subtask = Workspace {
+                bounds: running.bounds,
+                reach: None,
+            };
+            format!("step's {}", subtask.describe())
+        } else {
+            return;
+        };
+        if self.outcome.is_none() {
             self.outcome = Some(Outcome::SafeStop(StopReason::OutsideWorkspace {
                 reference_mm: [r.x, r.y, r.z],
-                envelope: workspace.describe(),
+                envelope,
             }));
         }
     }
@@ -433,6 +446,14 @@ impl Executor {
 
     fn start(&mut self, step: Step, state: &RobotState) -> Running {
         let start_mm = position(state);
+        let bounds = match &step {
+            Step::Subtask(s) => Some(Workspace::subtask_bounds(
+                s,
+                start_mm,
+                self.config.workspace_margin_mm,
+            )),
+            Step::Grip { .. } => None,
+        };
         let (active, state) = match step {
             Step::Grip { close, .. } => {
                 self.gripper_closed = close;
@@ -469,6 +490,7 @@ impl Executor {
             state,
             reference_mm: start_mm,
             armed: None,
+            bounds,
         }
     }
 

@@ -6,7 +6,7 @@
 //! no workpiece ends there rather than extending without bound.
 
 use nalgebra::Vector3;
-use phd_compiler::plan::{Comparison, Motion, Plan, PointFrame, Step, Termination};
+use phd_compiler::plan::{Comparison, Motion, Plan, PointFrame, Step, Subtask, Termination};
 
 use super::state::InvalidState;
 
@@ -65,43 +65,26 @@ impl Workspace {
     /// The box a plan needs when it starts at `start_mm`: its world points
     /// (path points, `move to` targets, `within` regions), grown by the
     /// sum of its relative moves (constraint-frame points, `distance`
-    /// thresholds of moves along a direction) and by `margin_mm`.
+    /// thresholds) and by `margin_mm`. Measured states must stay in it.
     pub fn derived_bounds(plan: &Plan, start_mm: Vector3<f64>, margin_mm: f64) -> Bounds {
         let mut bounds = Bounds::around(start_mm);
         let mut relative_mm = 0.0;
         for step in &plan.steps {
-            let Step::Subtask(s) = step else { continue };
-            match &s.motion {
-                Motion::Hold => {}
-                Motion::Path {
-                    frame: PointFrame::World,
-                    points_mm,
-                    ..
-                } => points_mm.iter().for_each(|p| bounds.include(p, 0.0)),
-                Motion::Path { points_mm, .. } => {
-                    relative_mm += points_mm.iter().map(|p| p.norm()).fold(0.0, f64::max)
-                }
-                Motion::To {
-                    frame: PointFrame::World,
-                    point_mm,
-                } => bounds.include(point_mm, 0.0),
-                Motion::To { point_mm, .. } => relative_mm += point_mm.norm(),
-                Motion::Along { .. } => {}
-            }
-            for t in &s.until {
-                match t {
-                    Termination::Within {
-                        center_mm,
-                        radius_mm,
-                    } => bounds.include(center_mm, *radius_mm),
-                    Termination::Distance {
-                        comparison: Comparison::Above | Comparison::AtLeast,
-                        threshold_mm,
-                    } => relative_mm += threshold_mm,
-                    _ => {}
-                }
+            if let Step::Subtask(s) = step {
+                relative_mm += include_subtask(&mut bounds, s);
             }
         }
+        bounds.grow(relative_mm + margin_mm);
+        bounds
+    }
+
+    /// The tighter box of one subtask that starts at `start_mm`: its own
+    /// world points and relative moves, grown by `margin_mm`. Its
+    /// references stay in it, so a motion that meets no workpiece ends
+    /// `margin_mm` past where the script expected the contact.
+    pub fn subtask_bounds(subtask: &Subtask, start_mm: Vector3<f64>, margin_mm: f64) -> Bounds {
+        let mut bounds = Bounds::around(start_mm);
+        let relative_mm = include_subtask(&mut bounds, subtask);
         bounds.grow(relative_mm + margin_mm);
         bounds
     }
@@ -152,6 +135,46 @@ impl Workspace {
     }
 }
 
+/// Adds a subtask's world points to `bounds`; returns how far its relative
+/// moves may take the tool from where it starts (NaN-free: the plan is
+/// checked, its values finite).
+fn include_subtask(bounds: &mut Bounds, s: &Subtask) -> f64 {
+    // The distance the demonstrations moved (evidence `d`, mm), when the
+    // analysis recorded it: a move along a direction until a force goes
+    // about that far.
+    let mut relative_mm = s.evidence.get("d").copied().unwrap_or(0.0).max(0.0);
+    match &s.motion {
+        Motion::Hold | Motion::Along { .. } => {}
+        Motion::Path {
+            frame: PointFrame::World,
+            points_mm,
+            ..
+        } => points_mm.iter().for_each(|p| bounds.include(p, 0.0)),
+        Motion::Path { points_mm, .. } => {
+            relative_mm += points_mm.iter().map(|p| p.norm()).fold(0.0, f64::max)
+        }
+        Motion::To {
+            frame: PointFrame::World,
+            point_mm,
+        } => bounds.include(point_mm, 0.0),
+        Motion::To { point_mm, .. } => relative_mm += point_mm.norm(),
+    }
+    for t in &s.until {
+        match t {
+            Termination::Within {
+                center_mm,
+                radius_mm,
+            } => bounds.include(center_mm, *radius_mm),
+            Termination::Distance {
+                comparison: Comparison::Above | Comparison::AtLeast,
+                threshold_mm,
+            } => relative_mm += threshold_mm,
+            _ => {}
+        }
+    }
+    relative_mm
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,5 +213,12 @@ mod tests {
         assert!(!w.admits(&Vector3::new(140.0, 0.0, 100.0)));
         assert!(!w.admits(&Vector3::new(0.0, 0.0, 161.0)));
         assert!(!w.admits(&Vector3::new(f64::NAN, 0.0, 100.0)));
+        // Subtask b alone, from (100, 50, 100): 30 mm of travel plus 10.
+        let Step::Subtask(b) = &p.steps[1] else {
+            panic!("a subtask")
+        };
+        let sb = Workspace::subtask_bounds(b, Vector3::new(100.0, 50.0, 100.0), 10.0);
+        assert_eq!(sb.min_mm, Vector3::new(60.0, 10.0, 60.0));
+        assert_eq!(sb.max_mm, Vector3::new(140.0, 90.0, 140.0));
     }
 }

@@ -1,0 +1,43 @@
+//! What `phd run` needs besides the plan: the arm's reach from its URDF
+//! (for the workspace envelope the executor enforces) and an executor id
+//! for the control handshake.
+
+use anyhow::{anyhow, Context, Result};
+use nalgebra::Vector3;
+use phd_kinematics::RobotModel;
+use phd_runtime::safety::Reach;
+use std::path::Path;
+
+/// The reach sphere of the chain `base`–`tip` of the URDF at `urdf`, with
+/// the task's tool offset: about the first joint's origin, the sum of its
+/// links (`Chain::reach_mm`, an upper bound).
+pub fn reach_of(
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    tool_offset_mm: Vector3<f64>,
+) -> Result<Reach> {
+    let text =
+        std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
+    let chain = RobotModel::from_urdf_str(&text, base, tip)
+        .map_err(|e| anyhow!("{}: {e}", urdf.display()))?
+        .with_tool_offset_mm(tool_offset_mm);
+    let first = chain
+        .joints()
+        .first()
+        .ok_or_else(|| anyhow!("{}: the chain has no movable joint", urdf.display()))?;
+    Ok(Reach {
+        center_mm: first.origin.translation.vector,
+        radius_mm: chain.reach_mm(),
+    })
+}
+
+/// An executor id unlikely to be another's: the clock's nanoseconds mixed
+/// with the process id (never 0, which means "no controller").
+pub fn executor_id() -> i64 {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    let mixed = (nanos ^ (u64::from(std::process::id()) << 40)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    (mixed >> 1).max(1) as i64
+}
