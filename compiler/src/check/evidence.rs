@@ -6,7 +6,7 @@
 use super::span_of;
 use crate::diagnostics::{Code, Diagnostic};
 use crate::plan::{Comparison, Compliance, FrameKind, Plan, Termination};
-use crate::syntax::ast::{File, SubtaskItem};
+use crate::syntax::ast::{ComplyItem, File, Guarded, StiffnessBound, SubtaskItem};
 use crate::syntax::Span;
 
 /// Scripts print bounds rounded (the thesis gives 0.8 N/mm where eq. 3.26
@@ -77,7 +77,32 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
                 _ => false,
             });
             if let Some(bounds) = derive(c, ambiguous, &s.evidence) {
-                stiffness(&mut out, &s.name, c, &bounds, comply_span, evidence_span);
+                stiffness(&mut out, g, c, &bounds, comply_span, evidence_span);
+            } else if unbacked(c, ambiguous) {
+                let at = stiffness_statement(g).unwrap_or(comply_span);
+                out.push(unbacked_warning(s, c, at, evidence_span));
+            }
+        }
+        if let Some(&transition) = s.evidence.get("transition_min") {
+            for t in &s.until {
+                if let Termination::Force {
+                    threshold_n,
+                    comparison: Comparison::Above | Comparison::AtLeast,
+                    ..
+                } = t
+                {
+                    if *threshold_n > transition * (1.0 + ROUNDING_TOLERANCE) {
+                        out.push(
+                            Diagnostic::error(
+                                Code::ThresholdAboveTransition,
+                                format!("subtask `{}` ends at {threshold_n} N, above its smallest transition maximum {transition} N", s.name),
+                            )
+                            .with_label(until_span, "some demonstrations' transitions never reached this")
+                            .with_label(evidence_span, format!("transition_min {transition} N measured here"))
+                            .with_help(format!("set the threshold in (steady_max, transition_min]: at most {transition} N (thesis §5.2)")),
+                        );
+                    }
+                }
             }
         }
         if let Some(&steady) = s.evidence.get("steady_max") {
@@ -107,65 +132,161 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
     out
 }
 
+/// A compliance whose frame the bounds are derived for (one surface, or
+/// an edge) and that bounds a stiffness, so it needs its evidence.
+fn unbacked(c: &Compliance, ambiguous: bool) -> bool {
+    let derivable =
+        matches!(c.frame, FrameKind::Edge) || (c.frame == FrameKind::Surface && !ambiguous);
+    let bounded = c
+        .stiffness
+        .iter()
+        .any(|r| r.min_n_per_mm.is_some() || r.max_n_per_mm.is_some());
+    derivable && bounded
+}
+
+/// The keys eq. 3.26/3.29 (one surface) and 3.33 (edge) need.
+fn needed(c: &Compliance) -> &'static [&'static str] {
+    match c.frame {
+        FrameKind::Edge => &["misalignment", "theta_b", "d", "f_max"],
+        _ => &["misalignment", "buffer", "d", "f_max", "mu"],
+    }
+}
+
+fn unbacked_warning(
+    s: &crate::plan::Subtask,
+    c: &Compliance,
+    comply: Span,
+    evidence: Span,
+) -> Diagnostic {
+    let missing: Vec<&str> = needed(c)
+        .iter()
+        .copied()
+        .filter(|k| !s.evidence.contains_key(*k))
+        .collect();
+    let what = if s.evidence.is_empty() {
+        "it has no evidence".to_string()
+    } else {
+        format!("its evidence lacks {}", missing.join(", "))
+    };
+    let mut d = Diagnostic::error(
+        Code::UnbackedStiffness,
+        format!(
+            "subtask `{}`: its stiffness bounds are not checked: {what}",
+            s.name
+        ),
+    )
+    .with_label(comply, "these bounds are unbacked");
+    if !s.evidence.is_empty() {
+        d = d.with_label(evidence, "evidence without them");
+    }
+    d.severity = crate::diagnostics::Severity::Warning;
+    d.with_help(format!(
+        "restore {} from the analysis (`phd diff` shows what was removed), or re-analyse the demonstrations",
+        missing.join(", ")
+    ))
+}
+
+/// The frame axes a stiffness term bounds (`across`: both constrained ones).
+fn axes_of(name: &str) -> &'static [usize] {
+    match name {
+        "x" | "along" => &[0],
+        "y" | "normal" => &[1],
+        "z" => &[2],
+        _ => &[1, 2],
+    }
+}
+
+/// The span of a subtask's `stiffness` statement.
+fn stiffness_statement(g: &Guarded) -> Option<Span> {
+    g.body.items.iter().find_map(|i| match &i.kind {
+        SubtaskItem::Comply(c) => c
+            .body
+            .items
+            .iter()
+            .find(|i| matches!(i.kind, ComplyItem::Stiffness(_)))
+            .map(|i| i.span),
+        _ => None,
+    })
+}
+
+/// The term that bounds `axis` from below (`lower`) or above, if any.
+fn term_for(g: &Guarded, axis: usize, lower: bool) -> Option<&StiffnessBound> {
+    use crate::syntax::ast::Comparison as C;
+    let comply = g.body.items.iter().find_map(|i| match &i.kind {
+        SubtaskItem::Comply(c) => Some(c),
+        _ => None,
+    })?;
+    let terms = comply.body.items.iter().filter_map(|i| match &i.kind {
+        ComplyItem::Stiffness(b) => Some(b),
+        _ => None,
+    });
+    terms.flatten().find(|b| {
+        let side = match b.comparison {
+            C::Ge | C::Gt => lower,
+            C::Le | C::Lt => !lower,
+            C::Eq => true,
+        };
+        side && axes_of(&b.axis.name).contains(&axis)
+    })
+}
+
 fn stiffness(
     out: &mut Vec<Diagnostic>,
-    name: &str,
+    g: &Guarded,
     c: &Compliance,
     b: &StiffnessBounds,
     comply: Span,
     evidence: Span,
 ) {
+    let name = &g.name.name;
+    // One report per term written: `across` bounds y and z at once.
+    let mut reported: Vec<(u32, u32)> = Vec::new();
     for (axis, derived) in [b.x, b.y, b.z].iter().enumerate() {
         let range = c.stiffness[axis];
-        if let Some(Bound {
-            stiffness_n_per_mm: lo,
-            equation,
-        }) = derived.at_least
-        {
-            let ok = range
-                .min_n_per_mm
-                .is_some_and(|m| m >= lo * (1.0 - ROUNDING_TOLERANCE));
-            if !ok {
-                let given = range
-                    .min_n_per_mm
-                    .map_or("no lower bound".to_string(), |m| {
-                        format!("a lower bound of {m} N/mm")
-                    });
-                out.push(mismatch(
-                    name,
-                    AXES[axis],
-                    &format!("eq. {equation}"),
-                    format!("k ≥ {lo:.3} N/mm"),
-                    given,
-                    comply,
-                    evidence,
-                ));
+        let checks = [
+            (true, derived.at_least, range.min_n_per_mm),
+            (false, derived.at_most, range.max_n_per_mm),
+        ];
+        for (lower, bound, given) in checks {
+            let Some(Bound {
+                stiffness_n_per_mm: k,
+                equation,
+            }) = bound
+            else {
+                continue;
+            };
+            let ok = if lower {
+                given.is_some_and(|m| m >= k * (1.0 - ROUNDING_TOLERANCE))
+            } else {
+                given.is_some_and(|m| m <= k * (1.0 + ROUNDING_TOLERANCE))
+            };
+            if ok {
+                continue;
             }
-        }
-        if let Some(Bound {
-            stiffness_n_per_mm: hi,
-            equation,
-        }) = derived.at_most
-        {
-            let ok = range
-                .max_n_per_mm
-                .is_some_and(|m| m <= hi * (1.0 + ROUNDING_TOLERANCE));
-            if !ok {
-                let given = range
-                    .max_n_per_mm
-                    .map_or("no upper bound".to_string(), |m| {
-                        format!("an upper bound of {m} N/mm")
-                    });
-                out.push(mismatch(
-                    name,
-                    AXES[axis],
-                    &format!("eq. {equation}"),
-                    format!("k ≤ {hi:.3} N/mm"),
-                    given,
-                    comply,
-                    evidence,
-                ));
+            let term = term_for(g, axis, lower);
+            let at = term.map_or(comply, |t| t.span);
+            if reported.contains(&(at.start, at.end)) {
+                continue;
             }
+            reported.push((at.start, at.end));
+            let axis_name = term.map_or(AXES[axis], |t| t.axis.name.as_str());
+            let (side, sign) = if lower {
+                ("lower", "≥")
+            } else {
+                ("upper", "≤")
+            };
+            let given = given.map_or(format!("no {side} bound"), |m| {
+                format!("a{} {side} bound of {m} N/mm", if lower { "" } else { "n" })
+            });
+            out.push(mismatch(
+                name,
+                axis_name,
+                &format!("eq. {equation}"),
+                format!("k {sign} {k:.3} N/mm"),
+                given,
+                at,
+                evidence,
+            ));
         }
     }
 }

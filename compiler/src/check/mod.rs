@@ -3,6 +3,7 @@
 //! The robot-model and target checks build on these.
 
 mod comply;
+mod envelope;
 pub mod evidence;
 mod quantities;
 pub mod robot;
@@ -76,6 +77,7 @@ pub fn check_program(source: &str, against: &Against<'_>) -> Checked {
         return checked;
     };
     let diagnostics = &mut checked.diagnostics;
+    diagnostics.extend(envelope::check(&parsed.file, &plan));
     diagnostics.extend(evidence::check(&parsed.file, &plan));
     if let Some((urdf, origin, base, tip)) = against.urdf {
         match robot::load_chain(urdf, origin, base, tip, &parsed.file) {

@@ -99,12 +99,30 @@ pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) ->
         });
         let comply_span = span_of(g, |k| matches!(k, SubtaskItem::Comply(_)));
         let points = world_points(s, cursor);
+        let column = BaseColumn::of(&chain);
+        // The cursor (the previous subtask's end) was checked there.
+        let own = &points[usize::from(cursor.is_some()).min(points.len())..];
+        let mut inside = None;
+        if let Some((i, p)) = own
+            .iter()
+            .enumerate()
+            .find(|(_, p)| column.excludes(p).is_some())
+        {
+            let at = point_span(g, i).unwrap_or(motion_span);
+            out.push(inside_robot(&s.name, p, &column, at));
+            inside = Some(at);
+        }
+        let offset = usize::from(cursor.is_some());
         let mut sub = SubtaskCheck {
             chain: &chain,
             out: &mut out,
             seed: seed.clone(),
             name: &s.name,
             span: motion_span,
+            inside,
+            point_spans: (0..points.len())
+                .map(|k| k.checked_sub(offset).and_then(|i| point_span(g, i)))
+                .collect(),
         };
         sub.reach(&points, s.speed_mm_s);
         if let (Some(c), Some(first)) = (&s.compliance, points.first()) {
@@ -114,6 +132,57 @@ pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) ->
         cursor = end_of(s, cursor, &points);
     }
     out
+}
+
+/// The space the arm's own base occupies: the half-space below its
+/// mounting plane (z < 0 in the base frame) and a column on the first
+/// joint's axis from that plane up to the shoulder (the second joint).
+struct BaseColumn {
+    height_mm: f64,
+    radius_mm: f64,
+}
+
+/// The narrowest base column assumed, mm: the RV-M1's base is 180 mm wide.
+const MIN_BASE_RADIUS_MM: f64 = 60.0;
+
+impl BaseColumn {
+    fn of(chain: &Chain) -> BaseColumn {
+        let joints = chain.joints();
+        let shoulder = match joints {
+            [first, second, ..] => (first.origin * second.origin).translation.vector,
+            [first] => first.origin.translation.vector,
+            [] => Vector3::zeros(),
+        };
+        BaseColumn {
+            height_mm: shoulder.z.max(0.0),
+            radius_mm: shoulder.xy().norm().max(MIN_BASE_RADIUS_MM),
+        }
+    }
+
+    /// Why `p` lies in the base's space, if it does.
+    fn excludes(&self, p: &Point3<f64>) -> Option<&'static str> {
+        if p.z < 0.0 {
+            Some("below the mounting plane z = 0")
+        } else if p.z < self.height_mm && p.xy().coords.norm() < self.radius_mm {
+            Some("inside the base column")
+        } else {
+            None
+        }
+    }
+}
+
+fn inside_robot(name: &str, p: &Point3<f64>, column: &BaseColumn, span: Span) -> Diagnostic {
+    let why = column.excludes(p).unwrap_or_default();
+    Diagnostic::error(
+        Code::InsideRobot,
+        format!("subtask `{name}`: {} is {why} of the robot", fmt_point(p)),
+    )
+    .with_label(span, why)
+    .with_note(format!(
+        "the base column: {:.0} mm around the first joint's axis, up to the shoulder at z = {:.0} mm",
+        column.radius_mm, column.height_mm
+    ))
+    .with_help("points are in the robot's base frame: move them above the mounting plane and away from the base")
 }
 
 /// Checks that the target can sense what every predicate needs.
@@ -171,6 +240,23 @@ struct SubtaskCheck<'a> {
     seed: Option<Vec<f64>>,
     name: &'a str,
     span: Span,
+    /// A point already reported inside the robot (E0406): not again as E0401.
+    inside: Option<Span>,
+    /// The span of each point of the motion as written (None for the start).
+    point_spans: Vec<Option<Span>>,
+}
+
+/// The span of the `i`-th point a subtask's motion writes.
+fn point_span(g: &crate::syntax::ast::Guarded, i: usize) -> Option<Span> {
+    use crate::syntax::ast::{Move, MoveTarget};
+    g.body.items.iter().find_map(|item| match &item.kind {
+        SubtaskItem::Path(p) => p.points.get(i).map(|v| v.span),
+        SubtaskItem::Move(Move {
+            target: MoveTarget::To { point, .. },
+            ..
+        }) if i == 0 => Some(point.span),
+        _ => None,
+    })
 }
 
 impl SubtaskCheck<'_> {
@@ -188,11 +274,11 @@ impl SubtaskCheck<'_> {
                 .inverse_kinematics(&IkTarget::position_mm(*only), &self.options())
             {
                 IkOutcome::Reachable(sol) => self.seed = Some(sol.joints),
-                IkOutcome::Unreachable(why) => self.unreachable(only, &why.to_string(), None),
+                IkOutcome::Unreachable(why) => self.unreachable(only, &why.to_string(), None, 0),
             }
             return;
         }
-        for pair in points.windows(2) {
+        for (k, pair) in points.windows(2).enumerate() {
             match self
                 .chain
                 .straight_move(pair[0], pair[1], None, STEP_MM, &self.options())
@@ -217,7 +303,12 @@ impl SubtaskCheck<'_> {
                 Err(failure) => {
                     let along =
                         (failure.fraction > 0.0).then_some((pair[0], pair[1], failure.fraction));
-                    self.unreachable(&failure.position_mm, &failure.reason.to_string(), along);
+                    self.unreachable(
+                        &failure.position_mm,
+                        &failure.reason.to_string(),
+                        along,
+                        k + 1,
+                    );
                     return;
                 }
             }
@@ -229,12 +320,23 @@ impl SubtaskCheck<'_> {
         p: &Point3<f64>,
         why: &str,
         along: Option<(Point3<f64>, Point3<f64>, f64)>,
+        point: usize,
     ) {
+        // The point that cannot be reached, or the segment's end it fails on.
+        let at = self
+            .point_spans
+            .get(point)
+            .copied()
+            .flatten()
+            .unwrap_or(self.span);
+        if self.inside.is_some_and(|i| i.same_location(at)) {
+            return;
+        }
         let mut d = Diagnostic::error(
             Code::Unreachable,
             format!("subtask `{}`: {} is unreachable", self.name, fmt_point(p)),
         )
-        .with_label(self.span, why.to_string());
+        .with_label(at, why.to_string());
         if let Some((a, b, f)) = along {
             d = d.with_note(format!(
                 "{:.0} % of the way from {} to {}",
