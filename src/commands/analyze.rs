@@ -47,10 +47,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         name: args.name.clone(),
     };
     let analyzed = analyze(&opts, true)?;
-    write_atomically(
-        &args.out,
-        &phd_compiler::printer::print(&analyzed.analysis.file),
-    )?;
+    write_atomically(&args.out, &analyzed.script)?;
     println!(
         "{}: {} demonstrations, {} subtasks",
         args.out.display(),

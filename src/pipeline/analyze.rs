@@ -12,6 +12,7 @@ use phd_demo::Demonstration;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+use super::check::{text_problems, LoadedRobot, RobotSpec};
 use super::folder::DemoFolder;
 
 /// How to analyse.
@@ -50,6 +51,9 @@ impl AnalyzeOptions {
 #[derive(Debug, Clone)]
 pub struct Analyzed {
     pub analysis: TaskAnalysis,
+    /// The script as printed, canonical and passing the checks against the
+    /// robot it names ([`verified_text`]).
+    pub script: String,
     pub demos: Vec<Demonstration>,
 }
 
@@ -143,7 +147,35 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
     })
     .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
     bar.finish_and_clear();
-    Ok(Analyzed { analysis, demos })
+    let script = verified_text(&analysis, &opts.robot)
+        .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
+    Ok(Analyzed {
+        analysis,
+        demos,
+        script,
+    })
+}
+
+/// The printed script, once it is known to parse, to be canonical and to
+/// pass the checks against the robot it names (the shipped RV-M1 model
+/// and the LCM target for `rv_m1`, the robot-free checks otherwise): an
+/// analysis never writes a script `phd check` refuses.
+pub fn verified_text(analysis: &TaskAnalysis, robot: &str) -> Result<String> {
+    let text = phd_compiler::printer::print(&analysis.file);
+    let loaded = if robot == "rv_m1" {
+        LoadedRobot::shipped_rv_m1()
+    } else {
+        LoadedRobot::load(&RobotSpec::default())?
+    };
+    let problems = text_problems("task.phd", &text, &loaded);
+    if problems.is_empty() {
+        Ok(text)
+    } else {
+        Err(anyhow!(
+            "the script analysed does not pass its own checks, so it is not written:\n  {}",
+            problems.join("\n  ")
+        ))
+    }
 }
 
 pub fn kind_name(kind: SubtaskKind) -> &'static str {

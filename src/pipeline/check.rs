@@ -89,6 +89,19 @@ impl LoadedRobot {
         })
     }
 
+    /// The RV-M1 model shipped with phd and the LCM target's profile:
+    /// what `phd eval` checks every analysed script against.
+    pub fn shipped_rv_m1() -> LoadedRobot {
+        let target = phd_targets::Target::lcm();
+        LoadedRobot {
+            urdf: Some((super::demo::RV_M1_URDF.into(), "rv_m1.urdf".into())),
+            base: None,
+            tip: None,
+            capabilities: Some(target.capabilities()),
+            target: Some(target),
+        }
+    }
+
     /// The robot model, for phd_targets.
     pub fn robot(&self) -> Option<Robot<'_>> {
         self.urdf.as_ref().map(|(urdf, origin)| Robot {
@@ -170,6 +183,29 @@ pub fn check_file_with(path: &Path, loaded: &LoadedRobot) -> Result<Checked> {
         source,
         diagnostics,
     })
+}
+
+/// What keeps a script's text from being used as written: not canonical
+/// (`phd fmt --check`), or an error of the checks against `loaded`
+/// (`name:line: [CODE] message`); empty if it is fine.
+pub fn text_problems(name: &str, source: &str, loaded: &LoadedRobot) -> Vec<String> {
+    let reparsed = phd_compiler::parse(source);
+    let canonical =
+        reparsed.diagnostics.is_empty() && phd_compiler::printer::print(&reparsed.file) == source;
+    let mut out = Vec::new();
+    if !canonical {
+        out.push(format!("{name}: not in the canonical layout"));
+    }
+    let script = Script { name, source };
+    for d in phd_targets::check(script, loaded.robot(), loaded.target())
+        .iter()
+        .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
+    {
+        let at = (d.primary_span().start as usize).min(source.len());
+        let line = source[..at].matches('\n').count() + 1;
+        out.push(format!("{name}:{line}: [{}] {}", d.code.id(), d.message));
+    }
+    out
 }
 
 /// What building for the Movemaster gave.

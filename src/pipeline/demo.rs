@@ -235,7 +235,7 @@ fn analyze(run: &Run<'_>) -> Result<StepResult> {
         ..AnalyzeOptions::new(run.demos_dir())
     };
     let analyzed = super::analyze::analyze(&opts, run.opts.progress)?;
-    let printed = phd_compiler::printer::print(&analyzed.analysis.file);
+    let printed = analyzed.script.clone();
     write_atomically(&script, &printed)?;
     write_atomically(
         &run.out.join("analysis.json"),

@@ -15,7 +15,7 @@ use phd_eval::{Method, TrialConfig};
 use std::path::{Path, PathBuf};
 
 use super::analyze::{analyze, AnalyzeOptions};
-use super::check::{check_file, Checked, RobotSpec, Target};
+use super::check::{check_file_with, text_problems, Checked, LoadedRobot, RobotSpec, Target};
 use super::evaluate::SimOptions;
 use super::files::write_atomically;
 
@@ -145,13 +145,11 @@ impl Set<'_> {
                 }))
             }
         };
-        write_atomically(
-            &script,
-            &phd_compiler::printer::print(&analyzed.analysis.file),
-        )?;
+        write_atomically(&script, &analyzed.script)?;
         (self.progress)(self.index, Step::Check);
-        let checked = check_file(&script, &self.robot())?;
-        if let Some(problems) = problems(&checked) {
+        let loaded = LoadedRobot::load(&self.robot())?;
+        let checked = check_file_with(&script, &loaded)?;
+        if let Some(problems) = problems(&checked, &loaded) {
             return Ok(self.result(SetOutcome::NotChecked {
                 diagnostics: problems,
             }));
@@ -197,29 +195,9 @@ impl Set<'_> {
     }
 }
 
-/// What keeps a script from being used as analysed: not canonical, or an
-/// error of the checker (`file:line: [CODE] message`); None if it is fine.
-fn problems(checked: &Checked) -> Option<Vec<String>> {
-    let reparsed = phd_compiler::parse(&checked.source);
-    let canonical = reparsed.diagnostics.is_empty()
-        && phd_compiler::printer::print(&reparsed.file) == checked.source;
-    let mut out = Vec::new();
-    if !canonical {
-        out.push(format!("{}: not in the canonical layout", checked.name));
-    }
-    for d in checked
-        .diagnostics
-        .iter()
-        .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
-    {
-        let at = (d.primary_span().start as usize).min(checked.source.len());
-        let line = checked.source[..at].matches('\n').count() + 1;
-        out.push(format!(
-            "{}:{line}: [{}] {}",
-            checked.name,
-            d.code.id(),
-            d.message
-        ));
-    }
+/// What keeps a script from being used as analysed (see
+/// [`super::check::text_problems`]); None if it is fine.
+fn problems(checked: &Checked, loaded: &LoadedRobot) -> Option<Vec<String>> {
+    let out = text_problems(&checked.name, &checked.source, loaded);
     (!out.is_empty()).then_some(out)
 }

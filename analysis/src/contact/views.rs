@@ -43,8 +43,11 @@ pub struct ForceBand {
     pub theta_max_rad: Vec<f64>,
     /// θⁿ in the middle of the directions every bin admits.
     pub nominal_theta_rad: f64,
-    /// θ_b: from θⁿ to the nearest band edge (negative: no constant θ fits).
+    /// θ_b: from θⁿ to the nearest band edge.
     pub buffer_angle_rad: f64,
+    /// No constant θ lies in every bin's band: θⁿ and θ_b are of the band
+    /// over the whole state (its least and greatest θ, §3.4.5).
+    pub whole_state: bool,
 }
 
 /// The state read as two constraint surfaces (§3.4.5).
@@ -173,7 +176,7 @@ pub(crate) fn two_surface_view(
         .iter()
         .map(|m| m.angle_rad)
         .fold(0.0, f64::max);
-    let force_band = force_band(&angles, opts.force_band_bins.max(1));
+    let force_band = force_band(&angles, band_bins(&angles, opts.force_band_bins));
 
     let th = force_band.nominal_theta_rad;
     let nominal_force_direction = th.cos() * frame.y + th.sin() * frame.z;
@@ -186,6 +189,20 @@ pub(crate) fn two_surface_view(
         force_band,
         nominal_force_direction,
     }
+}
+
+/// Samples of each demonstration a bin of F_A averages at least: the mean
+/// θ of fewer is the force sensor's noise more than the demonstrator's
+/// inconsistency (with 3 samples a bin and 5 demonstrations, the band's
+/// edges wandered by ±0.2 rad between neighbouring bins, so no constant θ
+/// fitted them all).
+const SAMPLES_PER_BIN: usize = 8;
+
+/// As many bins as `max`, but no more than the demonstration with the
+/// fewest loaded samples fills with [`SAMPLES_PER_BIN`] each.
+fn band_bins(angles: &[Vec<(f64, f64)>], max: usize) -> usize {
+    let fewest = angles.iter().map(Vec::len).min().unwrap_or(0);
+    (fewest / SAMPLES_PER_BIN).clamp(1, max.max(1))
 }
 
 /// F_A over the distance every demonstration covers: per bin, the least and
@@ -228,6 +245,21 @@ fn force_band(angles: &[Vec<(f64, f64)>], bins: usize) -> ForceBand {
     }
     let lower = lo.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let upper = hi.iter().copied().fold(f64::INFINITY, f64::min);
+    // §3.4.5 defines F_A as a function of s so that a robot force can
+    // follow it through an undetected transition; a constant θⁿ is only
+    // possible where the bins overlap. Where they do not (the band drifts
+    // with s), the thesis's other reading applies: within one contact
+    // state every demonstrated direction kept both contacts, so F_A is
+    // the band of the whole state.
+    let whole_state = !(upper > lower);
+    let (lower, upper) = if whole_state {
+        (
+            lo.iter().copied().fold(f64::INFINITY, f64::min),
+            hi.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    } else {
+        (lower, upper)
+    };
     let (nominal, buffer) = if lower.is_finite() && upper.is_finite() {
         (0.5 * (lower + upper), 0.5 * (upper - lower))
     } else {
@@ -239,5 +271,6 @@ fn force_band(angles: &[Vec<(f64, f64)>], bins: usize) -> ForceBand {
         theta_max_rad: hi,
         nominal_theta_rad: nominal,
         buffer_angle_rad: buffer,
+        whole_state,
     }
 }

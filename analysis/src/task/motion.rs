@@ -47,7 +47,8 @@ pub(super) fn surface_path(
     let mut config = opts.free_motion.clone();
     config.buffer_mm = opts.contact.buffer_mm;
     config.dimension = Dimension::Planar;
-    let plan = plan_with_buffer(&planar, config)?;
+    // A zero buffer would leave eq. 3.26 no room (k >= f_max (phi + mu) / b).
+    let plan = plan_with_buffer(&planar, config, false)?;
     // The analysis's surface coordinates have x along the state's mean
     // displacement; the script's `surface(normal n)` frame has x along the
     // world x made perpendicular to n (grammar/LANGUAGE.md, Frames). Both
@@ -78,10 +79,13 @@ pub(super) fn surface_path(
 /// The free-motion plan with the configured buffer, or, where the
 /// demonstrations run closer together than it allows, the widest of b/2,
 /// b/4, b/8 that fits (§3.5.2.1: the buffer may be lowered where the region
-/// is narrower).
+/// is narrower). With `allow_zero`, where none fits, the path without a
+/// buffer: App. III's method needs none, and the region then says how
+/// accurately the robot must follow it.
 pub(super) fn plan_with_buffer(
     parts: &[Demonstration],
     mut config: FreeMotionConfig,
+    allow_zero: bool,
 ) -> Result<FreeMotionPlan, SubtaskError> {
     let mut last = None;
     for _ in 0..4 {
@@ -94,6 +98,12 @@ pub(super) fn plan_with_buffer(
                 config.buffer_mm /= 2.0;
             }
             Err(e) => return Err(SubtaskError::FreeSpace(e)),
+        }
+    }
+    if allow_zero {
+        config.buffer_mm = 0.0;
+        if let Ok(plan) = plan_free_motion(parts, &config) {
+            return Ok(plan);
         }
     }
     Err(SubtaskError::NoBufferFits {

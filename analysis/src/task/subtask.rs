@@ -278,6 +278,13 @@ fn contact_body(
             motion
         }
     };
+    if analysis
+        .two_surfaces
+        .as_ref()
+        .is_some_and(|v| v.force_band.whole_state && configuration == Configuration::TwoSurfaces)
+    {
+        notes.push("The demonstrated force directions drift along the state, so no constant direction lies within all of them: F_A is their band over the whole state (§3.4.5).".into());
+    }
     let mut items = Vec::new();
     if let Some(comply) = crate::contact::comply_block(&analysis)? {
         items.push(item(SubtaskItem::Comply(comply)));
@@ -343,8 +350,13 @@ fn free_body(
     if opts.free_motion.buffer_mm <= 0.0 {
         config.buffer_mm = 2.5;
     }
-    let plan = plan_with_buffer(parts, config)?;
-    if plan.buffer_mm < opts.free_motion.buffer_mm {
+    let smallest_mm = config.buffer_mm / 8.0;
+    let plan = plan_with_buffer(parts, config, true)?;
+    if plan.buffer_mm <= 0.0 {
+        notes.push(format!(
+            "The demonstrations run too close together for any buffer (tried down to {smallest_mm} mm): the path keeps none (App. III), so the robot must follow it more accurately than that where they run closest, or the task needs more varied demonstrations."
+        ));
+    } else if plan.buffer_mm < opts.free_motion.buffer_mm {
         notes.push(format!(
             "The region the demonstrations sweep is too narrow for a {} mm buffer: lowered to {} mm (§2.2.5).",
             opts.free_motion.buffer_mm,
