@@ -23,7 +23,7 @@ use super::vendor::{ArmKind, JointStatus};
 use super::wrench::tool_wrench;
 use crate::messages::{channels, ComplianceCommand, Message, Pose, RobotState};
 use crate::node::utime_now;
-use crate::robot::Robot;
+use crate::robot::{CommandGate, Robot};
 
 /// How a driver is set up.
 #[derive(Debug, Clone)]
@@ -33,6 +33,9 @@ pub struct ArmConfig {
     pub stale_after_cycles: u64,
     /// Steps allowed before the first status.
     pub startup_cycles: u64,
+    /// A lease whose executor is silent this long lapses (the arm then
+    /// holds where it is with no force), µs.
+    pub command_timeout_us: i64,
     /// Gripper opening reported while open, mm (the arms drive no gripper:
     /// the state echoes the commanded one).
     pub gripper_open_mm: f64,
@@ -44,6 +47,7 @@ impl Default for ArmConfig {
             gains: ArmGains::default(),
             stale_after_cycles: 20,
             startup_cycles: 5000,
+            command_timeout_us: 100_000,
             gripper_open_mm: 30.0,
         }
     }
@@ -54,7 +58,6 @@ impl Default for ArmConfig {
 struct Start {
     orientation: UnitQuaternion<f64>,
     posture_rad: Vec<f64>,
-    hold: Setpoint,
 }
 
 /// One arm behind its Drake driver.
@@ -67,7 +70,9 @@ pub struct ArmDriver {
     pending: Option<JointStatus>,
     newest_utime: Option<i64>,
     start: Option<Start>,
-    command: Option<ComplianceCommand>,
+    gate: CommandGate,
+    /// Where the arm holds without a command (latched when it loses one).
+    hold: Option<Setpoint>,
     state: Option<RobotState>,
     sequence: i64,
     cycles_without_status: u64,
@@ -85,13 +90,14 @@ impl ArmDriver {
     /// tool offset set).
     pub fn new(arm: ArmKind, chain: Chain, config: ArmConfig) -> Self {
         ArmDriver {
+            gate: CommandGate::new(config.command_timeout_us),
             arm,
             chain,
             config,
             pending: None,
             newest_utime: None,
             start: None,
-            command: None,
+            hold: None,
             state: None,
             sequence: 0,
             cycles_without_status: 0,
@@ -158,12 +164,13 @@ impl ArmDriver {
         self.pending = Some(status);
     }
 
+    /// Commands go through the gate (one executor at a time, its
+    /// sequence advancing), as for every robot.
     fn take_command(&mut self, data: &[u8]) {
         match ComplianceCommand::decode(data) {
-            Ok(c) if self.command.is_none_or(|old| c.sequence > old.sequence) => {
-                self.command = Some(c)
+            Ok(c) => {
+                self.gate.offer(c);
             }
-            Ok(_) => {}
             Err(_) => self.ignored += 1,
         }
     }
@@ -187,11 +194,13 @@ impl ArmDriver {
         let start = self.start.get_or_insert_with(|| Start {
             orientation: kin.pose_m.rotation,
             posture_rad: q.clone(),
-            hold: Setpoint::hold(kin, &gains),
         });
-        let setpoint = match &self.command {
-            Some(c) => Setpoint::of_command(c, start.orientation),
-            None => start.hold,
+        let setpoint = match self.gate.command() {
+            Some(c) => {
+                self.hold = None;
+                Setpoint::of_command(c, start.orientation)
+            }
+            None => *self.hold.get_or_insert_with(|| Setpoint::hold(kin, &gains)),
         };
         let tau = joint_torque(kin, q, qd, &start.posture_rad, &setpoint, &gains);
         clamp(&self.chain, qd, &tau)
@@ -200,7 +209,7 @@ impl ArmDriver {
     fn state_of(&self, status: &JointStatus, kin: &ToolKinematics) -> RobotState {
         let p = kin.pose_m.translation.vector * 1e3;
         let r = kin.pose_m.rotation;
-        let closed = self.command.is_some_and(|c| c.gripper_closed);
+        let closed = self.gate.command().is_some_and(|c| c.gripper_closed);
         RobotState {
             time_us: status.utime,
             sequence: self.sequence,
@@ -215,6 +224,7 @@ impl ArmDriver {
                 self.config.gripper_open_mm
             },
             gripper_closed: closed,
+            controller_id: self.gate.controller_id(),
         }
     }
 
@@ -252,7 +262,8 @@ impl Robot for ArmDriver {
         }
     }
 
-    fn step(&mut self, _time_us: i64, _dt_s: f64) -> RobotState {
+    fn step(&mut self, time_us: i64, _dt_s: f64) -> RobotState {
+        self.gate.tick(time_us);
         match self.pending.take() {
             Some(status) => {
                 self.cycles_without_status = 0;
@@ -277,6 +288,10 @@ impl Robot for ArmDriver {
 
     fn ignored(&self) -> u32 {
         self.ignored
+    }
+
+    fn controller(&self) -> Option<i64> {
+        self.gate.last_controller()
     }
 
     fn inputs(&self) -> Vec<&'static str> {

@@ -186,9 +186,12 @@ fn simulate(
             arm.status_channel(),
             &status_bytes(arm, step * 1000, &q, &qd, &[0.0; 7]),
         );
-        if step == 1 {
-            driver.receive(channels::COMPLIANCE_COMMAND, &command.encode());
-        }
+        // The executor's command every cycle, its sequence advancing.
+        let c = ComplianceCommand {
+            sequence: step + 1,
+            ..*command
+        };
+        driver.receive(channels::COMPLIANCE_COMMAND, &c.encode());
         driver.step(step * 1000, dt);
         let out = driver.outgoing();
         assert_eq!(out.len(), 1, "one command per fresh status");
