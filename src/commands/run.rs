@@ -144,6 +144,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             let pace = if args.lock_step {
                 Pace::LockStep {
                     timeout: Duration::from_secs(2),
+                    startup_timeout: Duration::from_secs(60),
                 }
             } else {
                 Pace::RealTime

@@ -44,17 +44,22 @@ pub struct ArmGains {
 }
 
 impl Default for ArmGains {
-    /// Mid-range for a 7-axis arm of 15–30 kg: 150 N/m is libfranka's
-    /// impedance example; the masses are of the order of both arms'
-    /// operational-space inertia in the work cell.
+    /// For a 7-axis arm of 15–30 kg at 1 kHz. The command answers a status
+    /// one cycle late, so a joint of inertia I is stable only with damping
+    /// well below I/Δt: the last wrist joints (I ≈ 1.5e-3 kg·m² with a small
+    /// tool) allow about 1 N·m·s/rad. The rotational inertia and the
+    /// posture and brake damping are sized for that (a rotational inertia
+    /// of 0.05 kg·m² spun the iiwa's joint 7 up to 26 rad/s in 36 ms on
+    /// the Drake peer); the translational mass is of the order of both
+    /// arms' operational-space inertia in the work cell.
     fn default() -> Self {
         ArmGains {
             effective_mass_kg: 3.0,
-            effective_inertia_kg_m2: 0.05,
+            effective_inertia_kg_m2: 0.002,
             damping_ratio: 1.0,
-            posture_stiffness_nm_per_rad: 10.0,
-            posture_damping_nm_s_per_rad: 2.0,
-            brake_damping_nm_s_per_rad: 10.0,
+            posture_stiffness_nm_per_rad: 5.0,
+            posture_damping_nm_s_per_rad: 0.3,
+            brake_damping_nm_s_per_rad: 0.5,
             idle_stiffness_n_per_m: 500.0,
             idle_rotational_stiffness_nm_per_rad: 50.0,
             singularity_damping: 1e-3,

@@ -25,8 +25,13 @@ use crate::robot::Robot;
 pub enum Pace {
     /// At the executor's rate on the wall clock.
     RealTime,
-    /// One cycle per fresh status; no status within `timeout` is a fault.
-    LockStep { timeout: Duration },
+    /// One cycle per fresh status; no status within `timeout` (within
+    /// `startup_timeout` for the first, while the simulator starts) is a
+    /// fault.
+    LockStep {
+        timeout: Duration,
+        startup_timeout: Duration,
+    },
 }
 
 /// How a run on an arm ended.
@@ -92,18 +97,27 @@ pub fn run_on_arm(
                 drain(bus, |c, d| driver.receive(c, d))?;
                 utime_now()
             }
-            Pace::LockStep { timeout } => next_status(bus, driver, timeout)?,
+            Pace::LockStep {
+                timeout,
+                startup_timeout,
+            } => {
+                let wait = match driver.fresh_utime() {
+                    Some(_) => timeout,
+                    None => startup_timeout,
+                };
+                next_status(bus, driver, wait)?
+            }
         };
         let woke = Instant::now();
         if stop.load(Ordering::SeqCst) {
             executor.request_stop();
         }
         let outcome = cycle(bus, executor, driver, time_us, dt_s)?;
-        let this = match pace {
-            Pace::RealTime => deadline,
-            Pace::LockStep { .. } => woke,
-        };
-        deadline = stats.record(this, woke, Instant::now(), period);
+        match pace {
+            Pace::RealTime => deadline = stats.record(deadline, woke, Instant::now(), period),
+            // No deadlines in lock-step: the work only.
+            Pace::LockStep { .. } => stats.work_us.push(woke.elapsed().as_secs_f64() * 1e6),
+        }
         if let Some(outcome) = outcome {
             bus.poll()?;
             return Ok(ArmRun {
