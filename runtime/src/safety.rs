@@ -38,6 +38,9 @@ pub enum StopReason {
     },
     /// The control loop panicked; the hold was sent from the last valid state.
     Panicked(String),
+    /// A real arm's driver stopped commanding it (a joint over its speed
+    /// limit, a stale status: `arm::ArmFault`).
+    ArmFault(String),
 }
 
 impl fmt::Display for StopReason {
@@ -83,6 +86,7 @@ impl fmt::Display for StopReason {
                 p[0], p[1], p[2]
             ),
             StopReason::Panicked(why) => write!(f, "the control loop panicked: {why}"),
+            StopReason::ArmFault(why) => write!(f, "the arm's driver stopped: {why}"),
         }
     }
 }

@@ -19,6 +19,7 @@ use crate::executor::{Executor, Outcome};
 use crate::messages::{channels, Message};
 use crate::node::{drain, utime_now, wait_until, LoopStats};
 use crate::robot::Robot;
+use crate::safety::StopReason;
 
 /// How cycles are paced.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,8 +63,8 @@ fn cycle(
         executor.receive(channels::ROBOT_STATE, &bytes);
         bus.publish_bytes(channels::ROBOT_STATE, &bytes)?;
     }
-    if driver.fault().is_some() {
-        executor.request_stop();
+    if let Some(fault) = driver.fault() {
+        executor.force_safe_stop(StopReason::ArmFault(fault.to_string()));
     }
     let out = executor.cycle(time_us);
     if let Some(command) = &out.command {
