@@ -13,7 +13,7 @@
 #[path = "peer_support/peer.rs"]
 mod peer;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -59,7 +59,7 @@ macro_rules! python_or_skip {
 }
 
 /// Runs tests/peer/peer.py (`encode` or `decode`) on Drake's modules.
-fn drake_peer(python: &PathBuf, command: &str, input: &Value) -> Value {
+fn drake_peer(python: &Path, command: &str, input: &Value) -> Value {
     let script = manifest_dir().join("tests/peer/peer.py");
     // peer.py puts its first argument on sys.path; the wheel is already there.
     let mut cmd = timed(python);
@@ -68,11 +68,14 @@ fn drake_peer(python: &PathBuf, command: &str, input: &Value) -> Value {
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("peer.py: bad JSON ({e}): {out}"))
 }
 
+/// True when bytes decode (in Rust) to the sample's own message.
+type DecodesToSelf = Box<dyn Fn(&[u8]) -> bool>;
+
 struct Sample {
     type_name: &'static str,
     fields: Value,
     bytes: Vec<u8>,
-    decodes_to_self: Box<dyn Fn(&[u8]) -> bool>,
+    decodes_to_self: DecodesToSelf,
 }
 
 fn sample<M: Message + PartialEq + std::fmt::Debug + 'static>(m: M, fields: Value) -> Sample {

@@ -179,6 +179,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         stats.missed_deadlines,
         executor.invalid_states()
     );
+    if let Some(p99) = percentile_99(&stats.lateness_us) {
+        eprintln!("{name}: wake-up lateness p99 {p99:.1} µs");
+    }
     Ok(match outcome {
         Outcome::Done => ExitCode::SUCCESS,
         Outcome::Failed(_) | Outcome::SafeStop(_) => ExitCode::from(1),
@@ -208,4 +211,12 @@ fn arm_driver(
         config,
     )
     .with_context(|| format!("the chain of {}", args.robot.display()))
+}
+
+/// The 99th percentile (nearest rank), None for no samples.
+fn percentile_99(samples: &[f64]) -> Option<f64> {
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let rank = (0.99 * sorted.len() as f64).ceil() as usize;
+    sorted.get(rank.saturating_sub(1)).copied()
 }
