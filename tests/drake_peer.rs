@@ -454,19 +454,24 @@ fn lock_step_runs_are_bit_identical() {
         return;
     }
     let Some(python) = drake_python() else { return };
-    let a = run_press(&python, Arm::Iiwa, DETERMINISM_STEPS);
-    let b = run_press(&python, Arm::Iiwa, DETERMINISM_STEPS);
-    assert_eq!(
-        split_statuses(Arm::Iiwa, &a.statuses).len(),
-        DETERMINISM_STEPS as usize + 1
-    );
-    assert!(a.statuses == b.statuses, "statuses differ between two runs");
-    assert_eq!(a.contact_log, b.contact_log);
-    let touched = a
-        .contact_log
-        .iter()
-        .any(|l| vec3(&l["tool_force_n"]).norm() > 1.0);
-    assert!(touched, "the run should reach the box");
+    for arm in [Arm::Iiwa, Arm::Panda] {
+        let a = run_press(&python, arm, DETERMINISM_STEPS);
+        let b = run_press(&python, arm, DETERMINISM_STEPS);
+        assert_eq!(
+            split_statuses(arm, &a.statuses).len(),
+            DETERMINISM_STEPS as usize + 1
+        );
+        assert!(
+            a.statuses == b.statuses,
+            "{arm:?}: statuses differ between two runs"
+        );
+        assert_eq!(a.contact_log, b.contact_log, "{arm:?}");
+        let touched = a
+            .contact_log
+            .iter()
+            .any(|l| vec3(&l["tool_force_n"]).norm() > 1.0);
+        assert!(touched, "{arm:?}: the run should reach the box");
+    }
 }
 
 /// Distances from phd-sim's own pieces and from the exported ones agree at
