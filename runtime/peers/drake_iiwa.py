@@ -25,8 +25,9 @@ PandaStatusSender) with gravity compensation added on the robot side (libfranka
 expects torques without gravity) and joint_torque_external of the opposite
 sign to the iiwa's (drake-franka-driver forwards libfranka's estimate, whose
 sign is the reverse of the generalized contact force). PANDA_STATUS /
-PANDA_COMMAND. (drake-franka-driver also rejects a command whose utime is
-more than 0.1 s from the wall clock; this peer does not check it.)
+PANDA_COMMAND; in real time a command whose utime is more than 0.1 s from
+the wall clock is dropped, as drake-franka-driver rejects it (lock-step
+runs on simulated time and does not check).
 
 Lock-step (tests): status at t = 0, then for each command received exactly
 one 1 ms step and one status; deterministic. Real time (demos): one step and
@@ -174,7 +175,7 @@ def controller_plant(arm, text):
     return plant
 
 
-def wire_iiwa(builder, plant, instance, ctrl, lcm):
+def wire_iiwa(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's BuildIiwaControl, torque-only, with forced publishing."""
     driver = builder.AddSystem(SimIiwaDriver(
         IiwaDriver(control_mode="torque_only", ext_joint_filter_tau=EXT_TORQUE_FILTER_S), ctrl))
@@ -183,7 +184,7 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm):
                     driver.GetInputPort("generalized_contact_forces"))
     builder.Connect(driver.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
     sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "IIWA_COMMAND", lcmt_iiwa_command, lcm, use_cpp_serializer=True))
+        "IIWA_COMMAND", lcmt_iiwa_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(IiwaCommandReceiver(7, IiwaControlMode.kTorqueOnly))
     builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
     demux = builder.AddSystem(Demultiplexer(14, 7))
@@ -210,11 +211,11 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm):
     return sub, pub
 
 
-def wire_panda(builder, plant, instance, ctrl, lcm):
+def wire_panda(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's Panda command/status blocks with robot-side gravity
     compensation and saturation at the URDF's effort limits."""
     sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "PANDA_COMMAND", lcmt_panda_command, lcm, use_cpp_serializer=True))
+        "PANDA_COMMAND", lcmt_panda_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(PandaCommandReceiver(7, PandaControlMode.kTorque))
     builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
     demux = builder.AddSystem(Demultiplexer(14, 7))
@@ -250,7 +251,9 @@ def wire_panda(builder, plant, instance, ctrl, lcm):
     return sub, pub
 
 
-def build(scene, arm, lcm, tmp):
+def build(scene, arm, lcm_in, lcm, tmp):
+    """The diagram; commands reach it through `lcm_in` (in-process, fed by
+    `Commands`), statuses leave through `lcm`."""
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(time_step=TIME_STEP_S, contact_model="hydroelastic_with_fallback")
     plant, scene_graph = AddMultibodyPlant(config, builder)
@@ -263,7 +266,7 @@ def build(scene, arm, lcm, tmp):
     ctrl = controller_plant(arm, text)
     ctrl.mutable_gravity_field().set_gravity_vector(np.array(scene["gravity_m_per_s2"]))
     wire = wire_iiwa if arm == "iiwa" else wire_panda
-    sub, pub = wire(builder, plant, instance, ctrl, lcm)
+    sub, pub = wire(builder, plant, instance, ctrl, lcm_in, lcm)
     diagram = builder.Build()
     # The driver keeps a pointer to the controller plant: keep it alive too.
     diagram._phd_controller_plant = ctrl
@@ -316,6 +319,33 @@ def dump_hulls(diagram, plant):
     print(json.dumps({"pieces": pieces}))
 
 
+class Commands:
+    """The arm's commands from the network, passed on in-process to the
+    diagram's subscriber (whose own count Python cannot read), counted.
+    With `check_wall_clock` a Panda command whose utime is more than 0.1 s
+    from the wall clock is dropped, as drake-franka-driver rejects it."""
+
+    def __init__(self, arm, lcm, inner, check_wall_clock):
+        self.channel = ARMS[arm]["command"][0]
+        self.lcm, self.inner = lcm, inner
+        self.check = check_wall_clock and arm == "panda"
+        self.accepted = self.rejected = 0
+        lcm.Subscribe(self.channel, self._on_command)
+
+    def _on_command(self, data):
+        if self.check:
+            utime = lcmt_panda_command.decode(data).utime
+            if abs(utime - time.time() * 1e6) > 0.1e6:
+                self.rejected += 1
+                return
+        self.accepted += 1
+        self.inner.Publish(self.channel, data)
+
+    def handle(self, timeout_ms):
+        self.lcm.HandleSubscriptions(timeout_ms)
+        self.inner.HandleSubscriptions(0)
+
+
 def initial_positions(scene, args):
     if args.q0:
         return np.array([float(v) for v in args.q0.split(",")])
@@ -330,8 +360,9 @@ def run(args):
     if scene.get("format") != "phd-scene 1":
         sys.exit(f"drake peer: {args.scene} is not a phd-scene 1 file")
     lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
+    inner = DrakeLcm("memq://")
     with tempfile.TemporaryDirectory() as tmp:
-        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, lcm, tmp)
+        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, inner, lcm, tmp)
     if args.dump_hulls:
         dump_hulls(diagram, plant)
         return
@@ -342,10 +373,7 @@ def run(args):
     simulator.Initialize()
     pub_context = pub.GetMyContextFromRoot(context)
     log = open(args.contact_log, "w") if args.contact_log else None
-    # Commands counted by a second subscription to the channel (the
-    # subscriber system's own count is not bound in Python).
-    commands = [0]
-    lcm.Subscribe(ARMS[args.arm]["command"][0], lambda _: commands.__setitem__(0, commands[0] + 1))
+    commands = Commands(args.arm, lcm, inner, check_wall_clock=not args.lock_step)
     received = 0
     started, steps = time.monotonic(), 0
     wall_next = time.monotonic()
@@ -364,27 +392,27 @@ def run(args):
     while args.max_steps is None or steps < args.max_steps:
         if args.lock_step:
             waited_since = time.monotonic()
-            while commands[0] == received:
-                lcm.HandleSubscriptions(10)
+            while commands.accepted == received:
+                commands.handle(10)
                 if time.monotonic() - last_command > args.idle_s:
                     break
                 if time.monotonic() - waited_since > 0.1:
                     # A controller that started after our status: say it again.
                     pub.ForcedPublish(pub_context)
                     waited_since = time.monotonic()
-            if commands[0] == received:
+            if commands.accepted == received:
                 break
-            received = commands[0]
+            received = commands.accepted
             last_command = time.monotonic()
         else:
             wall_next += TIME_STEP_S
             while True:
-                lcm.HandleSubscriptions(0)
+                commands.handle(0)
                 if time.monotonic() >= wall_next:
                     break
                 time.sleep(min(2e-4, max(0.0, wall_next - time.monotonic())))
-            if commands[0] != received:
-                received = commands[0]
+            if commands.accepted != received:
+                received = commands.accepted
                 last_command = time.monotonic()
             elif time.monotonic() - last_command > args.idle_s:
                 break
@@ -395,6 +423,7 @@ def run(args):
     if log:
         log.close()
     print(json.dumps({"steps": steps, "wall_s": round(elapsed, 3),
+                      "commands": commands.accepted, "rejected_stale": commands.rejected,
                       "steps_per_s": round(steps / elapsed, 1) if elapsed > 0 else None}))
 
 
