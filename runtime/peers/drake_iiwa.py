@@ -34,9 +34,13 @@ one 1 ms step and one status; deterministic. Real time (demos): one step and
 one status per wall-clock millisecond, the latest command applied. The run
 ends after --max-steps, or --idle-s without a command.
 
---contact-log writes one JSON line per step: time, joint positions and the
-force and moment (about the sphere centre) the environment exerts on the tool
-from Drake's ContactResults, base frame.
+--contact-log writes one JSON line per step: time, joint positions, the
+sphere centre, the force and moment (about the centre) the environment
+exerts on the tool from Drake's ContactResults, and the constraint force
+(that force less its component along the motion, eq. 3.5-3.6), base frame.
+The summary on stdout (JSON) has the final sphere centre, its distance from
+the scene's goal, and the peak contact and constraint forces: what a trial
+is judged by.
 """
 
 import argparse
@@ -319,6 +323,31 @@ def dump_hulls(diagram, plant):
     print(json.dumps({"pieces": pieces}))
 
 
+class Peaks:
+    """Peak contact and constraint force on the tool from Drake's contact
+    results, as phd-eval's ForcePeaks takes them from the simulated robot
+    (eq. 3.5-3.6: the constraint force is the force less its component
+    along the tool's motion, when it moves faster than 1 mm/s)."""
+
+    MOVING_MM_S = 1.0
+
+    def __init__(self):
+        self.force_n = self.constraint_force_n = 0.0
+        self.last_mm = None
+
+    def observe(self, force_n, v_mm_s, centre_mm):
+        speed = float(np.linalg.norm(v_mm_s))
+        f_c = force_n
+        if speed > self.MOVING_MM_S:
+            v_hat = v_mm_s / speed
+            f_c = force_n - v_hat * float(force_n @ v_hat)
+        f_c = float(np.linalg.norm(f_c))
+        self.force_n = max(self.force_n, float(np.linalg.norm(force_n)))
+        self.constraint_force_n = max(self.constraint_force_n, f_c)
+        self.last_mm = centre_mm
+        return f_c
+
+
 class Commands:
     """The arm's commands from the network, passed on in-process to the
     diagram's subscriber (whose own count Python cannot read), counted.
@@ -378,14 +407,21 @@ def run(args):
     started, steps = time.monotonic(), 0
     wall_next = time.monotonic()
 
+    peaks = Peaks()
+
     def publish_and_log():
         pub.ForcedPublish(pub_context)
+        f, m = tool_wrench(plant, plant_context, tool)
+        centre_mm = 1000 * plant.EvalBodyPoseInWorld(plant_context, tool).translation()
+        v_mm_s = 1000 * plant.EvalBodySpatialVelocityInWorld(plant_context, tool).translational()
+        f_c = peaks.observe(f, v_mm_s, centre_mm)
         if log:
-            f, m = tool_wrench(plant, plant_context, tool)
             log.write(json.dumps({
                 "time_s": round(context.get_time(), 9),
                 "q_rad": plant.GetPositions(plant_context, instance).tolist(),
-                "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist()}) + "\n")
+                "tool_mm": centre_mm.tolist(),
+                "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist(),
+                "constraint_force_n": f_c}) + "\n")
 
     publish_and_log()
     last_command = time.monotonic()
@@ -422,8 +458,12 @@ def run(args):
     elapsed = time.monotonic() - started
     if log:
         log.close()
+    goal_error_mm = float(np.linalg.norm(peaks.last_mm - np.array(scene["goal_mm"])))
     print(json.dumps({"steps": steps, "wall_s": round(elapsed, 3),
                       "commands": commands.accepted, "rejected_stale": commands.rejected,
+                      "final_tool_mm": peaks.last_mm.tolist(), "goal_error_mm": goal_error_mm,
+                      "peak_contact_force_n": peaks.force_n,
+                      "peak_constraint_force_n": peaks.constraint_force_n,
                       "steps_per_s": round(steps / elapsed, 1) if elapsed > 0 else None}))
 
 
