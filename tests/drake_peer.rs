@@ -20,6 +20,7 @@
 mod netns;
 
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use phd::pipeline::drake_peer;
 use phd::pipeline::scene::{export, SceneFile, SceneRequest};
 use phd_kinematics::{Chain, IkOptions, IkOutcome, IkTarget, RobotModel};
 use phd_runtime::bus::Bus;
@@ -44,16 +45,11 @@ fn root() -> PathBuf {
 
 /// The venv's python, or None (the tests then skip, saying why).
 fn drake_python() -> Option<PathBuf> {
-    let python = root().join("target/drake-venv/bin/python");
-    if python.exists() {
-        Some(python)
-    } else {
-        eprintln!(
-            "SKIPPED: no Drake venv at {}; run runtime/peers/setup_drake.sh (scripts/bootstrap does)",
-            python.display()
-        );
-        None
+    let python = drake_peer::python();
+    if python.is_none() {
+        eprintln!("SKIPPED: {}", drake_peer::INSTALL_HINT);
     }
+    python
 }
 
 #[derive(Clone, Copy, PartialEq, Debug)]
@@ -69,12 +65,14 @@ impl Arm {
             Arm::Panda => "panda",
         }
     }
+    fn peer(self) -> drake_peer::PeerArm {
+        match self {
+            Arm::Iiwa => drake_peer::PeerArm::Iiwa,
+            Arm::Panda => drake_peer::PeerArm::Panda,
+        }
+    }
     fn urdf(self) -> PathBuf {
-        let file = match self {
-            Arm::Iiwa => "kuka_iiwa_primitive.urdf",
-            Arm::Panda => "franka_panda_primitive.urdf",
-        };
-        root().join("runtime/peers/models").join(file)
+        self.peer().model()
     }
     fn parse(name: &str) -> Arm {
         if name == "panda" {
@@ -300,7 +298,7 @@ fn lid_on_box_scene(arm: Arm, seed: u64) -> SceneFile {
 struct PeerRun {
     statuses: Vec<u8>,
     contact_log: Vec<serde_json::Value>,
-    peer_report: serde_json::Value,
+    peer_report: drake_peer::PeerSummary,
 }
 
 /// The peer and the controller, two processes in one namespace.
@@ -331,19 +329,20 @@ fn run_press(python: &Path, arm: Arm, steps: u64) -> PeerRun {
         .stderr(Stdio::piped())
         .spawn()
         .expect("controller");
-    let q0_text: Vec<String> = q0.iter().map(|v| format!("{v:.17e}")).collect();
+    let peer = drake_peer::command(
+        python,
+        &drake_peer::PeerRun {
+            scene: &scene_path,
+            arm: arm.peer(),
+            lock_step: true,
+            max_steps: Some(steps),
+            q0_rad: Some(&q0),
+            contact_log: Some(&log),
+        },
+    );
     let peer = ns
-        .command(170, python)
-        .arg(root().join("runtime/peers/drake_iiwa.py"))
-        .args([
-            "--scene",
-            &scene_path.display().to_string(),
-            "--arm",
-            arm.name(),
-        ])
-        .args(["--lock-step", "--max-steps", &steps.to_string()])
-        .arg(format!("--q0={}", q0_text.join(",")))
-        .args(["--contact-log", &log.display().to_string()])
+        .command(170, Path::new(peer.get_program()))
+        .args(peer.get_args())
         .output()
         .expect("peer");
     let mut controller = controller;
@@ -372,7 +371,7 @@ fn run_press(python: &Path, arm: Arm, steps: u64) -> PeerRun {
     PeerRun {
         statuses: std::fs::read(&statuses).expect("statuses"),
         contact_log,
-        peer_report: serde_json::from_slice(&peer.stdout).expect("peer report"),
+        peer_report: serde_json::from_slice(&peer.stdout).expect("peer summary"),
     }
 }
 
@@ -423,7 +422,7 @@ fn press_agrees_with_contact_results(arm: Arm) {
     let drake = -vec3(&line["tool_force_n"]); // the tool's force on the box
     let error = (estimated - drake).norm();
     eprintln!(
-        "{}: estimated {estimated:?} N, Drake's contact {drake:?} N, error {error:.4} N ({:.3} %); peer {}",
+        "{}: estimated {estimated:?} N, Drake's contact {drake:?} N, error {error:.4} N ({:.3} %); peer {:?}",
         arm.name(),
         100.0 * error / drake.norm(),
         run.peer_report

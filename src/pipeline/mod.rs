@@ -7,6 +7,7 @@ pub mod analyze;
 pub mod check;
 pub mod demo;
 pub mod demonstrate;
+pub mod drake_peer;
 pub mod evaluate;
 pub mod files;
 pub mod folder;
