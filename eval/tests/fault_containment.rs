@@ -148,8 +148,10 @@ fn a_missing_workpiece_stops_at_the_workspace_wall() {
     // it, so it is below every plan point by at least 50 mm, and within
     // one cycle's step (20 mm/s · 1 ms) of the wall.
     // The approach's box: its path points and the start, grown by the
-    // 50 mm margin. The reference left it by less than one cycle's step
-    // (40 mm/s · 1 ms), 50 mm past the expected contact rather than 2.8 m.
+    // 50 mm margin and the reference's lead over the tool (16 N supervised
+    // over the free stiffness 2 N/mm: 8 mm). The reference left it by less
+    // than one cycle's step (40 mm/s · 1 ms), 58 mm past the expected
+    // contact rather than 2.8 m.
     let start = Vector3::from(run.first.expect("a state").pose.position_mm);
     let points = [
         start,
@@ -160,7 +162,7 @@ fn a_missing_workpiece_stops_at_the_workspace_wall() {
     let r = Vector3::from(reference_mm);
     let out_mm = (0..3)
         .map(|i| {
-            let lo = points.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min) - 50.0;
+            let lo = points.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min) - 58.0;
             let hi = points
                 .iter()
                 .map(|p| p[i])

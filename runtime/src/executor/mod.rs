@@ -450,7 +450,7 @@ impl Executor {
             Step::Subtask(s) => Some(Workspace::subtask_bounds(
                 s,
                 start_mm,
-                self.config.workspace_margin_mm,
+                self.config.workspace_margin_mm + self.reference_lead_mm(s),
             )),
             Step::Grip { .. } => None,
         };
@@ -491,6 +491,36 @@ impl Executor {
             reference_mm: start_mm,
             armed: None,
             bounds,
+        }
+    }
+
+    /// How far a compliant subtask's reference may lead the tool: the
+    /// robot's law f = K (x_ref − x) + fⁿ puts them |f − fⁿ| / k apart, and
+    /// |f| stays below the supervised limit (or, without one, the largest
+    /// `until` force, past which the subtask ends).
+    fn reference_lead_mm(&self, s: &Subtask) -> f64 {
+        let impedance = match &s.compliance {
+            Some(c) => Impedance::of(c),
+            None => Impedance::free(self.config.free_stiffness_n_per_mm),
+        };
+        let thresholds = s.until.iter().filter_map(|t| match t {
+            phd_compiler::plan::Termination::Force { threshold_n, .. } => Some(threshold_n.abs()),
+            _ => None,
+        });
+        let force_n = self
+            .plan
+            .supervision
+            .max_force_n
+            .unwrap_or(0.0)
+            .max(thresholds.fold(0.0, f64::max));
+        let nominal_n = Vector3::from(impedance.nominal_force_n).norm();
+        let k_min = impedance
+            .stiffness_n_per_mm
+            .iter()
+            .fold(f64::INFINITY, |a, &k| a.min(k));
+        match k_min > 0.0 {
+            true => (force_n + nominal_n) / k_min,
+            false => 0.0,
         }
     }
 
