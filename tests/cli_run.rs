@@ -97,6 +97,7 @@ fn control_rates_outside_1_hz_to_10_khz_are_refused() {
         .args(["--workspace-mm", "0,0,0,-1,1,1"])
         .output()
         .expect("phd run");
-    assert_eq!(out.status.code(), Some(1));
+    // An error (exit 2), before any bus is opened.
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("min < max"));
 }
