@@ -46,6 +46,10 @@ pub struct Lowered {
     pub ops: Vec<Op>,
 }
 
+/// Unrolled steps may run this far past the controller's memory before
+/// lowering stops generating them (memory stays bounded by it).
+const UNROLL_FACTOR: f64 = 16.0;
+
 pub(super) struct Lowering<'a> {
     pub profile: &'a Profile,
     pub arm: Option<&'a Arm>,
@@ -59,6 +63,11 @@ pub(super) struct Lowering<'a> {
     pub(super) speed: Option<u8>,
     pub fail: Label,
     pub(super) fail_used: bool,
+    /// Program lines the steps unrolled so far: checked before each
+    /// unrolling, so `until distance >= 1e308 mm` is refused instead of
+    /// generated (a program a little too long is counted exactly by
+    /// `file::program`).
+    pub(super) step_lines: u64,
 }
 
 impl<'a> Lowering<'a> {
@@ -182,7 +191,26 @@ impl<'a> Lowering<'a> {
     /// Relative steps along `delta`, each at most `step_mm`, each followed
     /// by the tests (jumping to `exit`).
     pub fn steps(&mut self, delta: Vector3<f64>, step_mm: f64, tests: &[(bool, u8)], exit: Label) {
-        let n = (delta.norm() / step_mm - 1e-9).ceil().max(1.0) as usize;
+        // |delta| without overflow for components near f64::MAX.
+        let scale = delta.amax();
+        let length_mm = if scale > 0.0 {
+            scale * (delta / scale).norm()
+        } else {
+            0.0
+        };
+        let n_f = (length_mm / step_mm - 1e-9).ceil().max(1.0);
+        let lines_f = n_f * (1 + tests.len()) as f64;
+        let limit = self
+            .profile
+            .memory
+            .program_lines
+            .min(self.profile.memory.max_line_number);
+        if !(self.step_lines as f64 + lines_f <= UNROLL_FACTOR * f64::from(limit)) {
+            self.refuse_unrolling(self.step_lines as f64 + lines_f, limit);
+            return;
+        }
+        self.step_lines += lines_f as u64;
+        let n = n_f as usize;
         let step = delta / n as f64;
         // Rounding to the controller's 0.1 mm: carry the remainder.
         let mut done = Vector3::zeros();
@@ -199,6 +227,24 @@ impl<'a> Lowering<'a> {
                 });
             }
         }
+    }
+
+    /// One error for the first unrolling past the controller's memory.
+    fn refuse_unrolling(&mut self, lines: f64, limit: u32) {
+        if self
+            .diagnostics
+            .iter()
+            .any(|d| d.code == Code::TooManyLines)
+        {
+            return;
+        }
+        self.diagnostics.push(
+            Diagnostic::error(
+                Code::TooManyLines,
+                format!("the program needs at least {lines:.3e} lines; the controller stores {limit}"),
+            )
+            .with_help("bound the move (a smaller `distance`), or lengthen `guarded.step_mm` in the profile"),
+        );
     }
 
     pub(super) fn jump_fail(&mut self, source: Source) {
@@ -227,6 +273,7 @@ pub fn lower(
         speed: None,
         fail: 0,
         fail_used: false,
+        step_lines: 0,
     };
     l.fail = l.label();
     let first = plan.steps.first().map(|s| match s {
