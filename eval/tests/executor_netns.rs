@@ -29,6 +29,17 @@ const URL: &str = "udpm://239.255.76.67:7667?ttl=0";
 const ROLE: &str = "PHD_NETNS_ROLE";
 const RATE_ENV: &str = "PHD_NETNS_RATE_HZ";
 const SEED: u64 = 5;
+const LOG_ENV: &str = "PHD_NETNS_LOG";
+
+/// A short run for the recording test.
+const HOLD_SHORT: &str = "task hold_short {
+  supervise { force < 16 N }
+  guarded hold {
+    move along [0, 0, 1]
+    speed 0.1 mm/s
+    until time >= 0.3 s
+  }
+}";
 
 /// A task that holds still for 60 s: the benchmark's load is the loop.
 const HOLD_60_S: &str = "task hold {
@@ -103,12 +114,15 @@ fn netns_node_child_process() -> Result<(), Box<dyn std::error::Error>> {
             )?;
             println!("RESULT {}", stats_json(&stats));
         }
-        "executor" | "executor-hold" => {
-            let src = if role == "executor" {
-                example("corner")
-            } else {
-                HOLD_60_S.to_owned()
+        "executor" | "executor-hold" | "executor-recorded" => {
+            let src = match role.as_str() {
+                "executor" => example("corner"),
+                "executor-hold" => HOLD_60_S.to_owned(),
+                _ => HOLD_SHORT.to_owned(),
             };
+            if let Ok(log) = std::env::var(LOG_ENV) {
+                bus.record(std::path::Path::new(&log))?;
+            }
             let config = ExecutorConfig {
                 rate_hz: rate(),
                 // A loaded 2-core machine: the robot gets 50 cycles.
@@ -187,6 +201,39 @@ fn run_pair(
     result
 }
 
+/// [`run_pair`] with the executor recording to `log`.
+fn run_recorded_pair(tag: &str, log: &std::path::Path) -> (Value, Value) {
+    let ns = netns::Netns::create(tag, URL).expect("namespace");
+    let exe = std::env::current_exe().expect("test binary");
+    let args = [
+        "--exact",
+        "netns_node_child_process",
+        "--nocapture",
+        "--test-threads=1",
+    ];
+    let robot = ns
+        .command(30, &exe)
+        .args(args)
+        .env(ROLE, "robot-hold")
+        .env(RATE_ENV, "250")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("robot child");
+    let executor = ns
+        .command(20, &exe)
+        .args(args)
+        .env(ROLE, "executor-recorded")
+        .env(RATE_ENV, "250")
+        .env(LOG_ENV, log)
+        .output()
+        .expect("executor child");
+    let robot = robot.wait_with_output().expect("robot child output");
+    let result = (result_of("executor", &executor), result_of("robot", &robot));
+    drop(ns);
+    result
+}
+
 #[test]
 fn corner_task_runs_across_processes_over_udpm_in_a_namespace() {
     if std::env::var(ROLE).is_ok() {
@@ -250,5 +297,43 @@ fn control_loop_1khz_for_60_s_in_a_namespace() {
             stats["cycles"].as_u64().is_some_and(|c| c >= 59_000),
             "{stats}"
         );
+    }
+}
+
+/// `--record` over udpm: the final status and the releasing hold come back
+/// over the network after the loop ends; the run waits for them, so every
+/// log ends with them. 10 runs here (`PHD_RECORD_RUNS` for more).
+#[test]
+fn every_recorded_run_ends_with_its_final_status_and_hold() {
+    use phd_runtime::bus::LogReader;
+    use phd_runtime::messages::{channels, ComplianceCommand, Message, TaskState, TaskStatus};
+    if std::env::var(ROLE).is_ok() {
+        return;
+    }
+    let runs: usize = std::env::var("PHD_RECORD_RUNS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(10);
+    let dir = tempfile::tempdir().expect("tempdir");
+    for i in 0..runs {
+        let log = dir.path().join(format!("run_{i}.lcmlog"));
+        let (executor, _) = run_recorded_pair(&format!("rec{i}"), &log);
+        assert_eq!(executor["outcome"], Outcome::Done.to_string(), "{executor}");
+        let events: Vec<_> = LogReader::open(&log).expect("log").collect();
+        let last_status = events
+            .iter()
+            .rev()
+            .find(|e| e.channel == channels::TASK_STATUS)
+            .and_then(|e| TaskStatus::decode(&e.data).ok())
+            .unwrap_or_else(|| panic!("run {i}: no status in the log"));
+        assert_eq!(last_status.state, TaskState::Done, "run {i}");
+        let last_command = events
+            .iter()
+            .rev()
+            .find(|e| e.channel == channels::COMPLIANCE_COMMAND)
+            .and_then(|e| ComplianceCommand::decode(&e.data).ok())
+            .unwrap_or_else(|| panic!("run {i}: no command in the log"));
+        assert!(last_command.release, "run {i}: the hold is not in the log");
+        assert_eq!(last_command.nominal_force_n, [0.0; 3]);
     }
 }
