@@ -3,7 +3,7 @@
 
 use anyhow::{anyhow, Result};
 use phd::pipeline::analyze::{analyze, kind_name, AnalysisSummary, AnalyzeOptions};
-use phd::pipeline::files::{write_atomically, write_or_stdout};
+use phd::pipeline::files::{check_output, write_output, Overwrite};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -33,6 +33,9 @@ pub struct Args {
     /// Also write a machine-readable summary (JSON) here (`-` for stdout).
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Replace an existing script or summary (never a file of DIR).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -46,10 +49,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         world_frame: args.world_frame,
         name: args.name.clone(),
     };
+    let policy = Overwrite::new(args.force).reading_folder(&args.dir);
+    check_output(&args.out, &policy)?;
+    if let Some(json) = &args.json {
+        check_output(json, &policy)?;
+    }
     let analyzed = analyze(&opts, true)?;
-    write_atomically(
+    write_output(
         &args.out,
         &phd_compiler::printer::print(&analyzed.analysis.file),
+        &policy,
     )?;
     println!(
         "{}: {} demonstrations, {} subtasks",
@@ -68,7 +77,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         );
     }
     if let Some(json) = &args.json {
-        write_or_stdout(json, &AnalysisSummary::of(&analyzed, &args.out).to_json())?;
+        write_output(
+            json,
+            &AnalysisSummary::of(&analyzed, &args.out).to_json(),
+            &policy,
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

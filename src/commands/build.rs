@@ -6,7 +6,7 @@
 use super::check::{refuse, RobotArgs};
 use anyhow::{bail, Result};
 use phd::pipeline::check::{build_movemaster, Built, RobotSpec, Target};
-use phd::pipeline::files::write_atomically;
+use phd::pipeline::files::{check_output, write_output, Overwrite};
 use phd_compiler::diagnostics::render_all;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -24,6 +24,9 @@ pub struct Args {
     /// Where to write the program; default: the script with `.mvm`.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Replace an existing program (never the script itself).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -34,6 +37,12 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         bail!("`phd build` needs `--robot URDF` to check that every position is reachable");
     }
     let name = args.file.display().to_string();
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.file.with_extension("mvm"));
+    let policy = Overwrite::new(args.force).reading(&args.file);
+    check_output(&out, &policy)?;
     let spec = RobotSpec {
         profile: args.profile.clone(),
         ..args.robot.spec(None)
@@ -47,11 +56,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             let color = std::io::stderr().is_terminal();
             let warnings = &checked.diagnostics;
             eprint!("{}", render_all(warnings, &name, &checked.source, color));
-            let out = args
-                .output
-                .clone()
-                .unwrap_or_else(|| args.file.with_extension("mvm"));
-            write_atomically(&out, &file)?;
+            write_output(&out, &file, &policy)?;
             eprintln!("{name}: wrote {} ({commands} commands)", out.display());
             Ok(ExitCode::SUCCESS)
         }

@@ -24,6 +24,10 @@ pub struct Args {
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
+    /// Write into a folder that is not empty (its demonstrations may mix
+    /// with these).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -31,6 +35,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if args.count == 0 {
         bail!("--count must be at least 1");
     }
+    phd::pipeline::files::check_output_folder(&args.out, args.force)?;
     let written = write_demonstrations(&world, &text, args.count, args.seed, &args.out)?;
     let (mean, min) = (written.mean_mm(), written.shortest_mm());
     println!(
@@ -66,6 +71,7 @@ mod tests {
             count: 2,
             seed: 7,
             out: out.clone(),
+            force: false,
         };
         assert_eq!(run(&args).expect("runs"), ExitCode::SUCCESS);
         let world = phd_sim::worlds::builtin("lid_on_box").expect("world");
@@ -101,6 +107,7 @@ mod tests {
             count: 1,
             seed: 1,
             out: std::env::temp_dir().join("phd-never-written"),
+            force: false,
         };
         let err = run(&args).expect_err("unknown world");
         assert!(err.to_string().contains("obstacles2d"), "{err}");

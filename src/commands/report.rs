@@ -22,9 +22,17 @@ pub struct Args {
     /// (`top-view.svg`, `forces-demo_00.svg`, …).
     #[arg(long)]
     svg_dir: Option<PathBuf>,
+    /// Replace an existing report (never a file of DIR).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
+    let policy = phd::pipeline::files::Overwrite::new(args.force).reading_folder(&args.dir);
+    phd::pipeline::files::check_output(&args.out, &policy)?;
+    if let Some(svg) = &args.svg_dir {
+        phd::pipeline::files::check_output_folder(svg, args.force)?;
+    }
     println!(
         "{}",
         write_report(&args.dir, &args.out, args.svg_dir.as_deref())?

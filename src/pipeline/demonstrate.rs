@@ -66,5 +66,6 @@ pub fn write_demonstrations(
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+    super::files::write_atomically(path, text)
+        .with_context(|| format!("cannot write {}", path.display()))
 }

@@ -1,17 +1,118 @@
-//! Writing outputs: atomically (a crash never leaves a half-written file).
+//! Writing outputs safely, for every command: atomically (a temporary file
+//! beside the target, then a rename, so a crash never leaves half a file),
+//! never through a symbolic link, never over a file the command read,
+//! never over an existing file or into a used folder without `--force`,
+//! and with the permissions the umask gives a new file (an existing file
+//! replaced keeps its own).
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::path::{Path, PathBuf};
+
+/// What an output may replace.
+#[derive(Debug, Clone, Default)]
+pub struct Overwrite {
+    /// `--force`: an existing regular file (or a used folder) may go.
+    pub force: bool,
+    /// Files the command reads: never replaced, `--force` or not.
+    pub inputs: Vec<PathBuf>,
+}
+
+impl Overwrite {
+    pub fn new(force: bool) -> Self {
+        Overwrite {
+            force,
+            inputs: Vec::new(),
+        }
+    }
+
+    /// Every file in `dir` (not recursive) counts as an input.
+    pub fn reading_folder(mut self, dir: &Path) -> Self {
+        if let Ok(entries) = std::fs::read_dir(dir) {
+            self.inputs
+                .extend(entries.flatten().map(|e| e.path()).filter(|p| p.is_file()));
+        }
+        self
+    }
+
+    pub fn reading(mut self, file: &Path) -> Self {
+        self.inputs.push(file.to_owned());
+        self
+    }
+}
+
+fn same_file(a: &std::fs::Metadata, b: &Path) -> bool {
+    std::fs::metadata(b).is_ok_and(|m| m.dev() == a.dev() && m.ino() == a.ino())
+}
+
+/// Refuses an output path the policy does not allow (call it before the
+/// work, so a refusal costs nothing).
+pub fn check_output(path: &Path, policy: &Overwrite) -> Result<()> {
+    if path.as_os_str() == "-" {
+        return Ok(());
+    }
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return Ok(());
+    };
+    if meta.file_type().is_symlink() {
+        bail!(
+            "{} is a symbolic link: phd does not write through links (name the file itself)",
+            path.display()
+        );
+    }
+    if meta.is_dir() {
+        bail!("{} is a folder, not a file", path.display());
+    }
+    if policy.inputs.iter().any(|input| same_file(&meta, input)) {
+        bail!(
+            "{} is an input of this command: refusing to write over it",
+            path.display()
+        );
+    }
+    if !policy.force {
+        bail!("{} exists: pass --force to replace it", path.display());
+    }
+    Ok(())
+}
+
+/// Refuses a non-empty output folder without `force`.
+pub fn check_output_folder(dir: &Path, force: bool) -> Result<()> {
+    if std::fs::symlink_metadata(dir).is_ok_and(|m| m.file_type().is_symlink()) {
+        bail!(
+            "{} is a symbolic link: name the folder itself",
+            dir.display()
+        );
+    }
+    let used = std::fs::read_dir(dir).is_ok_and(|mut entries| entries.next().is_some());
+    if used && !force {
+        bail!(
+            "{} is not empty: pass --force to write into it",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// [`check_output`], then [`write_atomically`].
+pub fn write_output(path: &Path, contents: &str, policy: &Overwrite) -> Result<()> {
+    check_output(path, policy)?;
+    write_or_stdout(path, contents)
+}
 
 /// Writes to a temporary file beside `path`, then renames it over `path`,
-/// so a crash never leaves a half-written script.
+/// so a crash never leaves a half-written file. A new file gets mode 0666
+/// less the umask (the temporary file is opened with it); a replaced one
+/// keeps its permissions.
 pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".phd-")
+        .permissions(std::fs::Permissions::from_mode(0o666))
+        .tempfile_in(dir)
         .with_context(|| format!("creating a file in {}", dir.display()))?;
     tmp.write_all(contents.as_bytes())?;
     tmp.as_file().sync_all()?;
@@ -31,5 +132,59 @@ pub fn write_or_stdout(path: &Path, contents: &str) -> Result<()> {
         Ok(())
     } else {
         write_atomically(path, contents)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_rule_refuses_what_it_must_and_no_more() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let file = dir.path().join("task.phd");
+        let input = dir.path().join("demo_00.csv");
+        std::fs::write(&input, "t\n").expect("write");
+        let policy = Overwrite::new(false).reading(&input);
+        // A new file: written.
+        write_output(&file, "a", &policy).expect("new file");
+        // An existing one: refused without --force, replaced with it.
+        let e = write_output(&file, "b", &policy).expect_err("exists");
+        assert!(e.to_string().contains("--force"), "{e}");
+        assert_eq!(std::fs::read_to_string(&file).expect("read"), "a");
+        write_output(&file, "b", &Overwrite::new(true)).expect("forced");
+        assert_eq!(std::fs::read_to_string(&file).expect("read"), "b");
+        // An input: refused even with --force, also through a hard link.
+        let forced = Overwrite::new(true).reading(&input);
+        assert!(write_output(&input, "x", &forced).is_err());
+        let hard = dir.path().join("hard.csv");
+        std::fs::hard_link(&input, &hard).expect("hard link");
+        assert!(write_output(&hard, "x", &forced).is_err());
+        assert_eq!(std::fs::read_to_string(&input).expect("read"), "t\n");
+        // A symbolic link: refused, the target untouched.
+        let link = dir.path().join("link.phd");
+        std::os::unix::fs::symlink(&file, &link).expect("symlink");
+        let e = write_output(&link, "c", &Overwrite::new(true)).expect_err("link");
+        assert!(e.to_string().contains("symbolic link"), "{e}");
+        assert_eq!(std::fs::read_to_string(&file).expect("read"), "b");
+        // A used folder: refused without --force.
+        assert!(check_output_folder(dir.path(), false).is_err());
+        check_output_folder(dir.path(), true).expect("forced");
+        check_output_folder(&dir.path().join("new"), false).expect("a new folder");
+    }
+
+    #[test]
+    fn a_new_file_gets_the_umask_mode_and_a_replaced_one_keeps_its_own() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let file = dir.path().join("out.txt");
+        write_atomically(&file, "a").expect("write");
+        // What the umask gives a new file: compare with one std creates.
+        let probe = dir.path().join("probe");
+        std::fs::write(&probe, "").expect("probe");
+        let mode = |p: &Path| std::fs::metadata(p).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(mode(&file), mode(&probe));
+        std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o640)).expect("chmod");
+        write_atomically(&file, "b").expect("rewrite");
+        assert_eq!(mode(&file), 0o640);
     }
 }
