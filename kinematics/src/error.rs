@@ -42,6 +42,17 @@ pub struct ChainCandidate {
 /// Why a URDF could not give the kinematic chain asked for.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelError {
+    /// The text is larger than [`crate::MAX_URDF_BYTES`].
+    TooLarge { bytes: usize },
+    /// Elements nest deeper than [`crate::MAX_URDF_DEPTH`] (the XML reader
+    /// recurses per level: deeper input would overflow its stack).
+    TooDeep { line: usize },
+    /// A joint's velocity limit is NaN or negative.
+    InvalidVelocity {
+        joint: String,
+        velocity: f64,
+        line: Option<usize>,
+    },
     /// urdf-rs could not read the text (not XML, not a `<robot>`, a bad number).
     Parse {
         message: String,
@@ -110,6 +121,25 @@ impl fmt::Display for ModelError {
                 write!(f, "cannot read the URDF{}: {message}", at(line))
             }
             ModelError::NoLinks => write!(f, "the URDF declares no link"),
+            ModelError::TooLarge { bytes } => write!(
+                f,
+                "the URDF is {bytes} bytes, more than the {} a robot model may have",
+                crate::MAX_URDF_BYTES
+            ),
+            ModelError::TooDeep { line } => write!(
+                f,
+                "line {line}: elements nest deeper than {} levels",
+                crate::MAX_URDF_DEPTH
+            ),
+            ModelError::InvalidVelocity {
+                joint,
+                velocity,
+                line,
+            } => write!(
+                f,
+                "joint `{joint}`{} has velocity limit {velocity}: it must be a number, 0 (none) or above",
+                at(line)
+            ),
             ModelError::UndeclaredLink { joint, link, line } => write!(
                 f,
                 "joint `{joint}`{} names link `{link}`, which is not declared",

@@ -36,6 +36,12 @@ mod solver;
 mod source_lines;
 mod speed;
 
+/// The largest URDF text read, bytes: a robot model is kilobytes; 16 MiB
+/// bounds the time and memory a hostile file can take.
+pub const MAX_URDF_BYTES: usize = 16 << 20;
+/// The deepest element nesting read (a URDF nests 4 or 5 levels).
+pub const MAX_URDF_DEPTH: usize = 64;
+
 pub use chain::{Chain, ChainJoint, JointKind};
 pub use error::{ChainCandidate, LinkRole, ModelError};
 pub use ik::{DroppedOrientation, IkOptions, IkOutcome, IkSolution, IkTarget, Unreachable};

@@ -12,7 +12,7 @@ use urdf_rs::JointType;
 
 use crate::chain::{Chain, ChainJoint, JointKind};
 use crate::error::{edit_distance, ChainCandidate, LinkRole, ModelError};
-use crate::source_lines::{line_of, locate_parse_error};
+use crate::source_lines::{check_bounds, locate_parse_error, SourceIndex};
 
 /// URDF lengths are metres; the API speaks millimetres.
 const MM_PER_M: f64 = 1000.0;
@@ -61,6 +61,8 @@ impl RobotModel {
     /// Reads the link tree of a URDF. Joints off the chain later chosen are
     /// not validated, so a bad finger joint does not block the arm.
     pub fn parse(text: &str) -> Result<RobotModel, ModelError> {
+        check_bounds(text)?;
+        let lines = SourceIndex::new(text);
         let robot = urdf_rs::read_from_string(text).map_err(|e| {
             let message = e.to_string();
             ModelError::Parse {
@@ -81,7 +83,7 @@ impl RobotModel {
         let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
         let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
         for joint in &robot.joints {
-            let line = line_of(text, "joint", &joint.name);
+            let line = lines.line_of("joint", &joint.name);
             let find = |link: &str| {
                 link_index
                     .get(link)
@@ -100,7 +102,7 @@ impl RobotModel {
                 return Err(ModelError::SeveralParents {
                     link: links[child].clone(),
                     joints: vec![other.name.clone(), joint.name.clone()],
-                    line: line_of(text, "link", &links[child]),
+                    line: lines.line_of("link", &links[child]),
                 });
             }
             parent_joint[child] = Some(index);
@@ -365,6 +367,15 @@ impl RobotModel {
                 joint: record.name.clone(),
                 lower: record.lower,
                 upper: record.upper,
+                line: record.line,
+            });
+        }
+        // A NaN or negative limit would switch the speed check off: an
+        // error, not "no limit" (0, as URDF writes "none", stays none).
+        if record.velocity.is_nan() || record.velocity < 0.0 {
+            return Err(ModelError::InvalidVelocity {
+                joint: record.name.clone(),
+                velocity: record.velocity,
                 line: record.line,
             });
         }

@@ -2,6 +2,11 @@
 //! the line of a named element, or of the likely cause of a parse error, is
 //! found again by a light scan of the text (no second XML parser).
 
+use std::collections::HashMap;
+
+use crate::error::ModelError;
+use crate::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
+
 /// Attributes whose values are numbers (or lists of numbers) in URDF.
 const NUMERIC_ATTRIBUTES: &[&str] = &[
     "xyz",
@@ -76,17 +81,75 @@ fn tags(text: &str) -> impl Iterator<Item = Tag<'_>> {
     })
 }
 
-/// The 1-based line of the `<element ... name="NAME"` start tag.
-pub(crate) fn line_of(text: &str, element: &str, name: &str) -> Option<usize> {
-    let double = format!("name=\"{name}\"");
-    let single = format!("name='{name}'");
-    tags(text)
-        .find(|t| {
-            !t.closing
-                && t.name == element
-                && (t.body.contains(&double) || t.body.contains(&single))
-        })
-        .map(|t| line_at(text, t.at))
+/// The value of the `name` attribute in a tag's body.
+fn name_attribute(body: &str) -> Option<&str> {
+    let mut rest = body;
+    while let Some(i) = rest.find("name=") {
+        let preceded = rest[..i]
+            .chars()
+            .next_back()
+            .is_none_or(char::is_whitespace);
+        let after = &rest[i + 5..];
+        if preceded {
+            let quote = after.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+            return after[1..].split(quote).next();
+        }
+        rest = after;
+    }
+    None
+}
+
+/// Lines of named start tags, found in one pass over the text (a lookup
+/// per joint of a scan from the start was quadratic: 20 000 joints took
+/// 89 s).
+pub(crate) struct SourceIndex {
+    named: HashMap<(String, String), usize>,
+}
+
+impl SourceIndex {
+    pub(crate) fn new(text: &str) -> Self {
+        let starts: Vec<usize> = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        let mut named = HashMap::new();
+        for t in tags(text).filter(|t| !t.closing) {
+            if let Some(name) = name_attribute(t.body) {
+                let line = starts.partition_point(|&s| s <= t.at);
+                named
+                    .entry((t.name.to_string(), name.to_string()))
+                    .or_insert(line);
+            }
+        }
+        SourceIndex { named }
+    }
+
+    /// The 1-based line of the first `<element ... name="NAME"` start tag.
+    pub(crate) fn line_of(&self, element: &str, name: &str) -> Option<usize> {
+        self.named
+            .get(&(element.to_string(), name.to_string()))
+            .copied()
+    }
+}
+
+/// Refuses a text too large or nested too deep to hand to the XML reader.
+pub(crate) fn check_bounds(text: &str) -> Result<(), ModelError> {
+    if text.len() > MAX_URDF_BYTES {
+        return Err(ModelError::TooLarge { bytes: text.len() });
+    }
+    let mut depth = 0usize;
+    for tag in tags(text) {
+        if tag.closing {
+            depth = depth.saturating_sub(1);
+        } else if !tag.self_closing {
+            depth += 1;
+            if depth > MAX_URDF_DEPTH {
+                return Err(ModelError::TooDeep {
+                    line: line_at(text, tag.at),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The line most likely to hold the cause of a urdf-rs parse error.
@@ -153,4 +216,34 @@ fn missing_child(text: &str, message: &str) -> Option<usize> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_index_finds_the_first_named_tag_and_bounds_are_checked() {
+        let text = "<robot name=\"r\">\n<link name=\"a\"/>\n<joint type=\"fixed\" name='j'>\n</joint>\n<link name=\"a\"/>\n</robot>\n";
+        let index = SourceIndex::new(text);
+        assert_eq!(index.line_of("link", "a"), Some(2));
+        assert_eq!(index.line_of("joint", "j"), Some(3));
+        assert_eq!(index.line_of("joint", "a"), None);
+        assert!(check_bounds(text).is_ok());
+        let deep = format!("{}{}", "<a>\n".repeat(65), "</a>".repeat(65));
+        assert!(matches!(
+            check_bounds(&deep),
+            Err(ModelError::TooDeep { line: 65 })
+        ));
+        let chain: String = (0..20_000)
+            .map(|i| format!("<joint name=\"j{i}\" type=\"revolute\">\n</joint>\n"))
+            .collect();
+        let started = std::time::Instant::now();
+        let index = SourceIndex::new(&chain);
+        for i in (0..20_000).step_by(997) {
+            assert_eq!(index.line_of("joint", &format!("j{i}")), Some(2 * i + 1));
+        }
+        // One pass: well under a second for 20 000 joints (was 89 s).
+        assert!(started.elapsed().as_secs_f64() < 5.0);
+    }
 }

@@ -296,3 +296,38 @@ fn not_a_tree_or_not_urdf() {
         ModelError::NoLinks
     );
 }
+
+#[test]
+fn nan_or_negative_velocity_limits_and_deep_or_huge_files_are_errors() {
+    let text = robot_text("rv_m1.urdf");
+    for bad in ["-2", "nan", "NaN"] {
+        let broken = text.replacen("velocity=\"2.0943951\"", &format!("velocity=\"{bad}\""), 1);
+        match error_of(&broken, None, None) {
+            // The joint's `<joint name="waist"` line (its limit is on 55).
+            ModelError::InvalidVelocity {
+                line: Some(50),
+                ref joint,
+                ..
+            } if joint == "waist" => {}
+            e => panic!("velocity {bad}: {e:?}"),
+        }
+    }
+    // 15 000 nested elements once overflowed the XML reader's stack.
+    let deep = format!(
+        "<robot name=\"r\">{}{}</robot>",
+        "<link name=\"l\">".repeat(15_000),
+        "</link>".repeat(15_000)
+    );
+    assert!(matches!(
+        error_of(&deep, None, None),
+        ModelError::TooDeep { line: 1 }
+    ));
+    let huge = format!(
+        "{text}<!--{}-->",
+        " ".repeat(phd_kinematics::MAX_URDF_BYTES)
+    );
+    assert!(matches!(
+        error_of(&huge, None, None),
+        ModelError::TooLarge { .. }
+    ));
+}
