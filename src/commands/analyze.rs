@@ -55,11 +55,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         check_output(json, &policy)?;
     }
     let analyzed = analyze(&opts, true)?;
-    write_output(
-        &args.out,
-        &phd_compiler::printer::print(&analyzed.analysis.file),
-        &policy,
-    )?;
+    write_output(&args.out, &analyzed.script, &policy)?;
     println!(
         "{}: {} demonstrations, {} subtasks",
         args.out.display(),
