@@ -60,7 +60,10 @@ fn normal_dependency_graph() -> BTreeMap<String, BTreeSet<String>> {
 
 /// The triple rustc builds for by default, from `rustc -vV`.
 fn host_triple() -> String {
-    let out = Command::new("rustc").arg("-vV").output().expect("rustc -vV runs");
+    let out = Command::new("rustc")
+        .arg("-vV")
+        .output()
+        .expect("rustc -vV runs");
     let text = String::from_utf8(out.stdout).expect("rustc -vV is UTF-8");
     text.lines()
         .find_map(|l| l.strip_prefix("host: "))

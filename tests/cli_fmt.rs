@@ -128,3 +128,23 @@ fn explain_knows_the_movemaster_codes_and_the_retired_ones() {
         "{list}"
     );
 }
+
+/// phd-demo's file errors are in the one table: every code it reports
+/// has an entry `phd explain` prints, and the table has no D code it lacks.
+#[test]
+fn explain_knows_every_demonstration_file_code() {
+    let ids: Vec<&str> = phd_demo::ErrorCode::ALL.iter().map(|c| c.code()).collect();
+    let table: Vec<&str> = phd_compiler::diagnostics::CODES
+        .iter()
+        .map(|c| c.id)
+        .filter(|id| id.starts_with('D'))
+        .collect();
+    assert_eq!(ids, table);
+    let out = phd().args(["explain", "D0009"]).output().expect("run");
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.starts_with("D0009: demonstration file: bad metadata"),
+        "{text}"
+    );
+}

@@ -9,7 +9,7 @@ fn every_code_is_documented_once() {
         .expect("LANGUAGE.md");
     let rows: Vec<&str> = doc
         .lines()
-        .filter(|l| l.starts_with("| E0") || l.starts_with("| M0"))
+        .filter(|l| l.starts_with("| E0") || l.starts_with("| M0") || l.starts_with("| D0"))
         .collect();
     for info in CODES {
         let n = rows

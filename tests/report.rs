@@ -225,7 +225,7 @@ fn corner_report_shows_thresholds_and_contact_changes() {
             changes
         );
         // Peak |f + m g| from the CSV, against the plotted peak.
-        let m: f64 = d.metadata["tool_mass_kg"].parse().expect("mass");
+        let m: f64 = d.metadata.tool_mass_kg.expect("mass");
         let peak = d
             .demonstration
             .samples

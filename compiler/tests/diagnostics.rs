@@ -70,7 +70,10 @@ fn run_stage(path: &Path, source: &str) -> Vec<Diagnostic> {
 #[test]
 fn every_code_has_a_bad_script() {
     let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
-    for info in CODES.iter().filter(|c| !c.code.is_backend()) {
+    for info in CODES
+        .iter()
+        .filter(|c| !c.code.is_backend() && !c.code.is_demo_file())
+    {
         assert!(
             covered.iter().any(|c| c == info.id),
             "no tests/cases/*/{}.phd for `{}`",

@@ -8,8 +8,7 @@
 //! shortest round-trip `Display` of `f64`, so writing and reading is exact.
 
 use crate::error::{DemoError, ErrorCode};
-use crate::{Demonstration, Sample};
-use std::collections::BTreeMap;
+use crate::{Demonstration, Metadata, Sample};
 use std::io::Read;
 
 /// The columns every demonstration file must have.
@@ -19,8 +18,8 @@ pub const REQUIRED_COLUMNS: [&str; 8] = ["t", "x", "y", "z", "fx", "fy", "fz", "
 #[derive(Debug, Clone, PartialEq)]
 pub struct DemoFile {
     pub demonstration: Demonstration,
-    /// `# key: value` comments before the header, in key order.
-    pub metadata: BTreeMap<String, String>,
+    /// `# key: value` comments before the header, parsed.
+    pub metadata: Metadata,
 }
 
 /// Writes a demonstration as CSV, with `# key: value` metadata lines first.
@@ -64,7 +63,7 @@ pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
         line,
         message,
     };
-    let mut metadata = BTreeMap::new();
+    let mut metadata = Metadata::default();
     let mut columns: Option<[usize; 8]> = None;
     let mut width = 0;
     let mut samples: Vec<Sample> = Vec::new();
@@ -77,7 +76,9 @@ pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
         if let Some(comment) = line.strip_prefix('#') {
             if columns.is_none() {
                 if let Some((key, value)) = comment.split_once(':') {
-                    metadata.insert(key.trim().to_string(), value.trim().to_string());
+                    metadata
+                        .insert(key.trim(), value.trim())
+                        .map_err(|(code, m)| err(code, line_no, m))?;
                 }
             }
             continue;

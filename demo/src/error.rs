@@ -22,9 +22,25 @@ pub enum ErrorCode {
     Unreadable,
     /// D0008: the header names the same column twice.
     DuplicateColumn,
+    /// D0009: a `# key: value` metadata line of a known key has a value of
+    /// the wrong kind, or a key is given twice.
+    BadMetadata,
 }
 
 impl ErrorCode {
+    /// Every code, in order (the compiler's code table lists each).
+    pub const ALL: [ErrorCode; 9] = [
+        ErrorCode::MissingColumn,
+        ErrorCode::NonNumericCell,
+        ErrorCode::NotFinite,
+        ErrorCode::TimeNotIncreasing,
+        ErrorCode::TruncatedLine,
+        ErrorCode::ExtraCells,
+        ErrorCode::Unreadable,
+        ErrorCode::DuplicateColumn,
+        ErrorCode::BadMetadata,
+    ];
+
     /// The stable code, `D0001`…
     pub fn code(self) -> &'static str {
         match self {
@@ -36,6 +52,7 @@ impl ErrorCode {
             ErrorCode::ExtraCells => "D0006",
             ErrorCode::Unreadable => "D0007",
             ErrorCode::DuplicateColumn => "D0008",
+            ErrorCode::BadMetadata => "D0009",
         }
     }
 }

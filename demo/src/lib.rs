@@ -9,11 +9,13 @@
 
 pub mod csv;
 pub mod error;
+pub mod metadata;
 pub mod placement;
 pub mod truth;
 
 pub use csv::{read_csv, read_csv_from, write_csv, DemoFile};
 pub use error::{DemoError, ErrorCode};
+pub use metadata::Metadata;
 pub use placement::Placement;
 pub use truth::{GroundTruth, Misalignment};
 

@@ -39,15 +39,24 @@ impl Placement {
         ]
     }
 
+    /// A base-frame direction (or force) in the world frame (the inverse
+    /// of [`Self::rotate_to_base`]).
+    pub fn rotate_to_world(&self, base: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.yaw_deg.to_radians().sin_cos();
+        [
+            c * base[0] + s * base[1],
+            -s * base[0] + c * base[1],
+            base[2],
+        ]
+    }
+
     /// A base-frame point in the world frame (the inverse of [`Self::to_base`]).
     pub fn to_world(&self, base_mm: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        let d = [
+        self.rotate_to_world([
             base_mm[0] - self.origin_mm[0],
             base_mm[1] - self.origin_mm[1],
             base_mm[2] - self.origin_mm[2],
-        ];
-        [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]
+        ])
     }
 
     /// The demonstration with positions and forces in the base frame.
@@ -86,5 +95,42 @@ mod tests {
         let w = [12.0, -34.0, 56.0];
         let back = p.to_world(p.to_base(w));
         assert!((0..3).all(|i| (back[i] - w[i]).abs() < 1e-9), "{back:?}");
+    }
+
+    /// Independent truth: in the plane a rotation by yaw is multiplication
+    /// by e^{i·yaw}, so (x + iy)(cos + i sin) + origin is the base point.
+    #[test]
+    fn the_transform_is_a_rotation_about_z_then_a_translation_and_inverts() {
+        let origin_mm = [325.0, 120.0, -3.0];
+        for yaw_deg in [0.0, 37.5, 90.0, 180.0, -121.0, 300.0] {
+            let p = Placement { origin_mm, yaw_deg };
+            let (re, im) = (yaw_deg.to_radians().cos(), yaw_deg.to_radians().sin());
+            for w in [[1.0, 0.0, 0.0], [12.0, -34.0, 56.0], [-250.0, 410.0, 0.5]] {
+                let expected = [
+                    w[0] * re - w[1] * im + origin_mm[0],
+                    w[0] * im + w[1] * re + origin_mm[1],
+                    w[2] + origin_mm[2],
+                ];
+                let b = p.to_base(w);
+                assert!(
+                    (0..3).all(|i| (b[i] - expected[i]).abs() < 1e-9),
+                    "{yaw_deg}: {b:?}"
+                );
+                let back = p.to_world(b);
+                assert!(
+                    (0..3).all(|i| (back[i] - w[i]).abs() < 1e-9),
+                    "{yaw_deg}: {back:?}"
+                );
+                let d = p.rotate_to_world(p.rotate_to_base(w));
+                assert!(
+                    (0..3).all(|i| (d[i] - w[i]).abs() < 1e-9),
+                    "{yaw_deg}: {d:?}"
+                );
+                // A rotation keeps lengths.
+                let r = p.rotate_to_base(w);
+                let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                assert!((norm(r) - norm(w)).abs() < 1e-9);
+            }
+        }
     }
 }

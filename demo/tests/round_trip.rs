@@ -40,10 +40,9 @@ fn write_then_read_is_bit_exact() {
     );
     let back = read_csv(&text, "out/demo_07.csv").expect("own output parses");
     assert_eq!(back.demonstration.name, "demo_07");
-    assert_eq!(
-        back.metadata.get("world").map(String::as_str),
-        Some("corner")
-    );
+    assert_eq!(back.metadata.get("world"), Some("corner"));
+    assert_eq!(back.metadata.world.as_deref(), Some("corner"));
+    assert_eq!(back.metadata.tool_mass_kg, Some(0.3));
     assert_eq!(back.demonstration.samples.len(), demo.samples.len());
     for (a, b) in demo.samples.iter().zip(&back.demonstration.samples) {
         assert_eq!(a.t_s.to_bits(), b.t_s.to_bits());

@@ -46,9 +46,10 @@ pub mod sim_robot;
 pub mod statistics;
 pub mod trial;
 
-pub use cell::{Cell, MisalignmentRange};
+pub use cell::Cell;
 pub use evaluation::{evaluate, Evaluation, Timing};
 pub use measures::{ForcePeaks, Release, StateForces};
+pub use phd_sim::MisalignmentRange;
 pub use report::{Method, SimReport};
 pub use trial::{
     f_max_evidence_n, f_max_n, run_trials, task_trial, Criteria, TrialConfig, TrialRecord,

@@ -219,7 +219,7 @@ pub fn best_demonstration(
         .iter()
         .filter_map(|(demo, misalignment)| {
             let replay = Replay::of(demo, config.smoothing_samples)?;
-            let goal = cell.goal_world_mm(&misalignment.unwrap_or_default());
+            let goal = cell.world.goal_world_mm(&misalignment.unwrap_or_default());
             ((replay.end_mm() - goal).norm() <= tolerance_mm).then_some(replay)
         })
         .collect();
@@ -291,8 +291,7 @@ pub fn replay_trial(
             break;
         }
     }
-    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
-    let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
+    let end = cell.end(&robot, &release, &misalignment);
     let outcome = match &stop {
         Some(reason) => format!("safe stop: {reason}"),
         None => "done".to_string(),
@@ -303,14 +302,14 @@ pub fn replay_trial(
         misalignment,
         stop.is_none(),
         outcome,
-        goal_error_mm,
+        end.goal_error_mm,
         &peaks,
         states.peak().0,
         cycles,
         config.rate_hz,
         criteria,
     );
-    record.end_mm = cell.in_goal_frame_mm(end_world, &misalignment).into();
+    record.end_mm = end.in_goal_frame_mm;
     // The hold after the playback is the simulation's, not the task's.
     record.time_s = record.time_s.min(replay.duration_s);
     record

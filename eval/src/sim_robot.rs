@@ -4,11 +4,9 @@
 //! with a random misalignment. Like the executor it does no I/O: `receive`
 //! takes command bytes, `step` returns the state to publish.
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use phd_demo::Misalignment;
-use phd_sim::{Compliance, CompliantRobot, World};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use nalgebra::{Matrix3, Vector3};
+use phd_demo::{Misalignment, Placement};
+use phd_sim::{Compliance, CompliantRobot, MisalignmentRange, World};
 
 use phd_runtime::executor::command::rotation_of;
 use phd_runtime::messages::{channels, ComplianceCommand, Message, Pose, RobotState, Wrench};
@@ -21,12 +19,9 @@ pub struct SimRobotConfig {
     pub seed: u64,
     /// Use this misalignment instead of a random one.
     pub misalignment: Option<Misalignment>,
-    /// Where the world's origin lies in the robot base frame: the example
-    /// tasks are written in the RV-M1 base frame, the worlds in their own.
-    pub world_origin_mm: [f64; 3],
-    /// The world's rotation about the base z axis, degrees (applied before
-    /// `world_origin_mm`): x_base = Rz · x_world + origin.
-    pub world_yaw_deg: f64,
+    /// Where the world lies in the robot base frame: the example tasks are
+    /// written in the RV-M1 base frame, the worlds in their own.
+    pub placement: Placement,
     /// Start of the tool point, base frame; default: the world's task start.
     pub start_mm: Option<[f64; 3]>,
     /// The arm's speed limit: quasi-static settling jumps when a contact
@@ -44,8 +39,7 @@ impl Default for SimRobotConfig {
         SimRobotConfig {
             seed: 0,
             misalignment: None,
-            world_origin_mm: [0.0; 3],
-            world_yaw_deg: 0.0,
+            placement: Placement::default(),
             start_mm: None,
             max_speed_mm_s: 100.0,
             idle_stiffness_n_per_mm: 2.0,
@@ -59,9 +53,6 @@ impl Default for SimRobotConfig {
 #[derive(Debug)]
 pub struct SimRobot {
     robot: CompliantRobot,
-    origin_mm: Vector3<f64>,
-    /// Base from world rotation.
-    yaw: Matrix3<f64>,
     misalignment: Misalignment,
     config: SimRobotConfig,
     command: Option<ComplianceCommand>,
@@ -75,34 +66,16 @@ pub struct SimRobot {
 
 impl SimRobot {
     pub fn new(world: &World, config: SimRobotConfig) -> Self {
-        let misalignment = config.misalignment.unwrap_or_else(|| {
-            let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-            let range = world.spec.workpiece.misalignment;
-            let mut symmetric = |r: f64| {
-                if r > 0.0 {
-                    rng.random_range(-r..=r)
-                } else {
-                    0.0
-                }
-            };
-            Misalignment {
-                translation_mm: range.translation_mm.map(&mut symmetric),
-                rotation_deg: range.rotation_deg.map(&mut symmetric),
-            }
-        });
-        let origin_mm = Vector3::from(config.world_origin_mm);
-        let yaw =
-            *Rotation3::from_axis_angle(&Vector3::z_axis(), config.world_yaw_deg.to_radians())
-                .matrix();
+        let misalignment = config
+            .misalignment
+            .unwrap_or_else(|| MisalignmentRange::of_world(world).draw(config.seed));
         let start_world = match config.start_mm {
-            Some(p) => yaw.transpose() * (Vector3::from(p) - origin_mm),
+            Some(p) => Vector3::from(config.placement.to_world(p)),
             None => Vector3::from(world.spec.task.start),
         };
         let robot = CompliantRobot::new(world.scene(&misalignment), start_world);
         SimRobot {
             robot,
-            origin_mm,
-            yaw,
             misalignment,
             command: None,
             reported_mm: start_world,
@@ -120,12 +93,12 @@ impl SimRobot {
 
     /// Tool point, base frame.
     pub fn position_mm(&self) -> Vector3<f64> {
-        self.yaw * self.reported_mm + self.origin_mm
+        Vector3::from(self.config.placement.to_base(self.reported_mm.into()))
     }
 
     /// A base-frame point in the world frame.
     pub fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
-        self.yaw.transpose() * (base_mm - self.origin_mm)
+        Vector3::from(self.config.placement.to_world(base_mm.into()))
     }
 }
 
@@ -154,7 +127,14 @@ impl Robot for SimRobot {
         let (reference_world, compliance, close) = match &self.command {
             Some(c) => {
                 let r = rotation_of(&c.frame_pose);
-                let frame: Matrix3<f64> = self.yaw.transpose() * r.matrix();
+                let to_world = |v: Vector3<f64>| {
+                    Vector3::from(self.config.placement.rotate_to_world(v.into()))
+                };
+                let frame = Matrix3::from_columns(&[
+                    to_world(r.matrix().column(0).into()),
+                    to_world(r.matrix().column(1).into()),
+                    to_world(r.matrix().column(2).into()),
+                ]);
                 let k = c.stiffness_n_per_mm.map(|k| k.max(1e-6));
                 // The robot's law is f = K (x_ref − x) + fⁿ (compliance_command_t):
                 // for a pure spring that is a reference shifted by K⁻¹ fⁿ.
@@ -197,14 +177,14 @@ impl Robot for SimRobot {
         self.gripper_opening_mm += (target - self.gripper_opening_mm).clamp(-g_step, g_step);
         self.sequence += 1;
         let p = self.position_mm();
-        let f = self.yaw * state.force_n;
+        let f = self.config.placement.rotate_to_base(state.force_n.into());
         RobotState {
             time_us,
             sequence: self.sequence,
             pose: Pose::at([p.x, p.y, p.z]),
             // A gravity-compensated force sensor: the contact force only.
             wrench: Wrench {
-                force_n: [f.x, f.y, f.z],
+                force_n: f,
                 torque_n_mm: [0.0; 3],
             },
             gripper_opening_mm: self.gripper_opening_mm,
@@ -231,8 +211,10 @@ mod tests {
                 &world,
                 SimRobotConfig {
                     start_mm: Some([0.0, 0.0, 140.0]),
-                    world_origin_mm: origin,
-                    world_yaw_deg: yaw,
+                    placement: Placement {
+                        origin_mm: origin,
+                        yaw_deg: yaw,
+                    },
                     ..SimRobotConfig::default()
                 },
             );

@@ -196,8 +196,7 @@ pub fn task_trial(
         }
     }
     let outcome = executor.outcome().cloned();
-    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
-    let goal_error_mm = (end_world - cell.goal_world_mm(&misalignment)).norm();
+    let end = cell.end(&robot, &release, &misalignment);
     let mut subtasks = plan.steps.iter().filter_map(|s| match s {
         Step::Subtask(s) => Some(s.name.clone()),
         Step::Grip { .. } => None,
@@ -213,7 +212,7 @@ pub fn task_trial(
             || format!("no end within {max_cycles} cycles"),
             |o| o.to_string(),
         ),
-        goal_error_mm,
+        end.goal_error_mm,
         &peaks,
         constraint_force_n,
         cycles,
@@ -221,7 +220,7 @@ pub fn task_trial(
         criteria,
     );
     record.peak_during = peak_during;
-    record.end_mm = cell.in_goal_frame_mm(end_world, &misalignment).into();
+    record.end_mm = end.in_goal_frame_mm;
     record
 }
 

@@ -4,10 +4,10 @@
 //! again in the namespace with a role in the environment; every process is
 //! bounded by `timeout`.
 //!
-//! `control_loop_1khz_for_60_s_in_a_namespace` is the benchmark of the
-//! issue (cycle time p50/p99/max, missed deadlines at 1 kHz over 60 s): it
-//! is ignored by default; run it with
-//! `cargo test -p phd-runtime --test executor_netns -- --ignored --nocapture`.
+//! `control_loop_1khz_for_60_s_in_a_namespace` is the control-loop
+//! benchmark (cycle time p50/p99/max, missed deadlines at 1 kHz over 60 s):
+//! it is ignored by default; run it with
+//! `cargo test -p phd-eval --test executor_netns -- --ignored --nocapture`.
 
 #[path = "../../runtime/tests/peer_support/netns.rs"]
 mod netns;
@@ -85,10 +85,13 @@ fn netns_node_child_process() -> Result<(), Box<dyn std::error::Error>> {
             });
             let config = SimRobotConfig {
                 seed: SEED,
-                world_origin_mm: if role == "robot" {
-                    CORNER_ORIGIN_MM
-                } else {
-                    [0.0; 3]
+                placement: phd_demo::Placement {
+                    origin_mm: if role == "robot" {
+                        CORNER_ORIGIN_MM
+                    } else {
+                        [0.0; 3]
+                    },
+                    yaw_deg: 0.0,
                 },
                 ..SimRobotConfig::default()
             };

@@ -13,11 +13,10 @@ use crate::robot::Robot;
 
 /// A flag set by Ctrl-C (SIGINT/SIGTERM). Installing a second handler in
 /// one process fails; the error says so.
-pub fn stop_on_ctrl_c() -> Result<Arc<AtomicBool>, String> {
+pub fn stop_on_ctrl_c() -> Result<Arc<AtomicBool>, ctrlc::Error> {
     let flag = Arc::new(AtomicBool::new(false));
     let set = Arc::clone(&flag);
-    ctrlc::set_handler(move || set.store(true, Ordering::SeqCst))
-        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    ctrlc::set_handler(move || set.store(true, Ordering::SeqCst))?;
     Ok(flag)
 }
 

@@ -13,10 +13,11 @@
 use crate::contact::{Scene, StepResult};
 use crate::geometry::Vec3;
 use crate::human::{Chance, Character};
-use crate::task::PhaseSpec;
-use crate::world::{Pose, World};
+use crate::misalignment::MisalignmentRange;
+use crate::task::{Frame, PhaseSpec};
+use crate::world::{NoiseKind, Pose, World};
 use nalgebra::Matrix3;
-use phd_demo::{Demonstration, GroundTruth, Misalignment, Sample};
+use phd_demo::{Demonstration, GroundTruth, Sample};
 
 /// Largest hand-reference motion per physics sub-step, mm.
 const SUBSTEP_MM: f64 = 0.5;
@@ -59,11 +60,8 @@ pub fn demonstrate(world: &World, count: usize, seed: u64) -> Vec<(Demonstration
 pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
     let mut chance = Chance::new(seed, index);
     let spec = &world.spec;
-    let range = spec.workpiece.misalignment;
-    let misalignment = Misalignment {
-        translation_mm: range.translation_mm.map(|r| chance.symmetric(r)),
-        rotation_deg: range.rotation_deg.map(|r| chance.symmetric(r)),
-    };
+    let misalignment =
+        MisalignmentRange::of_world(world).draw_with(|lo, hi| chance.uniform(lo, hi));
     let pose = world.workpiece_pose(&misalignment);
     let scene = Scene {
         pieces: world.placed_pieces(&pose),
@@ -92,13 +90,7 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
         responses: Vec::new(),
     };
     let failure = run.perform();
-    let goal = Vec3::from(spec.task.goal);
-    let goal = if spec.task.goal_frame == "workpiece" {
-        pose.apply(&goal)
-    } else {
-        goal
-    };
-    let goal_error_mm = (run.x - goal).norm();
+    let goal_error_mm = (run.x - world.goal_world_mm(&misalignment)).norm();
     let truth = GroundTruth {
         world: spec.name.clone(),
         seed,
@@ -226,10 +218,9 @@ impl Run<'_> {
         let mut pos = [0.0; 3];
         let mut f = [0.0; 3];
         for k in 0..3 {
-            let e = if noise.position_kind == "gaussian" {
-                noise.position_mm * self.chance.gaussian()
-            } else {
-                self.chance.symmetric(noise.position_mm)
+            let e = match noise.position_kind {
+                NoiseKind::Gaussian => noise.position_mm * self.chance.gaussian(),
+                NoiseKind::Uniform => self.chance.symmetric(noise.position_mm),
             };
             // Sensor resolution 0.01 mm and 0.001 N (and shorter files).
             pos[k] = ((self.x[k] + e) * 100.0).round() / 100.0;
@@ -247,13 +238,12 @@ impl Run<'_> {
     }
 
     pub(crate) fn frame(&self, phase: &PhaseSpec) -> Pose {
-        if phase.frame == "workpiece" {
-            self.pose
-        } else {
-            Pose {
+        match phase.frame {
+            Frame::Workpiece => self.pose,
+            Frame::World => Pose {
                 rotation: Matrix3::identity(),
                 translation: Vec3::zeros(),
-            }
+            },
         }
     }
 

@@ -40,9 +40,27 @@ pub struct Closest {
     pub normal: Vec3,
 }
 
+/// Points whose hull has no volume.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NotSolid {
+    pub points: usize,
+}
+
+impl std::fmt::Display for NotSolid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} points do not span a solid (need at least four points not in one plane)",
+            self.points
+        )
+    }
+}
+
+impl std::error::Error for NotSolid {}
+
 impl ConvexPolyhedron {
     /// The convex hull of `points` (at least four, not coplanar).
-    pub fn hull(points: &[Vec3]) -> Result<ConvexPolyhedron, String> {
+    pub fn hull(points: &[Vec3]) -> Result<ConvexPolyhedron, NotSolid> {
         let n = points.len();
         let mut faces: Vec<Face> = Vec::new();
         for i in 0..n {
@@ -89,9 +107,7 @@ impl ConvexPolyhedron {
             }
         }
         if faces.len() < 4 {
-            return Err(format!(
-                "{n} points do not span a solid (need at least four points not in one plane)"
-            ));
+            return Err(NotSolid { points: n });
         }
         Ok(ConvexPolyhedron {
             faces,
@@ -100,7 +116,7 @@ impl ConvexPolyhedron {
     }
 
     /// An axis-aligned box.
-    pub fn cuboid(min: Vec3, max: Vec3) -> Result<ConvexPolyhedron, String> {
+    pub fn cuboid(min: Vec3, max: Vec3) -> Result<ConvexPolyhedron, NotSolid> {
         let mut pts = Vec::with_capacity(8);
         for &x in &[min.x, max.x] {
             for &y in &[min.y, max.y] {

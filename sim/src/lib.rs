@@ -3,7 +3,8 @@
 //!
 //! Code map: `geometry` (convex polyhedra, exact closest points), `contact`
 //! (quasi-static sphere contact with Coulomb friction), `world` and `task`
-//! (the TOML world format), `worlds` (the embedded example worlds), `human`,
+//! (the TOML world format), `misalignment` (where a workpiece lies, and
+//! the one draw of it), `worlds` (the embedded example worlds), `human`,
 //! `path`, `phase` and `demonstrator` (the simulated human), `robot` (the
 //! compliant robot of App. IV), `plot` (SVG of demonstrations).
 //!
@@ -12,8 +13,10 @@
 
 pub mod contact;
 pub mod demonstrator;
+pub mod error;
 pub mod geometry;
 pub mod human;
+pub mod misalignment;
 pub mod path;
 mod phase;
 pub mod plot;
@@ -24,6 +27,8 @@ pub mod worlds;
 
 pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
 pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
+pub use error::WorldError;
 pub use geometry::{ConvexPolyhedron, Vec3};
+pub use misalignment::MisalignmentRange;
 pub use robot::{Compliance, CompliantRobot, RobotState};
 pub use world::World;

@@ -13,16 +13,30 @@
 
 use crate::demonstrator::{Ending, Run, PHASE_TIMEOUT_S};
 use crate::geometry::{rotation_xyz_deg, Vec3};
+use crate::human::Chance;
 use crate::path::{minimum_jerk, Polyline};
-use crate::task::PhaseSpec;
+use crate::task::{PhaseKind, PhaseSpec, Until};
+use crate::world::Pose;
+
+/// A phase that did not end within [`PHASE_TIMEOUT_S`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TimedOut;
+
+impl std::fmt::Display for TimedOut {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("timed out")
+    }
+}
 
 impl Run<'_> {
+    /// Performs phase `p` after a phase that ended `before`; `next_label`
+    /// labels the samples from a new contact that ends it on.
     pub(crate) fn phase(
         &mut self,
         p: &PhaseSpec,
         next_label: u8,
         before: Ending,
-    ) -> Result<Ending, String> {
+    ) -> Result<Ending, TimedOut> {
         let frame = self.frame(p);
         let spread = p.via_spread_mm;
         let via: Vec<Vec3> = p
@@ -37,148 +51,70 @@ impl Run<'_> {
                 frame.apply(&Vec3::from(*v)) + jitter
             })
             .collect();
-        let group = p.until_group.as_deref();
-        let contact_ends = p.until == "contact";
         let start_t = self.t;
-        let mut travelled = 0.0;
-        let distance = p.distance_mm + self.chance.symmetric(p.distance_spread_mm);
-        let mut released = 0;
-        let mut seen_contact = false;
-        // The new contact, once felt: when its reaction is over (s).
-        let mut felt: Option<(f64, Ending)> = None;
-        // Returns Some(ending) when the phase's termination holds now.
-        let mut check = |run: &mut Run, moved: f64| -> Option<Ending> {
-            travelled += moved;
-            match p.until.as_str() {
-                "contact" => {
-                    // The human goes on as before for a reaction time after
-                    // the touch (human.rs), pressing into what it met; the
-                    // part is in the new contact state from the touch on.
-                    if felt.is_none() {
-                        felt = run.touching(group).map(|normal| {
-                            let at = run.x;
-                            (
-                                run.t + run.chance.reaction_s(),
-                                Ending::Contact { normal, at },
-                            )
-                        });
-                    }
-                    let (over_t, ending) = felt?;
-                    run.relabel(next_label);
-                    (run.t >= over_t - 1e-9).then_some(ending)
-                }
-                "distance" => (travelled >= distance).then_some(Ending::Other),
-                "release" => {
-                    // Only a contact held in this phase can be lost.
-                    let touching = run.touching(group).is_some();
-                    seen_contact |= touching;
-                    released = if touching || !seen_contact {
-                        0
-                    } else {
-                        released + 1
-                    };
-                    (released >= 2).then_some(Ending::Other)
-                }
-                _ => None,
-            }
-        };
-        let label_for = |e: &Option<Ending>| match e {
-            Some(Ending::Contact { .. }) if contact_ends => next_label,
-            _ => p.label,
-        };
+        let mut end = Termination::draw(&mut self.chance, p, next_label);
+        match p.kind {
+            PhaseKind::Path => self.follow_path(p, &via, &mut end, start_t),
+            PhaseKind::Move => self.push_move(p, &frame, via, before, &mut end, start_t),
+        }
+    }
 
-        if p.kind == "path" {
-            let mut pts = vec![self.x];
-            pts.extend(via.iter().copied());
-            let line = Polyline::through(&pts);
-            let length = line.length_mm();
-            let peak = p.speed_mm_per_s * self.character.speed_factor;
-            let duration = (1.875 * length / peak).max(self.dt);
-            let wiggle = p.wiggle_mm * self.chance.uniform(0.3, 1.0);
-            let wavelength = self.chance.uniform(60.0, 160.0);
-            let wphase = self.chance.uniform(0.0, std::f64::consts::TAU);
-            let pause_at = self
-                .chance
-                .chance(0.3)
-                .then(|| self.chance.uniform(0.25, 0.75));
-            let mut pause_left = self.chance.uniform(0.2, 0.5);
-            let mut u = 0.0;
-            while u < 1.0 {
-                let wob = self.character.speed_at(self.t) / self.character.speed_factor;
-                if pause_at.is_some_and(|a| u >= a) && pause_left > 0.0 {
-                    pause_left -= self.dt;
-                } else {
-                    u = (u + wob * self.dt / duration).min(1.0);
-                }
-                let s = length * minimum_jerk(u);
-                let (point, tangent) = line.at(s);
-                let side = side_of(&tangent);
-                let envelope = (std::f64::consts::PI * s / length.max(1e-9)).sin();
-                let w = wiggle * envelope * (std::f64::consts::TAU * s / wavelength + wphase).sin();
-                let before_x = self.x;
-                let end = {
-                    self.advance(point + side * w, p.label);
-                    check(self, (self.x - before_x).norm())
-                };
-                if let Some(e) = end {
-                    self.relabel(label_for(&Some(e)));
-                    return Ok(e);
-                }
-                if self.t - start_t > PHASE_TIMEOUT_S {
-                    return Err("timed out".into());
-                }
-            }
-            return Ok(Ending::Other);
-        }
-
-        // A `move`: optional bounce, hesitation while the push builds up,
-        // then constant-speed motion of the hand reference.
-        let k = self.character.stiffness_n_per_mm;
-        let push_dir_jitter = rotation_xyz_deg([
-            self.chance.symmetric(3.0),
-            self.chance.symmetric(3.0),
-            self.chance.symmetric(3.0),
-        ]);
-        let push = frame.rotation * (push_dir_jitter * Vec3::from(p.push_n));
-        // The hand moves across the intended push direction (the surface
-        // normal, or between the normals of an edge), not across the
-        // jittered one: the human keeps the force up, so the reference
-        // does not drift off the surface.
-        let push_axis = (frame.rotation * Vec3::from(p.push_n)).try_normalize(1e-9);
-        let mut direction = p
-            .direction
-            .map(|d| frame.rotation * Vec3::from(d).normalize());
-        let sweep = direction
-            .filter(|_| p.push_sweep_deg > 0.0)
-            .map(|axis| Sweep::draw(&mut self.chance, axis, p.push_sweep_deg));
-        if let (Some(d), Some(n)) = (direction, push_axis) {
-            // A small turn of the intended direction about the push axis:
-            // inconsistency that no misalignment explains.
-            let turn = nalgebra::Rotation3::from_axis_angle(
-                &nalgebra::Unit::new_normalize(n),
-                self.chance.symmetric(1.0).to_radians(),
-            );
-            direction = Some(turn * d);
-        }
-        if let (true, Ending::Contact { normal, .. }) = (p.bounce, before) {
-            if self.chance.chance(0.5) {
-                let lift = self.chance.uniform(1.5, 3.0);
-                let n = self.chance.int(2, 4);
-                let top = self.x + normal * lift;
-                for _ in 0..n {
-                    self.advance(top, p.label);
-                }
-            }
-        }
-        let hesitate = self
-            .chance
-            .uniform(p.hesitate_s[0], p.hesitate_s[1])
-            .max(0.15);
+    /// A free `path` through `via`: minimum jerk along the polyline, a
+    /// wiggle across it and an occasional pause.
+    fn follow_path(
+        &mut self,
+        p: &PhaseSpec,
+        via: &[Vec3],
+        end: &mut Termination,
+        start_t: f64,
+    ) -> Result<Ending, TimedOut> {
+        let mut pts = vec![self.x];
+        pts.extend(via.iter().copied());
+        let line = Polyline::through(&pts);
+        let length = line.length_mm();
+        let peak = p.speed_mm_per_s * self.character.speed_factor;
+        let duration = (1.875 * length / peak).max(self.dt);
+        let wiggle = Wiggle::draw(&mut self.chance, p.wiggle_mm);
         let pause_at = self
             .chance
-            .chance(0.25)
-            .then(|| self.chance.uniform(0.5, 2.5));
-        let pause_len = self.chance.uniform(0.3, 0.7);
+            .chance(0.3)
+            .then(|| self.chance.uniform(0.25, 0.75));
+        let mut pause_left = self.chance.uniform(0.2, 0.5);
+        let mut u = 0.0;
+        while u < 1.0 {
+            let wob = self.character.speed_at(self.t) / self.character.speed_factor;
+            if pause_at.is_some_and(|a| u >= a) && pause_left > 0.0 {
+                pause_left -= self.dt;
+            } else {
+                u = (u + wob * self.dt / duration).min(1.0);
+            }
+            let s = length * minimum_jerk(u);
+            let (point, tangent) = line.at(s);
+            let before_x = self.x;
+            self.advance(point + wiggle.across(s, length, &tangent), p.label);
+            if let Some(e) = self.end_of_sample(end, before_x, start_t)? {
+                return Ok(e);
+            }
+        }
+        Ok(Ending::Other)
+    }
+
+    /// A `move`: optional bounce, hesitation while the push builds up,
+    /// then constant-speed motion of the hand reference along the
+    /// direction or through `via`, slowing into a known distance.
+    fn push_move(
+        &mut self,
+        p: &PhaseSpec,
+        frame: &Pose,
+        via: Vec<Vec3>,
+        before: Ending,
+        end: &mut Termination,
+        start_t: f64,
+    ) -> Result<Ending, TimedOut> {
+        let k = self.character.stiffness_n_per_mm;
+        let aim = Aim::draw(&mut self.chance, p, frame);
+        self.bounce(p, before);
+        let pace = Pace::draw(&mut self.chance, p);
         // After a new contact the hand eases back from its press to where
         // the contact was felt while the new push builds up: pressing on for
         // the reaction time may have slid the part along a surface (down
@@ -189,73 +125,309 @@ impl Run<'_> {
             Ending::Other => self.x,
         };
         let offset0 = self.h - base;
-        let mut via_index = 0;
-        let mut via_from = self.x;
-        // Heading: the phase direction, or towards the next via point, or
-        // past the last via point the last heading.
-        let mut last_d = direction.unwrap_or_else(Vec3::zeros);
+        let mut steering = Steering {
+            via,
+            next: 0,
+            from: self.x,
+            heading: aim.direction.unwrap_or_else(Vec3::zeros),
+            push_axis: aim.push_axis,
+        };
         let mut moving_t = 0.0;
-        // A demonstrator who stops at a distance it knows slows down into it
-        // (thesis §5.3: for a type 2 termination "the speed of the
-        // demonstrator's reference trajectory will drop"): constant
-        // deceleration over the last `brake_s`, v² ∝ the distance left.
-        let brake_s = (p.until == "distance").then(|| self.chance.uniform(0.2, 0.4));
         let mut progress = 0.0;
         loop {
             let since = self.t - start_t;
-            let ramp = (since / hesitate).min(1.0);
-            let push_t = sweep.as_ref().map_or(push, |w| w.at(since) * push);
+            let ramp = (since / pace.hesitate_s).min(1.0);
+            let push_t = aim
+                .sweep
+                .as_ref()
+                .map_or(aim.push, |w| w.at(since) * aim.push);
             let push_now = push_t * self.character.force_at(self.t) / k;
             let offset = offset0 * (1.0 - ramp) + push_now * ramp;
             if ramp >= 1.0 {
-                let paused = pause_at.is_some_and(|a| moving_t >= a && moving_t < a + pause_len);
                 let cruise = p.speed_mm_per_s * self.character.speed_at(self.t);
-                let braking = brake_s.map_or(1.0, |t_b| {
-                    let left = (distance - progress).max(0.0);
-                    (left / (0.5 * cruise * t_b)).sqrt().clamp(0.1, 1.0)
-                });
-                let speed = if paused { 0.0 } else { cruise * braking };
+                let speed = pace.speed_mm_s(cruise, moving_t, end.distance_mm - progress);
                 moving_t += self.dt;
-                let mut d = last_d;
-                if via_index < via.len() {
-                    while via_index < via.len() {
-                        let target = via[via_index];
-                        let mut to = target - self.x;
-                        if let Some(n) = push_axis {
-                            to -= n * n.dot(&to);
-                        }
-                        // Passed when close, or beyond it along the leg.
-                        let leg = target - via_from;
-                        if to.norm() >= 3.0 && leg.dot(&to) > 0.0 {
-                            d = to.normalize();
-                            break;
-                        }
-                        via_from = target;
-                        via_index += 1;
-                        if let Some(n) = push_axis {
-                            let l = leg - n * n.dot(&leg);
-                            d = l.try_normalize(1e-9).unwrap_or(d);
-                        }
-                    }
-                    if via_index >= via.len() && p.until == "end" {
-                        return Ok(Ending::Other);
-                    }
+                if steering.steer(self.x) && p.until == Until::End {
+                    return Ok(Ending::Other);
                 }
-                last_d = d;
-                base += d * speed * self.dt;
+                base += steering.heading * speed * self.dt;
             }
             let before_x = self.x;
             self.advance(base + offset, p.label);
             progress += (self.x - before_x).norm();
-            let end = check(self, (self.x - before_x).norm());
-            if let Some(e) = end {
-                self.relabel(label_for(&Some(e)));
+            if let Some(e) = self.end_of_sample(end, before_x, start_t)? {
                 return Ok(e);
             }
-            if self.t - start_t > PHASE_TIMEOUT_S {
-                return Err("timed out".into());
+        }
+    }
+
+    /// After a contact that ended the previous phase the part may bounce:
+    /// lift off and land again within 0.3 s (§4.4).
+    fn bounce(&mut self, p: &PhaseSpec, before: Ending) {
+        if let (true, Ending::Contact { normal, .. }) = (p.bounce, before) {
+            if self.chance.chance(0.5) {
+                let lift = self.chance.uniform(1.5, 3.0);
+                let n = self.chance.int(2, 4);
+                let top = self.x + normal * lift;
+                for _ in 0..n {
+                    self.advance(top, p.label);
+                }
             }
         }
+    }
+
+    /// After a sample from `before_x`: the phase's ending if its
+    /// termination holds (the sample relabelled), or the timeout.
+    fn end_of_sample(
+        &mut self,
+        end: &mut Termination,
+        before_x: Vec3,
+        start_t: f64,
+    ) -> Result<Option<Ending>, TimedOut> {
+        if let Some(e) = end.check(self, (self.x - before_x).norm()) {
+            self.relabel(end.label_for(&e));
+            return Ok(Some(e));
+        }
+        if self.t - start_t > PHASE_TIMEOUT_S {
+            return Err(TimedOut);
+        }
+        Ok(None)
+    }
+}
+
+/// A phase's termination test and what it remembers between samples.
+struct Termination<'p> {
+    until: Until,
+    group: Option<&'p str>,
+    label: u8,
+    next_label: u8,
+    /// How far a `distance` phase goes in this demonstration, mm.
+    distance_mm: f64,
+    travelled_mm: f64,
+    /// Samples without the contact since it was last held (`release`).
+    released: u32,
+    seen_contact: bool,
+    /// The new contact, once felt: when its reaction is over (s).
+    felt: Option<(f64, Ending)>,
+}
+
+impl<'p> Termination<'p> {
+    fn draw(chance: &mut Chance, p: &'p PhaseSpec, next_label: u8) -> Termination<'p> {
+        Termination {
+            until: p.until,
+            group: p.until_group.as_deref(),
+            label: p.label,
+            next_label,
+            distance_mm: p.distance_mm + chance.symmetric(p.distance_spread_mm),
+            travelled_mm: 0.0,
+            released: 0,
+            seen_contact: false,
+            felt: None,
+        }
+    }
+
+    /// Some(ending) when the termination holds after a sample that moved
+    /// the part `moved_mm`.
+    fn check(&mut self, run: &mut Run, moved_mm: f64) -> Option<Ending> {
+        self.travelled_mm += moved_mm;
+        match self.until {
+            Until::Contact => {
+                // The human goes on as before for a reaction time after
+                // the touch (human.rs), pressing into what it met; the
+                // part is in the new contact state from the touch on.
+                if self.felt.is_none() {
+                    self.felt = run.touching(self.group).map(|normal| {
+                        let at = run.x;
+                        (
+                            run.t + run.chance.reaction_s(),
+                            Ending::Contact { normal, at },
+                        )
+                    });
+                }
+                let (over_t, ending) = self.felt?;
+                run.relabel(self.next_label);
+                (run.t >= over_t - 1e-9).then_some(ending)
+            }
+            Until::Distance => (self.travelled_mm >= self.distance_mm).then_some(Ending::Other),
+            Until::Release => {
+                // Only a contact held in this phase can be lost.
+                let touching = run.touching(self.group).is_some();
+                self.seen_contact |= touching;
+                self.released = if touching || !self.seen_contact {
+                    0
+                } else {
+                    self.released + 1
+                };
+                (self.released >= 2).then_some(Ending::Other)
+            }
+            Until::End => None,
+        }
+    }
+
+    /// The label of the phase's last sample: a new contact that ends the
+    /// phase is already the next state.
+    fn label_for(&self, e: &Ending) -> u8 {
+        match e {
+            Ending::Contact { .. } if self.until == Until::Contact => self.next_label,
+            _ => self.label,
+        }
+    }
+}
+
+/// The side-to-side wiggle of a free path, zero at both ends.
+struct Wiggle {
+    amplitude_mm: f64,
+    wavelength_mm: f64,
+    phase: f64,
+}
+
+impl Wiggle {
+    fn draw(chance: &mut Chance, max_mm: f64) -> Wiggle {
+        Wiggle {
+            amplitude_mm: max_mm * chance.uniform(0.3, 1.0),
+            wavelength_mm: chance.uniform(60.0, 160.0),
+            phase: chance.uniform(0.0, std::f64::consts::TAU),
+        }
+    }
+
+    /// The offset at arc length `s` of a path `length` long.
+    fn across(&self, s: f64, length: f64, tangent: &Vec3) -> Vec3 {
+        let side = side_of(tangent);
+        let envelope = (std::f64::consts::PI * s / length.max(1e-9)).sin();
+        let w = self.amplitude_mm
+            * envelope
+            * (std::f64::consts::TAU * s / self.wavelength_mm + self.phase).sin();
+        side * w
+    }
+}
+
+/// Where a `move` goes and pushes, with this demonstration's errors.
+struct Aim {
+    push: Vec3,
+    /// The intended push direction: the hand moves across it, not across
+    /// the jittered one (the human keeps the force up, so the reference
+    /// does not drift off the surface).
+    push_axis: Option<Vec3>,
+    direction: Option<Vec3>,
+    sweep: Option<Sweep>,
+}
+
+impl Aim {
+    fn draw(chance: &mut Chance, p: &PhaseSpec, frame: &Pose) -> Aim {
+        let push_dir_jitter = rotation_xyz_deg([
+            chance.symmetric(3.0),
+            chance.symmetric(3.0),
+            chance.symmetric(3.0),
+        ]);
+        let push = frame.rotation * (push_dir_jitter * Vec3::from(p.push_n));
+        let push_axis = (frame.rotation * Vec3::from(p.push_n)).try_normalize(1e-9);
+        let mut direction = p
+            .direction
+            .map(|d| frame.rotation * Vec3::from(d).normalize());
+        let sweep = direction
+            .filter(|_| p.push_sweep_deg > 0.0)
+            .map(|axis| Sweep::draw(chance, axis, p.push_sweep_deg));
+        if let (Some(d), Some(n)) = (direction, push_axis) {
+            // A small turn of the intended direction about the push axis:
+            // inconsistency that no misalignment explains.
+            let turn = nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(n),
+                chance.symmetric(1.0).to_radians(),
+            );
+            direction = Some(turn * d);
+        }
+        Aim {
+            push,
+            push_axis,
+            direction,
+            sweep,
+        }
+    }
+}
+
+/// The timing of a `move`: hesitation, an occasional pause, braking.
+struct Pace {
+    hesitate_s: f64,
+    pause_at_s: Option<f64>,
+    pause_s: f64,
+    /// A demonstrator who stops at a distance it knows slows down into it
+    /// (thesis §5.3: for a type 2 termination "the speed of the
+    /// demonstrator's reference trajectory will drop"): constant
+    /// deceleration over the last `brake_s`, v² ∝ the distance left.
+    brake_s: Option<f64>,
+}
+
+impl Pace {
+    fn draw(chance: &mut Chance, p: &PhaseSpec) -> Pace {
+        let hesitate_s = chance.uniform(p.hesitate_s[0], p.hesitate_s[1]).max(0.15);
+        let pause_at_s = chance.chance(0.25).then(|| chance.uniform(0.5, 2.5));
+        let pause_s = chance.uniform(0.3, 0.7);
+        let brake_s = (p.until == Until::Distance).then(|| chance.uniform(0.2, 0.4));
+        Pace {
+            hesitate_s,
+            pause_at_s,
+            pause_s,
+            brake_s,
+        }
+    }
+
+    /// The hand's speed at `cruise` after moving `moving_t` s with
+    /// `left_mm` of a known distance to go.
+    fn speed_mm_s(&self, cruise: f64, moving_t: f64, left_mm: f64) -> f64 {
+        let paused = self
+            .pause_at_s
+            .is_some_and(|a| moving_t >= a && moving_t < a + self.pause_s);
+        let braking = self.brake_s.map_or(1.0, |t_b| {
+            let left = left_mm.max(0.0);
+            (left / (0.5 * cruise * t_b)).sqrt().clamp(0.1, 1.0)
+        });
+        if paused {
+            0.0
+        } else {
+            cruise * braking
+        }
+    }
+}
+
+/// The heading of a `move` through via points: towards the next one not
+/// yet passed, across the push axis; past the last, the last heading.
+struct Steering {
+    via: Vec<Vec3>,
+    next: usize,
+    from: Vec3,
+    heading: Vec3,
+    push_axis: Option<Vec3>,
+}
+
+impl Steering {
+    /// Updates the heading from the part at `x`; true when this step
+    /// passed the last via point.
+    fn steer(&mut self, x: Vec3) -> bool {
+        if self.next >= self.via.len() {
+            return false;
+        }
+        let mut d = self.heading;
+        while self.next < self.via.len() {
+            let target = self.via[self.next];
+            let mut to = target - x;
+            if let Some(n) = self.push_axis {
+                to -= n * n.dot(&to);
+            }
+            // Passed when close, or beyond it along the leg.
+            let leg = target - self.from;
+            if to.norm() >= 3.0 && leg.dot(&to) > 0.0 {
+                d = to.normalize();
+                break;
+            }
+            self.from = target;
+            self.next += 1;
+            if let Some(n) = self.push_axis {
+                let l = leg - n * n.dot(&leg);
+                d = l.try_normalize(1e-9).unwrap_or(d);
+            }
+        }
+        self.heading = d;
+        self.next >= self.via.len()
     }
 }
 
@@ -271,7 +443,7 @@ struct Sweep {
 }
 
 impl Sweep {
-    fn draw(chance: &mut crate::human::Chance, axis: Vec3, max_deg: f64) -> Sweep {
+    fn draw(chance: &mut Chance, axis: Vec3, max_deg: f64) -> Sweep {
         Sweep {
             axis: nalgebra::Unit::new_normalize(axis),
             amplitude_rad: (max_deg * chance.uniform(0.75, 1.0)).to_radians(),

@@ -7,6 +7,43 @@
 use crate::world::World;
 use serde::Deserialize;
 
+/// The frame a goal, via point, direction or push is written in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    /// The nominal frame the human assumes before contact.
+    #[default]
+    World,
+    /// The true, misaligned workpiece frame, known once contact has
+    /// revealed it.
+    Workpiece,
+}
+
+/// What a phase does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhaseKind {
+    /// Free motion through `via` (minimum jerk).
+    Path,
+    /// Constant-speed motion along `direction` or towards `via`, optionally
+    /// pushing.
+    Move,
+}
+
+/// What ends a phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Until {
+    /// A new contact (with `until_group`, if given): thesis type 1.
+    Contact,
+    /// `distance_mm` travelled: thesis type 2.
+    Distance,
+    /// The loss of a contact held in the phase.
+    Release,
+    /// The last via point.
+    End,
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSpec {
@@ -14,8 +51,8 @@ pub struct TaskSpec {
     pub start: [f64; 3],
     /// Goal of the sphere centre, mm, in `goal_frame`.
     pub goal: [f64; 3],
-    #[serde(default = "world_frame")]
-    pub goal_frame: String,
+    #[serde(default)]
+    pub goal_frame: Frame,
     #[serde(default = "default_goal_tolerance")]
     pub goal_tolerance_mm: f64,
     /// Stationary time with the gripper open before closing on the part,
@@ -24,10 +61,6 @@ pub struct TaskSpec {
     pub grip_open_s: [f64; 2],
     #[serde(rename = "phase")]
     pub phases: Vec<PhaseSpec>,
-}
-
-fn world_frame() -> String {
-    "world".into()
 }
 
 fn default_goal_tolerance() -> f64 {
@@ -39,14 +72,10 @@ fn default_goal_tolerance() -> f64 {
 pub struct PhaseSpec {
     /// Index into the world's `contact_states`: the label of its samples.
     pub label: u8,
-    /// `path` (free motion through `via`) or `move` (constant-speed motion,
-    /// optionally pushing).
-    pub kind: String,
-    /// Frame of `via`, `direction` and `push_n`: `world` (the nominal frame
-    /// the human assumes before contact) or `workpiece` (the true, misaligned
-    /// workpiece frame, known once contact has revealed it).
-    #[serde(default = "world_frame")]
-    pub frame: String,
+    pub kind: PhaseKind,
+    /// Frame of `via`, `direction` and `push_n`.
+    #[serde(default)]
+    pub frame: Frame,
     #[serde(default)]
     pub via: Vec<[f64; 3]>,
     /// Each via point varies per demonstration uniformly within ±this, mm.
@@ -66,8 +95,7 @@ pub struct PhaseSpec {
     pub push_sweep_deg: f64,
     /// Peak (path) or nominal (move) speed, mm/s.
     pub speed_mm_per_s: f64,
-    /// `contact`, `distance`, `release` or `end`.
-    pub until: String,
+    pub until: Until,
     /// Group of pieces whose contact (`contact`) or loss (`release`) ends it.
     #[serde(default)]
     pub until_group: Option<String>,
@@ -87,74 +115,59 @@ pub struct PhaseSpec {
 }
 
 impl TaskSpec {
-    pub(crate) fn validate(&self, world: &World) -> Result<(), String> {
+    /// What the types cannot say: labels in range, the fields each kind
+    /// and ending need; the error names the phase (`task.phase[2]`).
+    pub(crate) fn validate(&self, world: &World) -> Result<(), (String, String)> {
         if self.phases.is_empty() {
-            return Err("the task has no `[[task.phase]]`".into());
+            return Err(("task".into(), "the task has no `[[task.phase]]`".into()));
         }
-        check_frame(&self.goal_frame, "task.goal_frame")?;
-        let states = world.spec.contact_states.len();
         for (i, p) in self.phases.iter().enumerate() {
-            let at = format!("task.phase[{i}]");
-            if usize::from(p.label) >= states {
-                return Err(format!(
-                    "{at}: label {} but only {states} contact_states",
-                    p.label
-                ));
-            }
-            check_frame(&p.frame, &at)?;
-            match p.kind.as_str() {
-                "path" if p.via.is_empty() => {
-                    return Err(format!("{at}: a `path` needs `via` points"))
-                }
-                "move" if p.via.is_empty() && p.direction.is_none() => {
-                    return Err(format!("{at}: a `move` needs `via` or `direction`"))
-                }
-                "path" | "move" => {}
-                other => return Err(format!("{at}: kind must be path or move, not `{other}`")),
-            }
-            if !(0.0..90.0).contains(&p.push_sweep_deg) {
-                return Err(format!("{at}: push_sweep_deg must be in [0, 90)"));
-            }
-            if p.push_sweep_deg > 0.0 && (p.kind != "move" || p.direction.is_none()) {
-                return Err(format!(
-                    "{at}: push_sweep_deg swings the push about a `move`'s `direction`: give one"
-                ));
-            }
-            if p.speed_mm_per_s.is_nan() || p.speed_mm_per_s <= 0.0 {
-                return Err(format!("{at}: speed_mm_per_s must be positive"));
-            }
-            match p.until.as_str() {
-                "contact" | "release" => {
-                    if let Some(g) = &p.until_group {
-                        if !world.has_group(g) {
-                            return Err(format!("{at}: no piece has group `{g}`"));
-                        }
-                    }
-                }
-                "distance" if p.distance_mm <= 0.0 => {
-                    return Err(format!("{at}: until = distance needs distance_mm > 0"))
-                }
-                "distance" => {}
-                "end" if p.kind == "move" && p.via.is_empty() => {
-                    return Err(format!("{at}: a `move` without via points never ends"))
-                }
-                "end" => {}
-                other => {
-                    return Err(format!(
-                        "{at}: until must be contact, distance, release or end, not `{other}`"
-                    ))
-                }
-            }
+            p.validate(world)
+                .map_err(|e| (format!("task.phase[{i}]"), e))?;
         }
         Ok(())
     }
 }
 
-fn check_frame(frame: &str, at: &str) -> Result<(), String> {
-    match frame {
-        "world" | "workpiece" => Ok(()),
-        other => Err(format!(
-            "{at}: frame must be world or workpiece, not `{other}`"
-        )),
+impl PhaseSpec {
+    fn validate(&self, world: &World) -> Result<(), String> {
+        let states = world.spec.contact_states.len();
+        if usize::from(self.label) >= states {
+            return Err(format!(
+                "label {} but only {states} contact_states",
+                self.label
+            ));
+        }
+        let is_move = self.kind == PhaseKind::Move;
+        if self.via.is_empty() && (!is_move || self.direction.is_none()) {
+            return Err(match self.kind {
+                PhaseKind::Path => "a `path` needs `via` points".into(),
+                PhaseKind::Move => "a `move` needs `via` or `direction`".into(),
+            });
+        }
+        if !(0.0..90.0).contains(&self.push_sweep_deg) {
+            return Err("push_sweep_deg must be in [0, 90)".into());
+        }
+        if self.push_sweep_deg > 0.0 && (!is_move || self.direction.is_none()) {
+            return Err(
+                "push_sweep_deg swings the push about a `move`'s `direction`: give one".into(),
+            );
+        }
+        if self.speed_mm_per_s.is_nan() || self.speed_mm_per_s <= 0.0 {
+            return Err("speed_mm_per_s must be positive".into());
+        }
+        match self.until {
+            Until::Contact | Until::Release => match &self.until_group {
+                Some(g) if !world.has_group(g) => Err(format!("no piece has group `{g}`")),
+                _ => Ok(()),
+            },
+            Until::Distance if self.distance_mm <= 0.0 => {
+                Err("until = distance needs distance_mm > 0".into())
+            }
+            Until::End if is_move && self.via.is_empty() => {
+                Err("a `move` without via points never ends".into())
+            }
+            Until::Distance | Until::End => Ok(()),
+        }
     }
 }

@@ -3,10 +3,11 @@
 //! and the task the simulated human performs. Parsed from TOML; the format
 //! is documented in examples/worlds/README.md.
 
+use crate::error::WorldError;
 use crate::geometry::{rotation_xyz_deg, ConvexPolyhedron, Vec3};
-use crate::task::TaskSpec;
+use crate::task::{Frame, TaskSpec};
 use nalgebra::Matrix3;
-use phd_demo::Misalignment;
+use phd_demo::{Misalignment, Placement};
 use serde::Deserialize;
 
 /// A world file as written (TOML).
@@ -34,16 +35,13 @@ pub struct WorldSpec {
     #[serde(default, rename = "obstacle")]
     pub obstacles: Vec<PieceSpec>,
     pub task: TaskSpec,
-    /// Where the world lies in the robot's base frame (the work cell).
+    /// Where the world lies in the robot's base frame (the work cell):
+    /// demonstrations are recorded in the world frame; `phd analyze` writes
+    /// the script in the base frame through it, and the simulated robot
+    /// places the world with it.
     #[serde(default)]
-    pub placement: PlacementSpec,
+    pub placement: Placement,
 }
-
-/// The pose of the world frame in the robot base frame (phd-demo's
-/// [`phd_demo::Placement`]): demonstrations are recorded in the world frame;
-/// `phd analyze` writes the script in the base frame through it, and the
-/// simulated robot places the world with it.
-pub use phd_demo::Placement as PlacementSpec;
 
 fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]
@@ -59,15 +57,42 @@ fn default_hand_stiffness() -> f64 {
 pub struct NoiseSpec {
     /// Position noise: half-width (uniform) or standard deviation (gaussian), mm.
     pub position_mm: f64,
-    /// `uniform` (the thesis's ±2 mm sensor) or `gaussian`.
-    #[serde(default = "default_kind")]
-    pub position_kind: String,
+    #[serde(default)]
+    pub position_kind: NoiseKind,
     /// Force noise standard deviation, N.
     pub force_n: f64,
 }
 
-fn default_kind() -> String {
-    "uniform".into()
+/// The law of the position noise.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NoiseKind {
+    /// Uniform in ± `position_mm` (the thesis's ±2 mm sensor).
+    #[default]
+    Uniform,
+    /// Normal with standard deviation `position_mm`.
+    Gaussian,
+}
+
+/// The kind of a convex piece.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// An axis-aligned box from `min` to `max`.
+    Box,
+    /// A convex polygon in the plane across `axis`, extruded over `extrude`.
+    Prism,
+    /// The convex hull of `vertices`.
+    Hull,
+}
+
+/// A coordinate axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
 }
 
 /// The workpiece: its nominal pose, misalignment ranges and convex pieces.
@@ -103,14 +128,14 @@ pub struct PieceSpec {
     /// to the name.
     #[serde(default)]
     pub group: Option<String>,
-    pub shape: String,
+    pub shape: Shape,
     #[serde(default)]
     pub min: Option<[f64; 3]>,
     #[serde(default)]
     pub max: Option<[f64; 3]>,
     /// Prism axis: `x` (polygon in y,z), `y` (polygon in x,z), `z` (x,y).
     #[serde(default)]
-    pub axis: Option<String>,
+    pub axis: Option<Axis>,
     #[serde(default)]
     pub polygon: Option<Vec<[f64; 2]>>,
     #[serde(default)]
@@ -151,14 +176,34 @@ impl Pose {
 }
 
 impl World {
-    /// Parses a world; `file` names it in errors.
-    pub fn from_toml_str(text: &str, file: &str) -> Result<World, String> {
-        let spec: WorldSpec = toml::from_str(text).map_err(|e| format!("{file}: {e}"))?;
+    /// Parses a world; `file` names it in errors, which give the line
+    /// and column of what is wrong.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<World, WorldError> {
+        let spec: WorldSpec = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map(|s| s.start);
+            let message = e.message().trim_end().to_string();
+            // The whole line the parser points into, so the key shows.
+            let shown = offset
+                .and_then(|o| {
+                    let start = text.get(..o)?.rfind('\n').map_or(0, |i| i + 1);
+                    text[start..].lines().next()
+                })
+                .unwrap_or("");
+            let message = if shown.is_empty() {
+                message
+            } else {
+                format!("{message}: `{}`", shown.trim())
+            };
+            WorldError::at(text, file, offset, message)
+        })?;
         let mut pieces = Vec::new();
         for (list, on_workpiece) in [(&spec.workpiece.pieces, true), (&spec.obstacles, false)] {
             for p in list {
-                let shape =
-                    build_shape(p).map_err(|e| format!("{file}: piece `{}`: {e}", p.name))?;
+                let shape = build_shape(p).map_err(|e| {
+                    let offset = find(text, &format!("name = \"{}\"", p.name), 0)
+                        .or_else(|| find(text, &format!("\"{}\"", p.name), 0));
+                    WorldError::at(text, file, offset, format!("piece `{}`: {e}", p.name))
+                })?;
                 pieces.push(Piece {
                     name: p.name.clone(),
                     group: p.group.clone().unwrap_or_else(|| p.name.clone()),
@@ -168,11 +213,14 @@ impl World {
             }
         }
         let world = World { spec, pieces };
-        world.validate().map_err(|e| format!("{file}: {e}"))?;
+        world.validate().map_err(|(at, e)| {
+            WorldError::at(text, file, locate(text, &at), format!("{at}: {e}"))
+        })?;
         Ok(world)
     }
 
-    fn validate(&self) -> Result<(), String> {
+    /// What the types cannot say; the error names the key or table.
+    fn validate(&self) -> Result<(), (String, String)> {
         let s = &self.spec;
         let positive = [
             ("sample_rate_hz", s.sample_rate_hz),
@@ -181,17 +229,14 @@ impl World {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("`{name}` must be a positive number, not {v}"));
+                return Err((name.into(), format!("must be a positive number, not {v}")));
             }
         }
-        if !(s.friction >= 0.0 && s.tool_mass_kg >= 0.0) {
-            return Err("`friction` and `tool_mass_kg` must not be negative".into());
+        if !(s.friction >= 0.0) {
+            return Err(("friction".into(), "must not be negative".into()));
         }
-        if !matches!(s.noise.position_kind.as_str(), "uniform" | "gaussian") {
-            return Err(format!(
-                "`noise.position_kind` must be `uniform` or `gaussian`, not `{}`",
-                s.noise.position_kind
-            ));
+        if !(s.tool_mass_kg >= 0.0) {
+            return Err(("tool_mass_kg".into(), "must not be negative".into()));
         }
         s.task.validate(self)
     }
@@ -214,6 +259,29 @@ impl World {
         }
     }
 
+    /// The goal of the sphere centre, world frame, for a misalignment: a
+    /// `goal_frame = "workpiece"` goal moves with the workpiece.
+    pub fn goal_world_mm(&self, m: &Misalignment) -> Vec3 {
+        let task = &self.spec.task;
+        let goal = Vec3::from(task.goal);
+        match task.goal_frame {
+            Frame::Workpiece => self.workpiece_pose(m).apply(&goal),
+            Frame::World => goal,
+        }
+    }
+
+    /// A world-frame point in the goal's frame (the misaligned workpiece
+    /// frame for a `goal_frame = "workpiece"` goal), as the goal is written.
+    pub fn in_goal_frame_mm(&self, world_mm: Vec3, m: &Misalignment) -> Vec3 {
+        match self.spec.task.goal_frame {
+            Frame::Workpiece => {
+                let pose = self.workpiece_pose(m);
+                pose.rotation.transpose() * (world_mm - pose.translation)
+            }
+            Frame::World => world_mm,
+        }
+    }
+
     /// The pieces in the world frame for a workpiece pose.
     pub fn placed_pieces(&self, pose: &Pose) -> Vec<ConvexPolyhedron> {
         self.pieces
@@ -230,48 +298,75 @@ impl World {
 }
 
 fn build_shape(p: &PieceSpec) -> Result<ConvexPolyhedron, String> {
-    match p.shape.as_str() {
-        "box" => {
+    match p.shape {
+        Shape::Box => {
             let (Some(min), Some(max)) = (p.min, p.max) else {
                 return Err("a `box` needs `min` and `max`".into());
             };
             if (0..3).any(|k| min[k] >= max[k]) {
                 return Err(format!("box `min` {min:?} must be below `max` {max:?}"));
             }
-            ConvexPolyhedron::cuboid(Vec3::from(min), Vec3::from(max))
+            ConvexPolyhedron::cuboid(Vec3::from(min), Vec3::from(max)).map_err(|e| e.to_string())
         }
-        "prism" => {
-            let (Some(axis), Some(poly), Some(ext)) = (&p.axis, &p.polygon, p.extrude) else {
+        Shape::Prism => {
+            let (Some(axis), Some(poly), Some(ext)) = (p.axis, &p.polygon, p.extrude) else {
                 return Err("a `prism` needs `axis`, `polygon` and `extrude`".into());
             };
             if ext[0] >= ext[1] {
                 return Err(format!("prism `extrude` {ext:?} must increase"));
             }
-            let lift = |q: &[f64; 2], e: f64| -> Result<Vec3, String> {
-                Ok(match axis.as_str() {
-                    "x" => Vec3::new(e, q[0], q[1]),
-                    "y" => Vec3::new(q[0], e, q[1]),
-                    "z" => Vec3::new(q[0], q[1], e),
-                    other => return Err(format!("prism `axis` must be x, y or z, not `{other}`")),
-                })
+            let lift = |q: &[f64; 2], e: f64| match axis {
+                Axis::X => Vec3::new(e, q[0], q[1]),
+                Axis::Y => Vec3::new(q[0], e, q[1]),
+                Axis::Z => Vec3::new(q[0], q[1], e),
             };
             let mut pts = Vec::new();
             for q in poly {
-                pts.push(lift(q, ext[0])?);
-                pts.push(lift(q, ext[1])?);
+                pts.push(lift(q, ext[0]));
+                pts.push(lift(q, ext[1]));
             }
             check_convex(poly)?;
-            ConvexPolyhedron::hull(&pts)
+            ConvexPolyhedron::hull(&pts).map_err(|e| e.to_string())
         }
-        "hull" => {
+        Shape::Hull => {
             let Some(v) = &p.vertices else {
                 return Err("a `hull` needs `vertices`".into());
             };
             let pts: Vec<Vec3> = v.iter().map(|a| Vec3::from(*a)).collect();
-            ConvexPolyhedron::hull(&pts)
+            ConvexPolyhedron::hull(&pts).map_err(|e| e.to_string())
         }
-        other => Err(format!("`shape` must be box, prism or hull, not `{other}`")),
     }
+}
+
+/// Byte offset of `needle` in `text` at or after `from`.
+fn find(text: &str, needle: &str, from: usize) -> Option<usize> {
+    text.get(from..)?.find(needle).map(|i| from + i)
+}
+
+/// Where the key or table a check names is written: a top-level key's
+/// line, or the header of `[[task.phase]]` number i; None for the task as
+/// a whole.
+fn locate(text: &str, at: &str) -> Option<usize> {
+    if let Some(i) = at
+        .strip_prefix("task.phase[")
+        .and_then(|r| r.strip_suffix(']'))
+        .and_then(|i| i.parse::<usize>().ok())
+    {
+        let mut offset = 0;
+        for _ in 0..=i {
+            offset = find(text, "[[task.phase]]", offset)? + 1;
+        }
+        return Some(offset - 1);
+    }
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let key = line.split('=').next().unwrap_or("").trim();
+        if key == at {
+            return Some(offset + line.len() - line.trim_start().len());
+        }
+        offset += line.len();
+    }
+    None
 }
 
 /// A prism whose polygon is not convex would silently become its hull.

@@ -1,6 +1,7 @@
 //! The example worlds, embedded so the `phd` binary works from any
 //! directory: `obstacles2d`, `obstacles3d`, `corner`, `lid_on_box`.
 
+use crate::error::WorldError;
 use crate::world::World;
 
 /// Names and TOML text of the built-in worlds.
@@ -21,14 +22,15 @@ pub const BUILTIN: [(&str, &str); 4] = [
 ];
 
 /// A built-in world by name.
-pub fn builtin(name: &str) -> Result<World, String> {
-    let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
-        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
-        format!(
-            "no built-in world `{name}` (built-in: {})",
-            names.join(", ")
-        )
-    })?;
+pub fn builtin(name: &str) -> Result<World, WorldError> {
+    let (_, text) =
+        BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| WorldError::UnknownBuiltin {
+                name: name.to_string(),
+                builtin: BUILTIN.iter().map(|(n, _)| *n).collect(),
+            })?;
     World::from_toml_str(text, &format!("examples/worlds/{name}.toml"))
 }
 
@@ -42,11 +44,14 @@ pub fn builtin_text(name: &str) -> Option<&'static str> {
 /// its TOML text.
 pub fn resolve(
     name_or_path: &str,
-    read: impl FnOnce(&str) -> Option<Result<String, String>>,
-) -> Result<(World, String), String> {
+    read: impl FnOnce(&str) -> Option<std::io::Result<String>>,
+) -> Result<(World, String), WorldError> {
     match read(name_or_path) {
         Some(Ok(text)) => Ok((World::from_toml_str(&text, name_or_path)?, text)),
-        Some(Err(e)) => Err(format!("{name_or_path}: {e}")),
+        Some(Err(e)) => Err(WorldError::Unreadable {
+            file: name_or_path.to_string(),
+            message: e.to_string(),
+        }),
         None => {
             let world = builtin(name_or_path)?;
             Ok((

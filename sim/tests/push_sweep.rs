@@ -72,9 +72,13 @@ fn a_sweep_needs_a_move_direction_and_an_angle_below_90_degrees() {
         "wiggle_mm = 2.0\npush_sweep_deg = 5.0",
         1,
     );
-    let err = World::from_toml_str(&on_path, "bad/corner.toml").expect_err("path");
+    let err = World::from_toml_str(&on_path, "bad/corner.toml")
+        .expect_err("path")
+        .to_string();
     assert!(err.contains("push_sweep_deg"), "{err}");
     let wide = text.replacen("push_sweep_deg = 14.0", "push_sweep_deg = 95.0", 1);
-    let err = World::from_toml_str(&wide, "bad/corner.toml").expect_err("wide");
+    let err = World::from_toml_str(&wide, "bad/corner.toml")
+        .expect_err("wide")
+        .to_string();
     assert!(err.contains("[0, 90)"), "{err}");
 }

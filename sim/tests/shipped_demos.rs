@@ -19,10 +19,8 @@ fn check(dir: &str, count: usize, rate_hz: f64, states: usize) {
         assert_eq!(truth.labels.len(), n);
         assert_eq!(truth.true_position_mm.len(), n);
         assert_eq!(truth.sample_rate_hz, rate_hz);
-        assert_eq!(
-            file.metadata.get("tool_mass_kg"),
-            Some(&truth.tool_mass_kg.to_string())
-        );
+        assert_eq!(file.metadata.tool_mass_kg, Some(truth.tool_mass_kg));
+        assert_eq!(file.metadata.gravity_m_per_s2, Some(truth.gravity_m_per_s2));
         let distinct: std::collections::BTreeSet<u8> = truth.labels.iter().copied().collect();
         assert_eq!(distinct.len(), states, "{}", csv.display());
         let dt = file.demonstration.samples[1].t_s - file.demonstration.samples[0].t_s;

@@ -43,15 +43,39 @@ fn bad_worlds_are_rejected_with_file_and_reason() {
             ),
             "not convex",
         ),
-        (corner_with("until = \"distance\"", "until = \"whenever\""), "until must be"),
+        (corner_with("until = \"distance\"", "until = \"whenever\""), "unknown variant `whenever`"),
         (corner_with("[noise]", "[noise]\nbogus = 1"), "bogus"),
     ];
     for (text, expected) in cases {
-        let err = World::from_toml_str(&text, "bad/corner.toml").expect_err(expected);
-        assert!(err.starts_with("bad/corner.toml"), "{err}");
+        let err = World::from_toml_str(&text, "bad/corner.toml")
+            .expect_err(expected)
+            .to_string();
+        assert!(err.starts_with("bad/corner.toml:"), "{err}");
         assert!(err.contains(expected), "expected `{expected}` in: {err}");
     }
-    let err = worlds::builtin("nowhere").expect_err("unknown");
+    // The line and column point at the value (counted here by hand).
+    let text = corner_with("friction = 0.45", "friction = \"high\"");
+    let line = 1 + text[..text.find("friction = \"high\"").expect("edited")]
+        .matches('\n')
+        .count();
+    let err = World::from_toml_str(&text, "bad/corner.toml").expect_err("friction");
+    assert!(
+        err.to_string()
+            .starts_with(&format!("bad/corner.toml:{line}:12: ")),
+        "{err}"
+    );
+    // A check after parsing points at the header of the phase it refuses.
+    let text = corner_with("label = 5", "label = 9");
+    let at = text.find("label = 9").expect("edited");
+    let header = text[..at].rfind("[[task.phase]]").expect("a phase");
+    let line = 1 + text[..header].matches('\n').count();
+    let err = World::from_toml_str(&text, "bad/corner.toml").expect_err("label");
+    assert!(
+        err.to_string()
+            .starts_with(&format!("bad/corner.toml:{line}:1: task.phase[")),
+        "{err}"
+    );
+    let err = worlds::builtin("nowhere").expect_err("unknown").to_string();
     assert!(err.contains("corner"), "{err}");
 }
 

@@ -75,10 +75,7 @@ mod tests {
             let text = std::fs::read_to_string(&path).expect("csv written");
             let file = phd_demo::read_csv(&text, &path.display().to_string()).expect("parses");
             assert_eq!(file.demonstration, sim.demonstration);
-            assert_eq!(
-                file.metadata.get("tool_mass_kg").map(String::as_str),
-                Some("0.35")
-            );
+            assert_eq!(file.metadata.tool_mass_kg, Some(0.35));
             let json = std::fs::read_to_string(out.join(format!("demo_{i:02}.truth.json")))
                 .expect("sidecar");
             let truth = phd_demo::GroundTruth::from_json(&json, "sidecar").expect("sidecar parses");

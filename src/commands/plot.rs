@@ -18,29 +18,18 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let mut files = Vec::new();
     for demo in phd::pipeline::folder::read_csvs(&args.dir)? {
-        let mass: f64 = demo
-            .metadata
-            .get("tool_mass_kg")
-            .and_then(|m| m.parse().ok())
-            .unwrap_or(0.0);
-        let g = demo
-            .metadata
-            .get("gravity_m_per_s2")
-            .and_then(|g| {
-                let v: Vec<f64> = g.split(',').filter_map(|c| c.trim().parse().ok()).collect();
-                (v.len() == 3).then(|| [v[0], v[1], v[2]])
-            })
-            .unwrap_or([0.0, 0.0, -9.81]);
+        let mass = demo.metadata.tool_mass_or_zero_kg();
+        let g = demo.metadata.gravity_or_standard_m_per_s2();
         files.push((demo.demonstration, mass, g));
     }
     let world_path = args.dir.join("world.toml");
     let world = if world_path.is_file() {
         let text = std::fs::read_to_string(&world_path)
             .with_context(|| format!("cannot read {}", world_path.display()))?;
-        Some(
-            phd_sim::World::from_toml_str(&text, &world_path.display().to_string())
-                .map_err(anyhow::Error::msg)?,
-        )
+        Some(phd_sim::World::from_toml_str(
+            &text,
+            &world_path.display().to_string(),
+        )?)
     } else {
         None
     };

@@ -5,7 +5,7 @@
 //! event log.
 
 use super::check::refuse;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use phd::pipeline::check::{check_file, RobotSpec, Target};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
@@ -60,7 +60,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         watchdog_cycles: args.watchdog_cycles,
         ..ExecutorConfig::default()
     };
-    let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
+    let stop = stop_on_ctrl_c().context("cannot install the Ctrl-C handler")?;
     let mut bus = Bus::new(&args.lcm)?;
     if let Some(log) = &args.record {
         bus.record(log)

@@ -4,7 +4,7 @@
 //! until Ctrl-C, `--duration-s`, or (with `--until-task-ends`) the end of
 //! the executor's task.
 
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::bus::Bus;
 use phd_runtime::node::{run_robot, stop_on_ctrl_c};
@@ -53,9 +53,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let (world, _) = phd_sim::worlds::resolve(&args.world, |p| {
         std::path::Path::new(p)
             .is_file()
-            .then(|| std::fs::read_to_string(p).map_err(|e| e.to_string()))
-    })
-    .map_err(|e| anyhow!(e))?;
+            .then(|| std::fs::read_to_string(p))
+    })?;
     if !(args.rate_hz.is_finite() && args.rate_hz > 0.0 && args.duration_s >= 0.0) {
         return Err(anyhow!(
             "--rate-hz must be positive and --duration-s not negative"
@@ -63,11 +62,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let config = SimRobotConfig {
         seed: args.seed,
-        world_origin_mm: match &args.world_origin_mm {
-            Some(v) => point(v)?,
-            None => world.spec.placement.origin_mm,
+        placement: phd_demo::Placement {
+            origin_mm: match &args.world_origin_mm {
+                Some(v) => point(v)?,
+                None => world.spec.placement.origin_mm,
+            },
+            yaw_deg: args.world_yaw_deg.unwrap_or(world.spec.placement.yaw_deg),
         },
-        world_yaw_deg: args.world_yaw_deg.unwrap_or(world.spec.placement.yaw_deg),
         start_mm: args.start_mm.as_deref().map(point).transpose()?,
         ..SimRobotConfig::default()
     };
@@ -78,7 +79,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         "sim-robot `{}` on {}: misalignment {:?} mm, {:?} deg; tool at [{:.1}, {:.1}, {:.1}] mm",
         world.spec.name, args.lcm, m.translation_mm, m.rotation_deg, p.x, p.y, p.z
     );
-    let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
+    let stop = stop_on_ctrl_c().context("cannot install the Ctrl-C handler")?;
     let mut bus = Bus::new(&args.lcm)?;
     let stats = run_robot(
         &mut bus,

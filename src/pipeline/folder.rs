@@ -162,39 +162,21 @@ fn read_truth(path: &Path) -> Result<Option<GroundTruth>> {
     Ok(Some(GroundTruth::from_json(&text, &shown)?))
 }
 
-fn metadata_number(file: &DemoFile, key: &str, shown: &str) -> Result<Option<Vec<f64>>> {
-    file.metadata
-        .get(key)
-        .map(|v| {
-            v.split(',')
-                .map(|x| x.trim().parse::<f64>())
-                .collect::<Result<Vec<f64>, _>>()
-                .map_err(|_| anyhow::anyhow!("{shown}: metadata `{key}: {v}` is not a number list"))
-        })
-        .transpose()
-}
-
 /// The tool's weight on the sensor, from the CSV metadata (the same in every
 /// file, or the analysis would mix recordings).
 pub fn gravity_of(files: &[DemoFile]) -> Result<GravityLoad> {
     let mut load: Option<GravityLoad> = None;
     for f in files {
-        let name = &f.demonstration.name;
-        let mass = metadata_number(f, "tool_mass_kg", name)?.and_then(|v| v.first().copied());
-        let g = metadata_number(f, "gravity_m_per_s2", name)?;
         let this = GravityLoad {
-            tool_mass_kg: mass.unwrap_or(0.0),
-            gravity_m_per_s2: match g.as_deref() {
-                Some([x, y, z]) => [*x, *y, *z],
-                Some(_) => bail!("{name}: gravity_m_per_s2 needs 3 numbers"),
-                None => [0.0, 0.0, -9.81],
-            },
+            tool_mass_kg: f.metadata.tool_mass_or_zero_kg(),
+            gravity_m_per_s2: f.metadata.gravity_or_standard_m_per_s2(),
         };
         match load {
             None => load = Some(this),
-            Some(l) if l != this => {
-                bail!("{name}: tool mass or gravity differs from the other demonstrations")
-            }
+            Some(l) if l != this => bail!(
+                "{}: tool mass or gravity differs from the other demonstrations",
+                f.demonstration.name
+            ),
             Some(_) => {}
         }
     }

@@ -26,22 +26,27 @@ pub struct Shard {
     pub count: usize,
 }
 
+/// Text that is not a shard `K/N`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BadShard(pub String);
+
+impl std::fmt::Display for BadShard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a shard is K/N with 1 <= K <= N, not `{}`", self.0)
+    }
+}
+
+impl std::error::Error for BadShard {}
+
 impl Shard {
     /// `K/N` with 1 <= K <= N, as on the command line.
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let (k, n) = text
-            .split_once('/')
-            .ok_or_else(|| format!("a shard is K/N (1 <= K <= N), not `{text}`"))?;
-        let (k, n): (usize, usize) = (
-            k.trim()
-                .parse()
-                .map_err(|e| format!("shard `{text}`: {e}"))?,
-            n.trim()
-                .parse()
-                .map_err(|e| format!("shard `{text}`: {e}"))?,
-        );
+    pub fn parse(text: &str) -> Result<Shard, BadShard> {
+        let bad = || BadShard(text.to_string());
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let k: usize = k.trim().parse().map_err(|_| bad())?;
+        let n: usize = n.trim().parse().map_err(|_| bad())?;
         if k == 0 || k > n {
-            return Err(format!("a shard is K/N with 1 <= K <= N, not `{text}`"));
+            return Err(bad());
         }
         Ok(Shard { k: k - 1, count: n })
     }

@@ -6,7 +6,6 @@
 use anyhow::{Context, Result};
 use phd_compiler::plan::Plan;
 use phd_eval::lockstep::{run_lockstep, Tamper};
-use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_eval::{Cell, Release};
 use phd_runtime::bus::Bus;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
@@ -37,15 +36,7 @@ impl SimulatedRun {
 pub fn run(world: &phd_sim::World, plan: Plan, seed: u64, log: &Path) -> Result<SimulatedRun> {
     let cell = Cell::of(world.clone());
     let misalignment = cell.misalignment(seed);
-    let mut robot = SimRobot::new(
-        world,
-        SimRobotConfig {
-            misalignment: Some(misalignment),
-            world_origin_mm: cell.placement.origin_mm,
-            world_yaw_deg: cell.placement.yaw_deg,
-            ..SimRobotConfig::default()
-        },
-    );
+    let mut robot = cell.robot(misalignment);
     let mut bus = Bus::new("memq://")?;
     let _ = std::fs::remove_file(log);
     bus.record(log)
@@ -63,7 +54,6 @@ pub fn run(world: &phd_sim::World, plan: Plan, seed: u64, log: &Path) -> Result<
             Tamper::Publish
         },
     )?;
-    let end_world = robot.to_world(release.part_mm(robot.position_mm()));
     Ok(SimulatedRun {
         outcome: report.outcome,
         cycles: report.cycles,
@@ -72,7 +62,7 @@ pub fn run(world: &phd_sim::World, plan: Plan, seed: u64, log: &Path) -> Result<
             .iter()
             .map(|e| (e.name.clone(), e.cycle))
             .collect(),
-        goal_error_mm: (end_world - cell.goal_world_mm(&misalignment)).norm(),
+        goal_error_mm: cell.end(&robot, &release, &misalignment).goal_error_mm,
         goal_tolerance_mm: world.spec.task.goal_tolerance_mm,
         misalignment,
     })

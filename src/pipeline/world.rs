@@ -8,11 +8,9 @@ use std::path::Path;
 /// demonstrations as `world.toml`).
 pub fn resolve(name_or_file: &str) -> Result<(phd_sim::World, String)> {
     phd_sim::worlds::resolve(name_or_file, |p| {
-        Path::new(p)
-            .is_file()
-            .then(|| std::fs::read_to_string(p).map_err(|e| e.to_string()))
+        Path::new(p).is_file().then(|| std::fs::read_to_string(p))
     })
-    .map_err(anyhow::Error::msg)
+    .map_err(anyhow::Error::from)
 }
 
 /// The world file at `path`.
@@ -20,5 +18,5 @@ pub fn read(path: &Path) -> Result<phd_sim::World> {
     let shown = path.display().to_string();
     let text =
         std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {shown}: {e}"))?;
-    phd_sim::World::from_toml_str(&text, &shown).map_err(anyhow::Error::msg)
+    Ok(phd_sim::World::from_toml_str(&text, &shown)?)
 }

@@ -19,9 +19,8 @@ use phd_analysis::free_space::{
     analyse_planar, plan_free_motion, FreeMotionConfig, FreeMotionPlan,
 };
 use phd_compiler::plan::{Motion, Plan, PointFrame, Step, Subtask};
-use phd_demo::Demonstration;
+use phd_demo::{Demonstration, Placement};
 use phd_eval::SimReport;
-use phd_sim::world::PlacementSpec;
 use phd_sim::World;
 
 pub use crate::pipeline::folder::Demo;
@@ -46,7 +45,7 @@ pub struct Artefacts {
 impl Artefacts {
     /// The world's placement in the robot base frame (identity without a
     /// world).
-    pub fn placement(&self) -> PlacementSpec {
+    pub fn placement(&self) -> Placement {
         self.world
             .as_ref()
             .map(|w| w.spec.placement)
@@ -92,12 +91,6 @@ impl Artefacts {
             })
             .collect()
     }
-}
-
-/// A base-frame point in the world frame (inverse of
-/// [`PlacementSpec::to_base`]).
-pub fn base_to_world(placement: &PlacementSpec, base_mm: [f64; 3]) -> [f64; 3] {
-    placement.to_world(base_mm)
 }
 
 /// The free-motion analysis recomputed from the demonstrations' free-motion
@@ -182,29 +175,4 @@ pub use html::Plots;
 pub fn render(a: &Artefacts) -> (String, Plots) {
     let fm = free_motion(a);
     html::page(a, &fm)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn base_to_world_inverts_to_base() {
-        let p = PlacementSpec {
-            origin_mm: [325.0, 120.0, 5.0],
-            yaw_deg: 180.0,
-        };
-        let w = [12.0, -40.0, 50.0];
-        let back = base_to_world(&p, p.to_base(w));
-        for k in 0..3 {
-            assert!((back[k] - w[k]).abs() < 1e-9, "{back:?}");
-        }
-        let p = PlacementSpec {
-            origin_mm: [0.0, 0.0, 0.0],
-            yaw_deg: 90.0,
-        };
-        // A quarter turn: world x is base y.
-        let b = p.to_base([1.0, 0.0, 0.0]);
-        assert!((b[1] - 1.0).abs() < 1e-12 && b[0].abs() < 1e-12);
-    }
 }

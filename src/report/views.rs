@@ -5,7 +5,7 @@
 //! buffer drawn as a band of width 2b, and the path of `task.phd` mapped back
 //! from the robot base frame.
 
-use super::{base_to_world, Artefacts, FreeMotion};
+use super::{Artefacts, FreeMotion};
 use phd_compiler::plan::{Motion, PointFrame};
 use phd_sim::plot::chart::{Chart, Style};
 
@@ -27,7 +27,7 @@ fn script_paths(a: &Artefacts) -> Vec<Vec<[f64; 3]>> {
             } => Some(
                 points_mm
                     .iter()
-                    .map(|p| base_to_world(&placement, [p.x, p.y, p.z]))
+                    .map(|p| placement.to_world([p.x, p.y, p.z]))
                     .collect(),
             ),
             _ => None,

@@ -2,8 +2,9 @@
 //! Codes are stable: never renumber or reuse one. Grouped by stage: E00xx
 //! syntax, E01xx names, E02xx units, E03xx values and geometry, E04xx the
 //! robot model, E05xx what a target can sense, M00xx what the Movemaster
-//! backend (the RV-M1 controller and its profile) cannot do. The compiler
-//! only knows the ids; the targets crate reports the M00xx codes. Ids that
+//! backend (the RV-M1 controller and its profile) cannot do, D00xx a
+//! demonstration file that cannot be read. The compiler only knows the ids;
+//! the targets crate reports the M00xx codes, phd-demo the D00xx ones. Ids that
 //! were merged into another code are [`RETIRED`]: they stay reserved.
 
 /// A stable diagnostic code.
@@ -40,6 +41,15 @@ pub enum Code {
     TooManyPositions,
     TooManyLines,
     PositionOutOfRange,
+    DemoMissingColumn,
+    DemoNonNumericCell,
+    DemoNotFinite,
+    DemoTimeNotIncreasing,
+    DemoTruncatedLine,
+    DemoExtraCells,
+    DemoUnreadable,
+    DemoDuplicateColumn,
+    DemoBadMetadata,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -163,6 +173,33 @@ pub const CODES: &[CodeInfo] = &[
     info(Code::PositionOutOfRange, "M0010", "position outside the controller's coordinate range",
         "`PD` arguments beyond the controller's ranges are a position error (ER 2); a profile may narrow them below what the arm reaches.",
         "move to [300, 0, 100] mm   (with `x_mm = [-700, 250]` in the profile)"),
+    info(Code::DemoMissingColumn, "D0001", "demonstration file: missing column or header",
+        "A demonstration CSV must name the columns t,x,y,z,fx,fy,fz,grip in its header (any order); without one a sample cannot be read.",
+        "t,x,y,z,fx,fy,grip"),
+    info(Code::DemoNonNumericCell, "D0002", "demonstration file: a cell is not a number",
+        "Every sample cell is a number (grip 0 or 1); a guess would put the tool somewhere it never was.",
+        "0.01,12,abc,3,0,0,0,1"),
+    info(Code::DemoNotFinite, "D0003", "demonstration file: NaN or infinite value",
+        "Segmentation and the force estimates need finite samples.",
+        "0.01,12,NaN,3,0,0,0,1"),
+    info(Code::DemoTimeNotIncreasing, "D0004", "demonstration file: time does not increase",
+        "Velocities are differences over time; a repeated or earlier time divides by zero or reverses the motion.",
+        "0.02,… then 0.01,…"),
+    info(Code::DemoTruncatedLine, "D0005", "demonstration file: truncated line",
+        "A line with fewer cells than the header is a recording cut short, not a sample.",
+        "0.01,12,3"),
+    info(Code::DemoExtraCells, "D0006", "demonstration file: more cells than the header",
+        "An extra cell means the columns are not the ones the header names.",
+        "0.01,1,2,3,0,0,0,1,7"),
+    info(Code::DemoUnreadable, "D0007", "demonstration file cannot be read",
+        "The file could not be read as UTF-8 text, or a sidecar is not the JSON the simulator writes.",
+        "a binary file named demo_00.csv"),
+    info(Code::DemoDuplicateColumn, "D0008", "demonstration file: a column is named twice",
+        "Which of two `x` columns is the position would be a guess.",
+        "t,x,y,z,fx,fy,fz,grip,x"),
+    info(Code::DemoBadMetadata, "D0009", "demonstration file: bad metadata line",
+        "The `# key: value` lines before the header say how to read the forces (`tool_mass_kg`, `gravity_m_per_s2`) and where they were recorded; a value of the wrong kind, or a key given twice, is an error rather than a default that would leave the tool's weight in the contact forces.",
+        "# tool_mass_kg: 0.3 kg"),
 ];
 
 /// An id that was merged into another code. It is never given a new
@@ -222,6 +259,12 @@ impl Code {
     pub fn is_backend(self) -> bool {
         self.id().starts_with('M')
     }
+
+    /// Reported by phd-demo reading a demonstration file (D00xx), not by
+    /// the compiler.
+    pub fn is_demo_file(self) -> bool {
+        self.id().starts_with('D')
+    }
 }
 
 /// The retired id `id`, if it is one.
@@ -255,7 +298,7 @@ mod tests {
             "an id is live and retired, or twice"
         );
         assert!(ids.iter().all(|id| id.len() == 5
-            && (id.starts_with('E') || id.starts_with('M'))
+            && (id.starts_with('E') || id.starts_with('M') || id.starts_with('D'))
             && id[1..].bytes().all(|b| b.is_ascii_digit())));
     }
 

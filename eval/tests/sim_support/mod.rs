@@ -52,7 +52,10 @@ pub fn robot(
     SimRobot::new(
         world,
         SimRobotConfig {
-            world_origin_mm: origin,
+            placement: phd_demo::Placement {
+                origin_mm: origin,
+                yaw_deg: 0.0,
+            },
             misalignment,
             seed,
             ..SimRobotConfig::default()
@@ -67,8 +70,7 @@ pub fn placed_robot(world: &World, misalignment: Option<Misalignment>, seed: u64
     SimRobot::new(
         world,
         SimRobotConfig {
-            world_origin_mm: placement.origin_mm,
-            world_yaw_deg: placement.yaw_deg,
+            placement,
             misalignment,
             seed,
             ..SimRobotConfig::default()
