@@ -1,7 +1,7 @@
 //! End-to-end free-motion analysis, planar (fit, loops, region, buffer,
 //! shortest path) and spatial (fit, loops, zones, spine, quadrant method,
 //! shorter path, clearance): 10 demonstrations of 2,000 / 20,000 / 200,000
-//! samples (issue 4: 20,000 samples under 0.5 s, cost linear in samples).
+//! samples (the target: 20,000 samples under 0.5 s, cost linear in samples).
 
 #[path = "../tests/free_space_fixtures.rs"]
 mod fixtures;

@@ -248,7 +248,7 @@ fn run_seeds(
 /// The simulator's `corner` world: 0.8 mm position noise, 0.15 N force
 /// noise at 37 Hz. A line fitted to K samples over L mm resolves its
 /// direction to about σ√(12/K)/L: state 3 (32 mm, ~65 samples) to 0.6°,
-/// the longer edges to 0.15°, so the 0.2° bound on every
+/// the longer edges to 0.15°, so the required 0.2° bound on every
 /// demonstration is below what this noise allows; the test holds the
 /// medians to the noise limit and reports the tail.
 #[test]
@@ -294,7 +294,7 @@ fn corner_configuration_and_misalignment_over_50_seeds() {
         "the ramp and the floor are surfaces"
     );
     for (label, m, pm) in medians {
-        // Bounds at the noise limit, not at the 0.2°: the median of
+        // Bounds at the noise limit, not at the required 0.2°: the median of
         // a 2-D error of σ per axis is 1.18σ, and σ is ~0.15° for the long
         // states (measured medians 0.21°), ~0.6° for the 32 mm edge of
         // state 3 and ~0.3° for the ramp (line over ~60 mm and normal).

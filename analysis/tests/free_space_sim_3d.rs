@@ -285,23 +285,11 @@ fn path_is_shorter_than_every_demonstration() {
     }
 }
 
-/// 30 fresh seeds at b = 2 mm: prints the figures and which sets the
-/// method refuses; run with
-/// `cargo test -p phd-analysis --test free_space_sim_3d -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn sweep_30_seeds_2_mm() {
-    sweep(BUFFER_MM);
-}
-
-/// The same sweep at b = 1.5 mm.
-#[test]
-#[ignore]
-fn sweep_30_seeds_1_5_mm() {
-    sweep(1.5);
-}
-
-fn sweep(buffer_mm: f64) {
+/// 30 fresh seeds (100–129) at `buffer_mm`: prints the figures and which
+/// sets the method refuses. A report, not a test: run by
+/// `cargo run --release -p phd-analysis --example free_space_sweep [-- BUFFER_MM]`.
+#[allow(dead_code)]
+pub fn sweep(buffer_mm: f64) {
     let (mut done, mut failed, mut longer, mut no_baseline) = (Vec::new(), Vec::new(), 0, 0);
     for seed in 100..130 {
         let name = format!("seed {seed}");

@@ -37,7 +37,7 @@ use phd_sim::{demonstrate, worlds};
 
 const CI_SEEDS: [u64; 5] = [2001, 2002, 2003, 2004, 2005];
 const DEMOS: usize = 10;
-/// The issue's tolerance.
+/// The required tolerance.
 const TOLERANCE_MS: f64 = 50.0;
 
 fn options(truth: &GroundTruth) -> SegmentationOptions {
@@ -385,11 +385,12 @@ fn sweep_seeds() -> std::ops::RangeInclusive<u64> {
         .unwrap_or(3001..=3050)
 }
 
-/// The figures for the issue note: per boundary, the mean and largest
-/// error over 50 seeds of ten demonstrations.
-#[test]
-#[ignore]
-fn sweep_boundary_errors_over_50_seeds() {
+/// Per boundary, the mean and largest error over 50 seeds of ten
+/// demonstrations. A report, not a test: run by
+/// `cargo run --release -p phd-analysis --example segmentation_sweep`
+/// (`PHD_SWEEP_SEEDS=first-last` for other seeds).
+#[allow(dead_code)]
+pub fn sweep_boundary_errors() {
     for world in ["corner", "lid_on_box"] {
         let mut table: Vec<Vec<(f64, f64)>> = Vec::new();
         let mut failures = Vec::new();

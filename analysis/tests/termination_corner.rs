@@ -8,9 +8,10 @@
 //!
 //! The simulated human presses on for a reaction time (0.15–0.25 s) after
 //! it feels a new contact, as §5.3's model has it, and slows into a
-//! distance it knows (sim/src/phase.rs). 30-seed sweep (ignored test below,
-//! seeds 3001–3030): states 1, 2 and 3 type 1 in 30/30 sets, state 4 type 2
-//! in 30/30; state 5 (the back wall, a new contact) type 1 in 29/30.
+//! distance it knows (sim/src/phase.rs). 30-seed sweep
+//! (examples/termination_sweep.rs, seeds 3001–3030): states 1, 2 and 3
+//! type 1 in 30/30 sets, state 4 type 2 in 30/30; state 5 (the back wall,
+//! a new contact) type 1 in 29/30.
 //! Asserted here on fresh seeds: the four types and their directions, every
 //! learned condition causal on replay, regions ending at the response.
 
@@ -410,9 +411,11 @@ fn regions_end_where_the_simulated_human_responds() {
     );
 }
 
-#[test]
-#[ignore = "sweep for the issue note: [SEEDS=30 FIRST_SEED=3001] cargo test -p phd-analysis --test termination_corner -- --ignored --nocapture"]
-fn sweep_prints_per_state_detectability_and_thresholds() {
+/// Per state, how often the ending is type 1 over a sweep of sets. A
+/// report, not a test: run by
+/// `[SEEDS=30 FIRST_SEED=3001] cargo run --release -p phd-analysis --example termination_sweep`.
+#[allow(dead_code)]
+pub fn sweep_per_state_detectability() {
     let n: u64 = std::env::var("SEEDS")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -319,30 +319,6 @@ fn structural_edits_are_named() {
     }
 }
 
-/// Timing probe (run with --ignored): a script of 1,000 subtasks against
-/// one speed edit, and against every subtask renamed (the pairing's worst
-/// case: every pair of unmatched subtasks is compared).
-#[test]
-#[ignore = "timing probe"]
-fn timing_of_large_scripts() {
-    let script = |prefix: &str, speed: u32| {
-        let mut s = String::from("task t {\n");
-        for i in 0..1000 {
-            s.push_str(&format!("  guarded {prefix}{i} {{\n    path [[{i}, 0, 300], [182.5, 40, 214]] mm buffer 2.5 mm\n    speed {} mm/s\n    until force along [1, 0, 0] > 3.1 N or distance >= 41 mm\n    evidence {{ demos 10, f_max 12 N, mu 0.66 }}\n  }}\n\n", if i == 500 { speed } else { 20 }));
-        }
-        s + "}\n"
-    };
-    let a = script("s", 20);
-    for (what, b) in [
-        ("one speed edit", script("s", 30)),
-        ("all renamed", script("r", 20)),
-    ] {
-        let t = std::time::Instant::now();
-        let d = diff(&a, &b).expect("diff");
-        eprintln!("{what}: {:?}, {} entries", t.elapsed(), d.subtasks.len());
-    }
-}
-
 /// Two neighbouring subtasks of corner.phd swapped and both renamed: no
 /// name and no position pairs them, their content does.
 #[test]

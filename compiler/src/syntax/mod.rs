@@ -88,28 +88,3 @@ fn syntax_diagnostic(error: &Rich<'_, lexer::Token<'_>, SimpleSpan>) -> Diagnost
         .with_label(span, label)
         .with_help(help)
 }
-
-#[cfg(test)]
-mod timing {
-    #[test]
-    #[ignore = "timing probe"]
-    fn lex_vs_parse() {
-        let mut s = String::from("task t {\n");
-        for i in 0..10_000 {
-            s.push_str(&format!("  guarded s{i} {{ // c\n    path [[{i}, 0, 300], [182.5, 40, 214]] mm buffer 2.5 mm\n    speed 20 mm/s\n    until force along [1, 0, 0] > 3.1 N or distance >= 41 mm\n    evidence {{ demos 10, f_max 12 N, mu 0.66 }}\n  }}\n"));
-        }
-        s.push_str("}\n");
-        let t = std::time::Instant::now();
-        let lexed = super::lexer::lex(&s);
-        let lex = t.elapsed();
-        let t = std::time::Instant::now();
-        let p = super::parse(&s);
-        eprintln!(
-            "lex {:?} ({} tokens), lex+parse+attach {:?}, {} diags",
-            lex,
-            lexed.tokens.len(),
-            t.elapsed(),
-            p.diagnostics.len()
-        );
-    }
-}
