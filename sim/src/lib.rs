@@ -4,7 +4,8 @@
 //! Code map: `geometry` (convex polyhedra, exact closest points), `contact`
 //! (quasi-static sphere contact with Coulomb friction), `world` and `task`
 //! (the TOML world format), `misalignment` (where a workpiece lies, and
-//! the one draw of it), `worlds` (the embedded example worlds), `human`,
+//! the one draw of it), `worlds` (the embedded example worlds), `export`
+//! (a scene for another physics engine, in the robot base frame), `human`,
 //! `path`, `phase` and `demonstrator` (the simulated human), `robot` (the
 //! compliant robot of App. IV), `plot` (SVG of demonstrations).
 //!
@@ -14,6 +15,7 @@
 pub mod contact;
 pub mod demonstrator;
 pub mod error;
+pub mod export;
 pub mod geometry;
 pub mod human;
 pub mod misalignment;
