@@ -57,15 +57,16 @@ pub fn read_csv_from<R: Read>(mut reader: R, file: &str) -> Result<DemoFile, Dem
 /// Reads a demonstration from CSV text; `file` names it in errors and its
 /// stem becomes the demonstration's name.
 pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
-    let err = |code, line, message: String| DemoError {
-        code,
-        file: file.to_string(),
-        line,
-        message,
+    let err = |line| {
+        move |(code, message): (ErrorCode, String)| DemoError {
+            code,
+            file: file.to_string(),
+            line,
+            message,
+        }
     };
     let mut metadata = Metadata::default();
-    let mut columns: Option<[usize; 8]> = None;
-    let mut width = 0;
+    let mut columns: Option<([usize; 8], usize)> = None;
     let mut samples: Vec<Sample> = Vec::new();
     for (index, raw) in text.lines().enumerate() {
         let line_no = index + 1;
@@ -78,87 +79,35 @@ pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
                 if let Some((key, value)) = comment.split_once(':') {
                     metadata
                         .insert(key.trim(), value.trim())
-                        .map_err(|(code, m)| err(code, line_no, m))?;
+                        .map_err(err(line_no))?;
                 }
             }
             continue;
         }
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let Some(cols) = columns else {
-            columns = Some(parse_header(&cells).map_err(|(code, m)| err(code, line_no, m))?);
-            width = cells.len();
+        let Some((cols, width)) = columns else {
+            columns = Some((parse_header(&cells).map_err(err(line_no))?, cells.len()));
             continue;
         };
-        if cells.len() < width {
-            return Err(err(
-                ErrorCode::TruncatedLine,
-                line_no,
-                format!(
-                    "truncated line: {} cells, the header has {width}",
-                    cells.len()
-                ),
-            ));
-        }
-        if cells.len() > width {
-            return Err(err(
-                ErrorCode::ExtraCells,
-                line_no,
-                format!("{} cells, the header has {width}", cells.len()),
-            ));
-        }
-        let mut values = [0.0; 7];
-        for (k, value) in values.iter_mut().enumerate() {
-            let cell = cells[cols[k]];
-            let name = REQUIRED_COLUMNS[k];
-            *value = cell.parse::<f64>().map_err(|_| {
-                err(
-                    ErrorCode::NonNumericCell,
-                    line_no,
-                    format!("column `{name}`: `{cell}` is not a number"),
-                )
-            })?;
-            if !value.is_finite() {
-                return Err(err(
-                    ErrorCode::NotFinite,
-                    line_no,
-                    format!("column `{name}`: `{cell}` is not a finite number"),
-                ));
-            }
-        }
-        let grip_closed = match cells[cols[7]] {
-            "0" => false,
-            "1" => true,
-            other => {
-                return Err(err(
-                    ErrorCode::NonNumericCell,
-                    line_no,
-                    format!("column `grip`: `{other}` is not 0 or 1"),
-                ))
-            }
-        };
-        let t_s = values[0];
+        let sample = parse_sample(&cells, &cols, width).map_err(err(line_no))?;
         if let Some(last) = samples.last() {
-            if t_s <= last.t_s {
-                return Err(err(
+            if sample.t_s <= last.t_s {
+                return Err(err(line_no)((
                     ErrorCode::TimeNotIncreasing,
-                    line_no,
-                    format!("time {t_s} s does not increase (previous {} s)", last.t_s),
-                ));
+                    format!(
+                        "time {} s does not increase (previous {} s)",
+                        sample.t_s, last.t_s
+                    ),
+                )));
             }
         }
-        samples.push(Sample {
-            t_s,
-            position_mm: [values[1], values[2], values[3]],
-            force_n: [values[4], values[5], values[6]],
-            grip_closed,
-        });
+        samples.push(sample);
     }
     if columns.is_none() {
-        return Err(err(
+        return Err(err(0)((
             ErrorCode::MissingColumn,
-            0,
             format!("no header line: expected `{}`", REQUIRED_COLUMNS.join(",")),
-        ));
+        )));
     }
     Ok(DemoFile {
         demonstration: Demonstration {
@@ -166,6 +115,63 @@ pub fn read_csv(text: &str, file: &str) -> Result<DemoFile, DemoError> {
             samples,
         },
         metadata,
+    })
+}
+
+/// One sample line's cells, `cols` the header's column indices and
+/// `width` its number of cells.
+fn parse_sample(
+    cells: &[&str],
+    cols: &[usize; 8],
+    width: usize,
+) -> Result<Sample, (ErrorCode, String)> {
+    if cells.len() < width {
+        return Err((
+            ErrorCode::TruncatedLine,
+            format!(
+                "truncated line: {} cells, the header has {width}",
+                cells.len()
+            ),
+        ));
+    }
+    if cells.len() > width {
+        return Err((
+            ErrorCode::ExtraCells,
+            format!("{} cells, the header has {width}", cells.len()),
+        ));
+    }
+    let mut values = [0.0; 7];
+    for (k, value) in values.iter_mut().enumerate() {
+        let cell = cells[cols[k]];
+        let name = REQUIRED_COLUMNS[k];
+        *value = cell.parse::<f64>().map_err(|_| {
+            (
+                ErrorCode::NonNumericCell,
+                format!("column `{name}`: `{cell}` is not a number"),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err((
+                ErrorCode::NotFinite,
+                format!("column `{name}`: `{cell}` is not a finite number"),
+            ));
+        }
+    }
+    let grip_closed = match cells[cols[7]] {
+        "0" => false,
+        "1" => true,
+        other => {
+            return Err((
+                ErrorCode::NonNumericCell,
+                format!("column `grip`: `{other}` is not 0 or 1"),
+            ))
+        }
+    };
+    Ok(Sample {
+        t_s: values[0],
+        position_mm: [values[1], values[2], values[3]],
+        force_n: [values[4], values[5], values[6]],
+        grip_closed,
     })
 }
 
