@@ -277,7 +277,7 @@ fn above_the_box(chain: &Chain, scene: &SceneFile, clearance_mm: f64) -> (Vec<f6
 /// lid_on_box placed for a 7-axis arm: the box 430-550 mm in front of the
 /// base (the world's own placement is the RV-M1's, too close for the tool
 /// to point down over it).
-const ARM_PLACEMENT: phd_sim::world::PlacementSpec = phd_sim::world::PlacementSpec {
+const ARM_PLACEMENT: phd_demo::Placement = phd_demo::Placement {
     origin_mm: [550.0, 0.0, 0.0],
     yaw_deg: 180.0,
 };
@@ -573,7 +573,7 @@ fn drake_builds_the_exported_pieces() {
     for (world, _) in phd_sim::worlds::BUILTIN {
         let w = phd_sim::worlds::builtin(world).expect("built-in world");
         let m = phd_eval::cell::Cell::of(w.clone()).misalignment(5);
-        let placement = phd_sim::world::PlacementSpec {
+        let placement = phd_demo::Placement {
             origin_mm: [450.0, -50.0, 0.0],
             yaw_deg: 30.0,
         };

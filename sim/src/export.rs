@@ -5,9 +5,9 @@
 //! Pieces are given as vertices and faces (vertex indices, counter-clockwise
 //! seen from outside), which is what a mesh file of a convex hull holds.
 
-use crate::geometry::{ConvexPolyhedron, Vec3};
-use crate::world::{PlacementSpec, World};
-use phd_demo::Misalignment;
+use crate::geometry::{ConvexPolyhedron, NotSolid, Vec3};
+use crate::world::World;
+use phd_demo::{Misalignment, Placement};
 use serde::{Deserialize, Serialize};
 
 /// The format's name and version, written first so readers can refuse
@@ -20,7 +20,7 @@ pub struct SceneExport {
     pub format: String,
     pub world: String,
     pub misalignment: Misalignment,
-    pub placement: PlacementSpec,
+    pub placement: Placement,
     pub sphere_radius_mm: f64,
     /// Coulomb friction coefficient μ of the sphere on every piece.
     pub friction: f64,
@@ -48,7 +48,7 @@ pub struct ScenePiece {
 
 impl ScenePiece {
     /// The piece as phd-sim's polyhedron again (the hull of its vertices).
-    pub fn polyhedron(&self) -> Result<ConvexPolyhedron, String> {
+    pub fn polyhedron(&self) -> Result<ConvexPolyhedron, NotSolid> {
         let points: Vec<Vec3> = self.vertices_mm.iter().map(|v| Vec3::from(*v)).collect();
         ConvexPolyhedron::hull(&points)
     }
@@ -56,7 +56,7 @@ impl ScenePiece {
 
 /// The scene of `world` with its workpiece at `misalignment`, placed in the
 /// base frame by `placement` (x_base = Rz(yaw) x_world + origin).
-pub fn scene(world: &World, misalignment: &Misalignment, placement: &PlacementSpec) -> SceneExport {
+pub fn scene(world: &World, misalignment: &Misalignment, placement: &Placement) -> SceneExport {
     let pose = world.workpiece_pose(misalignment);
     let placed = world.placed_pieces(&pose);
     let pieces = world
@@ -66,11 +66,7 @@ pub fn scene(world: &World, misalignment: &Misalignment, placement: &PlacementSp
         .map(|(piece, shape)| piece_in_base(piece, shape, placement))
         .collect();
     let task = &world.spec.task;
-    let goal_world = if task.goal_frame == "workpiece" {
-        pose.apply(&Vec3::from(task.goal))
-    } else {
-        Vec3::from(task.goal)
-    };
+    let goal_world = world.goal_world_mm(misalignment);
     SceneExport {
         format: FORMAT.into(),
         world: world.spec.name.clone(),
@@ -90,7 +86,7 @@ pub fn scene(world: &World, misalignment: &Misalignment, placement: &PlacementSp
 fn piece_in_base(
     piece: &crate::world::Piece,
     shape: &ConvexPolyhedron,
-    placement: &PlacementSpec,
+    placement: &Placement,
 ) -> ScenePiece {
     let vertices_mm: Vec<[f64; 3]> = shape
         .vertices

@@ -121,7 +121,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         },
         ..ExecutorConfig::default()
     };
-    let stop = stop_on_ctrl_c().map_err(|e| anyhow!(e))?;
+    let stop = stop_on_ctrl_c().context("cannot install the Ctrl-C handler")?;
     let mut bus = Bus::new(&args.lcm)?;
     if let Some(log) = &args.record {
         bus.record(log)

@@ -2,7 +2,7 @@
 
 use anyhow::{anyhow, Result};
 use phd::pipeline::scene::{export, SceneRequest};
-use phd_sim::world::PlacementSpec;
+use phd_demo::Placement;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -40,7 +40,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let placement = match (&args.world_origin_mm, args.world_yaw_deg) {
         (None, None) => None,
-        (origin, yaw) => Some(PlacementSpec {
+        (origin, yaw) => Some(Placement {
             origin_mm: match origin {
                 Some(v) => <[f64; 3]>::try_from(v.as_slice())
                     .map_err(|_| anyhow!("--world-origin-mm needs 3 coordinates, not {v:?}"))?,

@@ -6,10 +6,10 @@
 
 use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use phd_demo::Placement;
 use phd_eval::cell::Cell;
 use phd_kinematics::{IkOptions, IkOutcome, IkTarget, RobotModel};
 use phd_sim::export::SceneExport;
-use phd_sim::world::PlacementSpec;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -40,7 +40,7 @@ pub struct SceneRequest<'a> {
     /// The misalignment seed, drawn as `phd sim-robot --seed` draws it.
     pub seed: u64,
     /// Where the world lies in the base frame; None: the world's own.
-    pub placement: Option<PlacementSpec>,
+    pub placement: Option<Placement>,
     pub urdf: &'a Path,
     pub base: Option<&'a str>,
     pub tip: Option<&'a str>,
