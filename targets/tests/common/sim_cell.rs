@@ -9,7 +9,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 use phd_demo::Misalignment;
-use phd_sim::world::{PlacementSpec, Pose};
+use phd_demo::Placement;
+use phd_sim::world::Pose;
 use phd_sim::{Compliance, CompliantRobot, RobotState, World};
 use phd_targets::movemaster::emulator::load;
 use phd_targets::movemaster::execute::{execute, Workcell};
@@ -20,7 +21,7 @@ use phd_targets::Profile;
 pub struct SimCell {
     /// In the world frame; the emulator speaks the base frame.
     robot: CompliantRobot,
-    placement: PlacementSpec,
+    placement: Placement,
     compliance: Compliance,
     inputs: Vec<ContactInput>,
     last: Option<RobotState>,
@@ -33,7 +34,7 @@ pub struct SimCell {
 
 impl SimCell {
     fn to_world(&self, base_mm: Vector3<f64>) -> Vector3<f64> {
-        yaw(&self.placement).transpose() * (base_mm - Vector3::from(self.placement.origin_mm))
+        Vector3::from(self.placement.to_world(base_mm.into()))
     }
 
     fn to_base(&self, world_mm: Vector3<f64>) -> Vector3<f64> {
@@ -43,12 +44,12 @@ impl SimCell {
 
 /// A base-frame point in the world frame of `world` (its `[placement]`).
 pub fn in_world(world: &World, base_mm: Vector3<f64>) -> Vector3<f64> {
-    let placement = &world.spec.placement;
-    yaw(placement).transpose() * (base_mm - Vector3::from(placement.origin_mm))
+    Vector3::from(world.spec.placement.to_world(base_mm.into()))
 }
 
-/// The placement's rotation, base from world.
-fn yaw(placement: &PlacementSpec) -> Matrix3<f64> {
+/// The placement's rotation, base from world, as a matrix (the compliance
+/// frame's columns).
+fn yaw(placement: &Placement) -> Matrix3<f64> {
     let (s, c) = placement.yaw_deg.to_radians().sin_cos();
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
@@ -59,7 +60,7 @@ impl Workcell for SimCell {
             .robot
             .step(self.to_world(reference_mm), &self.compliance);
         state.position_mm = self.to_base(state.position_mm);
-        state.force_n = yaw(&self.placement) * state.force_n;
+        state.force_n = Vector3::from(self.placement.rotate_to_base(state.force_n.into()));
         self.trace.push((state.position_mm, state.force_n));
         self.last = Some(state);
     }
@@ -116,8 +117,7 @@ pub fn run(
         [p[0], p[1], 120.0, p[3], p[4]]
     });
     let placement = world.spec.placement;
-    let start_world = yaw(&placement).transpose()
-        * (Vector3::new(start[0], start[1], start[2]) - Vector3::from(placement.origin_mm));
+    let start_world = Vector3::from(placement.to_world([start[0], start[1], start[2]]));
     let mut cell = SimCell {
         robot: CompliantRobot::new(world.scene(misalignment), start_world),
         placement,
