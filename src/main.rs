@@ -63,7 +63,27 @@ enum Command {
     EvalMerge(commands::eval::MergeArgs),
 }
 
+/// `phd … | head` closes standard output early; `print!` then panics with
+/// a broken pipe. Rust ignores SIGPIPE, and resetting it needs `unsafe`:
+/// end quietly instead, as a program killed by SIGPIPE would (status 141).
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or_default();
+        if message.contains("Broken pipe") || message.contains("os error 32") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
@@ -86,6 +106,13 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(err) => {
+            let pipe = err.chain().any(|e| {
+                e.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            });
+            if pipe {
+                return ExitCode::from(141);
+            }
             eprintln!("error: {err:#}");
             ExitCode::from(2)
         }

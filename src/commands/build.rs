@@ -4,11 +4,10 @@
 //! same checks as `phd check` with the same options (phd_targets::build).
 
 use super::check::{refuse, RobotArgs};
+use super::output::{emit, Format};
 use anyhow::{bail, Result};
 use phd::pipeline::check::{build_movemaster, Built, RobotSpec, Target};
 use phd::pipeline::files::write_atomically;
-use phd_compiler::diagnostics::render_all;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,6 +23,9 @@ pub struct Args {
     /// Where to write the program; default: the script with `.mvm`.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// How to print diagnostics.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -44,17 +46,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             commands,
             checked,
         } => {
-            let color = std::io::stderr().is_terminal();
-            let warnings = &checked.diagnostics;
-            eprint!("{}", render_all(warnings, &name, &checked.source, color));
+            emit(args.format, &checked.diagnostics, &name, &checked.source)?;
             let out = args
                 .output
                 .clone()
                 .unwrap_or_else(|| args.file.with_extension("mvm"));
             write_atomically(&out, &file)?;
-            eprintln!("{name}: wrote {} ({commands} commands)", out.display());
+            if args.format.chatty() {
+                eprintln!("{name}: wrote {} ({commands} commands)", out.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
-        Built::Refused(checked) => Ok(refuse(&checked, "built")),
+        Built::Refused(checked) => refuse(&checked, "built", args.format),
     }
 }

@@ -3,10 +3,10 @@
 //! checks against a URDF model and a target profile: every check `phd
 //! build` runs for that target (phd_targets::check). One report per problem.
 
+use super::output::{display_name, emit, read_source, Format};
 use anyhow::Result;
-use phd::pipeline::check::{check_file_with, Checked, LoadedRobot, RobotSpec, Target};
-use phd_compiler::diagnostics::{render_all, Severity};
-use std::io::IsTerminal;
+use phd::pipeline::check::{check_source, Checked, LoadedRobot, RobotSpec, Target};
+use phd_compiler::diagnostics::Severity;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -21,6 +21,9 @@ pub struct Args {
     /// `--target` (targets/profiles/rv_m1.toml or lcm.toml).
     #[arg(long, requires = "target")]
     profile: Option<PathBuf>,
+    /// How to print diagnostics (`-` reads the script from standard input).
+    #[arg(long, value_enum, default_value_t)]
+    format: Format,
 }
 
 /// The robot model and target a script is checked against.
@@ -56,26 +59,23 @@ impl RobotArgs {
 
 /// Prints the reports of a script that does not check and "`FILE`: not
 /// `verb`"; the exit code to return.
-pub fn refuse(checked: &Checked, verb: &str) -> ExitCode {
-    let color = std::io::stderr().is_terminal();
-    eprint!(
-        "{}",
-        render_all(&checked.diagnostics, &checked.name, &checked.source, color)
-    );
-    eprintln!("{}: not {verb}", checked.name);
-    ExitCode::from(1)
+pub fn refuse(checked: &Checked, verb: &str, format: Format) -> Result<ExitCode> {
+    emit(format, &checked.diagnostics, &checked.name, &checked.source)?;
+    if format.chatty() {
+        eprintln!("{}: not {verb}", checked.name);
+    }
+    Ok(ExitCode::from(1))
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let color = std::io::stderr().is_terminal();
     let loaded = LoadedRobot::load(&RobotSpec {
         profile: args.profile.clone(),
         ..args.robot.spec(None)
     })?;
     let mut failed = 0;
     for path in &args.files {
-        let c = check_file_with(path, &loaded)?;
-        eprint!("{}", render_all(&c.diagnostics, &c.name, &c.source, color));
+        let c = check_source(&display_name(path), read_source(path)?, &loaded);
+        emit(args.format, &c.diagnostics, &c.name, &c.source)?;
         let errors = c
             .diagnostics
             .iter()
@@ -83,6 +83,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             .count();
         if errors > 0 {
             failed += 1;
+        }
+        if !args.format.chatty() {
+        } else if errors > 0 {
             eprintln!("{}: {errors} error(s)", c.name);
         } else {
             eprintln!("{}: ok", c.name);

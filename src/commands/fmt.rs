@@ -1,8 +1,10 @@
-//! `phd fmt`: rewrites scripts in the canonical layout.
+//! `phd fmt`: rewrites scripts in the canonical layout. `-` formats
+//! standard input to standard output; `--check` changes nothing and exits
+//! 1 when a file is not formatted (a pre-commit hook, see the README).
 
-use anyhow::{Context, Result};
-use phd_compiler::diagnostics::{has_errors, render_all};
-use std::io::IsTerminal;
+use super::output::{display_name, emit, is_stdin, out, read_source, Format};
+use anyhow::Result;
+use phd_compiler::diagnostics::has_errors;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -14,28 +16,35 @@ pub struct Args {
     /// Change nothing; exit 1 and print a diff if a file is not formatted.
     #[arg(long)]
     check: bool,
+    /// How to print syntax errors.
+    #[arg(long, value_enum, default_value_t)]
+    format: Format,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     let mut status = ExitCode::SUCCESS;
-    let color = std::io::stderr().is_terminal();
     for path in &args.files {
-        let source =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let name = path.display().to_string();
+        let source = read_source(path)?;
+        let name = display_name(path);
         let parsed = phd_compiler::parse(&source);
         if has_errors(&parsed.diagnostics) {
-            eprint!("{}", render_all(&parsed.diagnostics, &name, &source, color));
-            eprintln!("{name}: not formatted: it has syntax errors");
+            emit(args.format, &parsed.diagnostics, &name, &source)?;
+            if args.format.chatty() {
+                eprintln!("{name}: not formatted: it has syntax errors");
+            }
             status = ExitCode::from(2);
             continue;
         }
         let formatted = phd_compiler::printer::print(&parsed.file);
+        if is_stdin(path) && !args.check {
+            out(&formatted)?;
+            continue;
+        }
         if formatted == source {
             continue;
         }
         if args.check {
-            print!("{}", unified_diff(&name, &source, &formatted));
+            out(&unified_diff(&name, &source, &formatted))?;
             if status == ExitCode::SUCCESS {
                 status = ExitCode::from(1);
             }

@@ -52,7 +52,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let checked = check_file(&args.file, &robot)?;
     let Some(plan) = checked.plan()? else {
-        return Ok(refuse(&checked, "run"));
+        return refuse(&checked, "run", super::output::Format::Human);
     };
     let name = checked.name;
     let config = ExecutorConfig {

@@ -81,7 +81,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let checked = check_file(&args.file, &robot.spec(Some(Target::Lcm)))?;
     let Some(plan) = checked.plan()? else {
-        return Ok(super::check::refuse(&checked, "evaluated"));
+        return super::check::refuse(&checked, "evaluated", super::output::Format::Human);
     };
     let opts = SimOptions {
         script: checked.name.clone(),

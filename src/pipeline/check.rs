@@ -159,17 +159,23 @@ pub fn check_file(path: &Path, spec: &RobotSpec) -> Result<Checked> {
 /// [`check_file`] with the model and profile already read.
 pub fn check_file_with(path: &Path, loaded: &LoadedRobot) -> Result<Checked> {
     let source = read(path)?;
-    let name = script_name(path);
+    Ok(check_source(&path.display().to_string(), source, loaded))
+}
+
+/// Checks a script's text (read from standard input, or an editor's
+/// buffer); `name` is how reports and generated files name it.
+pub fn check_source(name: &str, source: String, loaded: &LoadedRobot) -> Checked {
+    let file_name = script_name(Path::new(name));
     let script = Script {
-        name: &name,
+        name: &file_name,
         source: &source,
     };
     let diagnostics = phd_targets::check(script, loaded.robot(), loaded.target());
-    Ok(Checked {
-        name: path.display().to_string(),
+    Checked {
+        name: name.to_string(),
         source,
         diagnostics,
-    })
+    }
 }
 
 /// What building for the Movemaster gave.

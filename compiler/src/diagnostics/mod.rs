@@ -6,7 +6,7 @@ mod codes;
 mod render;
 
 pub use codes::{retired, Code, CodeInfo, Retired, CODES, RETIRED};
-pub use render::{render, render_all};
+pub use render::{locate, position, render, render_all, render_short, Located, Position, Related};
 
 use crate::syntax::Span;
 

@@ -50,3 +50,106 @@ pub fn render_all(diagnostics: &[Diagnostic], file: &str, source: &str, color: b
         .map(|d| render(d, file, source, color))
         .collect()
 }
+
+/// A 1-based line and column (in characters) of a byte offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Position {
+    pub line: usize,
+    pub column: usize,
+}
+
+/// The position of byte `offset` in `source` (clamped to its length).
+pub fn position(source: &str, offset: usize) -> Position {
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &source[..offset];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    Position {
+        line: before.matches('\n').count() + 1,
+        column: before[line_start..].chars().count() + 1,
+    }
+}
+
+/// A secondary span of a located diagnostic.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Related {
+    pub line: usize,
+    pub column: usize,
+    pub end: Position,
+    pub message: String,
+}
+
+/// A diagnostic with line and column numbers, as tools want it (the
+/// `--format json` objects, one per diagnostic).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Located {
+    pub code: &'static str,
+    pub severity: &'static str,
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    pub end: Position,
+    pub message: String,
+    pub help: Option<String>,
+    pub notes: Vec<String>,
+    pub related: Vec<Related>,
+}
+
+fn severity(s: Severity) -> &'static str {
+    match s {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    }
+}
+
+/// Locates a diagnostic in `source`.
+pub fn locate(diagnostic: &Diagnostic, file: &str, source: &str) -> Located {
+    let span = diagnostic.primary_span();
+    let start = position(source, span.start as usize);
+    let related = diagnostic
+        .labels
+        .iter()
+        .skip(1)
+        .map(|l| {
+            let p = position(source, l.span.start as usize);
+            Related {
+                line: p.line,
+                column: p.column,
+                end: position(source, l.span.end as usize),
+                message: l.message.clone(),
+            }
+        })
+        .collect();
+    Located {
+        code: diagnostic.code.id(),
+        severity: severity(diagnostic.severity),
+        file: file.to_string(),
+        line: start.line,
+        column: start.column,
+        end: position(source, span.end as usize),
+        message: diagnostic.message.clone(),
+        help: diagnostic.help.clone(),
+        notes: diagnostic.notes.clone(),
+        related,
+    }
+}
+
+/// One line per diagnostic, `file:line:col: severity[CODE]: message`, the
+/// form editors' problem matchers (vim's errorformat, emacs' compile mode,
+/// VS Code's `$gcc`-like matchers) read.
+pub fn render_short(diagnostics: &[Diagnostic], file: &str, source: &str) -> String {
+    let mut sorted: Vec<&Diagnostic> = diagnostics.iter().collect();
+    sorted.sort_by_key(|d| (d.primary_span().start, d.code));
+    sorted
+        .iter()
+        .map(|d| {
+            let l = locate(d, file, source);
+            format!(
+                "{}:{}:{}: {}[{}]: {}\n",
+                l.file, l.line, l.column, l.severity, l.code, l.message
+            )
+        })
+        .collect()
+}

@@ -21,7 +21,7 @@ mod subtask;
 mod task;
 mod termination;
 
-pub use render::render_text;
+pub use render::{render_markdown, render_text};
 
 use crate::check::Against;
 use crate::diagnostics::Diagnostic;

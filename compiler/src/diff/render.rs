@@ -1,7 +1,7 @@
 //! The diff as text for a reviewer: one line per change, subtasks marked
 //! `+` added, `-` removed, `~` changed, new diagnostics marked `!`.
 
-use super::{Change, Diff, Finding, Status, SubtaskDiff};
+use super::{Change, Diff, Finding, Part, Status, SubtaskDiff};
 use std::fmt::Write;
 
 /// Renders a diff of `name_a` to `name_b`; plain text, no colour.
@@ -76,8 +76,32 @@ fn heading(out: &mut String, s: &SubtaskDiff) {
     let _ = writeln!(out, "{mark} subtask `{}`: {}", s.name, notes.join(", "));
 }
 
+/// Evidence is what the analysis measured: an edit or a removal is not an
+/// ordinary change, it changes what the bounds are checked against.
+fn evidence_line(c: &Change) -> Option<String> {
+    if c.part != Part::Evidence {
+        return None;
+    }
+    Some(match (&c.before, &c.after) {
+        (Some(b), Some(a)) => format!(
+            "  ! {} edited: {b} -> {a}; the analysis measured {b}, and the bounds are now checked against {a}",
+            c.what
+        ),
+        (Some(b), None) => format!(
+            "  ! {} removed (the analysis measured {b}): bounds and thresholds that need it are no longer checked",
+            c.what
+        ),
+        (None, Some(a)) => format!("  ! {} added by hand: {a}, not measured by the analysis", c.what),
+        (None, None) => return None,
+    })
+}
+
 fn body(out: &mut String, changes: &[Change], new: &[Finding], resolved: &[Finding]) {
     for c in changes {
+        if let Some(line) = evidence_line(c) {
+            let _ = writeln!(out, "{line}");
+            continue;
+        }
         let _ = match (&c.before, &c.after) {
             (Some(b), Some(a)) => writeln!(out, "    {}: {b} -> {a}", c.what),
             (None, Some(a)) => writeln!(out, "    {}: added {a}", c.what),
@@ -98,4 +122,38 @@ fn body(out: &mut String, changes: &[Change], new: &[Finding], resolved: &[Findi
             f.code, f.line, f.message
         );
     }
+}
+
+/// Renders a diff as Markdown, for a pull-request comment: a heading, a
+/// table of the subtasks touched, and the changes and new diagnostics.
+pub fn render_markdown(diff: &Diff, name_a: &str, name_b: &str) -> String {
+    let mut out = format!("### `phd diff` {name_a} → {name_b}\n\n");
+    if diff.is_empty() {
+        out.push_str("No semantic change.\n");
+        return out;
+    }
+    let text = render_text(diff, name_a, name_b);
+    let new: usize = diff.new_diagnostics.len()
+        + diff
+            .subtasks
+            .iter()
+            .map(|s| s.new_diagnostics.len())
+            .sum::<usize>();
+    if new > 0 {
+        let _ = writeln!(out, "> [!WARNING]\n> {new} new diagnostic(s)\n");
+    }
+    out.push_str("| subtask | status | changes |\n|---|---|---|\n");
+    for s in &diff.subtasks {
+        let status = match s.status {
+            Status::Added => "added",
+            Status::Removed => "removed",
+            Status::Matched if s.renamed_from.is_some() => "renamed",
+            Status::Matched => "changed",
+        };
+        let _ = writeln!(out, "| `{}` | {status} | {} |", s.name, s.changes.len());
+    }
+    // The text lines after the header, as a code block.
+    let details: Vec<&str> = text.lines().skip(2).collect();
+    let _ = write!(out, "\n```text\n{}\n```\n", details.join("\n"));
+    out
 }
