@@ -166,7 +166,12 @@ impl Checker {
                 format!("unknown {what} `{}`", ident.name),
             )
             .with_label(ident.span, format!("not a known {what}"))
-            .with_help(format!("known here: {}", known_list(known))),
+            .with_help(
+                match crate::diagnostics::suggest::closest(&ident.name, known.iter().copied()) {
+                    Some(k) => format!("did you mean `{k}`? known here: {}", known_list(known)),
+                    None => format!("known here: {}", known_list(known)),
+                },
+            ),
         );
     }
 

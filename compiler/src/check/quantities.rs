@@ -93,9 +93,14 @@ impl Checker {
                     let near = Unit::all()
                         .into_iter()
                         .find(|k| k.eq_ignore_ascii_case(&u.text));
-                    let help = match near {
-                        Some(k) => format!("units are case-sensitive: did you mean `{k}`?"),
-                        None => format!("known units: {}", Unit::all().join(", ")),
+                    let typo = crate::diagnostics::suggest::closest(&u.text, Unit::all());
+                    let help = match (near, typo) {
+                        (Some(k), _) => format!("units are case-sensitive: did you mean `{k}`?"),
+                        (None, Some(k)) => format!(
+                            "did you mean `{k}`? known units: {}",
+                            Unit::all().join(", ")
+                        ),
+                        (None, None) => format!("known units: {}", Unit::all().join(", ")),
                     };
                     self.report(
                         Diagnostic::error(Code::UnknownUnit, format!("unknown unit `{}`", u.text))

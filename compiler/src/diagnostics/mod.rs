@@ -4,6 +4,7 @@
 
 mod codes;
 mod render;
+pub mod suggest;
 
 pub use codes::{retired, Code, CodeInfo, Retired, CODES, RETIRED};
 pub use render::{locate, position, render, render_all, render_short, Located, Position, Related};

@@ -81,6 +81,12 @@ fn syntax_diagnostic(error: &Rich<'_, lexer::Token<'_>, SimpleSpan>) -> Diagnost
         Some(lexer::Token::Word(w)) if is_keyword(w) => {
             format!("`{w}` is a keyword and cannot be a name or unit here; see grammar/LANGUAGE.md")
         }
+        Some(lexer::Token::Word(w)) => {
+            match crate::diagnostics::suggest::closest(w, parser::KEYWORDS.iter().copied()) {
+                Some(k) => format!("did you mean `{k}`?"),
+                None => "see grammar/phd.ebnf for what may follow here".to_string(),
+            }
+        }
         None => "a block is missing its closing `}`, or a statement is cut short".to_string(),
         _ => "see grammar/phd.ebnf for what may follow here".to_string(),
     };
