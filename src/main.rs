@@ -24,6 +24,9 @@ struct Cli {
 enum Command {
     /// Rewrite scripts in the canonical layout (or check that they are).
     Fmt(commands::fmt::Args),
+    /// A language server for .phd scripts over stdio (diagnostics as you
+    /// type, formatting, hover with evidence, symbols, definitions, fixes).
+    Lsp(commands::lsp::Args),
     /// The whole pipeline on a simulated task: demonstrations, analysis,
     /// check, Movemaster file, LCM run; artefacts in one folder.
     Demo(commands::demo::Args),
@@ -90,6 +93,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<ExitCode> = match cli.command {
         Command::Fmt(args) => commands::fmt::run(&args),
+        Command::Lsp(args) => commands::lsp::run(&args),
         Command::Demo(args) => commands::demo::run(&args),
         Command::Analyze(args) => commands::analyze::run(&args),
         Command::Check(args) => commands::check::run(&args),

@@ -222,3 +222,53 @@ fn a_closed_pipe_is_no_panic() {
         );
     }
 }
+
+const SIMPLE: &str = "task t {\n  robot rv_m1\n  tool gripper at [0, 0, 105] mm\n\n  supervise {\n    force < 20 N\n    speed < 100 mm/s\n  }\n\n  guarded approach {\n    move to [300, 0, 250] mm\n    speed 20 mm/s\n    until within 2 mm of [300, 0, 250] mm\n  }\n}\n";
+
+#[test]
+fn send_dry_run_uses_the_emulator_and_the_source_hash() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let script = dir.path().join("t.phd");
+    std::fs::write(&script, SIMPLE).expect("write");
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("targets/robots/rv_m1.urdf");
+    let out = phd()
+        .arg("build")
+        .arg(&script)
+        .arg("--robot")
+        .arg(&urdf)
+        .args(["--target", "movemaster"])
+        .output()
+        .expect("phd build");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mvm = dir.path().join("t.mvm");
+    let send = |extra: &[&str]| {
+        phd()
+            .arg("send")
+            .arg(&mvm)
+            .arg("--dry-run")
+            .args(extra)
+            .output()
+            .expect("phd send")
+    };
+    assert!(
+        send(&[]).status.success(),
+        "{}",
+        String::from_utf8_lossy(&send(&[]).stderr)
+    );
+    std::fs::write(&script, SIMPLE.replace("20 mm/s", "25 mm/s")).expect("edit");
+    let refused = send(&[]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("another version"));
+    assert!(send(&["--force"]).status.success());
+    // A file the controller rejects, with a header that matches.
+    let good = std::fs::read_to_string(&mvm).expect("mvm");
+    std::fs::write(&mvm, format!("{good}XX 1,2\n")).expect("garbage");
+    std::fs::write(&script, SIMPLE).expect("restore");
+    let rejected = send(&[]);
+    assert_eq!(rejected.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&rejected.stderr).contains("UnknownCommand"));
+}

@@ -129,11 +129,18 @@ fn task(subtasks: Vec<Guarded>) -> File {
     }
 }
 
-fn codes(text: &str) -> Vec<Code> {
+/// The checks of a contact state alone: these fragments have no
+/// `supervise`, `speed` or `until` (the task around them adds those), so
+/// the codes about a whole task are left out.
+fn fragment_checks(text: &str) -> Vec<phd_compiler::Diagnostic> {
     check_all(text, &Against::default())
         .into_iter()
-        .map(|d| d.code)
+        .filter(|d| !matches!(d.code, Code::MissingSupervise | Code::MotionCannotEnd))
         .collect()
+}
+
+fn codes(text: &str) -> Vec<Code> {
+    fragment_checks(text).into_iter().map(|d| d.code).collect()
 }
 
 #[test]
@@ -149,7 +156,7 @@ fn every_corner_state_prints_parses_and_checks_against_its_own_evidence() {
             parsed.diagnostics
         );
         assert_eq!(parsed.file, file, "parse(print(ast)) differs:\n{text}");
-        let diagnostics = check_all(&text, &Against::default());
+        let diagnostics = fragment_checks(&text);
         assert!(
             diagnostics.is_empty(),
             "seed {seed}: {:#?}\n{text}",

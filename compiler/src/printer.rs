@@ -36,7 +36,7 @@ struct Printer {
     indent: usize,
 }
 
-pub(crate) fn number(v: f64) -> String {
+pub fn number(v: f64) -> String {
     if v == 0.0 {
         return "0".to_string();
     }
