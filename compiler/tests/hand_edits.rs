@@ -114,3 +114,27 @@ fn each_hand_edit_passes_or_reports_its_code() {
     assert!(EDITS.len() >= 25);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A `}` forgotten in the middle of the file is reported at the `{` it
+/// leaves open, not at the end of the file, and once.
+#[test]
+fn a_forgotten_brace_is_reported_at_its_block() {
+    let source = corner();
+    let close = "      force 7.4 N along normal // eq. 3.32 with theta_b = 38 deg\n    }\n";
+    assert!(source.contains(close));
+    let edited = source.replacen(
+        close,
+        "      force 7.4 N along normal // eq. 3.32 with theta_b = 38 deg\n",
+        1,
+    );
+    let diagnostics = check_all(&edited, &Against::default());
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:#?}");
+    let at = diagnostics[0].primary_span().start as usize;
+    let line = edited[..at].lines().count();
+    let opening = edited[..edited
+        .find("comply in edge(direction [0.03")
+        .expect("along_wall")]
+        .lines()
+        .count();
+    assert_eq!(line, opening, "{}", diagnostics[0].message);
+}

@@ -26,11 +26,15 @@ pub struct Parsed {
 pub fn parse(source: &str) -> Parsed {
     let lexed = lexer::lex(source);
     let mut diagnostics = lexed.diagnostics;
+    let open = unclosed_brace(&lexed.tokens, source);
     let eoi = SimpleSpan::from(source.len()..source.len());
     let (task, errors) = parser::file_parser()
         .parse(lexed.tokens.as_slice().map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
-    for d in errors.iter().map(syntax_diagnostic) {
+    for mut d in errors.iter().map(syntax_diagnostic) {
+        if let (Some(brace), true) = (open, error_at_end(&d, source)) {
+            d = left_open(d, brace);
+        }
         // Recovery at two levels can report one mistake twice.
         let seen = diagnostics
             .iter()
@@ -47,6 +51,71 @@ pub fn parse(source: &str) -> Parsed {
     };
     comments::attach(&mut file, &lexed.comments, source);
     Parsed { file, diagnostics }
+}
+
+/// The `{` a missing `}` leaves open: the innermost one whose block holds
+/// a line indented less than the `{`'s own line (the text after it was
+/// written for an outer block), else the innermost never closed.
+fn unclosed_brace(tokens: &[(lexer::Token<'_>, SimpleSpan)], source: &str) -> Option<Span> {
+    let indent = |offset: usize| {
+        let start = source[..offset.min(source.len())]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        source[start..].len() - source[start..].trim_start_matches(' ').len()
+    };
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    let mut culprit = None;
+    for (t, s) in tokens {
+        match t {
+            lexer::Token::Ctrl('{') => stack.push((s.start, indent(s.start))),
+            lexer::Token::Ctrl('}') => {
+                let here = indent(s.start);
+                // A `}` less indented than the `{` it closes closes an outer one.
+                if let Some(&(start, opened)) = stack.last() {
+                    if here < opened && culprit.is_none() {
+                        culprit = Some(start);
+                    }
+                }
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    if stack.is_empty() {
+        return None;
+    }
+    let start = culprit.or(stack.last().map(|&(s, _)| s))?;
+    Some(Span::new(start..start + 1))
+}
+
+fn error_at_end(d: &Diagnostic, source: &str) -> bool {
+    d.message == "unexpected end of file"
+        || d.primary_span().start as usize >= source.trim_end().len()
+}
+
+/// Points a missing-brace report at the block it leaves open.
+fn left_open(d: Diagnostic, brace: Span) -> Diagnostic {
+    let mut labels = vec![ast_label(brace, "this `{` is never closed")];
+    labels.extend(d.labels.iter().cloned().map(|mut l| {
+        l.message = format!("the file ends here: {}", l.message);
+        l
+    }));
+    Diagnostic {
+        message: "a block is missing its closing `}`".to_string(),
+        labels,
+        help: Some(
+            "close the block that opens here with `}` on a line of its own, at its indentation"
+                .to_string(),
+        ),
+        ..d
+    }
+}
+
+fn ast_label(span: Span, message: &str) -> crate::diagnostics::Label {
+    crate::diagnostics::Label {
+        span,
+        message: message.to_string(),
+    }
 }
 
 fn syntax_diagnostic(error: &Rich<'_, lexer::Token<'_>, SimpleSpan>) -> Diagnostic {
