@@ -32,8 +32,17 @@ pub fn parse(source: &str) -> Parsed {
         .parse(lexed.tokens.as_slice().map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
     for mut d in errors.iter().map(syntax_diagnostic) {
-        if let (Some(brace), true) = (open, error_at_end(&d, source)) {
-            d = left_open(d, brace);
+        if error_at_end(&d, source) {
+            // A comment left open swallowed the rest: its E0002 says so.
+            if diagnostics
+                .iter()
+                .any(|e| e.code == Code::UnterminatedComment)
+            {
+                continue;
+            }
+            if let Some(brace) = open {
+                d = left_open(d, brace);
+            }
         }
         // Recovery at two levels can report one mistake twice.
         let seen = diagnostics
