@@ -80,7 +80,11 @@ pub fn assert_prints_parses_and_checks(t: &Termination) -> String {
         parsed.diagnostics
     );
     assert_eq!(parsed.file, file, "{text}");
-    let diags = phd_compiler::check::check_all(&text, &Default::default());
+    // The task is this one subtask: no `supervise` around it (E0308).
+    let diags: Vec<_> = phd_compiler::check::check_all(&text, &Default::default())
+        .into_iter()
+        .filter(|d| d.code != phd_compiler::Code::MissingSupervise)
+        .collect();
     assert!(diags.is_empty(), "{diags:?}\n{text}");
     text
 }
