@@ -64,8 +64,11 @@ fn each_bad_script_gets_its_code() {
             common::tweaks::tweaked_profile(&common::read("targets/profiles/rv_m1.toml"), &text);
         let profile = phd_targets::Profile::from_toml_str(&toml, &name).expect("tweaked profile");
         let ds = common::build_text(&name, &text, &profile).expect_err(&name);
+        // Warnings aside (a case's stiffness has no evidence: E0314).
         assert!(
-            ds.iter().all(|d| d.code == code),
+            ds.iter()
+                .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
+                .all(|d| d.code == code),
             "{name}: {:?}",
             ds.iter().map(|d| d.code.id()).collect::<Vec<_>>()
         );
