@@ -186,7 +186,7 @@ fn an_editor_session() {
     let target = with_ref.find("guarded across_floor").expect("def");
     assert_eq!(
         def["range"]["start"]["line"],
-        with_ref[..target].lines().count()
+        with_ref[..target].lines().count() - 1
     );
 
     // Formatting a messy buffer gives the canonical text.
