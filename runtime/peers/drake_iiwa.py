@@ -25,17 +25,22 @@ PandaStatusSender) with gravity compensation added on the robot side (libfranka
 expects torques without gravity) and joint_torque_external of the opposite
 sign to the iiwa's (drake-franka-driver forwards libfranka's estimate, whose
 sign is the reverse of the generalized contact force). PANDA_STATUS /
-PANDA_COMMAND. (drake-franka-driver also rejects a command whose utime is
-more than 0.1 s from the wall clock; this peer does not check it.)
+PANDA_COMMAND; in real time a command whose utime is more than 0.1 s from
+the wall clock is dropped, as drake-franka-driver rejects it (lock-step
+runs on simulated time and does not check).
 
 Lock-step (tests): status at t = 0, then for each command received exactly
 one 1 ms step and one status; deterministic. Real time (demos): one step and
 one status per wall-clock millisecond, the latest command applied. The run
 ends after --max-steps, or --idle-s without a command.
 
---contact-log writes one JSON line per step: time, joint positions and the
-force and moment (about the sphere centre) the environment exerts on the tool
-from Drake's ContactResults, base frame.
+--contact-log writes one JSON line per step: time, joint positions, the
+sphere centre, the force and moment (about the centre) the environment
+exerts on the tool from Drake's ContactResults, and the constraint force
+(that force less its component along the motion, eq. 3.5-3.6), base frame.
+The summary on stdout (JSON) has the final sphere centre, its distance from
+the scene's goal, and the peak contact and constraint forces: what a trial
+is judged by.
 """
 
 import argparse
@@ -174,7 +179,7 @@ def controller_plant(arm, text):
     return plant
 
 
-def wire_iiwa(builder, plant, instance, ctrl, lcm):
+def wire_iiwa(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's BuildIiwaControl, torque-only, with forced publishing."""
     driver = builder.AddSystem(SimIiwaDriver(
         IiwaDriver(control_mode="torque_only", ext_joint_filter_tau=EXT_TORQUE_FILTER_S), ctrl))
@@ -183,7 +188,7 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm):
                     driver.GetInputPort("generalized_contact_forces"))
     builder.Connect(driver.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
     sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "IIWA_COMMAND", lcmt_iiwa_command, lcm, use_cpp_serializer=True))
+        "IIWA_COMMAND", lcmt_iiwa_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(IiwaCommandReceiver(7, IiwaControlMode.kTorqueOnly))
     builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
     demux = builder.AddSystem(Demultiplexer(14, 7))
@@ -210,11 +215,11 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm):
     return sub, pub
 
 
-def wire_panda(builder, plant, instance, ctrl, lcm):
+def wire_panda(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's Panda command/status blocks with robot-side gravity
     compensation and saturation at the URDF's effort limits."""
     sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "PANDA_COMMAND", lcmt_panda_command, lcm, use_cpp_serializer=True))
+        "PANDA_COMMAND", lcmt_panda_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(PandaCommandReceiver(7, PandaControlMode.kTorque))
     builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
     demux = builder.AddSystem(Demultiplexer(14, 7))
@@ -250,7 +255,9 @@ def wire_panda(builder, plant, instance, ctrl, lcm):
     return sub, pub
 
 
-def build(scene, arm, lcm, tmp):
+def build(scene, arm, lcm_in, lcm, tmp):
+    """The diagram; commands reach it through `lcm_in` (in-process, fed by
+    `Commands`), statuses leave through `lcm`."""
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(time_step=TIME_STEP_S, contact_model="hydroelastic_with_fallback")
     plant, scene_graph = AddMultibodyPlant(config, builder)
@@ -263,7 +270,7 @@ def build(scene, arm, lcm, tmp):
     ctrl = controller_plant(arm, text)
     ctrl.mutable_gravity_field().set_gravity_vector(np.array(scene["gravity_m_per_s2"]))
     wire = wire_iiwa if arm == "iiwa" else wire_panda
-    sub, pub = wire(builder, plant, instance, ctrl, lcm)
+    sub, pub = wire(builder, plant, instance, ctrl, lcm_in, lcm)
     diagram = builder.Build()
     # The driver keeps a pointer to the controller plant: keep it alive too.
     diagram._phd_controller_plant = ctrl
@@ -316,6 +323,58 @@ def dump_hulls(diagram, plant):
     print(json.dumps({"pieces": pieces}))
 
 
+class Peaks:
+    """Peak contact and constraint force on the tool from Drake's contact
+    results, as phd-eval's ForcePeaks takes them from the simulated robot
+    (eq. 3.5-3.6: the constraint force is the force less its component
+    along the tool's motion, when it moves faster than 1 mm/s)."""
+
+    MOVING_MM_S = 1.0
+
+    def __init__(self):
+        self.force_n = self.constraint_force_n = 0.0
+        self.last_mm = None
+
+    def observe(self, force_n, v_mm_s, centre_mm):
+        speed = float(np.linalg.norm(v_mm_s))
+        f_c = force_n
+        if speed > self.MOVING_MM_S:
+            v_hat = v_mm_s / speed
+            f_c = force_n - v_hat * float(force_n @ v_hat)
+        f_c = float(np.linalg.norm(f_c))
+        self.force_n = max(self.force_n, float(np.linalg.norm(force_n)))
+        self.constraint_force_n = max(self.constraint_force_n, f_c)
+        self.last_mm = centre_mm
+        return f_c
+
+
+class Commands:
+    """The arm's commands from the network, passed on in-process to the
+    diagram's subscriber (whose own count Python cannot read), counted.
+    With `check_wall_clock` a Panda command whose utime is more than 0.1 s
+    from the wall clock is dropped, as drake-franka-driver rejects it."""
+
+    def __init__(self, arm, lcm, inner, check_wall_clock):
+        self.channel = ARMS[arm]["command"][0]
+        self.lcm, self.inner = lcm, inner
+        self.check = check_wall_clock and arm == "panda"
+        self.accepted = self.rejected = 0
+        lcm.Subscribe(self.channel, self._on_command)
+
+    def _on_command(self, data):
+        if self.check:
+            utime = lcmt_panda_command.decode(data).utime
+            if abs(utime - time.time() * 1e6) > 0.1e6:
+                self.rejected += 1
+                return
+        self.accepted += 1
+        self.inner.Publish(self.channel, data)
+
+    def handle(self, timeout_ms):
+        self.lcm.HandleSubscriptions(timeout_ms)
+        self.inner.HandleSubscriptions(0)
+
+
 def initial_positions(scene, args):
     if args.q0:
         return np.array([float(v) for v in args.q0.split(",")])
@@ -330,8 +389,9 @@ def run(args):
     if scene.get("format") != "phd-scene 1":
         sys.exit(f"drake peer: {args.scene} is not a phd-scene 1 file")
     lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
+    inner = DrakeLcm("memq://")
     with tempfile.TemporaryDirectory() as tmp:
-        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, lcm, tmp)
+        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, inner, lcm, tmp)
     if args.dump_hulls:
         dump_hulls(diagram, plant)
         return
@@ -342,49 +402,53 @@ def run(args):
     simulator.Initialize()
     pub_context = pub.GetMyContextFromRoot(context)
     log = open(args.contact_log, "w") if args.contact_log else None
-    # Commands counted by a second subscription to the channel (the
-    # subscriber system's own count is not bound in Python).
-    commands = [0]
-    lcm.Subscribe(ARMS[args.arm]["command"][0], lambda _: commands.__setitem__(0, commands[0] + 1))
+    commands = Commands(args.arm, lcm, inner, check_wall_clock=not args.lock_step)
     received = 0
     started, steps = time.monotonic(), 0
     wall_next = time.monotonic()
 
+    peaks = Peaks()
+
     def publish_and_log():
         pub.ForcedPublish(pub_context)
+        f, m = tool_wrench(plant, plant_context, tool)
+        centre_mm = 1000 * plant.EvalBodyPoseInWorld(plant_context, tool).translation()
+        v_mm_s = 1000 * plant.EvalBodySpatialVelocityInWorld(plant_context, tool).translational()
+        f_c = peaks.observe(f, v_mm_s, centre_mm)
         if log:
-            f, m = tool_wrench(plant, plant_context, tool)
             log.write(json.dumps({
                 "time_s": round(context.get_time(), 9),
                 "q_rad": plant.GetPositions(plant_context, instance).tolist(),
-                "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist()}) + "\n")
+                "tool_mm": centre_mm.tolist(),
+                "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist(),
+                "constraint_force_n": f_c}) + "\n")
 
     publish_and_log()
     last_command = time.monotonic()
     while args.max_steps is None or steps < args.max_steps:
         if args.lock_step:
             waited_since = time.monotonic()
-            while commands[0] == received:
-                lcm.HandleSubscriptions(10)
+            while commands.accepted == received:
+                commands.handle(10)
                 if time.monotonic() - last_command > args.idle_s:
                     break
                 if time.monotonic() - waited_since > 0.1:
                     # A controller that started after our status: say it again.
                     pub.ForcedPublish(pub_context)
                     waited_since = time.monotonic()
-            if commands[0] == received:
+            if commands.accepted == received:
                 break
-            received = commands[0]
+            received = commands.accepted
             last_command = time.monotonic()
         else:
             wall_next += TIME_STEP_S
             while True:
-                lcm.HandleSubscriptions(0)
+                commands.handle(0)
                 if time.monotonic() >= wall_next:
                     break
                 time.sleep(min(2e-4, max(0.0, wall_next - time.monotonic())))
-            if commands[0] != received:
-                received = commands[0]
+            if commands.accepted != received:
+                received = commands.accepted
                 last_command = time.monotonic()
             elif time.monotonic() - last_command > args.idle_s:
                 break
@@ -394,7 +458,12 @@ def run(args):
     elapsed = time.monotonic() - started
     if log:
         log.close()
+    goal_error_mm = float(np.linalg.norm(peaks.last_mm - np.array(scene["goal_mm"])))
     print(json.dumps({"steps": steps, "wall_s": round(elapsed, 3),
+                      "commands": commands.accepted, "rejected_stale": commands.rejected,
+                      "final_tool_mm": peaks.last_mm.tolist(), "goal_error_mm": goal_error_mm,
+                      "peak_contact_force_n": peaks.force_n,
+                      "peak_constraint_force_n": peaks.constraint_force_n,
                       "steps_per_s": round(steps / elapsed, 1) if elapsed > 0 else None}))
 
 
