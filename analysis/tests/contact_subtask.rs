@@ -208,8 +208,9 @@ fn hand_edits_past_the_derived_bounds_are_e0306() {
     assert_eq!(e0306(&edit_bound(&text, "y <=", 2.0)), 1);
     // eq. 3.26: x half as stiff as the buffer needs.
     assert_eq!(e0306(&edit_bound(&text, "x >=", 0.5)), 1);
-    // eq. 3.33 on the edge: across 1.5 times too stiff (both y and z).
-    assert_eq!(e0306(&edit_bound(&text, "across <=", 1.5)), 2);
+    // eq. 3.33 on the edge: across 1.5 times too stiff: one report for the
+    // one term written (it bounds y and z).
+    assert_eq!(e0306(&edit_bound(&text, "across <=", 1.5)), 1);
     // Inside the 5 % rounding slack, and tightening, are not errors.
     assert_eq!(e0306(&edit_bound(&text, "y <=", 1.04)), 0);
     assert_eq!(e0306(&edit_bound(&text, "across <=", 0.5)), 0);
