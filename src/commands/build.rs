@@ -4,11 +4,10 @@
 //! same checks as `phd check` with the same options (phd_targets::build).
 
 use super::check::{refuse, RobotArgs};
+use super::output::{emit, Format};
 use anyhow::{bail, Result};
 use phd::pipeline::check::{build_movemaster, Built, RobotSpec, Target};
 use phd::pipeline::files::{check_output, write_output, Overwrite};
-use phd_compiler::diagnostics::render_all;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -27,6 +26,9 @@ pub struct Args {
     /// Replace an existing program (never the script itself).
     #[arg(long)]
     pub force: bool,
+    /// How to print diagnostics.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -53,13 +55,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             commands,
             checked,
         } => {
-            let color = std::io::stderr().is_terminal();
-            let warnings = &checked.diagnostics;
-            eprint!("{}", render_all(warnings, &name, &checked.source, color));
+            emit(args.format, &checked.diagnostics, &name, &checked.source)?;
             write_output(&out, &file, &policy)?;
-            eprintln!("{name}: wrote {} ({commands} commands)", out.display());
+            if args.format.chatty() {
+                eprintln!("{name}: wrote {} ({commands} commands)", out.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
-        Built::Refused(checked) => Ok(refuse(&checked, "built")),
+        Built::Refused(checked) => refuse(&checked, "built", args.format),
     }
 }

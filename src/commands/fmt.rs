@@ -1,8 +1,10 @@
-//! `phd fmt`: rewrites scripts in the canonical layout.
+//! `phd fmt`: rewrites scripts in the canonical layout. `-` formats
+//! standard input to standard output; `--check` changes nothing and exits
+//! 1 when a file is not formatted (a pre-commit hook, see the README).
 
+use super::output::{display_name, emit, is_stdin, out, read_source, Format};
 use anyhow::{bail, Context, Result};
-use phd_compiler::diagnostics::{has_errors, render_all};
-use std::io::IsTerminal;
+use phd_compiler::diagnostics::has_errors;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -14,6 +16,9 @@ pub struct Args {
     /// Change nothing; exit 1 and print a diff if a file is not formatted.
     #[arg(long)]
     check: bool,
+    /// How to print syntax errors.
+    #[arg(long, value_enum, default_value_t)]
+    format: Format,
 }
 
 /// Formats every file of the list: a file that cannot be read, has syntax
@@ -22,9 +27,8 @@ pub struct Args {
 /// target; the rewrite keeps the file's mode.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let mut status = ExitCode::SUCCESS;
-    let color = std::io::stderr().is_terminal();
     for path in &args.files {
-        match format_one(path, args.check, color) {
+        match format_one(path, args) {
             Ok(Formatted::Unchanged | Formatted::Written) => {}
             Ok(Formatted::Differs) => {
                 if status == ExitCode::SUCCESS {
@@ -32,7 +36,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                 }
             }
             Err(e) => {
-                eprintln!("{}: not formatted: {e:#}", path.display());
+                if args.format.chatty() {
+                    eprintln!("{}: not formatted: {e:#}", display_name(path));
+                }
                 status = ExitCode::from(2);
             }
         }
@@ -46,21 +52,24 @@ enum Formatted {
     Written,
 }
 
-fn format_one(path: &Path, check: bool, color: bool) -> Result<Formatted> {
-    let source =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let name = path.display().to_string();
+fn format_one(path: &Path, args: &Args) -> Result<Formatted> {
+    let source = read_source(path)?;
+    let name = display_name(path);
     let parsed = phd_compiler::parse(&source);
     if has_errors(&parsed.diagnostics) {
-        eprint!("{}", render_all(&parsed.diagnostics, &name, &source, color));
+        emit(args.format, &parsed.diagnostics, &name, &source)?;
         bail!("it has syntax errors");
     }
     let formatted = phd_compiler::printer::print(&parsed.file);
+    if is_stdin(path) && !args.check {
+        out(&formatted)?;
+        return Ok(Formatted::Unchanged);
+    }
     if formatted == source {
         return Ok(Formatted::Unchanged);
     }
-    if check {
-        print!("{}", unified_diff(&name, &source, &formatted));
+    if args.check {
+        out(&unified_diff(&name, &source, &formatted))?;
         return Ok(Formatted::Differs);
     }
     // The link's target is the file: replace it, not the link.
