@@ -147,6 +147,17 @@ pub fn analyse_spatial(
     if let Ok(route) = &spine_route {
         candidates.push(route);
     }
+    // Without a buffer and without a route of either method (too few
+    // demonstrations to surround one), the shortest demonstration itself
+    // is a path the region holds (assumption 5: it succeeded).
+    if candidates.is_empty() && b <= 0.0 {
+        candidates.extend(
+            loop_free
+                .iter()
+                .min_by(|x, y| polyline_length(x).total_cmp(&polyline_length(y)))
+                .map(Vec::as_slice),
+        );
+    }
     let Some(path) = candidates
         .into_iter()
         .min_by(|x, y| polyline_length(x).total_cmp(&polyline_length(y)))

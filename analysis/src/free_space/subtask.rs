@@ -20,14 +20,20 @@ pub fn guarded_subtask(plan: &FreeMotionPlan, name: &str) -> Result<Guarded, Bui
     )?;
     let e = &plan.evidence;
     let length = |key: &str, v: f64| evidence_entry(key, v, Measure::Length);
+    let mut entries = vec![
+        evidence_entry("demos", e.demos as f64, Measure::Number)?,
+        length("shortest_demo", e.shortest_demo_mm)?,
+        length("mean_demo", e.mean_demo_mm)?,
+        length("path_length", e.path_length_mm)?,
+    ];
+    // A path that lies wholly in the start and target zones (a short
+    // move) has no stretch where the buffer holds, so no clearance to
+    // report: infinite, which no script can say.
+    if e.min_clearance_mm.is_finite() {
+        entries.push(length("min_clearance", e.min_clearance_mm)?);
+    }
     let evidence = Evidence {
-        entries: vec![
-            evidence_entry("demos", e.demos as f64, Measure::Number)?,
-            length("shortest_demo", e.shortest_demo_mm)?,
-            length("mean_demo", e.mean_demo_mm)?,
-            length("path_length", e.path_length_mm)?,
-            length("min_clearance", e.min_clearance_mm)?,
-        ],
+        entries,
         span: Span::DETACHED,
     };
     Ok(Guarded {

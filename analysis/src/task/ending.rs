@@ -20,6 +20,10 @@ use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
 /// demonstrated distance.
 const LAST_STATE_BOUND: f64 = 1.5;
 
+/// A type 1 state's travel bound, as a multiple of the farthest any
+/// demonstration travelled in it.
+const TRAVEL_BOUND: f64 = 1.5;
+
 /// The `until` clause of a subtask and what it says.
 pub(super) struct Ending {
     pub until: Until,
@@ -81,10 +85,24 @@ pub(super) fn ending(
             signal: Signal::Force,
             threshold,
             ..
-        } => *threshold,
+        } => threshold.abs(),
         _ => 0.0,
     };
+    notes.push(why(&t));
     let mut until = termination::until_clause(&t)?;
+    if matches!(t, Termination::Condition { .. }) {
+        let bound_mm = travel_bound_mm(parts);
+        notes.push(format!(
+            "`distance >= {bound_mm} mm` bounds the travel (half again the farthest demonstration) should the condition never come."
+        ));
+        until.predicates.push(Predicate {
+            kind: PredicateKind::Distance {
+                comparison: Comparison::Ge,
+                threshold: quantity(bound_mm, Measure::Length)?,
+            },
+            span: Span::DETACHED,
+        });
+    }
     if let Termination::Distance {
         direction_world, ..
     } = &t
@@ -119,18 +137,65 @@ fn describe(t: &Termination) -> String {
         Termination::Condition {
             signal,
             detectability,
+            threshold,
             ..
         } => {
             let what = match signal {
-                Signal::Force => "force",
-                Signal::Velocity => "velocity",
+                Signal::Force if *threshold < 0.0 => "contact loss",
+                Signal::Force => "force threshold",
+                Signal::Velocity => "velocity threshold",
             };
-            format!("ends on a {what} threshold (type 1, detectability {detectability:.2})")
+            format!("ends on a {what} (type 1, detectability {detectability:.2})")
         }
         Termination::Distance { distance_mm, .. } => {
             format!("ends by distance, {distance_mm:.0} mm (type 2)")
         }
     }
+}
+
+/// Why the ending was chosen, for the script's comment (§5.2–5.3).
+fn why(t: &Termination) -> String {
+    match t {
+        Termination::Condition {
+            signal,
+            threshold,
+            steady_max,
+            transition_min,
+            ..
+        } => {
+            let unit = match signal {
+                Signal::Force => "N",
+                Signal::Velocity => "mm/s",
+            };
+            let loss = if *threshold < 0.0 && *signal == Signal::Force {
+                " The push eases off as contact is lost, so the condition is that push falling below the level, not a pull."
+            } else {
+                ""
+            };
+            format!(
+                "Every demonstration crosses the threshold: it lies halfway between the steady state's maximum {steady_max:.2} {unit} and the least transition peak {transition_min:.2} {unit}.{loss}"
+            )
+        }
+        Termination::Distance { .. } => "No force or velocity changes clearly at the end of every demonstration (detectability, or a gap above the sensor's noise, too small): a distance.".into(),
+    }
+}
+
+/// The travel bound of a guarded move: half again past the farthest any
+/// demonstration got from where the state started, on a 1 mm grid
+/// rounding up, so no script carries the arm far past anything
+/// demonstrated when its condition is never met.
+fn travel_bound_mm(parts: &[Demonstration]) -> f64 {
+    let farthest = parts
+        .iter()
+        .filter_map(|p| {
+            let start = Vector3::from(p.samples.first()?.position_mm);
+            p.samples
+                .iter()
+                .map(|s| (Vector3::from(s.position_mm) - start).norm())
+                .reduce(f64::max)
+        })
+        .fold(0.0, f64::max);
+    (TRAVEL_BOUND * farthest).ceil().max(1.0)
 }
 
 /// The guard of a distance termination: a quarter above the largest push

@@ -66,6 +66,20 @@ fn check_separable(t: &Termination) -> Result<(), TerminationError> {
 pub fn until_clause(t: &Termination) -> Result<Until, TerminationError> {
     check_separable(t)?;
     let kind = match t {
+        // A force that rises to a level below zero is a push along the
+        // opposite direction easing off (a contact lost): said as that
+        // push falling to at most the level, never as a pull.
+        Termination::Condition {
+            signal: Signal::Force,
+            direction_world,
+            threshold,
+            ..
+        } if *threshold < 0.0 => PredicateKind::Component {
+            signal: Signal::Force,
+            direction: Some(Direction::Vector(direction((-direction_world).as_slice())?)),
+            comparison: Comparison::Le,
+            threshold: bound(-*threshold, Measure::Force, Rounding::Up)?,
+        },
         Termination::Condition {
             signal,
             direction_world,
@@ -74,8 +88,6 @@ pub fn until_clause(t: &Termination) -> Result<Until, TerminationError> {
         } => PredicateKind::Component {
             signal: *signal,
             direction: Some(Direction::Vector(direction(direction_world.as_slice())?)),
-            // The thesis fires when C(t) reaches min C_tr,max; `>=` keeps
-            // the demonstration that attains it.
             comparison: Comparison::Ge,
             threshold: bound(*threshold, measure_of(*signal), Rounding::Down)?,
         },

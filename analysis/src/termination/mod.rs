@@ -78,6 +78,15 @@ pub struct TerminationOptions {
     /// Add the force along the direction of motion at the end of the
     /// subtask to the frame's axes as a candidate.
     pub motion_candidate: bool,
+    /// A type 1 condition needs at least this detectability (eq. 5.1);
+    /// below it a distance (type 2) ends the subtask. The thesis takes any
+    /// positive value, with sensors whose noise was small beside the
+    /// transitions; here a gap of a few percent of the signal's range is
+    /// the noise's peaks, which the robot need not reproduce.
+    pub min_detectability: f64,
+    /// … and a force transition must exceed the steady state by this many
+    /// standard deviations of the sensor's noise (`force_noise_n`).
+    pub min_gap_sigmas: f64,
 }
 
 impl Default for TerminationOptions {
@@ -95,6 +104,8 @@ impl Default for TerminationOptions {
             stiffness_model: StiffnessModel::Isotropic,
             arm_stiffness_n_per_mm: [0.1, 3.0],
             motion_candidate: true,
+            min_detectability: 0.1,
+            min_gap_sigmas: 2.0,
         }
     }
 }
@@ -103,10 +114,11 @@ impl Default for TerminationOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Termination {
     /// Type 1: the component of `signal` along `direction_world` reaches
-    /// `threshold` (N or mm/s). `rising` is false when `direction_world` is
-    /// a frame axis negated (that axis's component falls below
-    /// −threshold). `steady_max` and `transition_min` are along
-    /// `direction_world`, in the threshold's unit.
+    /// `threshold` (N or mm/s), halfway between `steady_max` and
+    /// `transition_min` ([`reachable_threshold`]). `rising` is false when
+    /// `direction_world` is a frame axis negated (that axis's component
+    /// falls below −threshold). `steady_max` and `transition_min` are
+    /// along `direction_world`, in the threshold's unit.
     Condition {
         signal: Signal,
         direction_world: Vector3<f64>,
@@ -298,23 +310,18 @@ pub fn analyze_termination(
             })
             .collect();
     candidates.sort_by(|a, b| b.1.value.total_cmp(&a.1.value));
-    // A condition whose threshold and steady maximum meet at the printed
-    // resolution cannot be written so the checker accepts it; the less
-    // detectable candidates after it come closer still.
+    // Only the most detectable candidate is tried: the less detectable
+    // after it come closer to their steady state still.
     let termination = match candidates.first() {
-        Some((c, d))
-            if d.value > 0.0 && clause::separable(c.signal, d.transition_min, d.steady_max) =>
-        {
-            Termination::Condition {
-                signal: c.signal,
-                direction_world: c.direction_world,
-                rising: c.rising,
-                threshold: d.transition_min,
-                detectability: d.value,
-                steady_max: d.steady_max,
-                transition_min: d.transition_min,
-            }
-        }
+        Some((c, d)) if crossed(c.signal, d, opts) => Termination::Condition {
+            signal: c.signal,
+            direction_world: c.direction_world,
+            rising: c.rising,
+            threshold: reachable_threshold(d),
+            detectability: d.value,
+            steady_max: d.steady_max,
+            transition_min: d.transition_min,
+        },
         _ => {
             let demos: Vec<(&Signals, Range<usize>)> = signals
                 .iter()
@@ -336,6 +343,34 @@ pub fn analyze_termination(
         regions,
         motion_end,
     })
+}
+
+/// The threshold of a type 1 condition: halfway between the steady
+/// state's maximum and the smallest transition maximum. The thesis takes
+/// min C_tr,max itself (§5.2), the peak of each demonstration's transition,
+/// noise included; a robot whose signal settles at the transition's level
+/// without that peak (a contact lost: the force eases to zero, the sensor's
+/// noise reached +0.18 N) never reaches it. Halfway lies strictly between
+/// the two on the side the signal moves to, so the robot crosses it as
+/// every demonstration did.
+pub fn reachable_threshold(d: &Detectability) -> f64 {
+    0.5 * (d.steady_max + d.transition_min)
+}
+
+/// Whether the demonstrations cross a candidate clearly enough for a type
+/// 1 condition (§5.2–5.3): detectable enough, a transition above the
+/// signal's noise, and a threshold that stays above the steady state when
+/// printed.
+fn crossed(signal: Signal, d: &Detectability, opts: &TerminationOptions) -> bool {
+    // The velocity estimate's noise depends on its filter; its candidates
+    // keep the detectability test alone.
+    let sigma = match signal {
+        Signal::Force => opts.force_noise_n,
+        Signal::Velocity => 0.0,
+    };
+    d.value >= opts.min_detectability
+        && d.transition_min - d.steady_max >= opts.min_gap_sigmas * sigma
+        && clause::separable(signal, reachable_threshold(d), d.steady_max)
 }
 
 /// The direction of motion at the end of the subtask: per demonstration the
