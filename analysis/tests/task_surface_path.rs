@@ -27,6 +27,7 @@ fn options(world: &phd_sim::World) -> TaskOptions {
         segmentation: Default::default(),
         termination: Default::default(),
         provenance: String::new(),
+        min_demos: 3,
     }
 }
 

@@ -30,6 +30,10 @@ pub struct Args {
     /// The task's name; default: from the directory's name.
     #[arg(long)]
     pub name: Option<String>,
+    /// Leave out demonstrations that follow another sequence of contact
+    /// states (assumption 6) as long as at least this many agree.
+    #[arg(long, default_value_t = 3)]
+    pub min_demos: usize,
     /// Also write a machine-readable summary (JSON) here (`-` for stdout).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -45,6 +49,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         tool_mm,
         world_frame: args.world_frame,
         name: args.name.clone(),
+        min_demos: args.min_demos,
     };
     let analyzed = analyze(&opts, true)?;
     write_atomically(&args.out, &analyzed.script)?;
@@ -54,6 +59,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         analyzed.demos.len(),
         analyzed.analysis.subtasks.len()
     );
+    for l in &analyzed.analysis.left_out {
+        eprintln!("warning: left out: {l} (assumption 6)");
+    }
     for (i, s) in analyzed.analysis.subtasks.iter().enumerate() {
         println!(
             "  {:>2}. {:<24} {:<13} {:>4} mm/s  {}",

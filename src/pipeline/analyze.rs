@@ -30,6 +30,9 @@ pub struct AnalyzeOptions {
     pub world_frame: bool,
     /// The task's name; default: from the folder's name.
     pub name: Option<String>,
+    /// Demonstrations on another sequence of contact states are left out
+    /// while at least this many agree (assumption 6).
+    pub min_demos: usize,
 }
 
 impl AnalyzeOptions {
@@ -42,6 +45,7 @@ impl AnalyzeOptions {
             tool_mm: [0.0, 0.0, 105.0],
             world_frame: false,
             name: None,
+            min_demos: 3,
         }
     }
 }
@@ -111,8 +115,10 @@ fn task_options(opts: &AnalyzeOptions, folder: &DemoFolder, frame: &str) -> Resu
             folder.demos.len(),
             opts.dir.display()
         ),
+        min_demos: 3,
     };
     task.free_motion.buffer_mm = opts.buffer_mm;
+    task.min_demos = opts.min_demos;
     Ok(task)
 }
 
@@ -147,6 +153,12 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
     })
     .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
     bar.finish_and_clear();
+    // The demonstrations the script was made from (assumption 6 may
+    // leave some out), so each subtask's ranges line up with them.
+    let demos: Vec<Demonstration> = demos
+        .into_iter()
+        .filter(|d| analysis.used.contains(&d.name))
+        .collect();
     let script = verified_text(&analysis, &opts.robot)
         .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
     Ok(Analyzed {

@@ -27,7 +27,7 @@ use phd_demo::Demonstration;
 
 use crate::contact::{ContactOptions, GravityLoad};
 use crate::free_space::FreeMotionConfig;
-use crate::segmentation::{segment, SegmentationOptions};
+use crate::segmentation::{segment, Segmentation, SegmentationError, SegmentationOptions};
 use crate::termination::TerminationOptions;
 
 /// Everything the task analysis can be told.
@@ -47,6 +47,34 @@ pub struct TaskOptions {
     pub termination: TerminationOptions,
     /// A sentence or two for the script's opening comment.
     pub provenance: String,
+    /// Demonstrations that follow another sequence of contact states
+    /// (assumption 6) are left out while at least this many agree.
+    pub min_demos: usize,
+}
+
+/// A demonstration left out because its contact states part from the
+/// others' (assumption 6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeftOut {
+    pub demo: String,
+    /// Subtask (from 0) where it parts, and the states there: the others',
+    /// its own.
+    pub index: usize,
+    pub expected: String,
+    pub found: String,
+}
+
+impl std::fmt::Display for LeftOut {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} parts from the others at subtask {} ({} where they have {})",
+            self.demo,
+            self.index + 1,
+            self.found,
+            self.expected
+        )
+    }
 }
 
 /// Where the analysis is, for a progress bar.
@@ -62,6 +90,10 @@ pub enum Stage {
 #[derive(Debug, Clone)]
 pub struct TaskAnalysis {
     pub file: File,
+    /// The demonstrations the script was made from, in order.
+    pub used: Vec<String>,
+    /// Those left out (assumption 6).
+    pub left_out: Vec<LeftOut>,
     pub envelope: Envelope,
     pub subtasks: Vec<SubtaskSummary>,
 }
@@ -77,7 +109,8 @@ pub fn analyze_task(
     }
     let mut seg_opts = opts.segmentation;
     seg_opts.gravity = opts.gravity;
-    let segmentation = segment(demos, &seg_opts).map_err(TaskError::Segmentation)?;
+    let (kept, segmentation, left_out) = agreeing(demos, &seg_opts, opts.min_demos)?;
+    let demos = kept.as_slice();
     let count = segmentation.segments.first().map_or(0, Vec::len);
     progress(Stage::Segmented { subtasks: count });
     let mut items = Vec::new();
@@ -133,7 +166,7 @@ pub fn analyze_task(
     )?)));
     items.extend(guarded);
     let file = File {
-        leading: comment_lines(&opts.provenance),
+        leading: comment_lines(&header(opts, demos, &left_out)),
         task: Some(Task {
             name: ident(&opts.name),
             body: block(items),
@@ -144,9 +177,62 @@ pub fn analyze_task(
     };
     Ok(TaskAnalysis {
         file,
+        used: demos.iter().map(|d| d.name.clone()).collect(),
+        left_out,
         envelope,
         subtasks: summaries,
     })
+}
+
+/// The demonstrations that agree on one sequence of contact states and
+/// their segmentation: one that parts from the majority is left out
+/// (assumption 6) while at least `min_demos` remain and they outnumber
+/// those left out; otherwise the disagreement is the error.
+fn agreeing(
+    demos: &[Demonstration],
+    seg_opts: &SegmentationOptions,
+    min_demos: usize,
+) -> Result<(Vec<Demonstration>, Segmentation, Vec<LeftOut>), TaskError> {
+    let mut kept = demos.to_vec();
+    let mut left_out = Vec::new();
+    loop {
+        match segment(&kept, seg_opts) {
+            Ok(s) => return Ok((kept, s, left_out)),
+            Err(SegmentationError::Disagree {
+                demo,
+                index,
+                reference_state,
+                demo_state,
+                ..
+            }) if kept.len() > min_demos.max(1) && kept.len() - 1 > left_out.len() + 1 => {
+                kept.retain(|d| d.name != demo);
+                left_out.push(LeftOut {
+                    demo,
+                    index,
+                    expected: reference_state,
+                    found: demo_state,
+                });
+            }
+            Err(e) => return Err(TaskError::Segmentation(e)),
+        }
+    }
+}
+
+/// The script's opening comment: the caller's provenance, then the
+/// demonstrations used and any left out.
+fn header(opts: &TaskOptions, used: &[Demonstration], left_out: &[LeftOut]) -> String {
+    let names: Vec<&str> = used.iter().map(|d| d.name.as_str()).collect();
+    let mut text = format!(
+        "{}\nDemonstrations used: {}.",
+        opts.provenance,
+        names.join(", ")
+    );
+    for l in left_out {
+        text.push_str(&format!(
+            "\nLeft out (another sequence of contact states, assumption 6): {l}."
+        ));
+    }
+    text
 }
 
 fn grip(closed: bool) -> Grip {
@@ -164,7 +250,7 @@ fn grip(closed: bool) -> Grip {
 /// of subtask `index`.
 fn grip_state_at(
     demos: &[Demonstration],
-    segmentation: &crate::segmentation::Segmentation,
+    segmentation: &Segmentation,
     index: usize,
     at_start: bool,
 ) -> bool {

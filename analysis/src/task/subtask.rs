@@ -429,6 +429,7 @@ mod tests {
             segmentation: Default::default(),
             termination: Default::default(),
             provenance: String::new(),
+            min_demos: 3,
         }
     }
 
