@@ -220,8 +220,14 @@ fn contact_by_an_exact_human_gives_the_closed_form_condition_and_region() {
     // Free motion has no force: steady max 0, range = the force reached.
     assert!(steady_max.abs() < 1e-9, "{steady_max}");
     // The thesis's min C_tr,max; the threshold halfway to it.
-    assert!((transition_min - f_min).abs() < 1e-9, "{transition_min} vs {f_min}");
-    assert!((threshold - 0.5 * f_min).abs() < 1e-9, "{threshold} vs {f_min} / 2");
+    assert!(
+        (transition_min - f_min).abs() < 1e-9,
+        "{transition_min} vs {f_min}"
+    );
+    assert!(
+        (threshold - 0.5 * f_min).abs() < 1e-9,
+        "{threshold} vs {f_min} / 2"
+    );
     assert!((detectability - f_min / f_max).abs() < 1e-9);
 }
 
@@ -269,7 +275,10 @@ fn the_region_stops_where_the_gripper_lets_go() {
             transition_min,
             ..
         } => {
-            assert!((transition_min - f_min).abs() < 1e-9, "{transition_min} vs {f_min}");
+            assert!(
+                (transition_min - f_min).abs() < 1e-9,
+                "{transition_min} vs {f_min}"
+            );
             let half = 0.5 * (steady_max + f_min);
             assert!((threshold - half).abs() < 1e-9, "{threshold} vs {half}");
         }
@@ -321,7 +330,10 @@ fn a_frictional_approach_is_detected_only_if_the_human_keeps_pushing() {
             ..
         } => {
             assert!((direction_world - Vector3::x()).norm() < 1e-12);
-            assert!((transition_min - f_min).abs() < 1e-9, "{transition_min} vs {f_min}");
+            assert!(
+                (transition_min - f_min).abs() < 1e-9,
+                "{transition_min} vs {f_min}"
+            );
             let half = 0.5 * (steady_max + f_min);
             assert!((threshold - half).abs() < 1e-9, "{threshold} vs {half}");
             assert!((steady_max - 3.2).abs() < 1e-9, "{steady_max}");

@@ -211,9 +211,15 @@ impl Bus {
     pub fn handle_timeout(&mut self, timeout: Duration) -> Result<Handled, BusError> {
         let ms = timeout.as_micros().div_ceil(1000).min(i32::MAX as u128) as i32;
         let status = self.raw.handle_timeout(ms);
+        // A signal (the safe-stop handlers' SIGINT/SIGTERM/SIGHUP) ends
+        // liblcm's select() with EINTR: that is a wait cut short, not a
+        // broken bus, so the loop goes on to see the stop request.
+        let interrupted =
+            status < 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted;
         self.flush_recording()?;
         match status {
             0 => Ok(Handled::Timeout),
+            _ if interrupted => Ok(Handled::Timeout),
             s if s > 0 => Ok(Handled::Message),
             _ => Err(BusError::Handle {
                 url: self.url.clone(),

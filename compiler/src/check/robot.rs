@@ -159,6 +159,11 @@ impl BaseColumn {
         }
     }
 
+    /// Whether `p` lies over the column's footprint.
+    fn contains_xy(&self, p: &Point3<f64>) -> bool {
+        p.xy().coords.norm() < self.radius_mm
+    }
+
     /// Why `p` lies in the base's space, if it does.
     fn excludes(&self, p: &Point3<f64>) -> Option<&'static str> {
         if p.z < 0.0 {
@@ -173,10 +178,21 @@ impl BaseColumn {
 
 fn inside_robot(name: &str, p: &Point3<f64>, column: &BaseColumn, span: Span) -> Diagnostic {
     let why = column.excludes(p).unwrap_or_default();
-    Diagnostic::error(
-        Code::InsideRobot,
-        format!("subtask `{name}`: {} is {why} of the robot", fmt_point(p)),
-    )
+    let message = format!("subtask `{name}`: {} is {why} of the robot", fmt_point(p));
+    // Below the mounting plane is only a warning: a workpiece beside a
+    // pedestal or off a table edge is reachable there (the shipped worlds
+    // place corner's floor 50 mm below the RV-M1's base). The base column
+    // is always the arm itself.
+    let diagnostic = if p.z < 0.0 && !column.contains_xy(p) {
+        let mut d = Diagnostic::error(Code::InsideRobot, message).with_note(
+            "reachable only if the arm stands higher than the workpiece (a pedestal, a table edge)",
+        );
+        d.severity = Severity::Warning;
+        d
+    } else {
+        Diagnostic::error(Code::InsideRobot, message)
+    };
+    diagnostic
     .with_label(span, why)
     .with_note(format!(
         "the base column: {:.0} mm around the first joint's axis, up to the shoulder at z = {:.0} mm",

@@ -179,7 +179,7 @@ pub const CODES: &[CodeInfo] = &[
         "The script's `robot` names a different robot than the URDF or the target profile; its numbers were made for that one, and the profile describes what that one lacks.",
         "robot rv_m1 checked against panda.urdf"),
     info(Code::InsideRobot, "E0406", "point inside the robot's base or below its mounting plane",
-        "Inverse kinematics finds joint angles for points the arm cannot occupy: below the plane it is mounted on (z < 0 in the base frame) or inside its own base column (from the mounting plane up to the shoulder, within the shoulder's offset from the base axis, at least 60 mm). The URDFs' collision shapes are meshes the compiler does not read, so the base link's column stands for them.",
+        "Inverse kinematics finds joint angles for points the arm cannot occupy: inside its own base column (an error) or below the plane it is mounted on (z < 0 in the base frame; a warning, as a workpiece off a table edge or beside a pedestal is reachable there) (from the mounting plane up to the shoulder, within the shoulder's offset from the base axis, at least 60 mm). The URDFs' collision shapes are meshes the compiler does not read, so the base link's column stands for them.",
         "move to [0, 0, 0] mm"),
     info(Code::TargetCannotSense, "E0501", "the target cannot sense or test what a subtask needs",
         "The target profile says what the robot can sense. A predicate on a quantity it cannot sense never fires. On the Movemaster a force (a predicate or a nominal force) needs a contact input along it, a velocity lowers only as the loss of the pressed contact, and otherwise only distance, a target region the motion ends in and (holding still) time end a subtask.",
