@@ -19,8 +19,6 @@ pub mod send;
 pub mod sim;
 pub mod sim_robot;
 
-/// A clap value parser for a finite number above zero (rates, stiffnesses):
-/// a bad flag is refused where it enters, naming the flag.
 /// A control rate in Hz: below 1 Hz a watchdog of a few cycles takes
 /// minutes to fire; above 10 kHz no loop here keeps up (runtime/README.md).
 pub fn control_rate_hz(text: &str) -> Result<f64, String> {
@@ -39,6 +37,8 @@ pub fn bounded_mm(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A clap value parser for a finite number above zero (rates, stiffnesses):
+/// a bad flag is refused where it enters, naming the flag.
 pub fn positive_number(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
