@@ -5,6 +5,7 @@
 //! calls one of these and prints. This package is the only one that reads
 //! files and arguments; every stage crate is a library without I/O.
 
+pub mod fuzz;
 pub mod lsp;
 pub mod pipeline;
 pub mod report;

@@ -72,8 +72,11 @@ impl Client {
 
 const URI: &str = "file:///work/corner.phd";
 
+/// The codes of the errors (the RV-M1 the script names adds an E0402
+/// warning on corner.phd, as `phd check --robot` does).
 fn codes(d: &[Value]) -> Vec<String> {
     d.iter()
+        .filter(|d| d["severity"] == 1)
         .map(|d| d["code"].as_str().unwrap_or("").to_string())
         .collect()
 }
@@ -110,7 +113,8 @@ fn an_editor_session() {
     let d = c.diagnostics();
     assert_eq!(codes(&d), ["E0309"]);
     let at = bad[..bad.find("30 N along").expect("edit")].lines().count() - 1;
-    assert_eq!(d[0]["range"]["start"]["line"], at);
+    let e0309 = d.iter().find(|d| d["code"] == "E0309").expect("E0309");
+    assert_eq!(e0309["range"]["start"]["line"], at);
 
     // Keystrokes: each change is answered with the diagnostics of the new text.
     let mut times = Vec::new();
@@ -124,7 +128,7 @@ fn an_editor_session() {
         c.notify("textDocument/didChange", json!({ "textDocument": { "uri": URI, "version": version }, "contentChanges": [{ "text": text }] }));
         let d = c.diagnostics();
         times.push(t.elapsed().as_secs_f64() * 1e3);
-        assert_eq!(d.is_empty(), version % 2 == 0, "{d:?}");
+        assert_eq!(codes(&d).is_empty(), version % 2 == 0, "{d:?}");
     }
     times.sort_by(f64::total_cmp);
     eprintln!(
@@ -199,8 +203,16 @@ fn an_editor_session() {
     // A code action normalises a direction; applying it clears the diagnostic.
     let long = corner.replacen("[0, 1, 0] > 6.2 N", "[0, 2, 0] > 6.2 N", 1);
     c.notify("textDocument/didChange", json!({ "textDocument": { "uri": URI, "version": 32 }, "contentChanges": [{ "text": long }] }));
-    assert_eq!(codes(&c.diagnostics()), ["E0301"]);
-    let actions = c.request("textDocument/codeAction", json!({ "textDocument": { "uri": URI }, "range": { "start": { "line": 0, "character": 0 }, "end": { "line": 0, "character": 0 } }, "context": { "diagnostics": [] } }));
+    let d: Vec<Value> = c
+        .diagnostics()
+        .into_iter()
+        .filter(|d| d["code"] == "E0301")
+        .collect();
+    assert_eq!(codes(&d), ["E0301"]);
+    // Actions are offered where the diagnostic is, not elsewhere.
+    let elsewhere = c.request("textDocument/codeAction", json!({ "textDocument": { "uri": URI }, "range": { "start": { "line": 0, "character": 0 }, "end": { "line": 0, "character": 0 } }, "context": { "diagnostics": [] } }));
+    assert_eq!(elsewhere, json!([]));
+    let actions = c.request("textDocument/codeAction", json!({ "textDocument": { "uri": URI }, "range": d[0]["range"], "context": { "diagnostics": [d[0]] } }));
     let edit = &actions[0]["edit"]["changes"][URI][0];
     assert_eq!(edit["newText"], "[0, 1, 0]");
     let start = &edit["range"]["start"];
@@ -217,7 +229,7 @@ fn an_editor_session() {
     );
     assert_eq!(fixed, corner, "the edit replaces exactly the vector");
     c.notify("textDocument/didChange", json!({ "textDocument": { "uri": URI, "version": 33 }, "contentChanges": [{ "text": fixed }] }));
-    assert!(c.diagnostics().is_empty());
+    assert!(codes(&c.diagnostics()).is_empty());
 
     c.request("shutdown", Value::Null);
     c.notify("exit", Value::Null);

@@ -274,6 +274,10 @@ impl Printer {
                             };
                             format!("{s} {} {}", comparison(*c), quantity(threshold))
                         }
+                        Limit::Workspace { min, max, unit } => with_unit(
+                            format!("workspace {} to {}", vector(min), vector(max)),
+                            unit,
+                        ),
                         Limit::Error => "/* unparsed */".to_string(),
                     };
                     p.statement(&it.comments, vec![text])

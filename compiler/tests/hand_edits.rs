@@ -71,6 +71,9 @@ const EDITS: &[Edit] = &[
     edit("point in the base", "[250, -60, 200]", "[0, 0, 0]", Some("E0406")),
     edit("point below the mounting plane", "[250, -60, 200]", "[250, -60, -400]", Some("E0406")),
     edit("subtask name duplicated", "guarded to_stop", "guarded along_wall", Some("E0102")),
+    edit("a workspace around every point", "    speed < 150 mm/s\n", "    speed < 150 mm/s\n    workspace [100, -300, 0] to [400, 300, 300] mm\n", None),
+    edit("a workspace the approach leaves", "    speed < 150 mm/s\n", "    speed < 150 mm/s\n    workspace [100, -300, 100] to [400, 300, 300] mm\n", Some("E0321")),
+    edit("a workspace written inside out", "    speed < 150 mm/s\n", "    speed < 150 mm/s\n    workspace [400, -300, 0] to [100, 300, 300] mm\n", Some("E0320")),
 ];
 
 #[test]

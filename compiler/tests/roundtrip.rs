@@ -268,6 +268,12 @@ fn task_item() -> impl Strategy<Value = TaskItem> {
             comparison,
             threshold,
         });
+    let workspace = (vector(), vector(), unit()).prop_map(|(min, max, unit)| Limit::Workspace {
+        min,
+        max,
+        unit,
+    });
+    let limit = prop_oneof![3 => limit, 1 => workspace];
     let grip = prop_oneof![Just(GripAction::Open), Just(GripAction::Close)];
     prop_oneof![
         word().prop_map(TaskItem::Robot),

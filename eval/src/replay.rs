@@ -256,6 +256,7 @@ pub fn replay_trial(
     let force_only = Supervision {
         max_force_n: supervision.max_force_n,
         max_speed_mm_s: None,
+        workspace: None,
     };
     let mut robot = cell.robot(misalignment);
     let dt_s = 1.0 / config.rate_hz;

@@ -38,13 +38,21 @@ struct Logged {
 
 fn corner_logged(
     misalignment: Option<Misalignment>,
+    tamper: impl FnMut(u64, &RobotState) -> Tamper,
+) -> Logged {
+    logged(&example("corner"), misalignment, tamper)
+}
+
+fn logged(
+    script: &str,
+    misalignment: Option<Misalignment>,
     mut tamper: impl FnMut(u64, &RobotState) -> Tamper,
 ) -> Logged {
     let dir = tempfile::tempdir().expect("tempdir");
     let log = dir.path().join("run.lcmlog");
     let world = world("corner");
     let mut robot = robot(&world, CORNER_ORIGIN_MM, misalignment, 7);
-    let plan = lower(&example("corner"));
+    let plan = lower(script);
     let mut executor = Executor::new(
         plan.clone(),
         ExecutorConfig {
@@ -188,6 +196,45 @@ fn a_missing_workpiece_stops_at_the_workspace_wall() {
         .expect("reach");
     let p = Vector3::from(last_state.pose.position_mm);
     assert!((p - reach.center_mm).norm() <= reach.radius_mm, "{p}");
+}
+
+#[test]
+fn a_declared_workspace_stops_a_missing_workpiece_at_its_floor() {
+    // The script's own box: 22 mm below the approach's last point (z = 82),
+    // above the approach's derived box (that point less 58 mm), so the
+    // declared floor is the wall the approach meets.
+    let script = example("corner").replacen(
+        "speed < 150 mm/s",
+        "speed < 150 mm/s\n    workspace [-1000, -1000, 60] to [1000, 1000, 1000] mm",
+        1,
+    );
+    let checked = phd_compiler::check::check_all(&script, &Default::default());
+    assert!(checked.is_empty(), "{checked:?}");
+    let gone = Misalignment {
+        translation_mm: [0.0, 0.0, -500.0],
+        rotation_deg: [0.0; 3],
+    };
+    let run = logged(&script, Some(gone), |_, _| Tamper::Publish);
+    let Some(Outcome::SafeStop(StopReason::OutsideWorkspace { reference_mm, .. })) =
+        run.report.outcome
+    else {
+        panic!("{:?}", run.report.outcome)
+    };
+    let bounds = run
+        .executor
+        .workspace()
+        .and_then(|w| w.bounds)
+        .expect("a box");
+    assert_eq!(bounds.min_mm.z, 60.0, "{bounds:?}");
+    // Crossed the floor by less than one cycle's step (40 mm/s · 1 ms).
+    let below_mm = 60.0 - reference_mm[2];
+    assert!(below_mm > 0.0 && below_mm < 0.041, "{below_mm} mm below");
+    let last_state = run.executor.latest_state().expect("a state");
+    assert_contained(
+        &run,
+        Vector3::from(last_state.pose.position_mm),
+        "workspace",
+    );
 }
 
 #[test]

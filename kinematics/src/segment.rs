@@ -27,6 +27,11 @@ pub struct MoveFailure {
     pub reason: Unreachable,
 }
 
+/// At most this many samples along one move.
+const MAX_SAMPLES: f64 = 1e7;
+/// Samples reserved up front (the vector grows past it if the move does).
+const RESERVED_SAMPLES: usize = 1024;
+
 /// A reachable straight move, sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledMove {
@@ -52,13 +57,16 @@ impl Chain {
         options: &IkOptions,
     ) -> Result<SampledMove, Box<MoveFailure>> {
         let length = (to_mm - from_mm).norm();
+        // A move longer than any arm's reach fails at a sample within twice
+        // the reach of its start: capped, a script's `1e308 mm` can neither
+        // overflow the count nor reserve memory for it.
         let steps = if max_step_mm > 0.0 && length.is_finite() {
-            (length / max_step_mm).ceil().max(1.0) as usize
+            (length / max_step_mm).ceil().clamp(1.0, MAX_SAMPLES) as usize
         } else {
             1
         };
         let mut options = options.clone();
-        let mut samples: Vec<MoveSample> = Vec::with_capacity(steps + 1);
+        let mut samples: Vec<MoveSample> = Vec::with_capacity(steps.min(RESERVED_SAMPLES) + 1);
         let mut largest = (0, 0.0);
         for k in 0..=steps {
             let fraction = k as f64 / steps as f64;

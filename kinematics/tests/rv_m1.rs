@@ -333,6 +333,21 @@ fn straight_move_fails_where_it_leaves_the_workspace() {
 }
 
 #[test]
+fn a_move_to_the_edge_of_f64_fails_at_once() {
+    // A script's `[1e308, 0, 300] mm`: the sample count once overflowed
+    // (and would have reserved memory for 2e307 samples); the move fails
+    // where it leaves the 482 mm reach, within a few samples of its start.
+    let c = rv_m1();
+    let from = Point3::new(200.0, 0.0, 300.0);
+    let to = Point3::new(1e308, 0.0, 300.0);
+    let Err(failure) = c.straight_move(from, to, None, 5.0, &IkOptions::default()) else {
+        panic!("1e308 mm is out of reach");
+    };
+    assert!(matches!(failure.reason, Unreachable::OutOfWorkspace { .. }));
+    assert!(failure.position_mm.x.is_finite() && failure.position_mm.x > 482.0);
+}
+
+#[test]
 fn arbitrary_orientations_keep_the_position_and_drop_at_most_the_given_error() {
     // Position from FK of joints within limits (so reachable); orientation
     // turned by up to 30° about a random axis (in general not reachable by

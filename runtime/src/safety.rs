@@ -232,6 +232,7 @@ mod tests {
         let s = Supervision {
             max_force_n: Some(16.0),
             max_speed_mm_s: Some(150.0),
+            workspace: None,
         };
         // `force < 16 N`: 15.99 is inside, 16 is not.
         assert_eq!(check_envelope(&s, 15.99, 149.0), None);

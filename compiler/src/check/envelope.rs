@@ -76,8 +76,78 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
             }
         }
         target_reached(&mut out, g, s);
+        if let Some(b) = plan.supervision.workspace {
+            inside_workspace(&mut out, g, s, &b);
+        }
     }
     out
+}
+
+/// The world points a subtask names, each with the span it is written at:
+/// path points and a `move to` target (in the world frame), `within` centres.
+fn placed_points(g: &Guarded, s: &crate::plan::Subtask) -> Vec<(Vector3<f64>, Span)> {
+    let mut spans: Vec<Span> = Vec::new();
+    for item in &g.body.items {
+        match &item.kind {
+            SubtaskItem::Path(p) => spans.extend(p.points.iter().map(|v| v.span)),
+            SubtaskItem::Move(Move {
+                target: MoveTarget::To { point, .. },
+                ..
+            }) => spans.push(point.vector.span),
+            _ => {}
+        }
+    }
+    let mut out: Vec<(Vector3<f64>, Span)> = world_points(&s.motion)
+        .map(|(points, _)| points.into_iter().zip(spans).collect())
+        .unwrap_or_default();
+    let centres = g.body.items.iter().filter_map(|i| match &i.kind {
+        SubtaskItem::Until(u) => Some(u),
+        _ => None,
+    });
+    let centre_spans = centres
+        .flat_map(|u| &u.predicates)
+        .filter_map(|p| match &p.kind {
+            PredicateKind::Within { center, .. } => Some(center.span),
+            _ => None,
+        });
+    let within = s.until.iter().filter_map(|t| match t {
+        Termination::Within { center_mm, .. } => Some(*center_mm),
+        _ => None,
+    });
+    out.extend(within.zip(centre_spans));
+    out
+}
+
+/// Every placed point inside the `supervise` workspace (E0321).
+fn inside_workspace(
+    out: &mut Vec<Diagnostic>,
+    g: &Guarded,
+    s: &crate::plan::Subtask,
+    b: &crate::plan::WorkspaceBox,
+) {
+    let show = |v: &Vector3<f64>| format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z));
+    for (p, at) in placed_points(g, s) {
+        if b.contains(&p) {
+            continue;
+        }
+        out.push(
+            Diagnostic::error(
+                Code::OutsideWorkspace,
+                format!(
+                    "subtask `{}`: the point {} mm lies outside the supervise workspace",
+                    g.name.name,
+                    show(&p)
+                ),
+            )
+            .with_label(at, "outside the workspace box")
+            .with_note(format!(
+                "the workspace is {} to {} mm",
+                show(&b.min_mm),
+                show(&b.max_mm)
+            ))
+            .with_help("move the point into the box, or widen the workspace if the cell allows it"),
+        );
+    }
 }
 
 /// A subtask must move (a motion and a speed) and stop (an `until`,

@@ -5,7 +5,7 @@
 
 use super::span_of;
 use crate::diagnostics::{Code, Diagnostic};
-use crate::plan::{Comparison, Compliance, FrameKind, Plan, Termination};
+use crate::plan::{Compliance, FrameKind, Plan};
 use crate::syntax::ast::{ComplyItem, File, Guarded, StiffnessBound, SubtaskItem};
 use crate::syntax::Span;
 
@@ -69,7 +69,6 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for (g, s) in super::subtasks(file, plan) {
         let comply_span = span_of(g, |k| matches!(k, SubtaskItem::Comply(_)));
-        let until_span = span_of(g, |k| matches!(k, SubtaskItem::Until(_)));
         let evidence_span = span_of(g, |k| matches!(k, SubtaskItem::Evidence(_)));
         if let Some(c) = &s.compliance {
             let ambiguous = g.body.items.iter().any(|i| match &i.kind {
@@ -83,53 +82,70 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
                 out.push(unbacked_warning(s, c, at, evidence_span));
             }
         }
-        if let Some(&transition) = s.evidence.get("transition_min") {
-            for t in &s.until {
-                if let Termination::Force {
-                    threshold_n,
-                    comparison: Comparison::Above | Comparison::AtLeast,
-                    ..
-                } = t
-                {
-                    if *threshold_n > transition * (1.0 + ROUNDING_TOLERANCE) {
-                        out.push(
-                            Diagnostic::error(
-                                Code::ThresholdAboveTransition,
-                                format!("subtask `{}` ends at {threshold_n} N, above its smallest transition maximum {transition} N", s.name),
-                            )
-                            .with_label(until_span, "some demonstrations' transitions never reached this")
-                            .with_label(evidence_span, format!("transition_min {transition} N measured here"))
-                            .with_help(format!("set the threshold in (steady_max, transition_min]: at most {transition} N (thesis §5.2)")),
-                        );
-                    }
-                }
-            }
-        }
-        if let Some(&steady) = s.evidence.get("steady_max") {
-            for t in &s.until {
-                let threshold = match t {
-                    Termination::Force {
-                        threshold_n,
-                        comparison: Comparison::Above | Comparison::AtLeast,
-                        ..
-                    } => Some((*threshold_n, "N")),
-                    _ => None,
-                };
-                if let Some((threshold, unit)) = threshold.filter(|(th, _)| *th <= steady) {
-                    out.push(
-                        Diagnostic::error(
-                            Code::ThresholdBelowSteadyState,
-                            format!("subtask `{}` ends at {threshold} {unit}, not above its steady-state maximum {steady} {unit}", s.name),
-                        )
-                        .with_label(until_span, "would fire before the transition")
-                        .with_label(evidence_span, format!("steady_max {steady} {unit} measured here"))
-                        .with_help("the threshold of a type 1 condition is the smallest transition maximum (thesis §5.2): raise it above steady_max"),
-                    );
-                }
-            }
-        }
+        thresholds(&mut out, g, s, evidence_span);
     }
     out
+}
+
+/// The `until` force thresholds of a subtask that end it on a rise
+/// (`> x N`, `>= x N`): the value in N and the span of the quantity.
+pub fn force_thresholds(g: &Guarded) -> Vec<(f64, Span)> {
+    use crate::syntax::ast::{Comparison as C, PredicateKind, Signal};
+    let untils = g.body.items.iter().filter_map(|i| match &i.kind {
+        SubtaskItem::Until(u) => Some(u),
+        _ => None,
+    });
+    let rising = untils
+        .flat_map(|u| &u.predicates)
+        .filter_map(|p| match &p.kind {
+            PredicateKind::Component {
+                signal: Signal::Force,
+                comparison: C::Gt | C::Ge,
+                threshold,
+                ..
+            } => Some(threshold),
+            _ => None,
+        });
+    rising.map(|q| (in_base_units(q), q.span)).collect()
+}
+
+fn in_base_units(q: &crate::syntax::ast::Quantity) -> f64 {
+    q.unit
+        .as_ref()
+        .and_then(|u| crate::units::Unit::parse(&u.text))
+        .map_or(q.value, |u| u.to_base(q.value))
+}
+
+/// Termination thresholds outside (steady_max, transition_min] (thesis
+/// §5.2): at or below the steady state (E0307), above the smallest
+/// transition maximum (E0313, with the rounding slack of E0306).
+fn thresholds(out: &mut Vec<Diagnostic>, g: &Guarded, s: &crate::plan::Subtask, evidence: Span) {
+    let steady = s.evidence.get("steady_max").copied();
+    let transition = s.evidence.get("transition_min").copied();
+    for (threshold, at) in force_thresholds(g) {
+        if let Some(t) = transition.filter(|t| threshold > t * (1.0 + ROUNDING_TOLERANCE)) {
+            out.push(
+                Diagnostic::error(
+                    Code::ThresholdAboveTransition,
+                    format!("subtask `{}` ends at {threshold} N, above its smallest transition maximum {t} N", s.name),
+                )
+                .with_label(at, "some demonstrations' transitions never reached this")
+                .with_label(evidence, format!("transition_min {t} N measured here"))
+                .with_help(format!("set the threshold in (steady_max, transition_min]: at most {t} N (thesis §5.2)")),
+            );
+        }
+        if let Some(m) = steady.filter(|m| threshold <= *m) {
+            out.push(
+                Diagnostic::error(
+                    Code::ThresholdBelowSteadyState,
+                    format!("subtask `{}` ends at {threshold} N, not above its steady-state maximum {m} N", s.name),
+                )
+                .with_label(at, "would fire before the transition")
+                .with_label(evidence, format!("steady_max {m} N measured here"))
+                .with_help("the threshold of a type 1 condition is the smallest transition maximum (thesis §5.2): raise it above steady_max"),
+            );
+        }
+    }
 }
 
 /// A compliance whose frame the bounds are derived for (one surface, or

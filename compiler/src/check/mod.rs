@@ -237,17 +237,49 @@ impl Checker {
     fn supervise(&mut self, block: &Block<Limit>) {
         let mut seen = HashMap::new();
         for item in &block.items {
-            if let Limit::Bound {
-                signal, threshold, ..
-            } = &item.kind
-            {
-                let (clause, what, expect) = match signal {
-                    Signal::Force => ("force limit", "the force limit", FORCE),
-                    Signal::Velocity => ("speed limit", "the speed limit", VELOCITY),
-                };
-                self.once(&mut seen, clause, item.span, "`supervise`");
-                self.positive(threshold, what, expect, false);
+            match &item.kind {
+                Limit::Bound {
+                    signal, threshold, ..
+                } => {
+                    let (clause, what, expect) = match signal {
+                        Signal::Force => ("force limit", "the force limit", FORCE),
+                        Signal::Velocity => ("speed limit", "the speed limit", VELOCITY),
+                    };
+                    self.once(&mut seen, clause, item.span, "`supervise`");
+                    self.positive(threshold, what, expect, false);
+                }
+                Limit::Workspace { min, max, unit } => {
+                    self.once(&mut seen, "workspace", item.span, "`supervise`");
+                    self.workspace(min, max, unit, item.span);
+                }
+                Limit::Error => {}
             }
+        }
+    }
+
+    /// Two corners of three lengths each, the first below the second on
+    /// every axis (E0303, E0203, E0320).
+    fn workspace(&mut self, min: &Vector, max: &Vector, unit: &Option<UnitName>, span: Span) {
+        let corners = self.dimension(min, "a workspace corner", &[3])
+            & self.dimension(max, "a workspace corner", &[3]);
+        let at = unit.as_ref().map_or(span, |u| u.span);
+        self.unit(f64::NAN, unit, at, "the workspace", LENGTH);
+        let empty: Vec<&str> = ["x", "y", "z"]
+            .iter()
+            .zip(min.components.iter().zip(&max.components))
+            .filter(|(_, (a, b))| a >= b)
+            .map(|(axis, _)| *axis)
+            .collect();
+        if corners && !empty.is_empty() {
+            self.report(
+                Diagnostic::error(
+                    Code::EmptyWorkspace,
+                    format!("the workspace box is empty along {}", empty.join(", ")),
+                )
+                .with_label(min.span, "the least corner")
+                .with_label(max.span, "must be above this one on every axis")
+                .with_help("write the box as `workspace [x_min, y_min, z_min] to [x_max, y_max, z_max] mm`"),
+            );
         }
     }
 

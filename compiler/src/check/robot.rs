@@ -319,11 +319,13 @@ impl SubtaskCheck<'_> {
                 Err(failure) => {
                     let along =
                         (failure.fraction > 0.0).then_some((pair[0], pair[1], failure.fraction));
+                    // At the segment's start, that point is the one unreachable.
+                    let point = if along.is_some() { k + 1 } else { k };
                     self.unreachable(
                         &failure.position_mm,
                         &failure.reason.to_string(),
                         along,
-                        k + 1,
+                        point,
                     );
                     return;
                 }

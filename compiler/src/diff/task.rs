@@ -150,8 +150,34 @@ pub(super) fn changes(
             out.push(change(what, show(la, lb), show(lb, la)));
         }
     }
+    let (wa, wb) = (workspace(supervise(a)), workspace(supervise(b)));
+    if wa != wb {
+        out.push(change("supervise workspace", wa, wb));
+    }
     grips(&mut out, a, b, subs_a, subs_b, pairing);
     out
+}
+
+/// The `workspace` box as printed, in millimetres (`[..] to [..] mm`).
+fn workspace(block: Option<&Block<Limit>>) -> Option<String> {
+    block?.items.iter().find_map(|i| match &i.kind {
+        Limit::Workspace { min, max, unit } => {
+            let mm = |v: &Vector| {
+                let factor = unit
+                    .as_ref()
+                    .and_then(|u| crate::units::Unit::parse(&u.text))
+                    .map_or(1.0, |u| u.to_base(1.0));
+                let c: Vec<String> = v
+                    .components
+                    .iter()
+                    .map(|x| printer::number(x * factor))
+                    .collect();
+                format!("[{}]", c.join(", "))
+            };
+            Some(format!("{} to {} mm", mm(min), mm(max)))
+        }
+        _ => None,
+    })
 }
 
 /// Each grip, described by the next subtask both scripts have (in the

@@ -44,6 +44,25 @@ fn vec3(v: &[f64]) -> Vector3<f64> {
     )
 }
 
+fn supervise(s: &mut Supervision, limit: &ast::Limit) {
+    match limit {
+        ast::Limit::Bound {
+            signal: ast::Signal::Force,
+            threshold,
+            ..
+        } => s.max_force_n = Some(q(threshold)),
+        ast::Limit::Bound { threshold, .. } => s.max_speed_mm_s = Some(q(threshold)),
+        ast::Limit::Workspace { min, max, unit } => {
+            let corner = |v: &ast::Vector| vec3(&v.components).map(|c| base(c, unit));
+            s.workspace = Some(WorkspaceBox {
+                min_mm: corner(min),
+                max_mm: corner(max),
+            });
+        }
+        ast::Limit::Error => {}
+    }
+}
+
 fn comparison(c: ast::Comparison) -> Comparison {
     match c {
         ast::Comparison::Lt => Comparison::Below,
@@ -164,17 +183,7 @@ pub fn lower(file: &ast::File, source: &str) -> Result<Plan, LowerError> {
             }
             ast::TaskItem::Supervise(block) => {
                 for limit in &block.items {
-                    if let ast::Limit::Bound {
-                        signal, threshold, ..
-                    } = &limit.kind
-                    {
-                        match signal {
-                            ast::Signal::Force => plan.supervision.max_force_n = Some(q(threshold)),
-                            ast::Signal::Velocity => {
-                                plan.supervision.max_speed_mm_s = Some(q(threshold))
-                            }
-                        }
-                    }
+                    supervise(&mut plan.supervision, &limit.kind);
                 }
             }
             ast::TaskItem::Grip(g) => plan.steps.push(Step::Grip {

@@ -39,6 +39,22 @@ pub struct Plan {
 pub struct Supervision {
     pub max_force_n: Option<f64>,
     pub max_speed_mm_s: Option<f64>,
+    /// `workspace [..] to [..] mm`: the box every motion stays inside.
+    pub workspace: Option<WorkspaceBox>,
+}
+
+/// An axis-aligned box in the base frame, mm: its least and greatest corners.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WorkspaceBox {
+    pub min_mm: Vector3<f64>,
+    pub max_mm: Vector3<f64>,
+}
+
+impl WorkspaceBox {
+    /// Inside or on the wall.
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        (0..3).all(|i| p[i] >= self.min_mm[i] && p[i] <= self.max_mm[i])
+    }
 }
 
 // A plan holds a few dozen steps at most: boxing the subtask would save

@@ -181,6 +181,13 @@ pub enum Limit {
         comparison: Comparison,
         threshold: Quantity,
     },
+    /// `workspace [x, y, z] to [x, y, z] mm`: the box in the base frame
+    /// that every motion stays inside (its least and greatest corners).
+    Workspace {
+        min: Vector,
+        max: Vector,
+        unit: Option<UnitName>,
+    },
     Error,
 }
 

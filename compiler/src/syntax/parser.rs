@@ -37,6 +37,7 @@ pub const KEYWORDS: &[&str] = &[
     "of",
     "evidence",
     "grip",
+    "workspace",
 ];
 
 /// Keywords that begin a statement: where recovery after an error resumes.
@@ -268,15 +269,24 @@ where
     let signal = kw("force")
         .to(Signal::Force)
         .or(kw("speed").to(Signal::Velocity));
-    signal
-        .then(comparison())
-        .then(quantity())
-        .map(|((signal, comparison), threshold)| Limit::Bound {
-            signal,
-            comparison,
-            threshold,
-        })
-        .labelled("limit (force or speed)")
+    let bound =
+        signal
+            .then(comparison())
+            .then(quantity())
+            .map(|((signal, comparison), threshold)| Limit::Bound {
+                signal,
+                comparison,
+                threshold,
+            });
+    let workspace = kw("workspace")
+        .ignore_then(vector())
+        .then_ignore(kw("to"))
+        .then(vector())
+        .then(unit().or_not())
+        .map(|((min, max), unit)| Limit::Workspace { min, max, unit });
+    bound
+        .or(workspace)
+        .labelled("limit (force, speed or workspace)")
         .boxed()
 }
 

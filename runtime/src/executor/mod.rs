@@ -283,13 +283,12 @@ impl Executor {
 
     fn take_fresh(&mut self, state: RobotState) {
         let workspace = self.workspace.unwrap_or_else(|| Workspace {
-            bounds: Some(self.config.workspace_bounds.unwrap_or_else(|| {
-                Workspace::derived_bounds(
-                    &self.plan,
-                    position(&state),
-                    self.config.workspace_margin_mm,
-                )
-            })),
+            bounds: Some(Workspace::run_bounds(
+                &self.plan,
+                self.config.workspace_bounds,
+                position(&state),
+                self.config.workspace_margin_mm,
+            )),
             reach: self.config.reach,
         });
         match check_state(

@@ -43,6 +43,23 @@ impl Bounds {
         self.max_mm = self.max_mm.sup(&(p + r));
     }
 
+    /// The box inside both (empty, min above max, when they are apart:
+    /// then no pose is admitted).
+    pub fn intersect(&self, other: &Bounds) -> Bounds {
+        Bounds {
+            min_mm: self.min_mm.sup(&other.min_mm),
+            max_mm: self.max_mm.inf(&other.max_mm),
+        }
+    }
+
+    /// The script's `supervise { workspace … }` box, if it declares one.
+    pub fn declared(plan: &Plan) -> Option<Bounds> {
+        plan.supervision.workspace.map(|w| Bounds {
+            min_mm: w.min_mm,
+            max_mm: w.max_mm,
+        })
+    }
+
     fn grow(&mut self, by_mm: f64) {
         let r = Vector3::repeat(by_mm);
         self.min_mm -= r;
@@ -76,6 +93,21 @@ impl Workspace {
         }
         bounds.grow(relative_mm + margin_mm);
         bounds
+    }
+
+    /// The run's box: the one given for the run (`--workspace-mm`) or
+    /// derived from the plan, inside the script's declared workspace.
+    pub fn run_bounds(
+        plan: &Plan,
+        given: Option<Bounds>,
+        start_mm: Vector3<f64>,
+        margin_mm: f64,
+    ) -> Bounds {
+        let run = given.unwrap_or_else(|| Self::derived_bounds(plan, start_mm, margin_mm));
+        match Bounds::declared(plan) {
+            Some(d) => run.intersect(&d),
+            None => run,
+        }
     }
 
     /// The tighter box of one subtask that starts at `start_mm`: its own

@@ -5,11 +5,15 @@
 //! Formatting is `phd fmt`; hover on a subtask shows its evidence and the
 //! stiffness bounds it implies with the thesis equation; document symbols
 //! are the subtasks; go to definition jumps from a subtask name (in a
-//! comment, a diagnostic) to its `guarded`; a code action normalises a
-//! direction that is not a unit vector (E0301).
+//! comment, a diagnostic) to its `guarded`; code actions are the fixes of
+//! [`actions`]. The robot the script names is loaded ([`robot`]), so reach
+//! and joint-speed diagnostics appear as `phd check --robot` gives them.
+
+pub mod actions;
+pub mod robot;
 
 use lsp_server::{Connection, Message, Notification, Request, RequestId, Response};
-use phd_compiler::diagnostics::{Code, Diagnostic, Severity};
+use phd_compiler::diagnostics::{Diagnostic, Severity};
 use phd_compiler::syntax::ast::{File, SubtaskItem, TaskItem};
 use phd_compiler::Span;
 use serde_json::{json, Value};
@@ -30,7 +34,8 @@ pub fn capabilities() -> Value {
 /// Serves one client until it asks to shut down.
 pub fn serve(connection: &Connection) -> anyhow::Result<()> {
     connection.initialize(capabilities())?;
-    let mut docs: HashMap<String, String> = HashMap::new();
+    let mut docs: HashMap<String, Document> = HashMap::new();
+    let mut models = Models::default();
     for message in &connection.receiver {
         match message {
             Message::Request(req) => {
@@ -44,8 +49,12 @@ pub fn serve(connection: &Connection) -> anyhow::Result<()> {
             }
             Message::Notification(n) => {
                 if let Some((uri, text)) = changed(&n) {
-                    let published = publish(&uri, &text);
-                    docs.insert(uri, text);
+                    let doc = Document {
+                        model: models.of(&uri, &text),
+                        text,
+                    };
+                    let published = publish(&uri, &doc);
+                    docs.insert(uri, doc);
                     connection.sender.send(Message::Notification(published))?;
                 }
             }
@@ -53,6 +62,36 @@ pub fn serve(connection: &Connection) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// An open script and the robot model it names.
+struct Document {
+    text: String,
+    model: Option<robot::Model>,
+}
+
+/// The robot models found so far, by script and robot name (read once:
+/// a keystroke does not rescan the folder).
+#[derive(Default)]
+struct Models(HashMap<(String, String), Option<robot::Model>>);
+
+impl Models {
+    fn of(&mut self, uri: &str, text: &str) -> Option<robot::Model> {
+        let parsed = phd_compiler::parse(text);
+        let name = parsed
+            .file
+            .task
+            .iter()
+            .flat_map(|t| &t.body.items)
+            .find_map(|i| match &i.kind {
+                TaskItem::Robot(r) => Some(r.name.clone()),
+                _ => None,
+            })?;
+        self.0
+            .entry((uri.to_string(), name.clone()))
+            .or_insert_with(|| robot::find(uri, &name))
+            .clone()
+    }
 }
 
 /// The document a `didOpen` or `didChange` (full sync) leaves.
@@ -69,13 +108,19 @@ fn changed(n: &Notification) -> Option<(String, String)> {
     Some((uri, text.to_string()))
 }
 
-/// The checks an editor shows as you type.
-pub fn diagnostics(text: &str) -> Vec<Diagnostic> {
-    phd_compiler::check::check_all(text, &Default::default())
+/// The checks an editor shows as you type: `phd check`'s, against the
+/// robot model when one was found.
+pub fn diagnostics(text: &str, model: Option<&robot::Model>) -> Vec<Diagnostic> {
+    let against = phd_compiler::check::Against {
+        urdf: model.map(|m| (m.urdf.as_str(), m.origin.as_str(), None, None)),
+        target: None,
+    };
+    phd_compiler::check::check_all(text, &against)
 }
 
-fn publish(uri: &str, text: &str) -> Notification {
-    let items: Vec<Value> = diagnostics(text)
+fn publish(uri: &str, doc: &Document) -> Notification {
+    let text = &doc.text;
+    let items: Vec<Value> = diagnostics(text, doc.model.as_ref())
         .iter()
         .map(|d| {
             json!({
@@ -96,20 +141,21 @@ fn publish(uri: &str, text: &str) -> Notification {
     )
 }
 
-fn request(docs: &HashMap<String, String>, req: &Request) -> Value {
+fn request(docs: &HashMap<String, Document>, req: &Request) -> Value {
     let uri = req.params["textDocument"]["uri"]
         .as_str()
         .unwrap_or_default();
-    let Some(text) = docs.get(uri) else {
+    let Some(doc) = docs.get(uri) else {
         return Value::Null;
     };
+    let text = &doc.text;
     let at = || offset(text, &req.params["position"]);
     match req.method.as_str() {
         "textDocument/formatting" => formatting(text),
         "textDocument/documentSymbol" => symbols(text),
         "textDocument/hover" => hover(text, at()),
         "textDocument/definition" => definition(uri, text, at()),
-        "textDocument/codeAction" => code_actions(uri, text),
+        "textDocument/codeAction" => code_actions(uri, doc, &req.params["range"]),
         _ => Value::Null,
     }
 }
@@ -283,40 +329,30 @@ fn bounds(text: &str, name: &str) -> String {
     out
 }
 
-/// Quick fixes: normalise every direction that is not a unit vector.
-fn code_actions(uri: &str, text: &str) -> Value {
-    let actions: Vec<Value> = diagnostics(text)
+/// The quick fixes for the diagnostics that meet `range`.
+fn code_actions(uri: &str, doc: &Document, asked: &Value) -> Value {
+    let text = &doc.text;
+    let (from, to) = (offset(text, &asked["start"]), offset(text, &asked["end"]));
+    let all = diagnostics(text, doc.model.as_ref());
+    let meeting: Vec<&Diagnostic> = all
         .iter()
-        .filter(|d| d.code == Code::NotUnitVector)
-        .filter_map(|d| {
-            let span = d.primary_span();
-            let fixed = normalised(text.get(span.range())?)?;
-            Some(json!({
-                "title": format!("normalise to {fixed}"),
+        .filter(|d| {
+            let s = d.primary_span();
+            (s.start as usize) <= to && from <= s.end as usize
+        })
+        .collect();
+    let actions: Vec<Value> = actions::fixes(text, &meeting)
+        .iter()
+        .map(|f| {
+            json!({
+                "title": f.title,
                 "kind": "quickfix",
-                "edit": { "changes": { uri: [{ "range": range(text, span), "newText": fixed }] } },
-            }))
+                "isPreferred": true,
+                "edit": { "changes": { uri: [{ "range": range(text, f.span), "newText": f.new_text }] } },
+            })
         })
         .collect();
     json!(actions)
-}
-
-/// `[0, 0, -2]` as the unit vector `[0, 0, -1]`, to the analysis's 3 decimals.
-fn normalised(vector: &str) -> Option<String> {
-    let inner = vector.trim().strip_prefix('[')?.strip_suffix(']')?;
-    let v: Vec<f64> = inner
-        .split(',')
-        .map(|c| c.trim().parse().ok())
-        .collect::<Option<_>>()?;
-    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if norm == 0.0 {
-        return None;
-    }
-    let parts: Vec<String> = v
-        .iter()
-        .map(|x| phd_compiler::printer::number((x / norm * 1000.0).round() / 1000.0))
-        .collect();
-    Some(format!("[{}]", parts.join(", ")))
 }
 
 /// The id type the test client uses.
@@ -334,8 +370,14 @@ mod tests {
         let p = position(text, text.find('e').expect("e"));
         assert_eq!(p, json!({ "line": 1, "character": 3 }));
         assert_eq!(offset(text, &p), text.find('e').expect("e"));
-        assert_eq!(normalised("[0, 0, -2]").as_deref(), Some("[0, 0, -1]"));
-        assert_eq!(normalised("[3, 4, 0]").as_deref(), Some("[0.6, 0.8, 0]"));
+        assert_eq!(
+            actions::normalised("[0, 0, -2]").as_deref(),
+            Some("[0, 0, -1]")
+        );
+        assert_eq!(
+            actions::normalised("[3, 4, 0]").as_deref(),
+            Some("[0.6, 0.8, 0]")
+        );
         assert_eq!(word_at("guarded slide {", 9), "slide");
     }
 }
