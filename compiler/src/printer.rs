@@ -128,6 +128,29 @@ pub(crate) fn frame(f: &Frame) -> String {
     format!("{}({})", f.kind.name, args.join(", "))
 }
 
+fn grip(g: &Grip) -> String {
+    match g.action {
+        GripAction::Open => "grip open".to_string(),
+        GripAction::Close => "grip close".to_string(),
+    }
+}
+
+pub(crate) fn retract(r: &Retract) -> String {
+    let target = match &r.target {
+        RetractTarget::Along {
+            distance,
+            reversed,
+            direction: d,
+        } => {
+            let minus = if *reversed { "-" } else { "" };
+            format!("{} along {minus}{}", quantity(distance), direction(d))
+        }
+        RetractTarget::To(point) => format!("to {}", vector_quantity(point)),
+        RetractTarget::Named(name) => format!("to {}", name.name),
+    };
+    format!("retract {target} at {}", quantity(&r.speed))
+}
+
 fn evidence_value(v: &EvidenceValue) -> String {
     match v {
         EvidenceValue::Scalar(q) => quantity(q),
@@ -253,13 +276,8 @@ impl Printer {
                     vector_quantity(&tool.offset)
                 )),
             ),
-            TaskItem::Grip(grip) => {
-                let action = match grip.action {
-                    GripAction::Open => "open",
-                    GripAction::Close => "close",
-                };
-                self.statement(&item.comments, simple(format!("grip {action}")))
-            }
+            TaskItem::Grip(g) => self.statement(&item.comments, simple(grip(g))),
+            TaskItem::Recovery(r) => self.recovery(&item.comments, r),
             TaskItem::Supervise(block) => {
                 self.block_statement(&item.comments, "supervise", block, |p, it| {
                     let text = match &it.kind {
@@ -289,6 +307,7 @@ impl Printer {
 
     fn subtask_item(&mut self, item: &Item<SubtaskItem>) {
         let lines = match &item.kind {
+            SubtaskItem::Recovery(r) => return self.recovery(&item.comments, r),
             SubtaskItem::Comply(c) => {
                 let head = format!("comply in {}", frame(&c.frame));
                 return self
@@ -340,6 +359,19 @@ impl Printer {
             SubtaskItem::Error => vec!["/* unparsed */".to_string()],
         };
         self.statement(&item.comments, lines);
+    }
+
+    fn recovery(&mut self, comments: &Trivia, r: &Recovery) {
+        self.block_statement(comments, "on failure", &r.body, |p, it| {
+            let text = match &it.kind {
+                RecoveryItem::Retract(r) => retract(r),
+                RecoveryItem::Grip(g) => grip(g),
+                RecoveryItem::Wait(q) => format!("wait {}", quantity(q)),
+                RecoveryItem::Stop => "stop".to_string(),
+                RecoveryItem::Error => "/* unparsed */".to_string(),
+            };
+            p.statement(&it.comments, vec![text])
+        })
     }
 
     fn path(&self, path: &Path) -> Vec<String> {

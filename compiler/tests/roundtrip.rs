@@ -192,6 +192,35 @@ fn comply_item() -> impl Strategy<Value = ComplyItem> {
     ]
 }
 
+fn recovery() -> impl Strategy<Value = Recovery> {
+    let target = prop_oneof![
+        (quantity(), any::<bool>(), direction()).prop_map(|(distance, reversed, direction)| {
+            RetractTarget::Along {
+                distance,
+                reversed,
+                direction,
+            }
+        }),
+        vector_quantity().prop_map(RetractTarget::To),
+        ident().prop_map(RetractTarget::Named),
+    ];
+    let retract = (target, quantity()).prop_map(|(target, speed)| {
+        RecoveryItem::Retract(Retract {
+            target,
+            speed,
+            span: S,
+        })
+    });
+    let grip = prop_oneof![Just(GripAction::Open), Just(GripAction::Close)];
+    let item = prop_oneof![
+        retract,
+        grip.prop_map(|action| RecoveryItem::Grip(Grip { action, span: S })),
+        quantity().prop_map(RecoveryItem::Wait),
+        Just(RecoveryItem::Stop),
+    ];
+    block(item, 4).prop_map(|body| Recovery { body, span: S })
+}
+
 fn subtask_item() -> impl Strategy<Value = SubtaskItem> {
     let arg = (ident(), vector()).prop_map(|(name, vector)| FrameArg {
         name,
@@ -254,6 +283,7 @@ fn subtask_item() -> impl Strategy<Value = SubtaskItem> {
             span: S
         })),
         vec(entry, 0..12).prop_map(|entries| SubtaskItem::Evidence(Evidence { entries, span: S })),
+        recovery().prop_map(SubtaskItem::Recovery),
     ]
 }
 
@@ -277,6 +307,7 @@ fn task_item() -> impl Strategy<Value = TaskItem> {
         (ident(), block(subtask_item(), 6))
             .prop_map(|(name, body)| TaskItem::Guarded(Guarded { name, body })),
         grip.prop_map(|action| TaskItem::Grip(Grip { action, span: S })),
+        recovery().prop_map(TaskItem::Recovery),
     ]
 }
 

@@ -6,6 +6,7 @@ mod comply;
 mod envelope;
 pub mod evidence;
 mod quantities;
+mod recovery;
 pub mod robot;
 
 pub use quantities::UNIT_VECTOR_TOLERANCE;
@@ -229,6 +230,10 @@ impl Checker {
                     }
                     self.guarded(g);
                 }
+                TaskItem::Recovery(r) => {
+                    self.once(&mut seen, "`on failure`", item.span, "the task");
+                    self.recovery(r, &FrameScope::default());
+                }
                 TaskItem::Grip(_) | TaskItem::Error => {}
             }
         }
@@ -315,6 +320,10 @@ impl Checker {
                 SubtaskItem::Evidence(e) => {
                     self.once(&mut seen, "`evidence`", item.span, &scope_name);
                     self.evidence(e);
+                }
+                SubtaskItem::Recovery(r) => {
+                    self.once(&mut seen, "`on failure`", item.span, &scope_name);
+                    self.recovery(r, &scope);
                 }
                 SubtaskItem::Error => {}
             }

@@ -16,6 +16,7 @@ pub(super) struct Slots<'a> {
     pub comply: Option<&'a Comply>,
     pub until: Option<&'a Until>,
     pub evidence: Option<&'a Evidence>,
+    pub recovery: Option<&'a Recovery>,
 }
 
 impl<'a> Slots<'a> {
@@ -30,6 +31,7 @@ impl<'a> Slots<'a> {
                 SubtaskItem::Comply(c) => s.comply = s.comply.or(Some(c)),
                 SubtaskItem::Until(u) => s.until = s.until.or(Some(u)),
                 SubtaskItem::Evidence(e) => s.evidence = s.evidence.or(Some(e)),
+                SubtaskItem::Recovery(r) => s.recovery = s.recovery.or(Some(r)),
                 SubtaskItem::Error => {}
             }
         }

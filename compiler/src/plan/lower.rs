@@ -154,6 +154,7 @@ pub fn lower(file: &ast::File, source: &str) -> Result<Plan, LowerError> {
         tool_offset_mm: Vector3::zeros(),
         supervision: Supervision::default(),
         steps: Vec::new(),
+        recovery: None,
     };
     for item in &task.body.items {
         match &item.kind {
@@ -181,14 +182,20 @@ pub fn lower(file: &ast::File, source: &str) -> Result<Plan, LowerError> {
                 close: g.action == ast::GripAction::Close,
                 source: src(item.span),
             }),
-            ast::TaskItem::Guarded(g) => plan.steps.push(Step::Subtask(subtask(g, src(item.span)))),
+            ast::TaskItem::Guarded(g) => {
+                plan.steps
+                    .push(Step::Subtask(subtask(g, src(item.span), &src)))
+            }
+            ast::TaskItem::Recovery(r) => {
+                plan.recovery = Some(recovery(r, &Scope::world(), &src, src(item.span)))
+            }
             ast::TaskItem::Error => {}
         }
     }
     Ok(plan)
 }
 
-fn subtask(g: &ast::Guarded, source: Source) -> Subtask {
+fn subtask(g: &ast::Guarded, source: Source, src: &dyn Fn(crate::Span) -> Source) -> Subtask {
     let comply = g.body.items.iter().find_map(|i| match &i.kind {
         ast::SubtaskItem::Comply(c) => Some(c),
         _ => None,
@@ -202,6 +209,7 @@ fn subtask(g: &ast::Guarded, source: Source) -> Subtask {
         compliance: comply.map(|c| compliance(c, &scope)),
         until: Vec::new(),
         evidence: BTreeMap::new(),
+        recovery: None,
     };
     for item in &g.body.items {
         match &item.kind {
@@ -242,10 +250,76 @@ fn subtask(g: &ast::Guarded, source: Source) -> Subtask {
                     }
                 }
             }
+            ast::SubtaskItem::Recovery(r) => {
+                s.recovery = Some(recovery(r, &scope, src, src(item.span)))
+            }
             ast::SubtaskItem::Comply(_) | ast::SubtaskItem::Error => {}
         }
     }
     s
+}
+
+/// Named directions resolve in the subtask's comply frame (world at task
+/// level); a `-` reverses them.
+fn recovery(
+    r: &ast::Recovery,
+    scope: &Scope,
+    src: &dyn Fn(crate::Span) -> Source,
+    source: Source,
+) -> Recovery {
+    let actions = r
+        .body
+        .items
+        .iter()
+        .filter_map(|item| {
+            let source = src(item.span);
+            Some(match &item.kind {
+                ast::RecoveryItem::Retract(t) => retract(t, scope, source),
+                ast::RecoveryItem::Grip(g) => RecoveryAction::Grip {
+                    close: g.action == ast::GripAction::Close,
+                    source,
+                },
+                ast::RecoveryItem::Wait(d) => RecoveryAction::Wait {
+                    duration_s: q(d),
+                    source,
+                },
+                ast::RecoveryItem::Stop => RecoveryAction::Stop { source },
+                ast::RecoveryItem::Error => return None,
+            })
+        })
+        .collect();
+    Recovery { source, actions }
+}
+
+fn retract(t: &ast::Retract, scope: &Scope, source: Source) -> RecoveryAction {
+    let speed_mm_s = q(&t.speed);
+    match &t.target {
+        ast::RetractTarget::Along {
+            distance,
+            reversed,
+            direction,
+        } => {
+            let sign = if *reversed { -1.0 } else { 1.0 };
+            RecoveryAction::RetractAlong {
+                direction: scope.direction(direction) * sign,
+                distance_mm: q(distance),
+                speed_mm_s,
+                source,
+            }
+        }
+        ast::RetractTarget::To(point) => RecoveryAction::RetractTo {
+            target: RetractPoint::World {
+                point_mm: vec3(&point.vector.components).map(|c| base(c, &point.unit)),
+            },
+            speed_mm_s,
+            source,
+        },
+        ast::RetractTarget::Named(_) => RecoveryAction::RetractTo {
+            target: RetractPoint::SubtaskStart,
+            speed_mm_s,
+            source,
+        },
+    }
 }
 
 fn compliance(c: &ast::Comply, scope: &Scope) -> Compliance {

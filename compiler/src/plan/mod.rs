@@ -32,6 +32,15 @@ pub struct Plan {
     pub tool_offset_mm: Vector3<f64>,
     pub supervision: Supervision,
     pub steps: Vec<Step>,
+    /// The task's `on failure`: for subtasks without one of their own.
+    pub recovery: Option<Recovery>,
+}
+
+impl Plan {
+    /// The recovery that runs when `subtask` fails: its own, else the task's.
+    pub fn recovery_for<'p>(&'p self, subtask: &'p Subtask) -> Option<&'p Recovery> {
+        subtask.recovery.as_ref().or(self.recovery.as_ref())
+    }
 }
 
 /// The safety envelope: exceeding either stops the task.
@@ -61,6 +70,56 @@ pub struct Subtask {
     pub until: Vec<Termination>,
     /// Evidence values in base units (counts and ratios as they are).
     pub evidence: BTreeMap<String, f64>,
+    /// The subtask's own `on failure`.
+    pub recovery: Option<Recovery>,
+}
+
+/// `on failure { … }`, lowered: actions in order, each a motion the robot
+/// can always make (LANGUAGE.md, `on failure`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Recovery {
+    pub source: Source,
+    pub actions: Vec<RecoveryAction>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum RecoveryAction {
+    /// A straight retreat from where the failure left the tool.
+    RetractAlong {
+        /// World unit vector (a `-` in the script already applied).
+        direction: Vector3<f64>,
+        distance_mm: f64,
+        speed_mm_s: f64,
+        source: Source,
+    },
+    /// A straight retreat to a point.
+    RetractTo {
+        target: RetractPoint,
+        speed_mm_s: f64,
+        source: Source,
+    },
+    Grip {
+        close: bool,
+        source: Source,
+    },
+    /// Hold still with no force.
+    Wait {
+        duration_s: f64,
+        source: Source,
+    },
+    /// End the recovery.
+    Stop {
+        source: Source,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum RetractPoint {
+    World {
+        point_mm: Vector3<f64>,
+    },
+    /// Where the failed subtask began, as reached in this run.
+    SubtaskStart,
 }
 
 /// Where points of a motion are given.

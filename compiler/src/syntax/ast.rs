@@ -132,6 +132,8 @@ pub enum TaskItem {
     Supervise(Block<Limit>),
     Guarded(Guarded),
     Grip(Grip),
+    /// What to do when a subtask with no recovery of its own fails.
+    Recovery(Recovery),
     /// A statement that did not parse; its diagnostic was reported.
     Error,
 }
@@ -199,6 +201,8 @@ pub enum SubtaskItem {
     Speed(Quantity),
     Until(Until),
     Evidence(Evidence),
+    /// What to do when this subtask fails.
+    Recovery(Recovery),
     Error,
 }
 
@@ -345,3 +349,51 @@ pub enum EvidenceValue {
     Scalar(Quantity),
     Vector(VectorQuantity),
 }
+
+/// `on failure { … }`: what the robot does after a failure (a supervision
+/// limit, a guard that never fires, a stale state, lost contact). Only moves
+/// a robot can always make safely: back off at a bounded speed, open or
+/// close the gripper, wait, stop. A failure during it is a plain safe stop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recovery {
+    pub body: Block<RecoveryItem>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum RecoveryItem {
+    Retract(Retract),
+    Grip(Grip),
+    /// `wait 0.5 s`: hold where the robot is, with no force.
+    Wait(Quantity),
+    /// `stop`: end the recovery here (the task still ends failed).
+    Stop,
+    Error,
+}
+
+/// `retract 10 mm along -normal at 20 mm/s`, `retract to start at 20 mm/s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retract {
+    pub target: RetractTarget,
+    /// The speed of the retreat (`at 20 mm/s`); never above `supervise`.
+    pub speed: Quantity,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum RetractTarget {
+    /// A distance along a direction from where the failure left the tool;
+    /// `reversed` is a leading `-` (`-normal`: away from the surface).
+    Along {
+        distance: Quantity,
+        reversed: bool,
+        direction: Direction,
+    },
+    /// A point in the base frame.
+    To(VectorQuantity),
+    /// A named point: `start`, where the failed subtask began.
+    Named(Ident),
+}
+
+/// The named points a retract may go to.
+pub const RETRACT_POINTS: &[&str] = &["start"];

@@ -71,13 +71,31 @@ pub(super) fn attach(file: &mut File, raw: &[RawComment<'_>], source: &str) {
                                 item.comments.leading.extend(inside)
                             });
                         }
+                        SubtaskItem::Recovery(r) => {
+                            attach_recovery(&mut item.comments.leading, r, inside, &lines)
+                        }
                         _ => item.comments.leading.extend(inside),
                     },
                 );
             }
+            TaskItem::Recovery(r) => attach_recovery(&mut item.comments.leading, r, inside, &lines),
             _ => item.comments.leading.extend(inside),
         },
     );
+}
+
+/// Comments inside `on failure { … }` go to its actions; the rest lead it.
+fn attach_recovery(
+    leading: &mut Vec<Comment>,
+    recovery: &mut Recovery,
+    inside: Vec<Comment>,
+    lines: &Lines,
+) {
+    let (inner, outer) = split(inside, recovery.body.span);
+    leading.extend(outer);
+    attach_block(&mut recovery.body, inner, lines, &mut |item, inside| {
+        item.comments.leading.extend(inside)
+    });
 }
 
 fn split(comments: Vec<Comment>, block: Span) -> (Vec<Comment>, Vec<Comment>) {

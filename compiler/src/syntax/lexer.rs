@@ -14,7 +14,8 @@ pub enum Token<'src> {
     /// An identifier, keyword or unit: which one is up to the parser.
     Word(&'src str),
     Number(f64),
-    /// One of `{ } [ ] ( ) , /`.
+    /// One of `{ } [ ] ( ) , / -` (a `-` not part of a number negates a
+    /// direction: `-normal`).
     Ctrl(char),
     /// One of `< <= > >= =`.
     Op(&'src str),
@@ -65,7 +66,7 @@ enum Lexeme {
     UnterminatedComment,
     #[regex(r"<=|>=|<|>|=")]
     Op,
-    #[regex(r"[{}\[\](),/]")]
+    #[regex(r"[{}\[\](),/-]")]
     Ctrl,
 }
 
@@ -148,6 +149,6 @@ fn invalid(source: &str, range: std::ops::Range<usize>) -> Diagnostic {
     Diagnostic::error(Code::InvalidCharacter, message)
         .with_label(Span::new(range), "not part of any token")
         .with_help(
-            "a script is made of words, numbers, `{ } [ ] ( ) , /`, comparisons and comments",
+            "a script is made of words, numbers, `{ } [ ] ( ) , / -`, comparisons and comments",
         )
 }

@@ -37,6 +37,11 @@ pub const KEYWORDS: &[&str] = &[
     "of",
     "evidence",
     "grip",
+    "on",
+    "failure",
+    "retract",
+    "wait",
+    "stop",
 ];
 
 /// Keywords that begin a statement: where recovery after an error resumes.
@@ -54,6 +59,10 @@ const STATEMENT_STARTS: &[&str] = &[
     "evidence",
     "stiffness",
     "force",
+    "on",
+    "retract",
+    "wait",
+    "stop",
 ];
 
 pub fn is_keyword(word: &str) -> bool {
@@ -397,6 +406,78 @@ where
         .boxed()
 }
 
+fn grip<'t, 's: 't, I>() -> impl Parser<'t, I, Grip, Err<'t, 's>> + Clone
+where
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
+{
+    let action = select! {
+        Token::Word("open") => GripAction::Open,
+        Token::Word("close") => GripAction::Close,
+    }
+    .labelled("`open` or `close`");
+    kw("grip")
+        .ignore_then(action)
+        .map_with(|action, e| Grip {
+            action,
+            span: sp(e.span()),
+        })
+        .boxed()
+}
+
+/// `retract 10 mm along -normal at 20 mm/s`, `retract to start at …`.
+fn retract<'t, 's: 't, I>() -> impl Parser<'t, I, Retract, Err<'t, 's>> + Clone
+where
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
+{
+    let along = quantity()
+        .then_ignore(kw("along"))
+        .then(ctrl('-').or_not().map(|m| m.is_some()))
+        .then(direction())
+        .map(|((distance, reversed), direction)| RetractTarget::Along {
+            distance,
+            reversed,
+            direction,
+        });
+    let to = kw("to").ignore_then(
+        vector_quantity()
+            .map(RetractTarget::To)
+            .or(ident().map(RetractTarget::Named))
+            .labelled("point (a vector or `start`)"),
+    );
+    kw("retract")
+        .ignore_then(along.or(to))
+        .then_ignore(kw("at"))
+        .then(quantity())
+        .map_with(|(target, speed), e| Retract {
+            target,
+            speed,
+            span: sp(e.span()),
+        })
+        .boxed()
+}
+
+/// `on failure { … }`.
+fn recovery<'t, 's: 't, I>() -> impl Parser<'t, I, Recovery, Err<'t, 's>> + Clone + 't
+where
+    I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
+{
+    let item = choice((
+        retract().map(RecoveryItem::Retract),
+        grip().map(RecoveryItem::Grip),
+        kw("wait").ignore_then(quantity()).map(RecoveryItem::Wait),
+        kw("stop").to(RecoveryItem::Stop),
+    ))
+    .labelled("recovery action (retract, grip, wait, stop)");
+    kw("on")
+        .ignore_then(kw("failure"))
+        .ignore_then(block(item, RecoveryItem::Error))
+        .map_with(|body, e| Recovery {
+            body,
+            span: sp(e.span()),
+        })
+        .boxed()
+}
+
 fn guarded<'t, 's: 't, I>() -> impl Parser<'t, I, Guarded, Err<'t, 's>> + Clone + 't
 where
     I: ValueInput<'t, Token = Token<'s>, Span = SimpleSpan> + 't,
@@ -476,8 +557,9 @@ where
         speed,
         until,
         evidence,
+        recovery().map(SubtaskItem::Recovery),
     ))
-    .labelled("subtask statement (comply, path, move, speed, until, evidence)");
+    .labelled("subtask statement (comply, path, move, speed, until, evidence, on failure)");
     kw("guarded")
         .ignore_then(ident())
         .then(block(item, SubtaskItem::Error))
@@ -496,17 +578,6 @@ where
         .then_ignore(kw("at"))
         .then(vector_quantity())
         .map(|(name, offset)| TaskItem::Tool(Tool { name, offset }));
-    let action = select! {
-        Token::Word("open") => GripAction::Open,
-        Token::Word("close") => GripAction::Close,
-    }
-    .labelled("`open` or `close`");
-    let grip = kw("grip").ignore_then(action).map_with(|action, e| {
-        TaskItem::Grip(Grip {
-            action,
-            span: sp(e.span()),
-        })
-    });
     let supervise = kw("supervise")
         .ignore_then(block(limit(), Limit::Error))
         .map(TaskItem::Supervise);
@@ -515,9 +586,10 @@ where
         tool,
         supervise,
         guarded().map(TaskItem::Guarded),
-        grip,
+        grip().map(TaskItem::Grip),
+        recovery().map(TaskItem::Recovery),
     ))
-    .labelled("task statement (robot, tool, supervise, guarded, grip)");
+    .labelled("task statement (robot, tool, supervise, guarded, grip, on failure)");
     kw("task")
         .ignore_then(ident())
         .then(block(item, TaskItem::Error))
