@@ -181,6 +181,30 @@ fn pairs_report_what_they_were_made_for() {
         ]
     );
 
+    let (_, _, d) = run("recovery_edit");
+    let s = subtask(&d, "press");
+    let recovery: Vec<(Option<&str>, Option<&str>)> = s
+        .changes
+        .iter()
+        .filter(|c| c.part == Part::Recovery)
+        .map(|c| (c.before.as_deref(), c.after.as_deref()))
+        .collect();
+    assert_eq!(
+        recovery,
+        [
+            (
+                Some("retract 8 mm along -normal at 20 mm/s"),
+                Some("retract 12 mm along -normal at 0.02 m/s")
+            ),
+            (None, Some("grip open")),
+        ]
+    );
+    let task: Vec<&str> = d.task.iter().map(|c| c.what.as_str()).collect();
+    assert_eq!(task, ["on failure"], "{d:#?}");
+    assert_eq!(
+        d.task[0].before.as_deref(),
+        Some("retract 20 mm along [0, 0, 1] at 30 mm/s")
+    );
     let (_, _, d) = run("path_point_moved");
     let s = subtask(&d, "over_obstacle");
     let whats: Vec<&str> = s.changes.iter().map(|c| c.what.as_str()).collect();

@@ -2,7 +2,8 @@
 //! own targets: a task without the envelope (E0308), a nominal force or an
 //! `until` force threshold the supervisor stops first (E0309), a speed it
 //! stops first (E0310), an `until within` region the motion never enters
-//! (E0312), and a subtask that cannot end (E0311). These are the edits that check clean but end in a safety stop.
+//! (E0312), a subtask that cannot end (E0311), and a recovery's retract at
+//! or above the speed limit (E0315). These are the edits that check clean but end in a safety stop.
 
 use super::subtasks;
 use crate::diagnostics::{Code, Diagnostic};
@@ -72,12 +73,54 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
                 SubtaskItem::Comply(c) => nominal_force(&mut out, &g.name.name, c, &limits),
                 SubtaskItem::Until(u) => until_forces(&mut out, &g.name.name, u, &limits),
                 SubtaskItem::Speed(q) => speed(&mut out, &g.name.name, q, &limits),
+                SubtaskItem::Recovery(r) => {
+                    recovery_speeds(&mut out, &format!("subtask `{}`", g.name.name), r, &limits)
+                }
                 _ => {}
             }
         }
         target_reached(&mut out, g, s);
     }
+    for item in &task.body.items {
+        if let TaskItem::Recovery(r) = &item.kind {
+            recovery_speeds(&mut out, "the task", r, &limits);
+        }
+    }
     out
+}
+
+/// A retract runs under the same supervision: at or above the speed limit
+/// the supervisor stops it as it starts (E0315).
+fn recovery_speeds(out: &mut Vec<Diagnostic>, owner: &str, r: &Recovery, limits: &Limits) {
+    let Some((limit, at)) = limits.speed else {
+        return;
+    };
+    for item in &r.body.items {
+        let RecoveryItem::Retract(t) = &item.kind else {
+            continue;
+        };
+        let value = base(&t.speed);
+        if value >= limit {
+            out.push(
+                Diagnostic::error(
+                    Code::RecoverySpeedOverLimit,
+                    format!(
+                        "{owner}: the retract at {} mm/s is not below the supervise limit {} mm/s",
+                        number(value),
+                        number(limit)
+                    ),
+                )
+                .with_label(
+                    t.speed.span,
+                    "the supervisor stops the recovery as it starts",
+                )
+                .with_label(at, "the speed limit")
+                .with_help(
+                    "retract slowly: well below the limit, as a recovery moves near a contact",
+                ),
+            );
+        }
+    }
 }
 
 /// A subtask must move (a motion and a speed) and stop (an `until`,

@@ -4,7 +4,9 @@
 
 use super::quantities::*;
 use super::{Checker, FrameScope};
+use crate::diagnostics::{Code, Diagnostic, Severity};
 use crate::syntax::ast::*;
+use crate::syntax::Span;
 use std::collections::HashMap;
 
 impl Checker {
@@ -12,16 +14,36 @@ impl Checker {
     /// directions resolve in it as they do for the subtask's own motion.
     pub(super) fn recovery(&mut self, r: &Recovery, scope: &FrameScope) {
         let mut seen = HashMap::new();
+        let mut stopped = None;
         for item in &r.body.items {
+            if let Some(stop) = stopped {
+                self.after_stop(item.span, stop);
+                stopped = None;
+            }
             match &item.kind {
                 RecoveryItem::Retract(t) => self.retract(t, scope),
                 RecoveryItem::Grip(_) | RecoveryItem::Error => {}
                 RecoveryItem::Wait(d) => {
                     self.positive(d, "the wait", TIME, false);
                 }
-                RecoveryItem::Stop => self.once(&mut seen, "`stop`", item.span, "`on failure`"),
+                RecoveryItem::Stop => {
+                    self.once(&mut seen, "`stop`", item.span, "`on failure`");
+                    stopped = Some(item.span);
+                }
             }
         }
+    }
+
+    fn after_stop(&mut self, at: Span, stop: Span) {
+        let mut d = Diagnostic::error(
+            Code::RecoveryAfterStop,
+            "this recovery action comes after `stop` and never runs",
+        )
+        .with_label(at, "never runs")
+        .with_label(stop, "the recovery ends here")
+        .with_help("move it before `stop`, or delete it");
+        d.severity = Severity::Warning;
+        self.report(d);
     }
 
     fn retract(&mut self, t: &Retract, scope: &FrameScope) {

@@ -5,7 +5,9 @@
 
 use super::span_of;
 use crate::diagnostics::{Code, Diagnostic, Severity};
-use crate::plan::{Motion, Plan, PointFrame, Subtask, Termination};
+use crate::plan::{
+    Motion, Plan, PointFrame, Recovery, RecoveryAction, RetractPoint, Subtask, Termination,
+};
 use crate::syntax::ast::{File, SubtaskItem, TaskItem};
 use crate::syntax::Span;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
@@ -125,6 +127,11 @@ pub fn check_robot(file: &File, plan: &Plan, chain: &Chain, model_name: &str) ->
                 .collect(),
         };
         sub.reach(&points, s.speed_mm_s);
+        if let Some(r) = plan.recovery_for(s) {
+            let mut from = points.clone();
+            from.extend(end_of(s, cursor, &points));
+            sub.recovery_reach(r, &from, cursor);
+        }
         if let (Some(c), Some(first)) = (&s.compliance, points.first()) {
             sub.orientation(first, c.rotation * Vector3::y(), comply_span);
         }
@@ -327,6 +334,63 @@ impl SubtaskCheck<'_> {
                     );
                     return;
                 }
+            }
+        }
+    }
+
+    /// A failure may leave the tool at any point of the subtask: from each
+    /// one known before the run, every retract must be a reachable straight
+    /// move (E0401), like the subtask's own motion.
+    fn recovery_reach(
+        &mut self,
+        recovery: &Recovery,
+        from: &[Point3<f64>],
+        start: Option<Point3<f64>>,
+    ) {
+        for &origin in from {
+            let mut at = origin;
+            for action in &recovery.actions {
+                let (to, source) = match action {
+                    RecoveryAction::RetractAlong {
+                        direction,
+                        distance_mm,
+                        source,
+                        ..
+                    } => (at + direction * *distance_mm, source),
+                    RecoveryAction::RetractTo {
+                        target: RetractPoint::World { point_mm },
+                        source,
+                        ..
+                    } => (Point3::from(*point_mm), source),
+                    RecoveryAction::RetractTo { source, .. } => match start {
+                        Some(s) => (s, source),
+                        None => return, // where the subtask began is known only at run time
+                    },
+                    RecoveryAction::Stop { .. } => break,
+                    _ => continue,
+                };
+                if let Err(failure) =
+                    self.chain
+                        .straight_move(at, to, None, STEP_MM, &self.options())
+                {
+                    let span = Span::new(source.start as usize..source.end as usize);
+                    self.out.push(
+                        Diagnostic::error(
+                            Code::Unreachable,
+                            format!(
+                                "subtask `{}`: its recovery's retract from {} to {} is unreachable",
+                                self.name,
+                                fmt_point(&at),
+                                fmt_point(&to)
+                            ),
+                        )
+                        .with_label(span, failure.reason.to_string())
+                        .with_note(format!("it fails at {}", fmt_point(&failure.position_mm)))
+                        .with_help("retract less far, or towards the arm"),
+                    );
+                    return;
+                }
+                at = to;
             }
         }
     }

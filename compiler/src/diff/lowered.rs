@@ -65,7 +65,7 @@ impl Plans {
                         .all(|(x, y)| termination_eq(x, y))
             }
             // The plan keeps only scalar evidence; the tree's comparison stands.
-            Part::Evidence | Part::Task => false,
+            Part::Evidence | Part::Task | Part::Recovery => false,
         };
         changes.into_iter().filter(|c| !same(c.part)).collect()
     }

@@ -16,6 +16,7 @@ mod findings;
 mod lowered;
 mod matching;
 mod normalise;
+mod recovery;
 mod render;
 mod subtask;
 mod task;
@@ -38,6 +39,8 @@ pub enum Part {
     Comply,
     Until,
     Evidence,
+    /// `on failure`, a subtask's or the task's.
+    Recovery,
 }
 
 /// One change: `before` is absent for an addition, `after` for a removal.

@@ -46,6 +46,7 @@ impl<'a> Slots<'a> {
             self.comply.is_some() || other.comply.is_some(),
             self.until.is_some() || other.until.is_some(),
             self.evidence.is_some() || other.evidence.is_some(),
+            self.recovery.is_some() || other.recovery.is_some(),
         ]
         .iter()
         .filter(|&&p| p)
@@ -70,6 +71,7 @@ pub(super) fn compare(a: &Slots<'_>, b: &Slots<'_>) -> Vec<Change> {
     comply::compare(&mut out, a.comply, b.comply);
     termination::until(&mut out, a.until, b.until);
     evidence(&mut out, a.evidence, b.evidence);
+    super::recovery::compare(&mut out, a.recovery, b.recovery);
     out
 }
 

@@ -1,5 +1,6 @@
 //! Task-level changes: the task's name, `robot`, `tool`, the `supervise`
-//! envelope, and where the `grip` events sit between subtasks.
+//! envelope, where the `grip` events sit between subtasks, and the task's
+//! `on failure`.
 
 use super::matching::Pairing;
 use super::normalise::*;
@@ -151,6 +152,22 @@ pub(super) fn changes(
         }
     }
     grips(&mut out, a, b, subs_a, subs_b, pairing);
+    let recovery = |t: &'_ Task| {
+        t.body.items.iter().find_map(|i| match &i.kind {
+            TaskItem::Recovery(r) => Some(r.clone()),
+            _ => None,
+        })
+    };
+    let mut recovery_changes = Vec::new();
+    super::recovery::compare(
+        &mut recovery_changes,
+        recovery(a).as_ref(),
+        recovery(b).as_ref(),
+    );
+    out.extend(recovery_changes.into_iter().map(|c| Change {
+        part: Part::Task,
+        ..c
+    }));
     out
 }
 
