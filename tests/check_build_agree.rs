@@ -95,6 +95,9 @@ fn agree(script: &Path, tmp: &Path, n: usize) -> Outcome {
         "{name}: check and build disagree\n--- check:\n{check_err}\n--- build:\n{build_err}"
     );
     assert_eq!(build.ok, out.is_file(), "{name}: {build_err}");
+    // The source map beside it, with the program's name and `.map`.
+    let map = tmp.join(format!("out{n}.mvm.map"));
+    assert_eq!(build.ok, map.is_file(), "{name}: source map");
     assert!(
         build.ok || !build.codes.is_empty(),
         "{name}: refused without a diagnostic: {build_err}"

@@ -20,7 +20,8 @@ pub struct Args {
     /// The target profile (TOML); default: the RV-M1 profile shipped with phd.
     #[arg(long)]
     pub profile: Option<PathBuf>,
-    /// Where to write the program; default: the script with `.mvm`.
+    /// Where to write the program; default: the script with `.mvm`. Its
+    /// source map goes beside it, with `.map` appended.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Replace an existing program (never the script itself).
@@ -45,6 +46,15 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .unwrap_or_else(|| args.file.with_extension("mvm"));
     let policy = Overwrite::new(args.force).reading(&args.file);
     check_output(&out, &policy)?;
+    // Beside the program: each `PD` and test line and its script line.
+    let map_out = (out.as_os_str() != "-").then(|| {
+        let mut name = out.clone().into_os_string();
+        name.push(".map");
+        PathBuf::from(name)
+    });
+    if let Some(m) = &map_out {
+        check_output(m, &policy)?;
+    }
     let spec = RobotSpec {
         profile: args.profile.clone(),
         ..args.robot.spec(None)
@@ -52,11 +62,15 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     match build_movemaster(&args.file, &spec)? {
         Built::File {
             file,
+            map,
             commands,
             checked,
         } => {
             emit(args.format, &checked.diagnostics, &name, &checked.source)?;
             write_output(&out, &file, &policy)?;
+            if let Some(m) = &map_out {
+                write_output(m, &map, &policy)?;
+            }
             if args.format.chatty() {
                 eprintln!("{name}: wrote {} ({commands} commands)", out.display());
             }

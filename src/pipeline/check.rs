@@ -219,6 +219,8 @@ pub fn text_problems(name: &str, source: &str, loaded: &LoadedRobot) -> Vec<Stri
 pub enum Built {
     File {
         file: String,
+        /// The sidecar source map (`phd_targets::Built::map`).
+        map: String,
         /// Commands in it (lines but comments).
         commands: usize,
         /// The script, with the warnings of its checks.
@@ -252,6 +254,7 @@ pub fn build_movemaster(script: &Path, spec: &RobotSpec) -> Result<Built> {
     Ok(match phd_targets::build(s, robot, profile) {
         Ok(b) => Built::File {
             file: b.file,
+            map: b.map,
             commands: b.commands,
             checked: Checked {
                 name: script.display().to_string(),

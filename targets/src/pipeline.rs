@@ -35,6 +35,9 @@ pub struct Robot<'a> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Built {
     pub file: String,
+    /// The sidecar source map: each `PD` and each test line, linked to
+    /// its script line (the command set has no comment to carry it).
+    pub map: String,
     /// The commands sent: every line but the comments.
     pub commands: usize,
     pub warnings: Vec<Diagnostic>,
@@ -62,12 +65,14 @@ pub fn build(
         (warnings, Some((plan, program))) => {
             let file =
                 movemaster::file::write(&program, &plan, script.name, script.source, profile);
+            let map = movemaster::file::source_map(&program, script.name, script.source);
             let commands = file
                 .lines()
                 .filter(|l| !l.starts_with(movemaster::file::COMMENT))
                 .count();
             Ok(Built {
                 file,
+                map,
                 commands,
                 warnings,
             })

@@ -146,6 +146,33 @@ pub struct Guarded {
     /// How far the tool moves on along the press direction after a pressed
     /// contact gives way.
     pub follow_through_mm: f64,
+    /// How the steps of a guarded move are written: one line per step, or
+    /// a loop of the controller's commands (absent: unrolled).
+    #[serde(default)]
+    pub lowering: StepLowering,
+    /// The largest count `RC` and `SC` take; longer moves chain loops.
+    #[serde(default = "default_max_repeat")]
+    pub max_repeat: u32,
+}
+
+/// How a guarded move's steps (`DW`, then a `TB` per contact test) are
+/// written. Every form moves through the same points and tests the same
+/// bits after each step, so they differ only in program lines and in the
+/// commands they need the profile to enable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepLowering {
+    /// Every step on its own lines: needs nothing past `DW`/`TB`/`GT`.
+    #[default]
+    Unrolled,
+    /// `RC n` … `NX` around one step (U commands).
+    Repeat,
+    /// A counter: `SC c, n` … `DC c` / `CP c` / `NE 0, body` (U commands).
+    Counter,
+}
+
+fn default_max_repeat() -> u32 {
+    32767
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -271,6 +298,12 @@ impl Profile {
             return Err((
                 "step_mm",
                 "guarded `step_mm` must be positive and at most `max_step_mm`".into(),
+            ));
+        }
+        if self.guarded.max_repeat == 0 || self.guarded.max_repeat > 32767 {
+            return Err((
+                "max_repeat",
+                "`max_repeat` must be 1..32767 (the counters' range)".into(),
             ));
         }
         if self.memory.program_lines == 0 || self.memory.positions == 0 {

@@ -127,3 +127,72 @@ fn holding_still_lowers_to_a_timer_only_when_the_profile_enables_ti() {
     // TI counts tenths of a second (MOVEMASTER.md §2): 2.5 s is TI 25.
     assert!(file.lines().any(|l| l.ends_with(" TI 25")), "{file}");
 }
+
+/// The source map beside each file: every `PD` and every `TB` of the file
+/// is in it, and each points at the script line of what it stands for (a
+/// point of the subtask's motion, its `until`, its comply block's force),
+/// read back from the script's own text.
+#[test]
+fn source_map_links_every_position_and_test_to_its_script_line() {
+    for form in ["unrolled", "repeat"] {
+        for name in DOABLE {
+            let text = common::read(&format!("examples/tasks/{name}.phd"));
+            let script: Vec<&str> = text.lines().collect();
+            let mut profile = common::profile();
+            profile.guarded.lowering = match form {
+                "unrolled" => phd_targets::profile::StepLowering::Unrolled,
+                _ => phd_targets::profile::StepLowering::Repeat,
+            };
+            let built =
+                common::built_text(&format!("{name}.phd"), &text, &profile).expect("builds");
+            let map: Vec<Vec<&str>> = built
+                .map
+                .lines()
+                .filter(|l| !l.starts_with(';'))
+                .map(|l| l.split('\t').collect())
+                .collect();
+            let wanted: Vec<String> = built
+                .file
+                .lines()
+                .filter_map(|l| {
+                    if l.starts_with("PD ") {
+                        l.split(',').next().map(str::to_string)
+                    } else {
+                        l.contains(" TB ").then(|| l.to_string())
+                    }
+                })
+                .collect();
+            if form == "repeat" {
+                insta::assert_snapshot!(format!("{name}.mvm.map"), built.map);
+            }
+            let listed: Vec<&str> = map.iter().map(|e| e[0]).collect();
+            for w in &wanted {
+                assert!(
+                    listed.contains(&w.as_str()),
+                    "{name} {form}: `{w}` not in the map"
+                );
+            }
+            for e in &map {
+                let (file, line) = e[1].split_once(':').expect("FILE:LINE");
+                assert_eq!(file, format!("{name}.phd"));
+                let line: usize = line.parse().expect("line");
+                let statement = script[line - 1].trim();
+                assert!(
+                    statement.starts_with(e[2].split(' ').next().unwrap_or("?")),
+                    "{name}: {e:?} vs `{statement}`"
+                );
+                let expected: &[&str] = if e[0].starts_with("PD") {
+                    &["path", "move to", "["]
+                } else if e[0].contains(" TB ") {
+                    &["until", "force", "or"]
+                } else {
+                    &["until", "guarded", "or", "force"]
+                };
+                assert!(
+                    expected.iter().any(|k| statement.starts_with(k)),
+                    "{name} {form}: {e:?} links to `{statement}`"
+                );
+            }
+        }
+    }
+}

@@ -18,6 +18,7 @@ fn rule(name: &str) -> Rule {
         "UndefinedPosition" => Rule::UndefinedPosition,
         "UndefinedLine" => Rule::UndefinedLine,
         "Unreachable" => Rule::Unreachable,
+        "UnmatchedLoop" => Rule::UnmatchedLoop,
         other => panic!("unknown rule {other}"),
     }
 }
@@ -74,6 +75,7 @@ fn every_malformed_file_is_rejected_at_its_line() {
         Rule::UndefinedPosition,
         Rule::UndefinedLine,
         Rule::Unreachable,
+        Rule::UnmatchedLoop,
     ] {
         assert!(rules_seen.contains(&r), "no case for {r:?}");
     }
@@ -108,4 +110,24 @@ fn a_valid_hand_written_file_is_accepted() {
     let text = "NW\nTL 110\nPD 1, 300.0, 0.0, 100.0, -90.0, 0.0\n1 SP 3\n2 MS 1, 5, O\n3 DW 0.0, 0.0, -1.0\n4 TB +1, 6\n5 GT 3\n6 ED\n";
     let loaded = load(text, &common::profile(), Some(&common::arm(110.0))).expect("valid");
     assert_eq!(loaded.program.len(), 6);
+}
+
+#[test]
+fn loops_and_counters_parse_print_and_range_check() {
+    let text = "NW\nTL 110\nPD 1, 300.0, 0.0, 100.0, -90.0, 0.0\n1 MO 1, O\n2 RC 40\n3 DW 0.0, 0.0, -1.0\n4 TB +1, 11\n5 NX\n6 SC 1, 40\n7 DW 0.0, 0.0, 1.0\n8 DC 1\n9 CP 1\n10 NE 0, 7\n11 ED\n";
+    let loaded = load(text, &common::profile(), Some(&common::arm(110.0))).expect("valid");
+    // Printing what was parsed gives the text back.
+    for (n, (_, c)) in &loaded.program {
+        let line = format!("{n} {c}");
+        assert!(text.lines().any(|l| l == line), "{line}");
+    }
+    for bad in [
+        "1 RC 0\n2 NX\n",
+        "1 RC 32768\n2 NX\n",
+        "1 SC 100, 1\n",
+        "1 SC 1, 40000\n",
+    ] {
+        let r = load(bad, &common::profile(), None).expect_err(bad);
+        assert!(r.iter().all(|x| x.rule == Rule::OutOfRange), "{bad}: {r:?}");
+    }
 }

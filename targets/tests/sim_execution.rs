@@ -7,19 +7,8 @@
 
 mod common;
 
-use common::sim_cell::{in_world, lid_on_box_world, run, Trial};
+use common::sim_cell::{corners, in_world, lid_on_box_world, run, seeded, Trial};
 use phd_demo::Misalignment;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-fn misalignment(seed: u64, world: &phd_sim::World) -> Misalignment {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let r = world.spec.workpiece.misalignment;
-    Misalignment {
-        translation_mm: r.translation_mm.map(|x| rng.random_range(-x..=x)),
-        rotation_deg: r.rotation_deg.map(|x| rng.random_range(-x..=x)),
-    }
-}
 
 /// Runs examples/tasks/lid_on_box.phd on `seeds` misaligned boxes:
 /// successes, how many slid along the top at least 50 mm past the side, and
@@ -31,7 +20,7 @@ pub fn trials(seeds: u64) -> (u64, u64, Vec<String>) {
     let mut failures = Vec::new();
     let (mut ok, mut on_top) = (0, 0);
     for seed in 0..seeds {
-        let m = misalignment(seed, &world);
+        let m = seeded(seed, &world);
         let t = run(&file, &world, &m, &profile, 110.0);
         if slid_along_the_top(&world, &t) {
             on_top += 1;
@@ -101,23 +90,8 @@ fn lid_on_box_on_100_misaligned_boxes() {
 fn lid_on_box_at_every_corner_of_the_misalignment_range() {
     let file = common::build_example("lid_on_box").expect("builds");
     let world = lid_on_box_world();
-    let r = world.spec.workpiece.misalignment;
-    let bounds = [r.translation_mm, r.rotation_deg].concat();
     let mut failures = Vec::new();
-    for i in 0..64u32 {
-        let s: Vec<f64> = (0..6)
-            .map(|k| {
-                if (i >> k) & 1 == 1 {
-                    bounds[k]
-                } else {
-                    -bounds[k]
-                }
-            })
-            .collect();
-        let m = Misalignment {
-            translation_mm: [s[0], s[1], s[2]],
-            rotation_deg: [s[3], s[4], s[5]],
-        };
+    for m in corners(&world) {
         let t = run(&file, &world, &m, &common::profile(), 110.0);
         if !t.success {
             failures.push(format!("{m:?}: {}", t.why));

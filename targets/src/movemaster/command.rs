@@ -72,6 +72,18 @@ pub enum Command {
     Timer(u32),
     /// `ED` (U): end of program.
     End,
+    /// `RC n` (U): repeat the lines up to the matching `NX` n times.
+    Repeat(u32),
+    /// `NX` (U): end of an `RC` loop.
+    Next,
+    /// `SC c, v` (U): set counter c to v.
+    SetCounter(u8, i32),
+    /// `DC c` (U): decrement counter c.
+    DecrementCounter(u8),
+    /// `CP c` (U): load counter c into the internal register.
+    CompareCounter(u8),
+    /// `NE v, n` (U): jump to line n if the internal register is not v.
+    JumpNotEqual(i32, u32),
 }
 
 /// Mnemonic, whether a real client was seen to send it, and whether it may
@@ -99,6 +111,12 @@ pub const MNEMONICS: &[(&str, bool, bool)] = &[
     ("GT", false, false),
     ("TI", false, false),
     ("ED", false, false),
+    ("RC", false, false),
+    ("NX", false, false),
+    ("SC", false, false),
+    ("DC", false, false),
+    ("CP", false, false),
+    ("NE", false, false),
 ];
 
 impl Command {
@@ -126,6 +144,12 @@ impl Command {
             Command::Goto(_) => "GT",
             Command::Timer(_) => "TI",
             Command::End => "ED",
+            Command::Repeat(_) => "RC",
+            Command::Next => "NX",
+            Command::SetCounter(..) => "SC",
+            Command::DecrementCounter(_) => "DC",
+            Command::CompareCounter(_) => "CP",
+            Command::JumpNotEqual(..) => "NE",
         }
     }
 
@@ -138,7 +162,9 @@ impl Command {
     /// Program lines the controller jumps to from this command.
     pub fn jump_target(&self) -> Option<u32> {
         match self {
-            Command::TestBit { line, .. } | Command::Goto(line) => Some(*line),
+            Command::TestBit { line, .. }
+            | Command::Goto(line)
+            | Command::JumpNotEqual(_, line) => Some(*line),
             _ => None,
         }
     }
@@ -179,7 +205,10 @@ impl fmt::Display for Command {
                 write!(f, "{m} {}{bit}, {line}", if *on { '+' } else { '-' })
             }
             Command::Goto(n) => write!(f, "{m} {n}"),
-            Command::Timer(n) => write!(f, "{m} {n}"),
+            Command::Timer(n) | Command::Repeat(n) => write!(f, "{m} {n}"),
+            Command::SetCounter(c, v) => write!(f, "{m} {c}, {v}"),
+            Command::DecrementCounter(c) | Command::CompareCounter(c) => write!(f, "{m} {c}"),
+            Command::JumpNotEqual(v, n) => write!(f, "{m} {v}, {n}"),
             _ => f.write_str(m),
         }
     }
@@ -255,7 +284,7 @@ pub fn parse_command(text: &str) -> Result<Command, SyntaxError> {
     let (m, rest) = text.split_at(text.find(' ').unwrap_or(text.len()));
     let a = args(rest);
     let c = match m {
-        "NT" | "OG" | "NW" | "ER" | "RS" | "WH" | "GO" | "GC" | "ED" => {
+        "NT" | "OG" | "NW" | "ER" | "RS" | "WH" | "GO" | "GC" | "ED" | "NX" => {
             count(m, &a, 0)?;
             match m {
                 "NT" => Command::Nest,
@@ -266,10 +295,11 @@ pub fn parse_command(text: &str) -> Result<Command, SyntaxError> {
                 "WH" => Command::Where,
                 "GO" => Command::GripOpen,
                 "GC" => Command::GripClose,
+                "NX" => Command::Next,
                 _ => Command::End,
             }
         }
-        "RN" | "SP" | "TL" | "PC" | "GT" | "TI" => {
+        "RN" | "SP" | "TL" | "PC" | "GT" | "TI" | "RC" | "DC" | "CP" => {
             count(m, &a, 1)?;
             match m {
                 "RN" => Command::Run(int(m, a[0])?),
@@ -277,8 +307,19 @@ pub fn parse_command(text: &str) -> Result<Command, SyntaxError> {
                 "TL" => Command::ToolLength(int(m, a[0])?),
                 "PC" => Command::PositionClear(int(m, a[0])?),
                 "GT" => Command::Goto(int(m, a[0])?),
+                "RC" => Command::Repeat(int(m, a[0])?),
+                "DC" => Command::DecrementCounter(int(m, a[0])?),
+                "CP" => Command::CompareCounter(int(m, a[0])?),
                 _ => Command::Timer(int(m, a[0])?),
             }
+        }
+        "SC" => {
+            count(m, &a, 2)?;
+            Command::SetCounter(int(m, a[0])?, int(m, a[1])?)
+        }
+        "NE" => {
+            count(m, &a, 2)?;
+            Command::JumpNotEqual(int(m, a[0])?, int(m, a[1])?)
         }
         "GP" => {
             count(m, &a, 3)?;

@@ -69,7 +69,12 @@ impl<'a> Controller<'a> {
                 // References to other lines are only known at `RN`.
                 let local: Vec<String> = r
                     .iter()
-                    .filter(|x| !matches!(x.rule, Rule::UndefinedLine | Rule::UndefinedPosition))
+                    .filter(|x| {
+                        !matches!(
+                            x.rule,
+                            Rule::UndefinedLine | Rule::UndefinedPosition | Rule::UnmatchedLoop
+                        )
+                    })
                     .map(|x| format!("{:?}: {}", x.rule, x.message))
                     .collect();
                 if local.is_empty() {

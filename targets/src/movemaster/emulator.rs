@@ -24,6 +24,8 @@ pub enum Rule {
     UndefinedPosition,
     UndefinedLine,
     Unreachable,
+    /// An `NX` without its `RC`, or an `RC` never closed.
+    UnmatchedLoop,
 }
 
 /// A line the controller would reject.
@@ -141,6 +143,19 @@ impl Checker<'_> {
             }
             Command::Goto(line) | Command::Run(line) => self.range("line", *line, 1, max_line),
             Command::Timer(n) => self.range("timer (0.1 s)", *n, 0, 32767),
+            // U: counts, counters 1..99 and values as recalled.
+            Command::Repeat(n) => self.range("repeat count", *n, 1, 32767),
+            Command::SetCounter(c, v) => {
+                self.range("counter", *c, 1, 99);
+                self.range("counter value", *v, -32767, 32767);
+            }
+            Command::DecrementCounter(c) | Command::CompareCounter(c) => {
+                self.range("counter", *c, 1, 99)
+            }
+            Command::JumpNotEqual(v, line) => {
+                self.range("compared value", *v, -32767, 32767);
+                self.range("jump line", *line, 1, max_line);
+            }
             _ => {}
         }
     }
@@ -240,6 +255,7 @@ pub fn load(text: &str, profile: &Profile, arm: Option<&Arm>) -> Result<Loaded, 
             );
         }
     }
+    unmatched_loops(&loaded, &mut ck);
     for (n, (line, c)) in &loaded.program {
         if let Some(to) = c.jump_target() {
             if !loaded.program.contains_key(&to) {
@@ -256,5 +272,31 @@ pub fn load(text: &str, profile: &Profile, arm: Option<&Arm>) -> Result<Loaded, 
     } else {
         ck.rejections.sort_by_key(|r| r.line);
         Err(ck.rejections)
+    }
+}
+
+/// Every `RC` closed by a later `NX` and every `NX` closing one, in line
+/// order (loops may nest).
+fn unmatched_loops(loaded: &Loaded, ck: &mut Checker<'_>) {
+    let mut open = Vec::new();
+    for (n, (line, c)) in &loaded.program {
+        match c {
+            Command::Repeat(_) => open.push((*n, *line)),
+            Command::Next if open.pop().is_none() => {
+                ck.line = *line;
+                ck.reject(
+                    Rule::UnmatchedLoop,
+                    format!("line {n}: `NX` without an `RC`"),
+                );
+            }
+            _ => {}
+        }
+    }
+    for (n, line) in open {
+        ck.line = line;
+        ck.reject(
+            Rule::UnmatchedLoop,
+            format!("line {n}: `RC` without an `NX`"),
+        );
     }
 }

@@ -67,6 +67,7 @@ pub fn execute(
             positions.insert(*n, *p);
         }
     }
+    let mut flow = Flow::default();
     let mut next = loaded.program.keys().next().copied();
     while let Some(n) = next {
         let Some((line, c)) = loaded.program.get(&n) else {
@@ -102,8 +103,24 @@ pub fn execute(
             }
             Command::GripOpen => cell.grip(false),
             Command::GripClose => cell.grip(true),
-            Command::TestBit { on, bit, line: to } if cell.input(*bit) == *on => next = Some(*to),
-            Command::Goto(to) => next = Some(*to),
+            Command::TestBit { on, bit, line: to } if cell.input(*bit) == *on => {
+                next = flow.jump(*to)
+            }
+            Command::Goto(to) => next = flow.jump(*to),
+            Command::Repeat(count) => flow.repeat(loaded, n, *count),
+            Command::Next => {
+                if let Some(body) = flow.next() {
+                    next = Some(body);
+                }
+            }
+            Command::SetCounter(c, v) => {
+                flow.counters.insert(*c, *v);
+            }
+            Command::DecrementCounter(c) => *flow.counters.entry(*c).or_default() -= 1,
+            Command::CompareCounter(c) => {
+                flow.register = flow.counters.get(c).copied().unwrap_or(0)
+            }
+            Command::JumpNotEqual(v, to) if flow.register != *v => next = flow.jump(*to),
             Command::End => {
                 outcome.ended_at = Some(n);
                 break;
@@ -114,6 +131,60 @@ pub fn execute(
         }
     }
     outcome
+}
+
+/// Program control state: open `RC` loops (first body line, its `NX`
+/// line, passes left), counters and the internal register.
+#[derive(Default)]
+struct Flow {
+    loops: Vec<(u32, u32, u32)>,
+    counters: BTreeMap<u8, i32>,
+    register: i32,
+}
+
+impl Flow {
+    /// Opens the loop of the `RC count` on line `at`.
+    fn repeat(&mut self, loaded: &Loaded, at: u32, count: u32) {
+        let mut depth = 0usize;
+        let close = loaded.program.range(at + 1..).find_map(|(n, (_, c))| {
+            match c {
+                Command::Repeat(_) => depth += 1,
+                Command::Next if depth == 0 => return Some(*n),
+                Command::Next => depth -= 1,
+                _ => {}
+            }
+            None
+        });
+        // The loader refuses an RC without its NX.
+        if let Some(close) = close {
+            self.loops.push((at + 1, close, count));
+        }
+    }
+
+    /// At an `NX`: the body's first line while passes are left.
+    fn next(&mut self) -> Option<u32> {
+        let (body, _, left) = self.loops.last_mut()?;
+        *left -= 1;
+        if *left > 0 {
+            Some(*body)
+        } else {
+            self.loops.pop();
+            None
+        }
+    }
+
+    /// A jump to `to`: it leaves the loops whose body does not hold it
+    /// (U: the manual's rule for jumping out of an RC loop is not known).
+    fn jump(&mut self, to: u32) -> Option<u32> {
+        while self
+            .loops
+            .last()
+            .is_some_and(|(body, close, _)| !(*body..=*close).contains(&to))
+        {
+            self.loops.pop();
+        }
+        Some(to)
+    }
 }
 
 struct ArmState<'a> {

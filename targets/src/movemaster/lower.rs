@@ -7,7 +7,7 @@
 
 use super::command::{Command, Hand, Pose};
 use super::reach::Arm;
-use crate::profile::Profile;
+use crate::profile::{Profile, StepLowering};
 use nalgebra::Vector3;
 use phd_compiler::check::robot::same_robot;
 use phd_compiler::plan::{Plan, Source, Step};
@@ -21,6 +21,40 @@ pub(super) fn span(source: Source) -> Span {
 /// A jump target before line numbers are assigned.
 pub type Label = usize;
 
+/// Where a program line or a position comes from in the script: the
+/// source map (`trace.rs`) resolves it to a script line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Origin {
+    /// The `index`-th point of a subtask's `path` or `move to`.
+    Point { subtask: Source, index: usize },
+    /// The `index`-th predicate of a subtask's `until`.
+    Until { subtask: Source, index: usize },
+    /// The nominal force of a subtask's `comply` block.
+    Press { subtask: Source },
+    /// The subtask as a whole (a bound from the profile, not the script).
+    Subtask { subtask: Source },
+}
+
+impl Origin {
+    pub fn subtask(&self) -> Source {
+        match *self {
+            Origin::Point { subtask, .. }
+            | Origin::Until { subtask, .. }
+            | Origin::Press { subtask }
+            | Origin::Subtask { subtask } => subtask,
+        }
+    }
+}
+
+/// A test after each step of a guarded move: `TB ±bit`, and what in the
+/// script it stands for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BitTest {
+    pub on: bool,
+    pub bit: u8,
+    pub from: Origin,
+}
+
 /// One operation of the program being built.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Op {
@@ -30,11 +64,19 @@ pub enum Op {
         on: bool,
         bit: u8,
         to: Label,
+        from: Origin,
     },
     /// `GT label`.
     Jump(Label),
+    /// `NE value, label`.
+    JumpNotEqual {
+        value: i32,
+        to: Label,
+    },
     /// The next command's line.
     Mark(Label),
+    /// The next command comes from here in the script.
+    Trace(Origin),
     Comment(String),
 }
 
@@ -43,12 +85,71 @@ pub enum Op {
 pub struct Lowered {
     pub tool_length_mm: i32,
     pub positions: Vec<(u32, Pose)>,
+    /// Where each position's point is in the script, in `positions` order.
+    pub position_origins: Vec<Origin>,
     pub ops: Vec<Op>,
 }
 
 /// Unrolled steps may run this far past the controller's memory before
 /// lowering stops generating them (memory stays bounded by it).
 const UNROLL_FACTOR: f64 = 16.0;
+
+/// The commands of the compact forms of a guarded move.
+const LOOP_COMMANDS: [&str; 6] = ["RC", "NX", "SC", "DC", "CP", "NE"];
+
+/// The counter a `counter` loop counts down (loops never nest).
+const COUNTER: u8 = 1;
+
+/// Program lines of one loop around a step with `tests` tests.
+fn loop_lines(form: StepLowering, tests: usize) -> f64 {
+    let around = match form {
+        // RC, NX.
+        StepLowering::Repeat | StepLowering::Unrolled => 2,
+        // SC; DC, CP, NE.
+        StepLowering::Counter => 4,
+    };
+    (around + 1 + tests) as f64
+}
+
+/// The points a guarded move steps through, whatever form writes them:
+/// `repeats` equal steps (the step rounded to the controller's 0.1 mm),
+/// then a tail that lands on `delta` to the 0.1 mm (one step when the
+/// rounding drift is within a step, else steps carrying the remainder).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct StepPlan {
+    pub step: Vector3<f64>,
+    pub repeats: u64,
+    pub tail: Vec<Vector3<f64>>,
+}
+
+fn tenth(v: Vector3<f64>) -> Vector3<f64> {
+    v.map(|x| (x * 10.0).round() / 10.0)
+}
+
+impl StepPlan {
+    pub(super) fn new(delta: Vector3<f64>, n: u64, step_mm: f64) -> StepPlan {
+        let step = tenth(delta / n as f64);
+        let rest = delta - step * (n - 1) as f64;
+        let m = ((rest.amax() / step_mm) - 1e-9).ceil().max(1.0) as u64;
+        let mut tail = Vec::new();
+        let mut done = Vector3::zeros();
+        for i in 1..=m {
+            let d = tenth(rest * (i as f64 / m as f64) - done);
+            done += d;
+            tail.push(d);
+        }
+        let mut plan = StepPlan {
+            step,
+            repeats: n - 1,
+            tail,
+        };
+        if plan.tail == [step] {
+            plan.repeats += 1;
+            plan.tail.clear();
+        }
+        plan
+    }
+}
 
 pub(super) struct Lowering<'a> {
     pub profile: &'a Profile,
@@ -57,6 +158,7 @@ pub(super) struct Lowering<'a> {
     pub script_name: &'a str,
     pub ops: Vec<Op>,
     pub positions: Vec<(u32, Pose)>,
+    pub position_origins: Vec<Origin>,
     pub diagnostics: Vec<Diagnostic>,
     pub(super) labels: usize,
     pub(super) hand: Hand,
@@ -99,11 +201,14 @@ impl<'a> Lowering<'a> {
                     "TB" => "a guarded move tests a contact input after each step",
                     "GT" => "a guarded move that runs out jumps to the failure end",
                     "TI" => "holding still lowers to a timer",
+                    "RC" | "NX" => "a guarded move repeats its step in an `RC` loop",
+                    "SC" | "DC" | "CP" | "NE" => "a guarded move counts its steps down on a counter",
                     _ => "this subtask",
                 })
                 .with_note("no real client was seen to send it (MOVEMASTER.md §2)")
                 .with_help(format!(
-                    "after checking it against the manual, add \"{mnemonic}\" to `commands.unverified` in the profile"
+                    "after checking it against the manual, add \"{mnemonic}\" to `commands.unverified` in the profile{}",
+                    if LOOP_COMMANDS.contains(&mnemonic) { ", or set `guarded.lowering = \"unrolled\"`" } else { "" }
                 )),
             );
         }
@@ -115,7 +220,8 @@ impl<'a> Lowering<'a> {
     }
 
     /// Defines a position for a world point (range- and reach-checked).
-    pub(super) fn define(&mut self, p: &Vector3<f64>, source: Source) -> u32 {
+    pub(super) fn define(&mut self, p: &Vector3<f64>, origin: Origin) -> u32 {
+        let source = origin.subtask();
         let pose = self.pose(p);
         let c = &self.profile.coordinates;
         let ranges = [("x", c.x_mm), ("y", c.y_mm), ("z", c.z_mm)];
@@ -167,6 +273,7 @@ impl<'a> Lowering<'a> {
             );
         }
         self.positions.push((n, pose));
+        self.position_origins.push(origin);
         n
     }
 
@@ -179,8 +286,8 @@ impl<'a> Lowering<'a> {
     }
 
     /// A straight absolute move to a world point.
-    pub(super) fn move_to(&mut self, from: Option<Vector3<f64>>, p: &Vector3<f64>, source: Source) {
-        let n = self.define(p, source);
+    pub(super) fn move_to(&mut self, from: Option<Vector3<f64>>, p: &Vector3<f64>, origin: Origin) {
+        let n = self.define(p, origin);
         // Interpolation points: one per 10 mm of a known straight segment.
         let k = from.map_or(1, |f| {
             ((p - f).norm() / 10.0).ceil().clamp(1.0, 99.0) as u32
@@ -189,8 +296,16 @@ impl<'a> Lowering<'a> {
     }
 
     /// Relative steps along `delta`, each at most `step_mm`, each followed
-    /// by the tests (jumping to `exit`).
-    pub fn steps(&mut self, delta: Vector3<f64>, step_mm: f64, tests: &[(bool, u8)], exit: Label) {
+    /// by the tests (jumping to `exit`), written as the profile's
+    /// `guarded.lowering` says; `bound` is what in the script ends them.
+    pub fn steps(
+        &mut self,
+        delta: Vector3<f64>,
+        step_mm: f64,
+        tests: &[BitTest],
+        exit: Label,
+        bound: Origin,
+    ) {
         // |delta| without overflow for components near f64::MAX.
         let scale = delta.amax();
         let length_mm = if scale > 0.0 {
@@ -199,38 +314,111 @@ impl<'a> Lowering<'a> {
             0.0
         };
         let n_f = (length_mm / step_mm - 1e-9).ceil().max(1.0);
-        let lines_f = n_f * (1 + tests.len()) as f64;
+        let per_step = (1 + tests.len()) as f64;
+        let form = self.step_form(n_f, tests.len());
+        let lines_f = match form {
+            StepLowering::Unrolled => n_f * per_step,
+            _ => {
+                (n_f / f64::from(self.profile.guarded.max_repeat)).ceil()
+                    * loop_lines(form, tests.len())
+                    + per_step
+            }
+        };
         let limit = self
             .profile
             .memory
             .program_lines
             .min(self.profile.memory.max_line_number);
         if !(self.step_lines as f64 + lines_f <= UNROLL_FACTOR * f64::from(limit)) {
-            self.refuse_unrolling(self.step_lines as f64 + lines_f, limit);
+            self.refuse_unrolling(self.step_lines as f64 + lines_f, limit, bound);
             return;
         }
         self.step_lines += lines_f as u64;
-        let n = n_f as usize;
-        let step = delta / n as f64;
-        // Rounding to the controller's 0.1 mm: carry the remainder.
-        let mut done = Vector3::zeros();
-        for i in 1..=n {
-            let target = step * i as f64;
-            let d = (target - done).map(|v| (v * 10.0).round() / 10.0);
-            done += d;
-            self.cmd(Command::Draw([d.x, d.y, d.z]));
-            for (on, bit) in tests {
-                self.ops.push(Op::Test {
-                    on: *on,
-                    bit: *bit,
-                    to: exit,
-                });
+        let plan = StepPlan::new(delta, n_f as u64, step_mm);
+        match form {
+            StepLowering::Unrolled => {
+                for _ in 0..plan.repeats {
+                    self.step(plan.step, tests, exit);
+                }
+            }
+            _ => self.step_loop(form, &plan, tests, exit, bound),
+        }
+        for d in &plan.tail {
+            self.step(*d, tests, exit);
+        }
+    }
+
+    /// The profile's form, unless unrolling `n` steps takes fewer lines.
+    fn step_form(&self, n: f64, tests: usize) -> StepLowering {
+        let form = self.profile.guarded.lowering;
+        if form == StepLowering::Unrolled || n * (1 + tests) as f64 <= loop_lines(form, tests) {
+            StepLowering::Unrolled
+        } else {
+            form
+        }
+    }
+
+    /// One `DW` and its tests.
+    fn step(&mut self, d: Vector3<f64>, tests: &[BitTest], exit: Label) {
+        self.cmd(Command::Draw([d.x, d.y, d.z]));
+        for t in tests {
+            self.ops.push(Op::Test {
+                on: t.on,
+                bit: t.bit,
+                to: exit,
+                from: t.from,
+            });
+        }
+    }
+
+    /// `plan.repeats` steps as loops of at most `max_repeat` each: `RC n`
+    /// … `NX`, or counter 1 counted down (`SC` … `DC`, `CP`, `NE 0`).
+    fn step_loop(
+        &mut self,
+        form: StepLowering,
+        plan: &StepPlan,
+        tests: &[BitTest],
+        exit: Label,
+        bound: Origin,
+    ) {
+        let max = u64::from(self.profile.guarded.max_repeat);
+        let needs: &[&str] = match form {
+            StepLowering::Counter => &["SC", "DC", "CP", "NE"],
+            _ => &["RC", "NX"],
+        };
+        for m in needs {
+            self.need(m, bound.subtask());
+        }
+        let mut left = plan.repeats;
+        while left > 0 {
+            let count = left.min(max);
+            left -= count;
+            if count == 1 {
+                self.step(plan.step, tests, exit);
+                continue;
+            }
+            // `count` <= max_repeat <= 32767 (validated).
+            let count = count as u32;
+            if form == StepLowering::Counter {
+                let body = self.label();
+                self.cmd(Command::SetCounter(COUNTER, count as i32));
+                self.ops.push(Op::Mark(body));
+                self.step(plan.step, tests, exit);
+                self.cmd(Command::DecrementCounter(COUNTER));
+                self.cmd(Command::CompareCounter(COUNTER));
+                self.ops.push(Op::Trace(bound));
+                self.ops.push(Op::JumpNotEqual { value: 0, to: body });
+            } else {
+                self.cmd(Command::Repeat(count));
+                self.step(plan.step, tests, exit);
+                self.ops.push(Op::Trace(bound));
+                self.cmd(Command::Next);
             }
         }
     }
 
     /// One error for the first unrolling past the controller's memory.
-    fn refuse_unrolling(&mut self, lines: f64, limit: u32) {
+    fn refuse_unrolling(&mut self, lines: f64, limit: u32, bound: Origin) {
         if self
             .diagnostics
             .iter()
@@ -243,6 +431,7 @@ impl<'a> Lowering<'a> {
                 Code::TooManyLines,
                 format!("the program needs at least {lines:.3e} lines; the controller stores {limit}"),
             )
+            .with_label(span(bound.subtask()), "this subtask's steps")
             .with_help("bound the move (a smaller `distance`), or lengthen `guarded.step_mm` in the profile"),
         );
     }
@@ -250,6 +439,8 @@ impl<'a> Lowering<'a> {
     pub(super) fn jump_fail(&mut self, source: Source) {
         self.need("GT", source);
         self.fail_used = true;
+        self.ops
+            .push(Op::Trace(Origin::Subtask { subtask: source }));
         self.ops.push(Op::Jump(self.fail));
     }
 }
@@ -267,6 +458,7 @@ pub fn lower(
         script_name,
         ops: Vec::new(),
         positions: Vec::new(),
+        position_origins: Vec::new(),
         diagnostics: Vec::new(),
         labels: 0,
         hand: Hand::Open,
@@ -365,6 +557,7 @@ pub fn lower(
         Ok(Lowered {
             tool_length_mm,
             positions: l.positions,
+            position_origins: l.position_origins,
             ops: l.ops,
         })
     } else {

@@ -13,6 +13,7 @@ mod motion;
 pub mod reach;
 pub mod serial;
 mod termination;
+pub mod trace;
 pub mod upload;
 
 pub use command::{parse_command, Command, Hand, Pose};

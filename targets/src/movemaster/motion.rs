@@ -4,7 +4,7 @@
 //! paths given relative to the subtask's start.
 
 use super::command::Command;
-use super::lower::{span, Lowering, Op};
+use super::lower::{span, Lowering, Op, Origin};
 use super::termination::tests_for;
 use nalgebra::Vector3;
 use phd_compiler::plan::{Motion, PointFrame, Subtask};
@@ -23,6 +23,11 @@ impl Lowering<'_> {
             return;
         };
         let exit = self.label();
+        let bound = tests.bound.unwrap_or(Origin::Subtask { subtask: s.source });
+        let point = |index| Origin::Point {
+            subtask: s.source,
+            index,
+        };
         let guarded = !tests.bits.is_empty();
         if guarded {
             self.need("TB", s.source);
@@ -46,8 +51,8 @@ impl Lowering<'_> {
                 frame: PointFrame::World,
                 ..
             } if !guarded => {
-                for p in &motion_points(&s.motion) {
-                    self.move_to(*at, p, s.source);
+                for (i, p) in motion_points(&s.motion).iter().enumerate() {
+                    self.move_to(*at, p, point(i));
                     *at = Some(*p);
                 }
             }
@@ -61,8 +66,8 @@ impl Lowering<'_> {
                 let Some((last, head)) = points_mm.split_last() else {
                     return self.unknown_direction(s);
                 };
-                for p in head {
-                    self.move_to(*at, p, s.source);
+                for (i, p) in head.iter().enumerate() {
+                    self.move_to(*at, p, point(i));
                     *at = Some(*p);
                 }
                 let from = head.last().copied().or(*at);
@@ -70,7 +75,7 @@ impl Lowering<'_> {
                     Some(f) if (last - f).norm() > 1e-9 => {
                         let seg = last - f;
                         let extra = seg.normalize() * travel;
-                        self.steps(seg + extra, step, &tests.bits, exit);
+                        self.steps(seg + extra, step, &tests.bits, exit, bound);
                         *at = None;
                         if !tests.ends_by_distance() {
                             self.jump_fail(s.source);
@@ -92,7 +97,7 @@ impl Lowering<'_> {
                 } else {
                     free_step
                 };
-                self.steps(direction * length, st, &tests.bits, exit);
+                self.steps(direction * length, st, &tests.bits, exit, bound);
                 *at = None;
                 if guarded && tests.distance_mm.is_none() {
                     self.jump_fail(s.source);
@@ -124,7 +129,7 @@ impl Lowering<'_> {
                         seg += seg.normalize() * travel;
                     }
                     if seg.norm() > 1e-9 {
-                        self.steps(seg, st, &tests.bits, exit);
+                        self.steps(seg, st, &tests.bits, exit, bound);
                     }
                     prev = *p;
                 }
@@ -139,7 +144,7 @@ impl Lowering<'_> {
             self.ops.push(Op::Comment(
                 "the pressed contact gave way: follow through".into(),
             ));
-            self.steps(d, step, &[], exit);
+            self.steps(d, step, &[], exit, bound);
         }
     }
 

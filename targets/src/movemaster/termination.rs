@@ -5,7 +5,7 @@
 //! `comply` block lowers only if the wrist's stiffness lies in its bounds,
 //! and its nominal force is reached by pressing into the contact.
 
-use super::lower::{span, Lowering, Op};
+use super::lower::{span, BitTest, Lowering, Op, Origin};
 use crate::profile::ContactInput;
 use nalgebra::Vector3;
 use phd_compiler::plan::{Comparison, Motion, Subtask, Termination};
@@ -19,9 +19,12 @@ const MATCH_DEG: f64 = 10.0;
 /// The tests that end one subtask.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Tests {
-    /// (on, bit): the subtask ends when input `bit` is on (or off).
-    pub bits: Vec<(bool, u8)>,
+    /// The subtask ends when input `bit` is on (or off).
+    pub bits: Vec<BitTest>,
     pub distance_mm: Option<f64>,
+    /// The `until` predicate that bounds the steps (a distance), else the
+    /// subtask (its bound is the profile's travel).
+    pub bound: Option<Origin>,
     pub time_s: Option<f64>,
     /// Moved on after the subtask's event: a lost press, along its direction.
     pub follow_through_mm: Option<Vector3<f64>>,
@@ -115,21 +118,28 @@ fn comply(l: &mut Lowering<'_>, s: &Subtask) -> Result<Option<Press>, ()> {
         n.y,
         n.z
     )));
+    let from = Origin::Press { subtask: s.source };
+    let test = |on| BitTest {
+        on,
+        bit: input.bit,
+        from,
+    };
     l.ops.push(Op::Test {
         on: false,
         bit: input.bit,
         to: off,
+        from,
     });
-    l.steps(-n * (travel / 4.0), step, &[(false, input.bit)], off);
-    l.ops.push(Op::Jump(l.fail));
+    l.steps(-n * (travel / 4.0), step, &[test(false)], off, from);
+    l.jump_fail(s.source);
     l.ops.push(Op::Mark(off));
-    l.steps(n * travel, step, &[(true, input.bit)], pressed);
-    l.ops.push(Op::Jump(l.fail));
+    l.steps(n * travel, step, &[test(true)], pressed, from);
+    l.jump_fail(s.source);
     l.ops.push(Op::Mark(pressed));
     let k = l.profile.wrist_stiffness_along(&n);
     let extra = (f.norm() - input.trip_force_n) / k;
     if extra >= 0.05 {
-        l.steps(n * extra, step, &[], pressed);
+        l.steps(n * extra, step, &[], pressed, from);
     }
     Ok(Some(Press {
         direction: n,
@@ -169,7 +179,11 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
         Motion::Path { points_mm, .. } => points_mm.last().copied(),
         _ => None,
     };
-    for t in &s.until {
+    for (index, t) in s.until.iter().enumerate() {
+        let from = Origin::Until {
+            subtask: s.source,
+            index,
+        };
         match t {
             Termination::Force {
                 direction: Some(d),
@@ -210,7 +224,11 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                     );
                     continue;
                 };
-                tests.bits.push((above, input.bit));
+                tests.bits.push(BitTest {
+                    on: above,
+                    bit: input.bit,
+                    from,
+                });
             }
             Termination::Force {
                 direction: None, ..
@@ -226,7 +244,11 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             // follow-through.
             Termination::Velocity { .. } => match press.as_ref().filter(|_| s.is_contact_loss(t)) {
                 Some(p) if p.input.trip_force_n < p.force_n => {
-                    tests.bits.push((false, p.input.bit));
+                    tests.bits.push(BitTest {
+                        on: false,
+                        bit: p.input.bit,
+                        from,
+                    });
                     tests.follow_through_mm =
                         Some(p.direction * l.profile.guarded.follow_through_mm);
                 }
@@ -249,6 +271,7 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                 threshold_mm,
             } => {
                 tests.distance_mm = Some(*threshold_mm);
+                tests.bound = Some(from);
             }
             Termination::Distance { .. } => {
                 l.diagnostics.push(unsupported(

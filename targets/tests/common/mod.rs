@@ -31,6 +31,15 @@ pub fn arm(tool_length_mm: f64) -> Arm {
 /// Builds a script text with a profile as `phd build` does: the compiler's
 /// checks against the RV-M1 URDF and the profile, then the backend.
 pub fn build_text(name: &str, text: &str, profile: &Profile) -> Result<String, Vec<Diagnostic>> {
+    built_text(name, text, profile).map(|built| built.file)
+}
+
+/// [`build_text`] with the source map and warnings.
+pub fn built_text(
+    name: &str,
+    text: &str,
+    profile: &Profile,
+) -> Result<phd_targets::Built, Vec<Diagnostic>> {
     let urdf = read("targets/robots/rv_m1.urdf");
     let robot = Robot {
         urdf: &urdf,
@@ -39,7 +48,7 @@ pub fn build_text(name: &str, text: &str, profile: &Profile) -> Result<String, V
         tip: None,
     };
     let script = Script { name, source: text };
-    phd_targets::build(script, robot, profile).map(|built| built.file)
+    phd_targets::build(script, robot, profile)
 }
 
 pub fn build_example(name: &str) -> Result<String, Vec<Diagnostic>> {

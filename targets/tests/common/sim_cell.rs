@@ -89,11 +89,59 @@ pub fn lid_on_box_world() -> World {
     phd_sim::worlds::builtin("lid_on_box").expect("built-in world")
 }
 
+/// How an emulated run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Ended {
+    /// At the `ED` after `; end:` (the task ran to its end).
+    TaskEnd,
+    /// At another `ED` (a failure end).
+    FailureEnd,
+    /// Stopped by a controller error.
+    Error(String),
+}
+
 /// The result of one emulated run.
 pub struct Trial {
     pub success: bool,
+    pub ended: Ended,
+    pub released_at: Option<Vector3<f64>>,
     pub why: String,
     pub trace: Vec<(Vector3<f64>, Vector3<f64>)>,
+}
+
+/// The misalignment of seed `seed`, uniform within the world's range.
+pub fn seeded(seed: u64, world: &World) -> Misalignment {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let r = world.spec.workpiece.misalignment;
+    Misalignment {
+        translation_mm: r.translation_mm.map(|x| rng.random_range(-x..=x)),
+        rotation_deg: r.rotation_deg.map(|x| rng.random_range(-x..=x)),
+    }
+}
+
+/// The 64 corners of the world's misalignment range (± each translation
+/// and rotation bound).
+pub fn corners(world: &World) -> Vec<Misalignment> {
+    let r = world.spec.workpiece.misalignment;
+    let bounds = [r.translation_mm, r.rotation_deg].concat();
+    (0..64u32)
+        .map(|i| {
+            let s: Vec<f64> = (0..6)
+                .map(|k| {
+                    if (i >> k) & 1 == 1 {
+                        bounds[k]
+                    } else {
+                        -bounds[k]
+                    }
+                })
+                .collect();
+            Misalignment {
+                translation_mm: [s[0], s[1], s[2]],
+                rotation_deg: [s[3], s[4], s[5]],
+            }
+        })
+        .collect()
 }
 
 /// Loads and runs a command file against `world`, placed by its
@@ -148,8 +196,15 @@ pub fn run(
     let success = outcome.error.is_none()
         && outcome.ended_at == success_end
         && miss.is_some_and(|m| m <= tolerance);
+    let ended = match (&outcome.error, outcome.ended_at) {
+        (Some((_, e)), _) => Ended::Error(e.clone()),
+        (None, at) if at == success_end => Ended::TaskEnd,
+        _ => Ended::FailureEnd,
+    };
     Trial {
         trace: cell.trace,
+        released_at: cell.released_at,
+        ended,
         success,
         why: format!(
             "{outcome:?}, released {:?}, goal {goal:?}, miss {miss:?}",

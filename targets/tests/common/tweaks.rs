@@ -17,8 +17,12 @@ pub fn tweaked_profile(base: &str, script: &str) -> String {
                 format!("program_lines = {n}"),
             ),
             Some(("unverified", "none")) => (
-                r#"unverified = ["TB", "GT", "ED"]"#.to_string(),
+                r#"unverified = ["TB", "GT", "ED", "RC", "NX"]"#.to_string(),
                 "unverified = []".to_string(),
+            ),
+            Some(("lowering", how)) => (
+                r#"lowering = "repeat""#.to_string(),
+                format!(r#"lowering = "{how}""#),
             ),
             Some(("robot", name)) => (
                 r#"robot = "rv_m1""#.to_string(),
