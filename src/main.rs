@@ -48,6 +48,9 @@ enum Command {
     Demonstrate(commands::demonstrate::Args),
     /// Draw demonstrations over their world, and force against time (SVG).
     Plot(commands::plot::Args),
+    /// Record demonstrations taught on an arm (Drake iiwa or Panda driver
+    /// over LCM), from an event log or live: CSV files for `phd analyze`.
+    Record(commands::record::Args),
     /// Run a checked script against a robot over LCM (compliance commands,
     /// robot state, task status); Ctrl-C stops safely.
     Run(commands::run::Args),
@@ -103,6 +106,7 @@ fn main() -> ExitCode {
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Record(args) => commands::record::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::Scene(args) => commands::scene::run(&args),
         Command::SimRobot(args) => commands::sim_robot::run(&args),

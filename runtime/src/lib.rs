@@ -16,6 +16,7 @@
 
 pub mod arm;
 pub mod bus;
+pub mod eventlog;
 pub mod executor;
 pub mod messages;
 pub mod node;

@@ -18,7 +18,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 use peer::{manifest_dir, run, timed};
-use phd_runtime::arm::lcmt::{IiwaCommand, IiwaStatus, PandaCommand, PandaStatus};
+use phd_runtime::arm::lcmt::{IiwaCommand, IiwaStatus, PandaCommand, PandaStatus, SchunkWsgStatus};
 use phd_runtime::messages::Message;
 use serde_json::{json, Value};
 
@@ -172,7 +172,18 @@ fn samples() -> Vec<(&'static str, Sample)> {
         "joint_torque_measured": [], "joint_torque_commanded": [],
         "joint_torque_external": [],
     });
+    let wsg = SchunkWsgStatus {
+        utime: 1_765_612_800_000_002,
+        actual_position_mm: 42.5,
+        actual_force: -40.25,
+        actual_speed_mm_per_s: 0.125,
+    };
+    let wsg_status = json!({
+        "utime": wsg.utime, "actual_position_mm": 42.5,
+        "actual_force": -40.25, "actual_speed_mm_per_s": 0.125,
+    });
     vec![
+        ("schunk_wsg_status", sample(wsg, wsg_status)),
         ("iiwa_status", sample(s, iiwa_status)),
         ("iiwa_command", sample(c, iiwa_command)),
         ("iiwa_command_mixed", sample(mixed, iiwa_mixed)),

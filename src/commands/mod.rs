@@ -12,6 +12,7 @@ pub mod fmt;
 pub mod lsp;
 pub mod output;
 pub mod plot;
+pub mod record;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -11,6 +11,7 @@ pub mod drake_peer;
 pub mod evaluate;
 pub mod files;
 pub mod folder;
+pub mod record;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -345,6 +345,49 @@ impl Message for PandaCommand {
     }
 }
 
+/// `drake.lcmt_schunk_wsg_status`, on `SCHUNK_WSG_STATUS`: the gripper's
+/// opening and grip force (Drake's WSG driver and its simulated gripper).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SchunkWsgStatus {
+    pub utime: i64,
+    /// Distance between the fingers, mm.
+    pub actual_position_mm: f64,
+    /// Combined force of both fingers, N (read as its absolute value).
+    pub actual_force: f64,
+    pub actual_speed_mm_per_s: f64,
+}
+
+/// runtime/lcm/drake/lcmt_schunk_wsg_status.lcm
+pub static SCHUNK_WSG_STATUS_SCHEMA: Schema = Schema {
+    type_name: "drake.lcmt_schunk_wsg_status",
+    fields: &[
+        scalar("utime", "int64_t"),
+        scalar("actual_position_mm", "double"),
+        scalar("actual_force", "double"),
+        scalar("actual_speed_mm_per_s", "double"),
+    ],
+};
+
+impl Message for SchunkWsgStatus {
+    const SCHEMA: &'static Schema = &SCHUNK_WSG_STATUS_SCHEMA;
+
+    fn encode_members(&self, w: &mut Writer) {
+        w.i64(self.utime);
+        w.f64(self.actual_position_mm);
+        w.f64(self.actual_force);
+        w.f64(self.actual_speed_mm_per_s);
+    }
+
+    fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
+        Ok(SchunkWsgStatus {
+            utime: r.i64()?,
+            actual_position_mm: r.f64()?,
+            actual_force: r.f64()?,
+            actual_speed_mm_per_s: r.f64()?,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -360,6 +403,7 @@ mod tests {
             (&IIWA_COMMAND_SCHEMA, 0x6ee3_e3b9_c640_a99a),
             (&PANDA_STATUS_SCHEMA, 0x0cab_8e6f_a6c1_7d73),
             (&PANDA_COMMAND_SCHEMA, 0x7346_fbbb_8026_ace8),
+            (&SCHUNK_WSG_STATUS_SCHEMA, 0x7635_771f_e2d7_2309),
         ] {
             assert_eq!(base_hash(schema), base, "{}", schema.type_name);
         }

@@ -1,0 +1,162 @@
+//! The arm's LCM streams, one message at a time, into tool samples: the
+//! pose by forward kinematics of the URDF chain, the wrench from the
+//! external joint torques (F = sign · (Jᵀ)⁺ τ_ext, runtime's arm module),
+//! the gripper state from the newest `lcmt_schunk_wsg_status`. Time is the
+//! arm's own clock (the status `utime`), never the receive time, so a log
+//! and a live stream of the same arm give the same samples.
+
+use phd_kinematics::Chain;
+use phd_runtime::arm::kinematics::ToolKinematics;
+use phd_runtime::arm::lcmt::SchunkWsgStatus;
+use phd_runtime::arm::wrench::tool_wrench;
+use phd_runtime::arm::ArmKind;
+use phd_runtime::messages::Message;
+
+use crate::error::{RecordCode, RecordError};
+
+/// Drake's channel of the WSG gripper's status.
+pub const GRIPPER_CHANNEL: &str = "SCHUNK_WSG_STATUS";
+
+/// One status of the arm, as a tool sample in the robot's base frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmSample {
+    /// The arm's clock, µs.
+    pub utime: i64,
+    /// Tool point, base frame, mm.
+    pub position_mm: [f64; 3],
+    /// The force the tool exerts on its surroundings, base frame, N.
+    pub force_n: [f64; 3],
+    pub grip_closed: bool,
+}
+
+/// What the stream reader needs to know.
+#[derive(Debug, Clone)]
+pub struct StreamConfig {
+    pub arm: ArmKind,
+    /// The gripper reads closed when its fingers press with at least this
+    /// force, N: a held part, whatever its width.
+    pub grip_force_n: f64,
+}
+
+/// Turns the arm's messages into samples as they arrive.
+#[derive(Debug)]
+pub struct StreamReader {
+    config: StreamConfig,
+    chain: Chain,
+    grip_closed: bool,
+    saw_gripper: bool,
+    first_utime: Option<i64>,
+    samples: Vec<ArmSample>,
+}
+
+impl StreamReader {
+    pub fn new(config: StreamConfig, chain: Chain) -> Self {
+        StreamReader {
+            config,
+            chain,
+            grip_closed: false,
+            saw_gripper: false,
+            first_utime: None,
+            samples: Vec::new(),
+        }
+    }
+
+    pub fn arm(&self) -> ArmKind {
+        self.config.arm
+    }
+
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    pub fn samples(&self) -> &[ArmSample] {
+        &self.samples
+    }
+
+    pub fn saw_gripper(&self) -> bool {
+        self.saw_gripper
+    }
+
+    pub fn into_samples(self) -> Vec<ArmSample> {
+        self.samples
+    }
+
+    /// Takes one message; returns the sample it made, if it was a status.
+    /// Messages on other channels are ignored.
+    pub fn message(
+        &mut self,
+        channel: &str,
+        data: &[u8],
+    ) -> Result<Option<ArmSample>, RecordError> {
+        if channel == GRIPPER_CHANNEL {
+            let wsg = SchunkWsgStatus::decode(data).map_err(|e| self.bad(channel, e))?;
+            self.saw_gripper = true;
+            self.grip_closed = wsg.actual_force.abs() >= self.config.grip_force_n;
+            return Ok(None);
+        }
+        if channel != self.config.arm.status_channel() {
+            return Ok(None);
+        }
+        let status = self
+            .config
+            .arm
+            .decode_status(data)
+            .map_err(|e| self.bad(channel, e))?;
+        let t_s = self.seconds(status.utime);
+        let dof = self.chain.dof();
+        if status.position_rad.len() != dof {
+            return Err(RecordError::new(
+                RecordCode::JointCount,
+                format!(
+                    "a {} status with {} joints; the chain {} → {} has {dof}",
+                    channel,
+                    status.position_rad.len(),
+                    self.chain.base_link,
+                    self.chain.tip_link
+                ),
+            )
+            .at(None, t_s));
+        }
+        let kin = ToolKinematics::at(&self.chain, &status.position_rad);
+        let wrench = tool_wrench(self.config.arm, &kin, &status.external_torque_nm);
+        let p = kin.pose_m.translation.vector * 1e3;
+        let sample = ArmSample {
+            utime: status.utime,
+            position_mm: [p.x, p.y, p.z],
+            force_n: wrench.force_n,
+            grip_closed: self.grip_closed,
+        };
+        if let Some(last) = self.samples.last() {
+            if sample.utime <= last.utime {
+                return Err(RecordError::new(
+                    RecordCode::BadLog,
+                    format!(
+                        "the arm's clock does not advance ({} µs after {} µs)",
+                        sample.utime, last.utime
+                    ),
+                )
+                .at(None, t_s));
+            }
+        }
+        self.samples.push(sample);
+        Ok(Some(sample))
+    }
+
+    /// Seconds since the first status (the first one sets the origin).
+    fn seconds(&mut self, utime: i64) -> f64 {
+        let first = *self.first_utime.get_or_insert(utime);
+        (utime - first) as f64 * 1e-6
+    }
+
+    fn bad(&self, channel: &str, e: impl std::fmt::Display) -> RecordError {
+        let t_s = match (self.first_utime, self.samples.last()) {
+            (Some(first), Some(last)) => (last.utime - first) as f64 * 1e-6,
+            _ => 0.0,
+        };
+        RecordError::new(
+            RecordCode::BadLog,
+            format!("a message on {channel} does not decode: {e}"),
+        )
+        .at(None, t_s)
+    }
+}

@@ -1,0 +1,65 @@
+//! `phd record`: an arm's teaching session (an LCM event log, or the bus
+//! live) into a folder of demonstrations `phd analyze` reads, one CSV per
+//! demonstration with its metadata lines. The recording itself is
+//! phd-record's; this reads the log and the URDF and writes the files.
+
+use anyhow::{anyhow, Context, Result};
+use phd_record::{csv_metadata, Recording, Source, SplitConfig, StreamConfig, StreamReader};
+use phd_runtime::arm::ArmKind;
+use std::path::Path;
+
+/// The stream reader of `arm` on the URDF's chain (`base`/`tip`).
+pub fn reader(
+    arm: &str,
+    urdf: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    grip_force_n: f64,
+) -> Result<StreamReader> {
+    let arm = ArmKind::from_name(arm).ok_or_else(|| anyhow!("unknown arm `{arm}`"))?;
+    let text =
+        std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
+    let chain = phd_kinematics::RobotModel::from_urdf_str(&text, base, tip)
+        .with_context(|| format!("the chain of {}", urdf.display()))?;
+    Ok(StreamReader::new(StreamConfig { arm, grip_force_n }, chain))
+}
+
+/// The recording of an event log.
+pub fn from_log(
+    log: &Path,
+    reader: StreamReader,
+    config: &SplitConfig,
+) -> Result<(Recording, StreamReader)> {
+    let bytes = std::fs::read(log).with_context(|| format!("reading {}", log.display()))?;
+    let mut reader = reader;
+    let recording = phd_record::record_log_with(&bytes, &mut reader, config)?;
+    Ok((recording, reader))
+}
+
+/// The file name of `path`, as the metadata names inputs.
+pub fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+/// Writes each demonstration as `DIR/demo_NN.csv`.
+pub fn write(
+    out: &Path,
+    recording: &Recording,
+    reader: &StreamReader,
+    config: &SplitConfig,
+    source: &Source,
+) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    for (i, demo) in recording.demos.iter().enumerate() {
+        let metadata = csv_metadata(recording, demo, i, reader, config, source);
+        let meta: Vec<(&str, String)> = metadata.into_iter().collect();
+        let csv = phd_demo::write_csv(&demo.demonstration, &meta);
+        let path = out.join(format!("{}.csv", demo.demonstration.name));
+        super::files::write_atomically(&path, &csv)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
