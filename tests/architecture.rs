@@ -160,6 +160,18 @@ const RULES: &[(&str, &[&str], &str)] = &[
         &["phd-sim", "phd-analysis", "phd-eval", "phd-runtime"],
         "a backend consumes only the checked plan",
     ),
+    (
+        "phd-record",
+        &[
+            "phd-sim",
+            "phd-analysis",
+            "phd-eval",
+            "phd-targets",
+            "i_overlay",
+            "toml",
+        ],
+        "the recorder deploys beside the teaching arm with the runtime",
+    ),
 ];
 
 #[test]
@@ -194,6 +206,7 @@ fn the_graph_is_the_real_one() {
         "phd-eval",
         "phd-runtime",
         "phd-sim",
+        "phd-record",
     ] {
         assert!(phd.contains(stage), "phd does not reach {stage}: {phd:?}");
     }

@@ -129,11 +129,15 @@ fn explain_knows_the_movemaster_codes_and_the_retired_ones() {
     );
 }
 
-/// phd-demo's file errors are in the one table: every code it reports
+/// phd-demo's file errors and phd-record's recording errors are in the one table: every code it reports
 /// has an entry `phd explain` prints, and the table has no D code it lacks.
 #[test]
 fn explain_knows_every_demonstration_file_code() {
-    let ids: Vec<&str> = phd_demo::ErrorCode::ALL.iter().map(|c| c.code()).collect();
+    let ids: Vec<&str> = phd_demo::ErrorCode::ALL
+        .iter()
+        .map(|c| c.code())
+        .chain(phd_record::RecordCode::ALL.iter().map(|c| c.code()))
+        .collect();
     let table: Vec<&str> = phd_compiler::diagnostics::CODES
         .iter()
         .map(|c| c.id)

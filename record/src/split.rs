@@ -186,8 +186,8 @@ impl Cut {
                 RecordCode::BiasDrift,
                 format!(
                     "the force at rest moved {drift:.2} N between before and after (bias {} N, then {} N; at most {} N)",
-                    triple(bias_n),
-                    triple(bias_after_n),
+                    short(bias_n),
+                    short(bias_after_n),
                     config.max_bias_drift_n
                 ),
             ));
@@ -323,6 +323,10 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 fn norm(a: [f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn short(v: [f64; 3]) -> String {
+    format!("[{:.3}, {:.3}, {:.3}]", v[0], v[1], v[2])
 }
 
 /// `x,y,z` as the metadata lines write vectors.

@@ -58,6 +58,13 @@ pub enum Code {
     DemoUnreadable,
     DemoDuplicateColumn,
     DemoBadMetadata,
+    RecordStreamGap,
+    RecordJointCount,
+    RecordOverRange,
+    RecordNoContact,
+    RecordBiasDrift,
+    RecordBadLog,
+    RecordNothing,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -232,6 +239,27 @@ pub const CODES: &[CodeInfo] = &[
     info(Code::DemoBadMetadata, "D0009", "demonstration file: bad metadata line",
         "The `# key: value` lines before the header say how to read the forces (`tool_mass_kg`, `gravity_m_per_s2`) and where they were recorded; a value of the wrong kind, or a key given twice, is an error rather than a default that would leave the tool's weight in the contact forces.",
         "# tool_mass_kg: 0.3 kg"),
+    info(Code::RecordStreamGap, "D0010", "recording: a gap in the arm's stream",
+        "Inside a demonstration the arm's status came later than a few nominal periods: the samples in between are lost, and velocities and contact transitions across the gap would be guesses.",
+        "IIWA_STATUS at 200 Hz silent for 60 ms while the gripper is closed"),
+    info(Code::RecordJointCount, "D0011", "recording: a status with another joint count",
+        "The status has a joint count other than the robot model's chain: the forward kinematics of another arm (or a chain chosen wrong with --base/--tip) would put the tool somewhere it never was.",
+        "a 6-joint IIWA_STATUS recorded with the 7-joint iiwa URDF"),
+    info(Code::RecordOverRange, "D0012", "recording: a wrench above the sensor's range",
+        "A force beyond the range of the sensor (or of the torque estimate) is saturated or a collision, not a measurement the contact analysis may fit.",
+        "|f| = 180 N with --force-range-n 150"),
+    info(Code::RecordNoContact, "D0013", "recording: a demonstration without contact where the others have one",
+        "The demonstrations of one task share their contact states (assumption 6); one that never touches was taught wrong or recorded without its forces.",
+        "demo_02 at most 0.4 N while demo_00 and demo_01 press 6 N"),
+    info(Code::RecordBiasDrift, "D0014", "recording: the force bias drifts",
+        "The bias measured at rest before the demonstration is removed from every sample; if the rest after differs by more than --max-bias-drift-n, the removal leaves an error of that size in the contact forces and the thresholds learnt from them.",
+        "bias 0.5 N before the grip, 2.1 N after it opens"),
+    info(Code::RecordBadLog, "D0015", "recording: the event log or a message cannot be read",
+        "A torn or unsynchronised event, a message that does not decode as its channel's type, or an arm clock that does not advance: a recording with holes is not read past them.",
+        "a log cut off in the middle of an event"),
+    info(Code::RecordNothing, "D0016", "recording: nothing to record",
+        "No status of the arm, a gripper that never closes, or no sample at rest to measure the bias: no demonstration can be written.",
+        "a log of PANDA_STATUS recorded with --arm drake-iiwa"),
 ];
 
 /// An id that was merged into another code. It is never given a new
