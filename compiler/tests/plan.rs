@@ -93,3 +93,42 @@ fn every_example_lowers() {
         assert!(!plan.steps.is_empty(), "{name}");
     }
 }
+
+/// `in start`: free motion relative to where the subtask starts, world
+/// axes, 3D; not where a `comply` frame gives the points their axes.
+#[test]
+fn in_start_is_relative_free_motion() {
+    let free = "task t {
+  robot rv_m1
+  tool gripper at [0, 0, 105] mm
+
+  supervise {
+    force < 16 N
+  }
+
+  guarded over {
+    path [[0, 0, 0], [-20, 0, 12]] mm in start buffer 1 mm
+    speed 20 mm/s
+    until distance >= 30 mm
+  }
+}
+";
+    let parsed = phd_compiler::parse(free);
+    let plan = lower(&parsed.file, free).expect("lowers");
+    let Step::Subtask(s) = &plan.steps[0] else {
+        panic!("a subtask")
+    };
+    match &s.motion {
+        Motion::Path { frame, .. } => assert_eq!(*frame, PointFrame::Constraint),
+        other => panic!("not a path: {other:?}"),
+    }
+    // 2D points need a surface's axes.
+    let flat = free.replace("[[0, 0, 0], [-20, 0, 12]]", "[[0, 0], [-20, 12]]");
+    assert!(lower(&phd_compiler::parse(&flat).file, &flat).is_err());
+    // Under `comply` the points are in its frame, named by its kind.
+    let pressed = SCRIPT.replace("1 cm", "10 mm").replace(
+        "[[0, 0], [35, 80]] mm in surface",
+        "[[0, 0, 0], [35, 0, 80]] mm in start",
+    );
+    assert!(lower(&phd_compiler::parse(&pressed).file, &pressed).is_err());
+}

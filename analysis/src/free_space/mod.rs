@@ -40,7 +40,7 @@ pub use error::FreeSpaceError;
 pub use fit::NoiseModel;
 pub use planar::{analyse_planar, PlanarAnalysis};
 pub use spatial::{analyse_spatial, prepare_spatial, SpatialAnalysis, SpatialDemos};
-pub use subtask::guarded_subtask;
+pub use subtask::{guarded_subtask, guarded_subtask_in};
 
 use phd_demo::Demonstration;
 

@@ -13,9 +13,19 @@ use super::FreeMotionPlan;
 
 /// The `guarded` subtask for a free-motion plan.
 pub fn guarded_subtask(plan: &FreeMotionPlan, name: &str) -> Result<Guarded, BuildError> {
+    guarded_subtask_in(plan, name, None)
+}
+
+/// [`guarded_subtask`] with the path's points `in frame` (`start`: from
+/// where the subtask starts).
+pub fn guarded_subtask_in(
+    plan: &FreeMotionPlan,
+    name: &str,
+    frame: Option<&str>,
+) -> Result<Guarded, BuildError> {
     let path = path(
         plan.path_mm.iter().map(|p| p.as_slice()),
-        None,
+        frame,
         plan.buffer_mm,
     )?;
     let e = &plan.evidence;

@@ -18,7 +18,7 @@ use super::envelope::windowed_speeds;
 use super::motion::{plan_with_buffer, surface_path};
 use super::{SubtaskError, TaskOptions};
 use crate::contact::{analyze_contact_state, Configuration, StateSamples};
-use crate::free_space::guarded_subtask;
+use crate::free_space::guarded_subtask_in;
 use crate::segmentation::Segmentation;
 use crate::termination::SubtaskSamples;
 
@@ -351,6 +351,20 @@ fn free_body(
         config.buffer_mm = 2.5;
     }
     let smallest_mm = config.buffer_mm / 8.0;
+    // Free motion after a contact starts where that contact ended, which
+    // moves with the workpiece: a path fixed in the base frame would carry
+    // the robot into a workpiece misaligned towards it (over the edge it
+    // slid up, say). Compared from their starts (as eq. 3.15 compares a
+    // contact state's demonstrations from where contact was made), the
+    // demonstrations give a path from wherever the robot is.
+    let relative = index > 0;
+    let shifted;
+    let parts = if relative {
+        shifted = from_start(parts);
+        &shifted[..]
+    } else {
+        parts
+    };
     let plan = plan_with_buffer(parts, config, true)?;
     if plan.buffer_mm <= 0.0 {
         notes.push(format!(
@@ -365,7 +379,11 @@ fn free_body(
     }
     let mut items = Vec::new();
     let mut evidence = Vec::new();
-    for it in guarded_subtask(&plan, "free")?.body.items {
+    let frame = relative.then_some("start");
+    if relative {
+        notes.push("The path is relative to where the subtask starts (`in start`): the demonstrations compared from where they left the previous contact.".into());
+    }
+    for it in guarded_subtask_in(&plan, "free", frame)?.body.items {
         match it.kind {
             SubtaskItem::Evidence(e) => evidence.extend(e.entries),
             other => items.push(item(other)),
@@ -378,6 +396,23 @@ fn free_body(
         kind: SubtaskKind::Free,
         frame: Matrix3::identity(),
     })
+}
+
+/// Each demonstration moved so that it starts at the origin.
+fn from_start(parts: &[Demonstration]) -> Vec<Demonstration> {
+    parts
+        .iter()
+        .map(|p| {
+            let o = p.samples.first().map_or([0.0; 3], |s| s.position_mm);
+            let mut d = p.clone();
+            for s in &mut d.samples {
+                for (x, o) in s.position_mm.iter_mut().zip(o) {
+                    *x -= o;
+                }
+            }
+            d
+        })
+        .collect()
 }
 
 fn kind_text(kind: SubtaskKind) -> &'static str {

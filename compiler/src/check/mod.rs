@@ -321,18 +321,20 @@ impl Checker {
         }
     }
 
-    /// `in F` after a path or target: `world` or the comply frame's kind.
+    /// `in F` after a path or target: `world`, the comply frame's kind, or
+    /// (without `comply`) `start`: world axes from where the subtask
+    /// starts, so free motion after a contact follows the workpiece.
     /// Returns whether the points are in a constraint frame (may be 2D).
     fn motion_frame(&mut self, frame: &Option<Ident>, scope: &FrameScope) -> bool {
         let Some(f) = frame else { return false };
-        if f.name == "world" {
+        if f.name == "world" || (f.name == "start" && scope.kind.is_none()) {
             return false;
         }
         if scope.kind.as_deref() == Some(f.name.as_str()) {
             return true;
         }
         let mut known = vec!["world"];
-        known.extend(scope.kind.as_deref());
+        known.push(scope.kind.as_deref().unwrap_or("start"));
         self.unknown(f, "frame", &known);
         false
     }

@@ -221,6 +221,8 @@ fn world_points(s: &Subtask, cursor: Option<Point3<f64>>) -> Vec<Point3<f64>> {
     let place = |frame: PointFrame, p: &Vector3<f64>| match (frame, cursor, rotation) {
         (PointFrame::World, _, _) => Some(Point3::from(*p)),
         (PointFrame::Constraint, Some(c), Some(r)) => Some(c + r * p),
+        // `in start` without `comply`: world axes from the start.
+        (PointFrame::Constraint, Some(c), None) => Some(c + p),
         // Relative to a start we cannot know before run time.
         _ => None,
     };
