@@ -276,10 +276,11 @@ fn above_the_box(chain: &Chain, scene: &SceneFile, clearance_mm: f64) -> (Vec<f6
 
 /// lid_on_box placed for a 7-axis arm: the box 430-550 mm in front of the
 /// base (the world's own placement is the RV-M1's, too close for the tool
-/// to point down over it).
-const ARM_PLACEMENT: phd_demo::Placement = phd_demo::Placement {
-    origin_mm: [550.0, 0.0, 0.0],
-    yaw_deg: 180.0,
+/// to point down over it). The press tests were measured here, before the
+/// world listed its `[placements]` for the arms.
+const ARM_PLACEMENT: phd_demo::PlacementOverride = phd_demo::PlacementOverride {
+    origin_mm: Some([550.0, 0.0, 0.0]),
+    yaw_deg: Some(180.0),
 };
 
 fn lid_on_box_scene(arm: Arm, seed: u64) -> SceneFile {
@@ -287,7 +288,7 @@ fn lid_on_box_scene(arm: Arm, seed: u64) -> SceneFile {
     export(&SceneRequest {
         world: "lid_on_box",
         seed,
-        placement: Some(ARM_PLACEMENT),
+        placement: ARM_PLACEMENT,
         urdf: &urdf,
         base: None,
         tip: Some("tool"),

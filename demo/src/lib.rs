@@ -16,7 +16,7 @@ pub mod truth;
 pub use csv::{read_csv, read_csv_from, write_csv, DemoFile};
 pub use error::{DemoError, ErrorCode};
 pub use metadata::Metadata;
-pub use placement::Placement;
+pub use placement::{Placement, PlacementOverride};
 pub use truth::{GroundTruth, Misalignment};
 
 use serde::{Deserialize, Serialize};

@@ -18,6 +18,25 @@ pub struct Placement {
     pub yaw_deg: f64,
 }
 
+/// The parts of a placement given on a command line (`--world-origin-mm`,
+/// `--world-yaw-deg`), over a world's placement for the robot: each part
+/// given replaces the world's, the other stays.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlacementOverride {
+    pub origin_mm: Option<[f64; 3]>,
+    pub yaw_deg: Option<f64>,
+}
+
+impl PlacementOverride {
+    /// `placement` with the parts given replaced.
+    pub fn over(&self, placement: Placement) -> Placement {
+        Placement {
+            origin_mm: self.origin_mm.unwrap_or(placement.origin_mm),
+            yaw_deg: self.yaw_deg.unwrap_or(placement.yaw_deg),
+        }
+    }
+}
+
 impl Placement {
     /// A world-frame direction (or force) in the base frame.
     pub fn rotate_to_base(&self, world: [f64; 3]) -> [f64; 3] {
@@ -132,5 +151,26 @@ mod tests {
                 assert!((norm(r) - norm(w)).abs() < 1e-9);
             }
         }
+    }
+
+    #[test]
+    fn an_override_replaces_only_the_parts_given() {
+        let world = Placement {
+            origin_mm: [1.0, 2.0, 3.0],
+            yaw_deg: 90.0,
+        };
+        assert_eq!(PlacementOverride::default().over(world), world);
+        let yaw = PlacementOverride {
+            yaw_deg: Some(-30.0),
+            ..PlacementOverride::default()
+        };
+        assert_eq!(yaw.over(world).origin_mm, [1.0, 2.0, 3.0]);
+        assert_eq!(yaw.over(world).yaw_deg, -30.0);
+        let origin = PlacementOverride {
+            origin_mm: Some([5.0, 0.0, 0.0]),
+            yaw_deg: None,
+        };
+        assert_eq!(origin.over(world).origin_mm, [5.0, 0.0, 0.0]);
+        assert_eq!(origin.over(world).yaw_deg, 90.0);
     }
 }

@@ -21,7 +21,13 @@ pub struct Cell {
 impl Cell {
     /// The world at its own `[placement]`.
     pub fn of(world: World) -> Cell {
-        let placement = world.spec.placement;
+        Cell::for_robot(world, None)
+    }
+
+    /// The world placed for `robot` (a URDF robot name, as a script's
+    /// `robot` statement writes it): `WorldSpec::placement_for`.
+    pub fn for_robot(world: World, robot: Option<&str>) -> Cell {
+        let placement = world.spec.placement_for(robot);
         Cell {
             world,
             placement,

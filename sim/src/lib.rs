@@ -33,4 +33,4 @@ pub use error::WorldError;
 pub use geometry::{ConvexPolyhedron, Vec3};
 pub use misalignment::MisalignmentRange;
 pub use robot::{Compliance, CompliantRobot, RobotState};
-pub use world::World;
+pub use world::{World, WorldSpec};

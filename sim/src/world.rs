@@ -9,6 +9,7 @@ use crate::task::{Frame, TaskSpec};
 use nalgebra::Matrix3;
 use phd_demo::{Misalignment, Placement};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 
 /// A world file as written (TOML).
 #[derive(Debug, Clone, Deserialize)]
@@ -38,9 +39,27 @@ pub struct WorldSpec {
     /// Where the world lies in the robot's base frame (the work cell):
     /// demonstrations are recorded in the world frame; `phd analyze` writes
     /// the script in the base frame through it, and the simulated robot
-    /// places the world with it.
+    /// places the world with it. It is the cell of the world's own robot
+    /// (the RV-M1); other arms have theirs in `placements`.
     #[serde(default)]
     pub placement: Placement,
+    /// Per robot (keyed by its URDF's robot name, which is also a script's
+    /// `robot` statement): where the world lies in that robot's base
+    /// frame, `[placements.lbr_iiwa]`. A robot not listed gets `placement`.
+    #[serde(default)]
+    pub placements: BTreeMap<String, Placement>,
+}
+
+impl WorldSpec {
+    /// Where the world lies in the base frame of `robot` (a URDF robot
+    /// name, as a script's `robot` statement writes it): its entry in
+    /// `[placements]`, else `[placement]` (also for `None`).
+    pub fn placement_for(&self, robot: Option<&str>) -> Placement {
+        robot
+            .and_then(|r| self.placements.get(r))
+            .copied()
+            .unwrap_or(self.placement)
+    }
 }
 
 fn default_gravity() -> [f64; 3] {
@@ -238,6 +257,16 @@ impl World {
         if !(s.tool_mass_kg >= 0.0) {
             return Err(("tool_mass_kg".into(), "must not be negative".into()));
         }
+        let placements = std::iter::once(("placement".to_string(), &s.placement)).chain(
+            s.placements
+                .iter()
+                .map(|(r, p)| (format!("placements.{r}"), p)),
+        );
+        for (at, p) in placements {
+            if !(p.origin_mm.iter().all(|v| v.is_finite()) && p.yaw_deg.is_finite()) {
+                return Err((at, "origin_mm and yaw_deg must be finite numbers".into()));
+            }
+        }
         s.task.validate(self)
     }
 
@@ -344,7 +373,7 @@ fn find(text: &str, needle: &str, from: usize) -> Option<usize> {
 }
 
 /// Where the key or table a check names is written: a top-level key's
-/// line, or the header of `[[task.phase]]` number i; None for the task as
+/// line, a `[table]` header, or the header of `[[task.phase]]` number i; None for the task as
 /// a whole.
 fn locate(text: &str, at: &str) -> Option<usize> {
     if let Some(i) = at
@@ -361,7 +390,8 @@ fn locate(text: &str, at: &str) -> Option<usize> {
     let mut offset = 0;
     for line in text.split_inclusive('\n') {
         let key = line.split('=').next().unwrap_or("").trim();
-        if key == at {
+        let header = line.split('#').next().unwrap_or("").trim();
+        if key == at || header == format!("[{at}]") {
             return Some(offset + line.len() - line.trim_start().len());
         }
         offset += line.len();

@@ -100,3 +100,52 @@ fn misalignment_stays_inside_the_world_ranges() {
     }
     assert!(largest.iter().all(|&v| v > 0.0));
 }
+
+/// A world lies in each robot's base frame by its `[placements.NAME]`, the
+/// world's own `[placement]` for a robot it does not list; a placement that
+/// is not finite is refused at its table.
+#[test]
+fn each_robot_gets_its_placement_and_others_the_worlds() {
+    let text = corner_with(
+        "[placements.lbr_iiwa]\norigin_mm = [600.0, 0.0, 100.0]\nyaw_deg = 0.0",
+        "[placements.lbr_iiwa]\norigin_mm = [550.0, 10.0, -5.0]\nyaw_deg = 180.0",
+    );
+    let w = World::from_toml_str(&text, "corner.toml").expect("parses");
+    let own = w.spec.placement;
+    assert_eq!(own.origin_mm, [290.0, -8.0, -3.0]);
+    let iiwa = w.spec.placement_for(Some("lbr_iiwa"));
+    assert_eq!((iiwa.origin_mm, iiwa.yaw_deg), ([550.0, 10.0, -5.0], 180.0));
+    assert_eq!(w.spec.placement_for(Some("ur5")), own);
+    assert_eq!(w.spec.placement_for(None), own);
+    let bad = corner_with(
+        "[placements.panda]\norigin_mm = [600.0, 0.0, 100.0]\nyaw_deg = 0.0",
+        "[placements.panda]\nyaw_deg = nan",
+    );
+    let e = World::from_toml_str(&bad, "corner.toml").expect_err("nan yaw");
+    let shown = e.to_string();
+    assert!(
+        shown.contains("placements.panda") && shown.contains("finite"),
+        "{shown}"
+    );
+    // Its line: the table's header.
+    let line = bad
+        .lines()
+        .position(|l| l == "[placements.panda]")
+        .expect("header")
+        + 1;
+    assert!(shown.contains(&format!(":{line}:")), "{shown}");
+}
+
+/// corner and lid_on_box place the 7-axis arms of runtime/peers (their
+/// URDFs' robot names) apart from the RV-M1 (reachability with the tool
+/// down: tests/robot_placements.rs).
+#[test]
+fn corner_and_lid_on_box_list_the_peer_arms() {
+    for world in ["corner", "lid_on_box"] {
+        let w = worlds::builtin(world).expect("world");
+        for robot in ["lbr_iiwa", "panda"] {
+            assert!(w.spec.placements.contains_key(robot), "{world}: {robot}");
+            assert_ne!(w.spec.placement_for(Some(robot)), w.spec.placement);
+        }
+    }
+}

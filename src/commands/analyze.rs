@@ -2,7 +2,7 @@
 //! (phd::pipeline::analyze).
 
 use anyhow::{anyhow, Result};
-use phd::pipeline::analyze::{analyze, kind_name, AnalysisSummary, AnalyzeOptions};
+use phd::pipeline::analyze::{analyze, kind_name, AnalysisSummary, AnalyzeOptions, RV_M1_TOOL_MM};
 use phd::pipeline::files::{check_output, write_output, Overwrite};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,16 +17,24 @@ pub struct Args {
     /// Buffer b kept from the free-space region's boundary, mm (§2.2.5).
     #[arg(long, default_value_t = 2.5)]
     pub buffer_mm: f64,
-    /// The robot the script is for (its `robot` statement).
-    #[arg(long, default_value = "rv_m1")]
-    pub robot: String,
-    /// The tool point (the held sphere's centre) in the flange frame, mm.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_values_t = [0.0, 0.0, 105.0])]
-    pub tool_mm: Vec<f64>,
-    /// Keep the script in the demonstrations' (world) frame rather than the
-    /// robot base frame of DIR/world.toml's `[placement]`.
+    /// The robot model (URDF) the script is for: the script names its
+    /// robot, is written in its base frame (DIR/world.toml's
+    /// `[placements.ROBOT]`, else `[placement]`) and must pass `phd check`
+    /// against it with the LCM target. Default: the shipped RV-M1.
     #[arg(long)]
+    pub robot: Option<PathBuf>,
+    /// The tool point (the held sphere's centre) in the frame of the
+    /// chain's tip, mm; default: 0,0,105 (the RV-M1's sphere gripper on its
+    /// flange), or 0,0,0 with --robot (the chain ends at the tool point, as
+    /// runtime/peers/models' `tool` link does).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub tool_mm: Option<Vec<f64>>,
+    /// Keep the script in the demonstrations' (world) frame rather than the
+    /// robot's base frame.
+    #[arg(long, conflicts_with_all = ["world_origin_mm", "world_yaw_deg"])]
     pub world_frame: bool,
+    #[command(flatten)]
+    pub placement: super::placement::PlacementArgs,
     /// The task's name; default: from the directory's name.
     #[arg(long)]
     pub name: Option<String>,
@@ -43,14 +51,19 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let tool_mm = <[f64; 3]>::try_from(args.tool_mm.as_slice())
-        .map_err(|_| anyhow!("--tool-mm needs 3 numbers, not {:?}", args.tool_mm))?;
+    let tool_mm = match (&args.tool_mm, &args.robot) {
+        (Some(v), _) => <[f64; 3]>::try_from(v.as_slice())
+            .map_err(|_| anyhow!("--tool-mm needs 3 numbers, not {v:?}"))?,
+        (None, None) => RV_M1_TOOL_MM,
+        (None, Some(_)) => [0.0; 3],
+    };
     let opts = AnalyzeOptions {
         dir: args.dir.clone(),
         buffer_mm: args.buffer_mm,
-        robot: args.robot.clone(),
+        urdf: args.robot.clone(),
         tool_mm,
         world_frame: args.world_frame,
+        placement: args.placement.parse()?,
         name: args.name.clone(),
         min_demos: args.min_demos,
     };

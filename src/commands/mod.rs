@@ -11,6 +11,7 @@ pub mod explain;
 pub mod fmt;
 pub mod lsp;
 pub mod output;
+pub mod placement;
 pub mod plot;
 pub mod report;
 pub mod run;

@@ -2,7 +2,6 @@
 
 use anyhow::{anyhow, Result};
 use phd::pipeline::scene::{export, SceneRequest};
-use phd_demo::Placement;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,35 +23,18 @@ pub struct Args {
     /// Tool link of the chain; default: the chain's only leaf.
     #[arg(long)]
     tip: Option<String>,
-    /// Where the world's origin lies in the robot base frame, mm; default:
-    /// the world's `[placement]`.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
-    world_origin_mm: Option<Vec<f64>>,
-    /// The world's rotation about the base z axis, degrees; default: the
-    /// world's `[placement]`.
-    #[arg(long, allow_negative_numbers = true)]
-    world_yaw_deg: Option<f64>,
+    #[command(flatten)]
+    placement: super::placement::PlacementArgs,
     /// Where to write the scene (JSON).
     #[arg(long)]
     out: PathBuf,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let placement = match (&args.world_origin_mm, args.world_yaw_deg) {
-        (None, None) => None,
-        (origin, yaw) => Some(Placement {
-            origin_mm: match origin {
-                Some(v) => <[f64; 3]>::try_from(v.as_slice())
-                    .map_err(|_| anyhow!("--world-origin-mm needs 3 coordinates, not {v:?}"))?,
-                None => [0.0; 3],
-            },
-            yaw_deg: yaw.unwrap_or(0.0),
-        }),
-    };
     let file = export(&SceneRequest {
         world: &args.world,
         seed: args.seed,
-        placement,
+        placement: args.placement.parse()?,
         urdf: &args.robot,
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
@@ -61,9 +43,12 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .map_err(|e| anyhow!("writing {}: {e}", args.out.display()))?;
     let m = &file.scene.misalignment;
     eprintln!(
-        "scene `{}` seed {}: {} pieces, misalignment {:?} mm, {:?} deg -> {}",
+        "scene `{}` seed {} for {} (world at {:?} mm, yaw {} deg): {} pieces, misalignment {:?} mm, {:?} deg -> {}",
         file.scene.world,
         args.seed,
+        file.robot.urdf.display(),
+        file.scene.placement.origin_mm,
+        file.scene.placement.yaw_deg,
         file.scene.pieces.len(),
         m.translation_mm,
         m.rotation_deg,

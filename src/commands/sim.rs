@@ -28,7 +28,8 @@ pub struct Args {
     /// The script to evaluate (written in the robot base frame).
     file: PathBuf,
     /// A built-in world (obstacles2d, obstacles3d, corner, lid_on_box) or a
-    /// world file (TOML); placed by its `[placement]`.
+    /// world file (TOML); placed for the script's `robot` (its
+    /// `[placements.ROBOT]`, else `[placement]`).
     #[arg(long)]
     world: String,
     #[arg(long, default_value_t = 100)]

@@ -23,14 +23,13 @@ pub struct Args {
     /// Seed of the workpiece misalignment.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Where the world's origin lies in the robot base frame, mm; default:
-    /// the world's `[placement]`.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
-    world_origin_mm: Option<Vec<f64>>,
-    /// The world's rotation about the base z axis, degrees, before the
-    /// origin; default: the world's `[placement]`.
-    #[arg(long, allow_negative_numbers = true)]
-    world_yaw_deg: Option<f64>,
+    /// The robot (its URDF's name, a script's `robot`) whose placement in
+    /// the world (`[placements.NAME]`) places the world; default: the
+    /// world's `[placement]`.
+    #[arg(long)]
+    robot_name: Option<String>,
+    #[command(flatten)]
+    placement: super::placement::PlacementArgs,
     /// Start of the tool point in the base frame, mm; default: the world's.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     start_mm: Option<Vec<f64>>,
@@ -66,13 +65,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let config = SimRobotConfig {
         seed: args.seed,
-        placement: phd_demo::Placement {
-            origin_mm: match &args.world_origin_mm {
-                Some(v) => point(v)?,
-                None => world.spec.placement.origin_mm,
-            },
-            yaw_deg: args.world_yaw_deg.unwrap_or(world.spec.placement.yaw_deg),
-        },
+        placement: args
+            .placement
+            .parse()?
+            .over(world.spec.placement_for(args.robot_name.as_deref())),
         start_mm: args.start_mm.as_deref().map(point).transpose()?,
         command_timeout_s: args.command_timeout_s,
         ..SimRobotConfig::default()

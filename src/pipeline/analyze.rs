@@ -8,12 +8,17 @@
 use anyhow::{anyhow, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd_analysis::task::{analyze_task, Stage, SubtaskKind, TaskAnalysis, TaskOptions};
-use phd_demo::Demonstration;
+use phd_demo::{Demonstration, Placement, PlacementOverride};
+use phd_kinematics::RobotModel;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-use super::check::{text_problems, LoadedRobot, RobotSpec};
+use super::check::{text_problems, LoadedRobot, RobotSpec, Target};
 use super::folder::DemoFolder;
+
+/// The shipped RV-M1's sphere gripper: its centre 105 mm out along the
+/// flange's z axis.
+pub const RV_M1_TOOL_MM: [f64; 3] = [0.0, 0.0, 105.0];
 
 /// How to analyse.
 #[derive(Debug, Clone)]
@@ -22,12 +27,18 @@ pub struct AnalyzeOptions {
     pub dir: PathBuf,
     /// Buffer b kept from the free-space region's boundary, mm (§2.2.5).
     pub buffer_mm: f64,
-    /// The robot the script is for (its `robot` statement).
-    pub robot: String,
-    /// The tool point (the held sphere's centre) in the flange frame, mm.
+    /// The robot model the script is for: its name is the script's
+    /// `robot`, its placement in the world (`WorldSpec::placement_for`)
+    /// the script's frame, and the script is checked against it (with the
+    /// LCM target). None: the shipped RV-M1.
+    pub urdf: Option<PathBuf>,
+    /// The tool point (the held sphere's centre) in the frame of the
+    /// chain's tip, mm.
     pub tool_mm: [f64; 3],
     /// Keep the script in the demonstrations' (world) frame.
     pub world_frame: bool,
+    /// Parts of the placement given over the world's for the robot.
+    pub placement: PlacementOverride,
     /// The task's name; default: from the folder's name.
     pub name: Option<String>,
     /// Demonstrations on another sequence of contact states are left out
@@ -41,9 +52,10 @@ impl AnalyzeOptions {
         AnalyzeOptions {
             dir,
             buffer_mm: 2.5,
-            robot: "rv_m1".into(),
-            tool_mm: [0.0, 0.0, 105.0],
+            urdf: None,
+            tool_mm: RV_M1_TOOL_MM,
             world_frame: false,
+            placement: PlacementOverride::default(),
             name: None,
             min_demos: 3,
         }
@@ -100,10 +112,15 @@ fn progress_bar(progress: bool) -> ProgressBar {
     bar
 }
 
-fn task_options(opts: &AnalyzeOptions, folder: &DemoFolder, frame: &str) -> Result<TaskOptions> {
+fn task_options(
+    opts: &AnalyzeOptions,
+    folder: &DemoFolder,
+    robot: &ScriptRobot,
+    frame: &str,
+) -> Result<TaskOptions> {
     let mut task = TaskOptions {
         name: task_name_from(&opts.name.clone().unwrap_or_else(|| dir_name(&opts.dir))),
-        robot: Some(opts.robot.clone()),
+        robot: Some(robot.name.clone()),
         tool: Some(("sphere_gripper".into(), opts.tool_mm)),
         gravity: folder.gravity()?,
         free_motion: Default::default(),
@@ -122,27 +139,75 @@ fn task_options(opts: &AnalyzeOptions, folder: &DemoFolder, frame: &str) -> Resu
     Ok(task)
 }
 
+/// The robot a script is analysed for: its name (the script's `robot`)
+/// and its model, loaded for the script's own check.
+struct ScriptRobot {
+    name: String,
+    loaded: LoadedRobot,
+}
+
+impl ScriptRobot {
+    fn of(urdf: Option<&Path>) -> Result<ScriptRobot> {
+        let Some(urdf) = urdf else {
+            return Ok(ScriptRobot {
+                name: "rv_m1".into(),
+                loaded: LoadedRobot::shipped_rv_m1(),
+            });
+        };
+        let loaded = LoadedRobot::load(&RobotSpec {
+            urdf: Some(urdf.to_path_buf()),
+            target: Some(Target::Lcm),
+            ..RobotSpec::default()
+        })?;
+        let text = std::fs::read_to_string(urdf)?;
+        let model = RobotModel::parse(&text).map_err(|e| anyhow!("{}: {e}", urdf.display()))?;
+        // A script's `robot` is an identifier; the checker compares names
+        // with every other character than a letter or digit as `_`.
+        let name = model
+            .name()
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+            .collect();
+        Ok(ScriptRobot { name, loaded })
+    }
+}
+
+/// Where the demonstrations' world lies in the robot's base frame: the
+/// world's placement for the robot with the options over it; None (the
+/// world frame) with `world_frame`, or without a world and options.
+fn placement_of(opts: &AnalyzeOptions, folder: &DemoFolder, robot: &str) -> Option<Placement> {
+    if opts.world_frame {
+        return None;
+    }
+    match &folder.world {
+        Some(world) => Some(opts.placement.over(world.spec.placement_for(Some(robot)))),
+        None if opts.placement != PlacementOverride::default() => {
+            Some(opts.placement.over(Placement::default()))
+        }
+        None => None,
+    }
+}
+
 /// Reads and analyses the folder; a progress bar on standard error when
 /// `progress`.
 pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
     let folder = DemoFolder::read(&opts.dir)?;
-    let placement = match (&folder.world, opts.world_frame) {
-        (Some(world), false) => Some(world.spec.placement),
-        _ => None,
-    };
+    let robot = ScriptRobot::of(opts.urdf.as_deref())?;
+    let placement = placement_of(opts, &folder, &robot.name);
     let demos: Vec<Demonstration> = folder
         .demonstrations()
         .iter()
         .map(|d| placement.map_or_else(|| d.clone(), |p| p.apply(d)))
         .collect();
     let frame = match &placement {
+        // The script's `robot` says whose base frame.
         Some(p) => format!(
             "robot base frame (world placed at {:?} mm, yaw {} deg)",
             p.origin_mm, p.yaw_deg
         ),
         None => "demonstration (world) frame".into(),
     };
-    let task = task_options(opts, &folder, &frame)?;
+    let task = task_options(opts, &folder, &robot, &frame)?;
     let bar = progress_bar(progress);
     let analysis = analyze_task(&demos, &task, &mut |stage| match stage {
         Stage::Segmented { subtasks } => {
@@ -159,7 +224,7 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         .into_iter()
         .filter(|d| analysis.used.contains(&d.name))
         .collect();
-    let script = verified_text(&analysis, &opts.robot)
+    let script = verified_text(&analysis, &robot.loaded)
         .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
     Ok(Analyzed {
         analysis,
@@ -169,17 +234,11 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
 }
 
 /// The printed script, once it is known to parse, to be canonical and to
-/// pass the checks against the robot it names (the shipped RV-M1 model
-/// and the LCM target for `rv_m1`, the robot-free checks otherwise): an
-/// analysis never writes a script `phd check` refuses.
-pub fn verified_text(analysis: &TaskAnalysis, robot: &str) -> Result<String> {
+/// pass the checks against the robot it is for (its model and the LCM
+/// target): an analysis never writes a script `phd check` refuses.
+pub fn verified_text(analysis: &TaskAnalysis, loaded: &LoadedRobot) -> Result<String> {
     let text = phd_compiler::printer::print(&analysis.file);
-    let loaded = if robot == "rv_m1" {
-        LoadedRobot::shipped_rv_m1()
-    } else {
-        LoadedRobot::load(&RobotSpec::default())?
-    };
-    let problems = text_problems("task.phd", &text, &loaded);
+    let problems = text_problems("task.phd", &text, loaded);
     if problems.is_empty() {
         Ok(text)
     } else {

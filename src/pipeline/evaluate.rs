@@ -124,7 +124,8 @@ pub fn run(
 ) -> Result<Evaluated> {
     validate(opts)?;
     let (world, _) = super::world::resolve(&opts.world)?;
-    let mut cell = Cell::of(world);
+    // The script is in its robot's base frame: place the world for it.
+    let mut cell = Cell::for_robot(world, plan.robot.as_deref());
     let mut warnings = Vec::new();
     let mut no_replay = None;
     let (range, choice) = from_demos(opts, &cell, &mut warnings, &mut no_replay)?;

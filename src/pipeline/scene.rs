@@ -6,7 +6,7 @@
 
 use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use phd_demo::Placement;
+use phd_demo::PlacementOverride;
 use phd_eval::cell::Cell;
 use phd_kinematics::{IkOptions, IkOutcome, IkTarget, RobotModel};
 use phd_sim::export::SceneExport;
@@ -39,8 +39,9 @@ pub struct SceneRequest<'a> {
     pub world: &'a str,
     /// The misalignment seed, drawn as `phd sim-robot --seed` draws it.
     pub seed: u64,
-    /// Where the world lies in the base frame; None: the world's own.
-    pub placement: Option<Placement>,
+    /// Parts of the placement given over the world's placement for the
+    /// robot (`WorldSpec::placement_for` the URDF's robot name).
+    pub placement: PlacementOverride,
     pub urdf: &'a Path,
     pub base: Option<&'a str>,
     pub tip: Option<&'a str>,
@@ -49,20 +50,22 @@ pub struct SceneRequest<'a> {
 /// The scene of `request`.
 pub fn export(request: &SceneRequest) -> Result<SceneFile> {
     let (world, _) = crate::pipeline::world::resolve(request.world)?;
+    let text = std::fs::read_to_string(request.urdf)
+        .with_context(|| format!("reading {}", request.urdf.display()))?;
+    let model = RobotModel::parse(&text).map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
     let mut cell = Cell::of(world);
-    if let Some(p) = request.placement {
-        cell.placement = p;
-    }
+    cell.placement = request
+        .placement
+        .over(cell.world.spec.placement_for(Some(model.name())));
     let misalignment = cell.misalignment(request.seed);
     let scene = phd_sim::export::scene(&cell.world, &misalignment, &cell.placement);
-    let robot = start(request, &scene)?;
+    let robot = start(request, &model, &scene)?;
     Ok(SceneFile { scene, robot })
 }
 
-fn start(request: &SceneRequest, scene: &SceneExport) -> Result<RobotStart> {
-    let text = std::fs::read_to_string(request.urdf)
-        .with_context(|| format!("reading {}", request.urdf.display()))?;
-    let chain = RobotModel::from_urdf_str(&text, request.base, request.tip)
+fn start(request: &SceneRequest, model: &RobotModel, scene: &SceneExport) -> Result<RobotStart> {
+    let chain = model
+        .chain(request.base, request.tip)
         .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let pose = Isometry3::from_parts(Translation3::from(Vector3::from(scene.start_mm)), down);

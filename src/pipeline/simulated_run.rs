@@ -31,10 +31,10 @@ impl SimulatedRun {
     }
 }
 
-/// Runs `plan` in `world` (at its placement) on the workpiece misaligned by
-/// `seed`, recording to `log`.
+/// Runs `plan` in `world` (placed for the plan's robot) on the workpiece
+/// misaligned by `seed`, recording to `log`.
 pub fn run(world: &phd_sim::World, plan: Plan, seed: u64, log: &Path) -> Result<SimulatedRun> {
-    let cell = Cell::of(world.clone());
+    let cell = Cell::for_robot(world.clone(), plan.robot.as_deref());
     let misalignment = cell.misalignment(seed);
     let mut robot = cell.robot(misalignment);
     let mut bus = Bus::new("memq://")?;

@@ -43,12 +43,12 @@ pub struct Artefacts {
 }
 
 impl Artefacts {
-    /// The world's placement in the robot base frame (identity without a
-    /// world).
+    /// The world's placement in the base frame of the script's robot
+    /// (identity without a world).
     pub fn placement(&self) -> Placement {
         self.world
             .as_ref()
-            .map(|w| w.spec.placement)
+            .map(|w| w.spec.placement_for(self.plan.robot.as_deref()))
             .unwrap_or_default()
     }
 
