@@ -193,3 +193,129 @@ fn iiwa_press_runs_done_and_its_wrench_estimate_is_drakes() {
 fn panda_press_runs_done_and_its_wrench_estimate_is_drakes() {
     press_runs_done_with_the_contact_wrench("panda");
 }
+
+/// The whole pipeline on Drake: simulated demonstrations of lid_on_box,
+/// analysed for the iiwa (`phd analyze --robot`: the world's
+/// `[placements.lbr_iiwa]`), checked against the iiwa's URDF with the LCM
+/// target, and run by `phd run --arm drake-iiwa --lock-step` against the
+/// peer on a misaligned workpiece of that world (`phd scene`, same
+/// placement). Success as phd-sim judges a trial's first two conditions:
+/// the run is `done` (no safe stop: every cycle's estimated force stayed
+/// under the script's `supervise` limit) and the sphere ends within the
+/// world's goal tolerance of the goal, by Drake's own plant state (the
+/// peer's summary). The peak contact force from Drake's ContactResults is
+/// printed beside it, not judged: Drake's arm has inertia and lands with
+/// impact peaks phd-sim's quasi-static robot never produces.
+#[test]
+fn a_generated_lid_on_box_script_runs_done_to_the_goal_on_the_drake_iiwa() {
+    let Some(python) = drake_python() else {
+        return;
+    };
+    let urdf = root().join("runtime/peers/models/kuka_iiwa_primitive.urdf");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let s = |p: &Path| p.display().to_string();
+    let demos = dir.path().join("demos");
+    let script = dir.path().join("task.phd");
+    let scene = dir.path().join("scene.json");
+    let steps: [Vec<String>; 4] = [
+        [
+            "demonstrate",
+            "--world",
+            "lid_on_box",
+            "--count",
+            "10",
+            "--seed",
+            "1000",
+            "--out",
+        ]
+        .map(String::from)
+        .into_iter()
+        .chain([s(&demos)])
+        .collect(),
+        vec![
+            "analyze".into(),
+            s(&demos),
+            "--robot".into(),
+            s(&urdf),
+            "-o".into(),
+            s(&script),
+        ],
+        vec![
+            "check".into(),
+            s(&script),
+            "--robot".into(),
+            s(&urdf),
+            "--target".into(),
+            "lcm".into(),
+        ],
+        [
+            "scene",
+            "--world",
+            "lid_on_box",
+            "--seed",
+            "1000",
+            "--robot",
+        ]
+        .map(String::from)
+        .into_iter()
+        .chain([s(&urdf), "--out".into(), s(&scene)])
+        .collect(),
+    ];
+    for step in &steps {
+        let args: Vec<&str> = step.iter().map(String::as_str).collect();
+        let out = phd(&args);
+        assert!(
+            out.status.success(),
+            "phd {}: {}{}",
+            step[0],
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let text = std::fs::read_to_string(&script).expect("script");
+    assert!(text.contains("robot lbr_iiwa"), "{text}");
+    let ns = netns::Netns::create("armgen", URL).expect("network namespace (needs root)");
+    let peer = ns
+        .command(600, &python)
+        .arg(root().join("runtime/peers/drake_iiwa.py"))
+        .args(["--scene", &s(&scene), "--arm", "iiwa"])
+        .args(["--lock-step", "--idle-s", "5", "--max-steps", "40000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("peer");
+    let run = ns
+        .command(600, Path::new(env!("CARGO_BIN_EXE_phd")))
+        .arg("run")
+        .arg(&script)
+        .arg("--robot")
+        .arg(&urdf)
+        .args(["--arm", "drake-iiwa", "--lock-step", "--lcm", URL])
+        .output()
+        .expect("phd run");
+    let peer = peer.wait_with_output().expect("peer output");
+    let log = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        peer.status.success(),
+        "peer: {}",
+        String::from_utf8_lossy(&peer.stderr)
+    );
+    assert!(run.status.success(), "phd run --arm drake-iiwa:\n{log}");
+    assert!(log.contains(": done ("), "{log}");
+    let summary: serde_json::Value = String::from_utf8_lossy(&peer.stdout)
+        .lines()
+        .rev()
+        .find_map(|l| serde_json::from_str(l).ok())
+        .expect("the peer's summary");
+    let goal_error = summary["goal_error_mm"].as_f64().expect("goal error");
+    let tolerance = phd_sim::worlds::builtin("lid_on_box")
+        .expect("world")
+        .spec
+        .task
+        .goal_tolerance_mm;
+    eprintln!(
+        "generated lid_on_box on the iiwa: {} steps at {:?} steps/s, goal error {goal_error:.1} mm (tolerance {tolerance} mm), peak contact force {:?} N, constraint {:?} N",
+        summary["steps"], summary["steps_per_s"], summary["peak_contact_force_n"], summary["peak_constraint_force_n"]
+    );
+    assert!(goal_error <= tolerance, "{log}\n{summary}");
+}
