@@ -23,7 +23,9 @@ use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, UnitQuaternion
 use phd::pipeline::drake_peer;
 use phd::pipeline::scene::{export, SceneFile, SceneRequest};
 use phd_kinematics::{Chain, IkOptions, IkOutcome, IkTarget, RobotModel};
+use phd_runtime::arm::lcmt::{IiwaCommand, IiwaStatus, PandaCommand, PandaStatus};
 use phd_runtime::bus::Bus;
+use phd_runtime::messages::Message;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -91,28 +93,6 @@ impl Arm {
             Arm::Panda => ("PANDA_STATUS", "PANDA_COMMAND"),
         }
     }
-    /// lcm-gen fingerprints of the pinned wheel's status and command
-    /// (`drake.lcmt_*._get_packed_fingerprint()`, drake 1.51.1).
-    fn fingerprints(self) -> ([u8; 8], [u8; 8]) {
-        match self {
-            Arm::Iiwa => (
-                0xf16f_b804_284a_bca3_u64.to_be_bytes(),
-                0xddc7_c773_8c81_5334_u64.to_be_bytes(),
-            ),
-            Arm::Panda => (
-                0x1957_1cdf_4d82_fae6_u64.to_be_bytes(),
-                0xe68d_f777_004d_59d0_u64.to_be_bytes(),
-            ),
-        }
-    }
-    /// Indices of position, velocity and external torque among the status's
-    /// joint arrays (lcmt_iiwa_status / lcmt_panda_status member order).
-    fn status_arrays(self) -> (usize, usize, usize) {
-        match self {
-            Arm::Iiwa => (0, 1, 6),
-            Arm::Panda => (0, 2, 7),
-        }
-    }
     /// The sign that makes (Jᵀ)⁺ τ_ext the environment's force on the tool.
     fn external_sign(self) -> f64 {
         match self {
@@ -122,8 +102,9 @@ impl Arm {
     }
 }
 
-/// The joint arrays and utime of a status, decoded by hand from the wire
-/// layout (fingerprint, utime, num_joints, then arrays of num_joints).
+/// What the test's controller uses of a status (decoded by the runtime's
+/// codecs, phd_runtime::arm::lcmt, which tests/drake_types.rs checks
+/// against the wheel's Python types).
 struct Status {
     utime: i64,
     q: Vec<f64>,
@@ -132,52 +113,35 @@ struct Status {
 }
 
 fn decode_status(arm: Arm, bytes: &[u8]) -> Option<Status> {
-    if bytes.len() < 20 || bytes[..8] != arm.fingerprints().0 {
-        return None;
-    }
-    let utime = i64::from_be_bytes(bytes[8..16].try_into().ok()?);
-    let n = i32::from_be_bytes(bytes[16..20].try_into().ok()?) as usize;
-    let array = |k: usize| -> Option<Vec<f64>> {
-        (0..n)
-            .map(|j| {
-                let at = 20 + 8 * (k * n + j);
-                Some(f64::from_be_bytes(bytes.get(at..at + 8)?.try_into().ok()?))
-            })
-            .collect()
-    };
-    let (p, v, e) = arm.status_arrays();
-    Some(Status {
-        utime,
-        q: array(p)?,
-        v: array(v)?,
-        tau_ext: array(e)?,
+    Some(match arm {
+        Arm::Iiwa => {
+            let s = IiwaStatus::decode(bytes).ok()?;
+            Status {
+                utime: s.utime,
+                q: s.joint_position_measured,
+                v: s.joint_velocity_estimated,
+                tau_ext: s.joint_torque_external,
+            }
+        }
+        Arm::Panda => {
+            let s = PandaStatus::decode(bytes).ok()?;
+            Status {
+                utime: s.utime,
+                q: s.joint_position,
+                v: s.joint_velocity,
+                tau_ext: s.joint_torque_external,
+            }
+        }
     })
 }
 
+/// A torque command: torque-only for the iiwa, `CONTROL_MODE_TORQUE` for
+/// the Panda.
 fn encode_command(arm: Arm, utime: i64, tau: &[f64]) -> Vec<u8> {
-    let mut b = arm.fingerprints().1.to_vec();
-    b.extend(utime.to_be_bytes());
-    let n = tau.len() as i32;
     match arm {
-        // num_joints = 0 positions (torque-only), num_torques, torques.
-        Arm::Iiwa => {
-            b.extend(0i32.to_be_bytes());
-            b.extend(n.to_be_bytes());
-        }
-        // no positions, no velocities, torques, then control_mode_expected.
-        Arm::Panda => {
-            b.extend(0i32.to_be_bytes());
-            b.extend(0i32.to_be_bytes());
-            b.extend(n.to_be_bytes());
-        }
+        Arm::Iiwa => IiwaCommand::torque_only(utime, tau.to_vec()).encode(),
+        Arm::Panda => PandaCommand::torque(utime, tau.to_vec()).encode(),
     }
-    for t in tau {
-        b.extend(t.to_be_bytes());
-    }
-    if arm == Arm::Panda {
-        b.push(4); // CONTROL_MODE_TORQUE
-    }
-    b
 }
 
 /// The 6×n Jacobian at the tool point in SI units (linear rows in m).

@@ -224,8 +224,13 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         .into_iter()
         .filter(|d| analysis.used.contains(&d.name))
         .collect();
-    let script = verified_text(&analysis, &robot.loaded)
-        .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
+    // The checks against the robot need its base frame.
+    let loaded = match placement {
+        Some(_) => robot.loaded,
+        None => LoadedRobot::load(&RobotSpec::default())?,
+    };
+    let script =
+        verified_text(&analysis, &loaded).map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
     Ok(Analyzed {
         analysis,
         demos,
