@@ -13,6 +13,7 @@ pub mod lsp;
 pub mod output;
 pub mod placement;
 pub mod plot;
+pub mod record;
 pub mod report;
 pub mod run;
 pub mod scene;
