@@ -262,6 +262,7 @@ impl SimReport {
         for m in &self.methods {
             out.push_str(&method_row(m));
         }
+        out.push_str(&recoveries(self));
         if let Some(d) = self
             .method(Method::Replay)
             .and_then(|m| m.demonstration.as_ref())
@@ -274,6 +275,33 @@ impl SimReport {
         }
         out
     }
+}
+
+/// How many task trials recovered from a failure, and the largest force
+/// any recovery met (a retract that pushed on something shows here).
+fn recoveries(report: &SimReport) -> String {
+    let Some(m) = report.method(Method::Task) else {
+        return String::new();
+    };
+    let recovered: Vec<_> = m
+        .trials
+        .iter()
+        .filter_map(|t| t.recovery.as_ref())
+        .collect();
+    if recovered.is_empty() {
+        return String::new();
+    }
+    let finished = recovered.iter().filter(|r| r.finished).count();
+    let peak = recovered.iter().map(|r| r.peak_force_n).fold(0.0, f64::max);
+    let mut kinds: Vec<&str> = recovered.iter().map(|r| r.failure.as_str()).collect();
+    kinds.sort_unstable();
+    kinds.dedup();
+    format!(
+        "\nrecoveries: {} of {} task trials failed and ran `on failure` ({}), {finished} to their end; peak |f| during recovery {peak:.2} N\n",
+        recovered.len(),
+        m.trials.len(),
+        kinds.join(", ")
+    )
 }
 
 fn method_row(m: &MethodReport) -> String {

@@ -81,6 +81,35 @@ pub struct TrialRecord {
     /// Simulated time of the run, s.
     pub time_s: f64,
     pub cycles: u64,
+    /// The recovery, when a subtask failed and its `on failure` ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recovery: Option<RecoveryRecord>,
+}
+
+/// What failed in a trial and what its recovery did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecoveryRecord {
+    /// `over-force`, `over-speed`, `guard timeout`, `stale state`, `lost contact`.
+    pub failure: String,
+    pub subtask: String,
+    /// The actions that completed.
+    pub did: Vec<String>,
+    /// Whether it ran to its end (else a failure during it was a safe stop).
+    pub finished: bool,
+    /// The largest measured force magnitude from the failure to its end, N.
+    pub peak_force_n: f64,
+}
+
+impl RecoveryRecord {
+    pub fn of(r: &phd_runtime::executor::recovery::RecoveryReport) -> RecoveryRecord {
+        RecoveryRecord {
+            failure: r.failure.kind.name().to_string(),
+            subtask: r.failure.subtask.clone(),
+            did: r.done.clone(),
+            finished: r.finished,
+            peak_force_n: r.peak_force_n,
+        }
+    }
 }
 
 impl TrialRecord {
@@ -121,6 +150,7 @@ impl TrialRecord {
             peak_during: String::new(),
             time_s: cycles as f64 / rate_hz,
             cycles,
+            recovery: None,
         }
     }
 }
@@ -221,6 +251,7 @@ pub fn task_trial(
     );
     record.peak_during = peak_during;
     record.end_mm = end.in_goal_frame_mm;
+    record.recovery = executor.recovery().map(RecoveryRecord::of);
     record
 }
 

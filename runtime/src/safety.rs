@@ -41,6 +41,15 @@ pub enum StopReason {
     /// A real arm's driver stopped commanding it (a joint over its speed
     /// limit, a stale status: `arm::ArmFault`).
     ArmFault(String),
+    /// A recovery action could not finish (a retract that never arrived,
+    /// a gripper that never moved).
+    RecoveryFailed(String),
+    /// Something went wrong while recovering from `failure`: the recovery
+    /// ended in a plain safe stop.
+    DuringRecovery {
+        failure: String,
+        reason: Box<StopReason>,
+    },
 }
 
 impl fmt::Display for StopReason {
@@ -87,6 +96,10 @@ impl fmt::Display for StopReason {
             ),
             StopReason::Panicked(why) => write!(f, "the control loop panicked: {why}"),
             StopReason::ArmFault(why) => write!(f, "the arm's driver stopped: {why}"),
+            StopReason::RecoveryFailed(why) => write!(f, "recovery action failed: {why}"),
+            StopReason::DuringRecovery { failure, reason } => {
+                write!(f, "{reason}, during the recovery after {failure}")
+            }
         }
     }
 }

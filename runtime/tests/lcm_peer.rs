@@ -96,11 +96,13 @@ fn samples() -> BTreeMap<&'static str, Sample> {
         task: "corner_insert".into(),
         subtask_index: 2,
         subtask: "slide".into(),
-        state: TaskState::SafeStop,
+        state: TaskState::Recovered,
         reason: "force 17.2 N > 16 N (supervise) — Kraft über Grenze".into(),
         ignored_malformed: 1,
         ignored_wrong_fingerprint: -7,
         executor_id: i64::MIN + 1,
+        failure: "subtask `slide` failed (over-force); recovery did retracted 10 mm — zurück"
+            .into(),
     };
     let demo = DemoSample {
         demonstration: "corner/03".into(),
@@ -189,9 +191,9 @@ fn samples() -> BTreeMap<&'static str, Sample> {
                 status.clone(),
                 json!({
                     "time_us": 12, "sequence": 3, "task": status.task, "subtask_index": 2,
-                    "subtask": "slide", "state": 5, "reason": status.reason,
+                    "subtask": "slide", "state": 7, "reason": status.reason,
                     "ignored_malformed": 1, "ignored_wrong_fingerprint": -7,
-                    "executor_id": i64::MIN + 1,
+                    "executor_id": i64::MIN + 1, "failure": status.failure,
                 }),
             ),
         ),

@@ -184,7 +184,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     Ok(match outcome {
         Outcome::Done => ExitCode::SUCCESS,
-        Outcome::Failed(_) | Outcome::SafeStop(_) => ExitCode::from(1),
+        Outcome::Failed(_) | Outcome::SafeStop(_) | Outcome::Recovered { .. } => ExitCode::from(1),
         Outcome::Refused { .. } => ExitCode::from(3),
     })
 }

@@ -8,6 +8,8 @@
 
 pub mod command;
 pub mod motion;
+pub mod recovery;
+mod recovery_run;
 mod status;
 pub mod termination;
 pub mod two_stage;
@@ -23,6 +25,7 @@ use crate::safety::{
 };
 use command::Impedance;
 use motion::Trajectory;
+use recovery::{FailureKind, Recovering, RecoveryReport};
 use termination::{Armed, Measured, VelocityEstimate};
 use two_stage::TwoStage;
 
@@ -57,6 +60,22 @@ pub struct ExecutorConfig {
     /// plan and the start, grown by `workspace_margin_mm`.
     pub workspace_bounds: Option<Bounds>,
     pub workspace_margin_mm: f64,
+    /// A pressing subtask whose force against its press, once at half its
+    /// nominal force, falls below `contact_loss_fraction` of it and does
+    /// not come back to `contact_regain_fraction` within `contact_loss_s`
+    /// has lost its contact (a failure). The band between the two keeps
+    /// sensor noise on a free tool from restarting the wait.
+    pub contact_loss_fraction: f64,
+    pub contact_regain_fraction: f64,
+    pub contact_loss_s: f64,
+    /// After a stale-state failure the recovery waits this long for a
+    /// fresh state before it moves; none by then is a safe stop.
+    pub recovery_state_wait_s: f64,
+    /// A retract gets its length over its speed plus this long to arrive.
+    pub recovery_settle_s: f64,
+    /// How long the quantity that failed may stay over its limit (while
+    /// not growing) at the start of the recovery.
+    pub recovery_grace_s: f64,
 }
 
 impl Default for ExecutorConfig {
@@ -77,6 +96,12 @@ impl Default for ExecutorConfig {
             reach: None,
             workspace_bounds: None,
             workspace_margin_mm: 50.0,
+            contact_loss_fraction: 0.05,
+            contact_regain_fraction: 0.2,
+            contact_loss_s: 0.2,
+            recovery_state_wait_s: 1.0,
+            recovery_settle_s: 2.0,
+            recovery_grace_s: 0.25,
         }
     }
 }
@@ -89,6 +114,12 @@ pub enum Outcome {
     /// never closed).
     Failed(String),
     SafeStop(StopReason),
+    /// A subtask failed and its recovery ran to its end: the task still
+    /// failed, the arm is where the recovery left it.
+    Recovered {
+        failure: String,
+        did: String,
+    },
     /// The robot obeys another executor (`owner`): this one never
     /// commanded it.
     Refused {
@@ -102,6 +133,9 @@ impl std::fmt::Display for Outcome {
             Outcome::Done => write!(f, "done"),
             Outcome::Failed(why) => write!(f, "failed: {why}"),
             Outcome::SafeStop(why) => write!(f, "safe stop: {why}"),
+            Outcome::Recovered { failure, did } => {
+                write!(f, "recovered: {failure}; the recovery {did}")
+            }
             Outcome::Refused { owner } => write!(
                 f,
                 "refused: the robot is controlled by executor {owner}; it was not commanded"
@@ -156,6 +190,14 @@ struct Running {
     armed: Option<Armed>,
     /// Where this step's references must stay (inside the workspace).
     bounds: Option<Bounds>,
+    contact: ContactWatch,
+}
+
+/// Whether the pressed contact was felt, and since when it is not.
+#[derive(Debug, Clone, Default)]
+struct ContactWatch {
+    felt: bool,
+    low_since: Option<u64>,
 }
 
 /// The executor of one plan.
@@ -186,6 +228,8 @@ pub struct Executor {
     /// Another executor the robot says it obeys.
     refused_by: Option<i64>,
     outcome: Option<Outcome>,
+    /// The recovery after a failure: running, or how it ended.
+    recovering: Option<Recovering>,
     /// Subtasks that ended, in order.
     pub ended: Vec<Ended>,
 }
@@ -215,6 +259,7 @@ impl Executor {
             invalid_states: 0,
             refused_by: None,
             outcome: None,
+            recovering: None,
             ended: Vec::new(),
         }
     }
@@ -229,6 +274,11 @@ impl Executor {
 
     pub fn outcome(&self) -> Option<&Outcome> {
         self.outcome.as_ref()
+    }
+
+    /// What failed and what the recovery did, once a recovery has begun.
+    pub fn recovery(&self) -> Option<&RecoveryReport> {
+        self.recovering.as_ref().map(|r| &r.report)
     }
 
     /// The latest valid robot state.
@@ -320,8 +370,12 @@ impl Executor {
         if self.outcome.is_none() {
             if let Some(owner) = self.refused_by {
                 self.outcome = Some(Outcome::Refused { owner });
+            } else if self.recovering.is_some() {
+                self.recovery_cycle();
             } else if let Some(reason) = self.check_safety() {
-                self.outcome = Some(Outcome::SafeStop(reason));
+                if !self.recover_from(&reason) {
+                    self.outcome = Some(Outcome::SafeStop(reason));
+                }
             } else if self.latest.is_some() {
                 self.advance();
                 self.check_reference();
@@ -329,13 +383,21 @@ impl Executor {
         }
         let obeyed = !matches!(self.outcome, Some(Outcome::Refused { .. }));
         let command = self.latest.filter(|_| obeyed).map(|state| {
-            let (reference, impedance) = match (&self.outcome, &self.running) {
+            let recovering = self.recovering.as_ref().map(|r| r.reference_mm);
+            let (reference, impedance) = match (&self.outcome, recovering, &self.running) {
                 // Stopped: hold where the robot is, push on nothing.
-                (Some(_), _) | (None, None) => (position(&state), self.impedance.relaxed()),
-                (None, Some(r)) => (r.reference_mm, self.impedance),
+                (Some(_), _, _) | (None, None, None) => {
+                    (position(&state), self.impedance.relaxed())
+                }
+                // Recovering: free motion, no force.
+                (None, Some(r), _) => (r, self.impedance.relaxed()),
+                (None, None, Some(r)) => (r.reference_mm, self.impedance),
             };
             self.command_sequence += 1;
-            let origin = self.running.as_ref().map_or(reference, |r| r.start_mm);
+            let origin = match recovering {
+                Some(_) => reference,
+                None => self.running.as_ref().map_or(reference, |r| r.start_mm),
+            };
             let mut command = command::command(
                 time_us,
                 self.command_sequence,
@@ -422,8 +484,11 @@ impl Executor {
             }
             match self.run_step(&state) {
                 StepProgress::Running => return,
-                StepProgress::Failed(why) => {
-                    self.outcome = Some(Outcome::Failed(why));
+                StepProgress::Failed(kind, why) => {
+                    let recovers = kind.is_some_and(|k| self.begin_recovery(k, why.clone(), None));
+                    if !recovers {
+                        self.outcome = Some(Outcome::Failed(why));
+                    }
                     return;
                 }
                 StepProgress::Ended(predicate) => {
@@ -491,6 +556,7 @@ impl Executor {
             reference_mm: start_mm,
             armed: None,
             bounds,
+            contact: ContactWatch::default(),
         }
     }
 
@@ -538,10 +604,13 @@ impl Executor {
                 }
                 if elapsed_s > self.config.grip_timeout_s {
                     let verb = if *close { "close" } else { "open" };
-                    return StepProgress::Failed(format!(
-                        "step {}: the gripper did not {verb} within {} s",
-                        self.step_index, self.config.grip_timeout_s
-                    ));
+                    return StepProgress::Failed(
+                        None,
+                        format!(
+                            "step {}: the gripper did not {verb} within {} s",
+                            self.step_index, self.config.grip_timeout_s
+                        ),
+                    );
                 }
             }
             (
@@ -565,6 +634,15 @@ impl Executor {
                     .get_or_insert_with(|| Armed::at_start(&subtask.until, &measured));
                 if let Some(i) = armed.first_firing(&subtask.until, &measured) {
                     return StepProgress::Ended(Some(i));
+                }
+                if let Some(why) = contact_lost(
+                    &mut running.contact,
+                    subtask,
+                    &measured,
+                    self.cycle,
+                    &self.config,
+                ) {
+                    return StepProgress::Failed(Some(FailureKind::LostContact), why);
                 }
                 // eq. 3.36: past d_start the detected direction replaces
                 // the nominal one.
@@ -591,14 +669,17 @@ impl Executor {
                     }
                 }
                 if elapsed_s > self.config.subtask_timeout_s {
-                    return StepProgress::Failed(format!(
-                        "subtask `{}` (line {}): no termination within {} s",
-                        subtask.name, subtask.source.line, self.config.subtask_timeout_s
-                    ));
+                    return StepProgress::Failed(
+                        Some(FailureKind::GuardTimeout),
+                        format!(
+                            "subtask `{}` (line {}): no termination within {} s",
+                            subtask.name, subtask.source.line, self.config.subtask_timeout_s
+                        ),
+                    );
                 }
             }
             (Active::Subtask { .. }, Step::Grip { .. }) => {
-                return StepProgress::Failed("executor: step and plan disagree".into())
+                return StepProgress::Failed(None, "executor: step and plan disagree".into())
             }
         }
         StepProgress::Running
@@ -608,7 +689,52 @@ impl Executor {
 enum StepProgress {
     Running,
     Ended(Option<usize>),
-    Failed(String),
+    /// What failed (None: a failure no recovery answers) and why.
+    Failed(Option<FailureKind>, String),
+}
+
+/// A pressing subtask has lost its contact when the force against its
+/// press, once at half the nominal force or more, falls below
+/// `contact_loss_fraction` of it and stays below `contact_regain_fraction`
+/// for `contact_loss_s`. A subtask that ends
+/// on the loss of its contact (thesis §5.2) is left to its `until`.
+fn contact_lost(
+    watch: &mut ContactWatch,
+    subtask: &Subtask,
+    measured: &Measured,
+    cycle: u64,
+    config: &ExecutorConfig,
+) -> Option<String> {
+    let press = subtask.press_direction()?;
+    if subtask.until.iter().any(|t| subtask.is_contact_loss(t)) {
+        return None;
+    }
+    let nominal_n = subtask
+        .compliance
+        .as_ref()
+        .and_then(|c| c.nominal_force_n)
+        .map_or(0.0, |f| f.norm());
+    let pressing_n = measured.force_n.dot(&press);
+    if pressing_n >= 0.5 * nominal_n {
+        watch.felt = true;
+    }
+    if !watch.felt || pressing_n >= config.contact_regain_fraction * nominal_n {
+        watch.low_since = None;
+        return None;
+    }
+    if watch.low_since.is_none() && pressing_n >= config.contact_loss_fraction * nominal_n {
+        return None;
+    }
+    let since = *watch.low_since.get_or_insert(cycle);
+    let low_s = (cycle - since) as f64 / config.rate_hz;
+    (low_s >= config.contact_loss_s).then(|| {
+        format!(
+            "subtask `{}` (line {}): lost its contact: {pressing_n:.2} N against the press, below {:.0} % of its {nominal_n} N for {low_s:.2} s",
+            subtask.name,
+            subtask.source.line,
+            config.contact_regain_fraction * 100.0
+        )
+    })
 }
 
 fn running_state(s: &Subtask) -> TaskState {

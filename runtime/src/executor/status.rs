@@ -14,6 +14,8 @@ impl Executor {
             Some(Outcome::Done) => TaskState::Done,
             Some(Outcome::Failed(_) | Outcome::Refused { .. }) => TaskState::Failed,
             Some(Outcome::SafeStop(_)) => TaskState::SafeStop,
+            Some(Outcome::Recovered { .. }) => TaskState::Recovered,
+            None if self.recovering.is_some() => TaskState::Recovering,
             None => self
                 .running
                 .as_ref()
@@ -44,6 +46,13 @@ impl Executor {
             ignored_malformed: self.ignored_malformed,
             ignored_wrong_fingerprint: self.ignored_wrong_fingerprint,
             executor_id: self.config.executor_id,
+            failure: self.recovery().map_or_else(String::new, |r| {
+                let did = r.summary();
+                match &r.stopped {
+                    Some(why) => format!("{}; recovery did {did}, then stopped: {why}", r.failure),
+                    None => format!("{}; recovery did {did}", r.failure),
+                }
+            }),
         })
     }
 

@@ -13,6 +13,10 @@ pub enum TaskState {
     Done,
     Failed,
     SafeStop,
+    /// A subtask failed; its `on failure` actions are running.
+    Recovering,
+    /// A subtask failed and its recovery ran to its end (the task failed).
+    Recovered,
 }
 
 impl TaskState {
@@ -24,6 +28,8 @@ impl TaskState {
             TaskState::Done => 3,
             TaskState::Failed => 4,
             TaskState::SafeStop => 5,
+            TaskState::Recovering => 6,
+            TaskState::Recovered => 7,
         }
     }
 
@@ -35,6 +41,8 @@ impl TaskState {
             3 => TaskState::Done,
             4 => TaskState::Failed,
             5 => TaskState::SafeStop,
+            6 => TaskState::Recovering,
+            7 => TaskState::Recovered,
             _ => return None,
         })
     }
@@ -57,6 +65,10 @@ pub struct TaskStatus {
     pub ignored_wrong_fingerprint: i32,
     /// The executor that publishes it (`compliance_command_t.executor_id`).
     pub executor_id: i64,
+    /// From a failure on (recovering, recovered, or a safe stop during the
+    /// recovery): which subtask failed, how, and what the recovery did;
+    /// otherwise empty.
+    pub failure: String,
 }
 
 const fn scalar(name: &'static str, ty: &'static str) -> Field {
@@ -81,6 +93,7 @@ pub static TASK_STATUS_SCHEMA: Schema = Schema {
         scalar("ignored_malformed", "int32_t"),
         scalar("ignored_wrong_fingerprint", "int32_t"),
         scalar("executor_id", "int64_t"),
+        scalar("failure", "string"),
     ],
 };
 
@@ -98,6 +111,7 @@ impl Message for TaskStatus {
         w.i32(self.ignored_malformed);
         w.i32(self.ignored_wrong_fingerprint);
         w.i64(self.executor_id);
+        w.string(&self.failure);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
@@ -123,6 +137,7 @@ impl Message for TaskStatus {
             ignored_malformed: r.i32()?,
             ignored_wrong_fingerprint: r.i32()?,
             executor_id: r.i64()?,
+            failure: r.string()?,
         })
     }
 }

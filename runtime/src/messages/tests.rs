@@ -29,8 +29,8 @@ const LCM_GEN: [(&Schema, u64, u64); 6] = [
     ),
     (
         &task_status::TASK_STATUS_SCHEMA,
-        0xc2fd_1207_d738_8876,
-        0x85fa_240f_ae71_10ed,
+        0xed62_fc60_cb68_61f1,
+        0xdac5_f8c1_96d0_c3e3,
     ),
     (
         &demo_sample::DEMO_SAMPLE_SCHEMA,
@@ -57,7 +57,7 @@ fn trait_fingerprints_are_the_compile_time_ones() {
     const ROBOT: u64 = RobotState::FINGERPRINT;
     assert_eq!(ROBOT, 0x01d7_f6c1_2d48_14f1);
     assert_eq!(ComplianceCommand::FINGERPRINT, 0x2b66_438c_486c_70cc);
-    assert_eq!(TaskStatus::FINGERPRINT, 0x85fa_240f_ae71_10ed);
+    assert_eq!(TaskStatus::FINGERPRINT, 0xdac5_f8c1_96d0_c3e3);
     assert_eq!(DemoSample::FINGERPRINT, 0x7c98_bbb2_04e2_61d2);
 }
 
@@ -87,7 +87,8 @@ fn strings_carry_a_length_that_counts_the_nul() {
     assert_eq!(&bytes[24..31], &[0, 0, 0, 3, b'a', b'b', 0]);
     // then subtask_index (0), the empty subtask string (length 1, NUL).
     assert_eq!(&bytes[31..40], &[0, 0, 0, 0, 0, 0, 0, 1, 0]);
-    assert_eq!(bytes.len(), 8 + 16 + 7 + 4 + 5 + 1 + 5 + 8 + 8);
+    // ... state, the empty reason, two counts, executor_id, the empty failure.
+    assert_eq!(bytes.len(), 8 + 16 + 7 + 4 + 5 + 1 + 5 + 8 + 8 + 5);
 }
 
 fn sample_state() -> RobotState {
