@@ -10,7 +10,7 @@
 //! workpiece (contact.rs), so forces and sticking come from the physics, not
 //! from a script.
 
-use crate::contact::{Scene, StepResult};
+use crate::contact::{Scene, Solver, StepResult};
 use crate::geometry::Vec3;
 use crate::human::{Chance, Character};
 use crate::misalignment::MisalignmentRange;
@@ -72,6 +72,7 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
     let mut run = Run {
         world,
         scene,
+        solver: Solver::default(),
         pose,
         chance,
         character,
@@ -134,6 +135,8 @@ pub(crate) enum Ending {
 pub(crate) struct Run<'w> {
     pub(crate) world: &'w World,
     pub(crate) scene: Scene,
+    /// Carried from sample to sample: the contact state changes rarely.
+    pub(crate) solver: Solver,
     pub(crate) pose: Pose,
     pub(crate) chance: Chance,
     pub(crate) character: Character,
@@ -188,9 +191,14 @@ impl Run<'_> {
 
     /// One sample: move the hand to `h_new`, settle the sphere, record.
     pub(crate) fn advance(&mut self, h_new: Vec3, label: u8) {
-        let res = self
-            .scene
-            .settle(self.x, self.h, h_new, &self.stiffness, SUBSTEP_MM);
+        let res = self.scene.settle_with(
+            &mut self.solver,
+            self.x,
+            self.h,
+            h_new,
+            &self.stiffness,
+            SUBSTEP_MM,
+        );
         self.h = h_new;
         self.x = res.position_mm;
         let r = self.scene.sphere_radius_mm;

@@ -192,6 +192,19 @@ impl ConvexPolyhedron {
         best
     }
 
+    /// [`ConvexPolyhedron::closest`] unless `q` is at least `limit` away:
+    /// every face plane bounds the polyhedron, so the largest signed plane
+    /// distance is a lower bound of the distance, found without the face
+    /// search.
+    pub fn closest_within(&self, q: &Vec3, limit: f64) -> Option<Closest> {
+        let bound = self
+            .faces
+            .iter()
+            .map(|f| f.normal.dot(q) - f.offset)
+            .fold(f64::NEG_INFINITY, f64::max);
+        (bound < limit).then(|| self.closest(q))
+    }
+
     /// Whether `q` lies inside (or on) the polyhedron, within `tol`.
     pub fn contains(&self, q: &Vec3, tol: f64) -> bool {
         self.faces.iter().all(|f| f.normal.dot(q) - f.offset <= tol)

@@ -27,7 +27,7 @@ pub mod task;
 pub mod world;
 pub mod worlds;
 
-pub use contact::{stiffness_in_frame, Contact, Scene, StepResult};
+pub use contact::{stiffness_in_frame, Contact, Contacts, Scene, Solver, SolverCounts, StepResult};
 pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
 pub use error::WorldError;
 pub use geometry::{ConvexPolyhedron, Vec3};

@@ -4,7 +4,7 @@
 //! workpiece with Coulomb friction. The runtime's `phd sim` node steps it at
 //! the control rate.
 
-use crate::contact::{stiffness_in_frame, Contact, Scene};
+use crate::contact::{stiffness_in_frame, Contacts, Scene, Solver};
 use crate::geometry::Vec3;
 use crate::world::World;
 use nalgebra::Matrix3;
@@ -26,7 +26,7 @@ pub struct RobotState {
     /// Force the robot exerts on the part, `K (x_ref − x)`, world frame, N
     /// (equal and opposite to what the workpiece exerts on the part).
     pub force_n: Vec3,
-    pub contacts: Vec<Contact>,
+    pub contacts: Contacts,
 }
 
 /// A compliant robot holding the sphere in a scene.
@@ -35,6 +35,8 @@ pub struct CompliantRobot {
     pub scene: Scene,
     position_mm: Vec3,
     reference_mm: Vec3,
+    /// Carried from step to step: the contact state changes rarely.
+    solver: Solver,
 }
 
 impl CompliantRobot {
@@ -44,6 +46,7 @@ impl CompliantRobot {
             scene,
             position_mm,
             reference_mm: position_mm,
+            solver: Solver::default(),
         }
     }
 
@@ -51,13 +54,23 @@ impl CompliantRobot {
         self.position_mm
     }
 
+    /// How the contact solver's reuse went so far.
+    pub fn solver(&self) -> &Solver {
+        &self.solver
+    }
+
     /// Moves the reference to `reference_mm` (in sub-steps of at most 0.5 mm,
     /// so friction sees the path) and settles the part.
     pub fn step(&mut self, reference_mm: Vec3, compliance: &Compliance) -> RobotState {
         let k = stiffness_in_frame(compliance.stiffness_n_per_mm, &compliance.frame);
-        let res = self
-            .scene
-            .settle(self.position_mm, self.reference_mm, reference_mm, &k, 0.5);
+        let res = self.scene.settle_with(
+            &mut self.solver,
+            self.position_mm,
+            self.reference_mm,
+            reference_mm,
+            &k,
+            0.5,
+        );
         self.position_mm = res.position_mm;
         self.reference_mm = reference_mm;
         RobotState {

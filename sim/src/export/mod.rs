@@ -124,3 +124,6 @@ fn nearest(vertices: &[Vec3], v: &Vec3) -> usize {
     }
     best.0
 }
+
+mod mjcf;
+pub use mjcf::{mjcf, MjcfOptions};

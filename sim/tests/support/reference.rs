@@ -1,61 +1,35 @@
-//! Quasi-static contact of a sphere, moved in translation only, with convex
-//! polyhedra and Coulomb friction (thesis §3.1 assumptions, App. IV model).
-//!
-//! The part is held by a spring: the hand (human or compliant robot) pulls
-//! with `f = K (x_ref − x)` (eq. 3.22). Quasi-statically the spring force
-//! balances the contact forces, so each step minimises the spring energy plus
-//! the frictional dissipation `μ Σλ |Δx_t|` over positions where the sphere
-//! does not penetrate any polyhedron. The non-penetration set is replaced by
-//! the supporting half-spaces at the current closest points: they contain the
-//! convex pieces, so every accepted position is truly free (never
-//! penetrating), and small sub-steps keep the linearisation error tiny.
-//!
-//! The minimiser has the Coulomb properties the thesis relies on: the
-//! constraint force `Σ λ_j n_j` is normal to the surfaces (eq. 3.5–3.6), the
-//! friction force is opposite the motion with magnitude `μ Σ λ_j` while
-//! sliding (eq. 3.7), and the part sticks while the tangential spring force
-//! is inside the friction cone.
+//! The contact step as first written (before the warm-started solver):
+//! every active set of up to three half-spaces enumerated at every step,
+//! friction by a 60-step bisection with an LU solve each, normal forces
+//! by SVD. Kept verbatim as the straightforward reference the optimised
+//! `Scene::step` is compared against.
 
-use crate::geometry::{ConvexPolyhedron, Vec3};
+#![allow(dead_code)]
+
 use nalgebra::Matrix3;
+use phd_sim::{Contact, Scene, StepResult, Vec3};
 
-/// The fixed scene: polyhedra (world frame), the held sphere, friction.
-#[derive(Debug, Clone)]
-pub struct Scene {
-    pub pieces: Vec<ConvexPolyhedron>,
-    pub sphere_radius_mm: f64,
-    /// Coulomb friction coefficient μ between sphere and every piece.
-    pub friction: f64,
-}
+/// The reference step on a scene.
+pub struct Reference<'a>(pub &'a Scene);
 
-/// One touching piece after a step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// Index into `Scene::pieces`.
-    pub piece: usize,
-    /// Unit contact normal, from the piece towards the sphere centre.
-    pub normal: Vec3,
-    /// Normal force magnitude λ ≥ 0 the piece exerts, newtons.
-    pub normal_force_n: f64,
-}
-
-/// Where the sphere ends after a step and what holds it there.
+/// What the reference step returns: the result with its contacts in a Vec.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StepResult {
+pub struct RefResult {
     pub position_mm: Vec3,
-    /// Total force the environment exerts on the sphere (constraint plus
-    /// friction), newtons; equal to `K (x − x_ref)` by equilibrium.
     pub environment_force_n: Vec3,
-    /// Friction part of `environment_force_n` (tangent to the contacts).
     pub friction_force_n: Vec3,
     pub contacts: Vec<Contact>,
 }
 
-/// A stiffness matrix: diagonal `k_i` (N/mm) along the columns of `frame`
-/// (a rotation, world from compliance frame), as thesis eq. 3.22.
-pub fn stiffness_in_frame(diagonal_n_per_mm: [f64; 3], frame: &Matrix3<f64>) -> Matrix3<f64> {
-    let d = Matrix3::from_diagonal(&Vec3::from(diagonal_n_per_mm));
-    frame * d * frame.transpose()
+impl RefResult {
+    pub fn of(r: &StepResult) -> RefResult {
+        RefResult {
+            position_mm: r.position_mm,
+            environment_force_n: r.environment_force_n,
+            friction_force_n: r.friction_force_n,
+            contacts: r.contacts.to_vec(),
+        }
+    }
 }
 
 /// A half-space within this gap of the sphere (mm) is a contact it touches.
@@ -69,7 +43,7 @@ struct HalfSpace {
     b: f64,
 }
 
-impl Scene {
+impl Reference<'_> {
     /// Moves the hand reference from `ref_from` to `ref_to` in sub-steps of
     /// at most `max_substep_mm`, starting from the sphere at `x`.
     pub fn settle(
@@ -79,9 +53,9 @@ impl Scene {
         ref_to: Vec3,
         stiffness: &Matrix3<f64>,
         max_substep_mm: f64,
-    ) -> StepResult {
+    ) -> RefResult {
         let n = (((ref_to - ref_from).norm() / max_substep_mm).ceil() as usize).max(1);
-        let mut result = StepResult {
+        let mut result = RefResult {
             position_mm: x,
             environment_force_n: Vec3::zeros(),
             friction_force_n: Vec3::zeros(),
@@ -100,10 +74,11 @@ impl Scene {
 
     /// One quasi-static step: the sphere starts at `x_prev` (not
     /// penetrating) and the hand reference is at `x_ref`.
-    pub fn step(&self, x_prev: Vec3, x_ref: Vec3, stiffness: &Matrix3<f64>) -> StepResult {
-        let r = self.sphere_radius_mm;
+    pub fn step(&self, x_prev: Vec3, x_ref: Vec3, stiffness: &Matrix3<f64>) -> RefResult {
+        let r = self.0.sphere_radius_mm;
         let reach = 2.0 * (x_ref - x_prev).norm() + 2.0;
         let mut halves: Vec<(f64, HalfSpace)> = self
+            .0
             .pieces
             .iter()
             .enumerate()
@@ -147,7 +122,7 @@ impl Scene {
             .copied()
             .collect();
         let sliding_on =
-            (self.friction > 0.0 && !touching.is_empty() && touching.len() < halves.len())
+            (self.0.friction > 0.0 && !touching.is_empty() && touching.len() < halves.len())
                 .then(|| self.frictional(&touching, x_prev, x_ref, stiffness, &k_inv))
                 .filter(|(x, _, _)| halves.iter().all(|h| h.a.dot(x) >= h.b - 1e-9));
         let (x, rows, lambda) = sliding_on
@@ -164,7 +139,7 @@ impl Scene {
             })
             .collect();
         let normal_part: Vec3 = contacts.iter().map(|c| c.normal * c.normal_force_n).sum();
-        StepResult {
+        RefResult {
             position_mm: x,
             environment_force_n: environment,
             friction_force_n: environment - normal_part,
@@ -186,10 +161,10 @@ impl Scene {
         let (x_free, active, mut lambda) = frictionless(halves, x_ref, stiffness, k_inv);
         let rows: Vec<HalfSpace> = active.iter().map(|&j| halves[j]).collect();
         let mut x = x_free;
-        if !rows.is_empty() && self.friction > 0.0 {
+        if !rows.is_empty() && self.0.friction > 0.0 {
             let mut c_last = f64::NAN;
             for _ in 0..4 {
-                let c = self.friction * lambda.iter().map(|l| l.max(0.0)).sum::<f64>();
+                let c = self.0.friction * lambda.iter().map(|l| l.max(0.0)).sum::<f64>();
                 // The normal forces settle at once unless K couples normal
                 // and tangential directions: stop when the friction bound does.
                 if (c - c_last).abs() <= 1e-12 * c.max(1.0) {
@@ -392,78 +367,4 @@ fn null_space(rows: &[HalfSpace]) -> Vec<Vec3> {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A floor (top z = 0) and a wall whose face is x = 50, sphere radius 10.
-    fn floor_and_wall(mu: f64) -> Scene {
-        let floor = ConvexPolyhedron::cuboid(
-            Vec3::new(-500.0, -500.0, -50.0),
-            Vec3::new(500.0, 500.0, 0.0),
-        )
-        .expect("floor");
-        let wall = ConvexPolyhedron::cuboid(
-            Vec3::new(50.0, -500.0, -50.0),
-            Vec3::new(100.0, 500.0, 100.0),
-        )
-        .expect("wall");
-        Scene {
-            pieces: vec![floor, wall],
-            sphere_radius_mm: 10.0,
-            friction: mu,
-        }
-    }
-
-    #[test]
-    fn a_part_sliding_into_a_wall_keeps_its_friction_lag_until_it_touches() {
-        // Pressed down with 6 N and dragged along +x by a 1 N/mm spring,
-        // the sphere slides a lag of μ·6/k = 2.4 mm behind the hand (eq.
-        // 3.7), so it meets the wall (centre at x = 40) only when the hand
-        // is at 42.4 mm, and the force along x never drops below μ·6 N.
-        let (mu, k, press) = (0.4, 1.0, 6.0);
-        let scene = floor_and_wall(mu);
-        let kk = Matrix3::identity() * k;
-        let lag = mu * press / k;
-        let wall_x = 40.0;
-        let mut x = Vec3::new(0.0, 0.0, 10.0);
-        let mut hand = Vec3::new(0.0, 0.0, 10.0 - press / k);
-        let mut touched_at = None;
-        while hand.x < 50.0 {
-            let next = hand + Vec3::new(0.5, 0.0, 0.0);
-            let r = scene.settle(x, hand, next, &kk, 0.5);
-            assert!(
-                (r.position_mm.x - x.x) <= 0.5 + 1e-9,
-                "the sphere moved {} mm in a 0.5 mm step",
-                r.position_mm.x - x.x
-            );
-            x = r.position_mm;
-            hand = next;
-            let f_x = -r.environment_force_n.x;
-            if hand.x > lag + 1.0 {
-                assert!(f_x >= mu * press - 1e-6, "hand {}: force {f_x} N", hand.x);
-            }
-            let on_wall = r.contacts.iter().any(|c| c.piece == 1);
-            if on_wall && touched_at.is_none() {
-                touched_at = Some(hand.x);
-            }
-            if !on_wall && hand.x > lag + 1.0 {
-                assert!(
-                    (x.x - (hand.x - lag)).abs() < 1e-6,
-                    "lag at hand {}",
-                    hand.x
-                );
-            }
-        }
-        let touched = touched_at.expect("reaches the wall");
-        assert!(
-            (wall_x + lag - 1e-6..wall_x + lag + 0.5 + 1e-6).contains(&touched),
-            "touched with the hand at {touched}, expected {}",
-            wall_x + lag
-        );
-        // Pressed on past the touch: the force along x is k (h − x).
-        assert!((x.x - wall_x).abs() < 1e-6);
-    }
 }

@@ -1,0 +1,3 @@
+//! Shared by the sim crate's tests.
+
+pub mod reference;
