@@ -62,6 +62,8 @@ enum Command {
     /// Monte Carlo evaluation of a script on misaligned workpieces, beside
     /// a replay of the best demonstration.
     Sim(commands::sim::Args),
+    /// Join the reports of `phd sim --shard K/N` runs into one.
+    SimMerge(commands::sim::MergeArgs),
     /// The whole job on N fresh demonstration sets: how many analyse and
     /// check, pooled success against the replay baseline, the worst set.
     Eval(commands::eval::Args),
@@ -108,6 +110,7 @@ fn main() -> ExitCode {
         Command::SimRobot(args) => commands::sim_robot::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Sim(args) => commands::sim::run(&args),
+        Command::SimMerge(args) => commands::sim::merge(&args),
         Command::Eval(args) => commands::eval::run(&args),
         Command::EvalMerge(args) => commands::eval::merge(&args),
     };

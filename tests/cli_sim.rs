@@ -102,3 +102,92 @@ fn sim_refuses_a_missing_demo_directory_and_a_bad_rate() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--rate-hz"));
 }
+
+/// `phd sim` on obstacles2d with its replay baseline, 5 trials, into `json`.
+fn sim_run(json: &std::path::Path, shard: Option<&str>) {
+    let mut c = phd();
+    c.args([
+        "sim",
+        "examples/tasks/obstacles2d.phd",
+        "--world",
+        "obstacles2d",
+        "--trials",
+        "5",
+        "--seed",
+        "1200",
+        "--rate-hz",
+        "250",
+        "--baseline",
+        "replay",
+        "--demos",
+        "examples/demos/obstacles2d",
+        "--json",
+    ])
+    .arg(json);
+    if let Some(s) = shard {
+        c.args(["--shard", s]);
+    }
+    let out = c.output().expect("phd runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn merge(reports: &[&std::path::Path]) -> std::process::Output {
+    phd()
+        .arg("sim-merge")
+        .args(reports)
+        .output()
+        .expect("phd runs")
+}
+
+#[test]
+fn two_sim_shards_merged_are_the_one_run_byte_for_byte() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let [all, a, b] = ["all", "a", "b"].map(|n| tmp.path().join(format!("{n}.json")));
+    sim_run(&all, None);
+    sim_run(&a, Some("1/2"));
+    sim_run(&b, Some("2/2"));
+    let out = merge(&[&b, &a]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let one = std::fs::read(&all).expect("one run's report");
+    assert!(out.stdout == one, "the merged shards differ from one run");
+
+    // Shard 1/2 holds trials 0, 2 and 4 of both methods, and says so.
+    let value: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&a).expect("shard")).expect("json");
+    assert_eq!(value["shard"], "1/2");
+    assert_eq!(value["trials"], 5);
+    for m in value["methods"].as_array().expect("methods") {
+        let held: Vec<u64> = m["trials"]
+            .as_array()
+            .expect("trials")
+            .iter()
+            .filter_map(|t| t["index"].as_u64())
+            .collect();
+        assert_eq!(held, [0, 2, 4]);
+    }
+
+    // A shard twice would count its trials twice; a missing one would
+    // leave them out.
+    let twice = merge(&[&a, &a, &b]);
+    assert!(!twice.status.success());
+    assert!(
+        String::from_utf8_lossy(&twice.stderr).contains("counted twice"),
+        "{}",
+        String::from_utf8_lossy(&twice.stderr)
+    );
+    let missing = merge(&[&a]);
+    assert!(!missing.status.success());
+    assert!(
+        String::from_utf8_lossy(&missing.stderr).contains("shard 2/2 is missing"),
+        "{}",
+        String::from_utf8_lossy(&missing.stderr)
+    );
+}

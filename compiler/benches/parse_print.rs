@@ -1,6 +1,7 @@
-//! Parse and print a generated script of 10,000 subtasks (goal: < 100 ms).
+//! Parse and print a generated script of 1,000 and 10,000 subtasks (goal:
+//! parse + print of 10,000 under 100 ms, linear in subtasks).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::fmt::Write;
 
 /// A script of `n` subtasks in the shape `phd analyze` writes.
@@ -24,16 +25,24 @@ pub fn script(n: usize) -> String {
 }
 
 fn bench(c: &mut Criterion) {
-    let text = script(10_000);
-    let mut group = c.benchmark_group("10k subtasks");
+    let mut group = c.benchmark_group("subtasks");
     group.sample_size(10);
-    group.bench_function("parse", |b| b.iter(|| phd_compiler::parse(&text)));
-    let parsed = phd_compiler::parse(&text);
-    assert!(parsed.diagnostics.is_empty());
-    group.bench_function("print", |b| {
-        b.iter(|| phd_compiler::printer::print(&parsed.file))
-    });
-    group.bench_function("parse+check+print", |b| {
+    for n in [1_000usize, 10_000] {
+        let text = script(n);
+        let parsed = phd_compiler::parse(&text);
+        assert!(parsed.diagnostics.is_empty());
+        group.bench_with_input(BenchmarkId::new("parse", n), &text, |b, t| {
+            b.iter(|| phd_compiler::parse(t))
+        });
+        group.bench_with_input(BenchmarkId::new("print", n), &parsed.file, |b, f| {
+            b.iter(|| phd_compiler::printer::print(f))
+        });
+        group.bench_with_input(BenchmarkId::new("parse+print", n), &text, |b, t| {
+            b.iter(|| phd_compiler::printer::print(&phd_compiler::parse(t).file))
+        });
+    }
+    group.bench_function("parse+check+print/10000", |b| {
+        let text = script(10_000);
         b.iter(|| {
             let p = phd_compiler::parse(&text);
             let d = phd_compiler::check::check(&p.file);

@@ -8,7 +8,8 @@ use phd_compiler::plan::Plan;
 use crate::cell::Cell;
 use crate::replay::{replay_trial, Choice, ReplayConfig};
 use crate::report::{Method, MethodReport, ReplayInfo, ReportInputs, SimReport};
-use crate::trial::{f_max_evidence_n, run_trials, task_trial, Criteria, TrialConfig};
+use crate::shard::Shard;
+use crate::trial::{f_max_evidence_n, run_trials_at, task_trial, Criteria, TrialConfig};
 
 /// What to evaluate, and how.
 #[derive(Debug, Clone)]
@@ -22,6 +23,8 @@ pub struct Evaluation<'a> {
     pub threads: usize,
     /// The replay baseline: the chosen demonstration and how to play it.
     pub baseline: Option<(&'a Choice, ReplayConfig)>,
+    /// Run only this shard's trials (the report says which).
+    pub shard: Option<Shard>,
 }
 
 /// How long it took (not part of the report: the report is the same on any
@@ -50,9 +53,10 @@ impl Timing {
 pub fn evaluate(e: &Evaluation<'_>, progress: &(dyn Fn(Method) + Sync)) -> (SimReport, Timing) {
     let criteria = Criteria::of(e.plan, e.cell);
     let started = Instant::now();
-    let task = run_trials(
+    let indices = Shard::indices(e.shard, e.trials);
+    let task = run_trials_at(
         e.cell,
-        e.trials,
+        &indices,
         e.config.seed,
         e.threads,
         &|i, m| task_trial(e.plan, e.cell, &criteria, &e.config, i, m),
@@ -61,9 +65,9 @@ pub fn evaluate(e: &Evaluation<'_>, progress: &(dyn Fn(Method) + Sync)) -> (SimR
     let task_wall_s = started.elapsed().as_secs_f64();
     let mut methods = vec![MethodReport::new(Method::Task, task)];
     if let Some((choice, replay_config)) = &e.baseline {
-        let replays = run_trials(
+        let replays = run_trials_at(
             e.cell,
-            e.trials,
+            &indices,
             e.config.seed,
             e.threads,
             &|i, m| {
@@ -91,6 +95,8 @@ pub fn evaluate(e: &Evaluation<'_>, progress: &(dyn Fn(Method) + Sync)) -> (SimR
         criteria,
         f_max_from_evidence: f_max_evidence_n(e.plan).is_some(),
         config: e.config,
+        trials: e.trials,
+        shard: e.shard,
     };
     let timing = Timing {
         task_wall_s,

@@ -42,6 +42,7 @@ pub mod measures;
 pub mod replay;
 pub mod report;
 pub mod sets;
+pub mod shard;
 pub mod sim_robot;
 pub mod statistics;
 pub mod trial;
@@ -52,6 +53,6 @@ pub use measures::{ForcePeaks, Release, StateForces};
 pub use phd_sim::MisalignmentRange;
 pub use report::{Method, SimReport};
 pub use trial::{
-    f_max_evidence_n, f_max_n, run_trials, task_trial, Criteria, TrialConfig, TrialRecord,
-    EVALUATION_RATE_HZ,
+    f_max_evidence_n, f_max_n, run_trials, run_trials_at, task_trial, Criteria, TrialConfig,
+    TrialRecord, EVALUATION_RATE_HZ,
 };

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::replay::{Choice, ReplayConfig};
+use crate::shard::{complete_shards, MergeError, Shard};
 use crate::statistics::Summary;
 use crate::trial::{Criteria, TrialConfig, TrialRecord};
 use crate::{Cell, MisalignmentRange};
@@ -141,9 +142,13 @@ pub struct SimReport {
     pub task: String,
     pub world: String,
     pub placement: Placement,
+    /// Trials of the whole run (a shard's report holds only its own).
     pub trials: usize,
     /// Seed of trial 0; trial i uses `seed + i`.
     pub seed: u64,
+    /// The part of the run this report holds; None for a whole run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
     pub rate_hz: f64,
     pub success_definition: String,
     pub goal_tolerance_mm: f64,
@@ -166,6 +171,9 @@ pub struct ReportInputs<'a> {
     pub criteria: Criteria,
     pub f_max_from_evidence: bool,
     pub config: TrialConfig,
+    /// Trials of the whole run.
+    pub trials: usize,
+    pub shard: Option<Shard>,
 }
 
 /// A `sim.json` that does not read as a [`SimReport`].
@@ -192,14 +200,14 @@ impl std::error::Error for ReportError {}
 
 impl SimReport {
     pub fn new(inputs: &ReportInputs<'_>, methods: Vec<MethodReport>) -> SimReport {
-        let trials = methods.first().map_or(0, |m| m.trials.len());
         SimReport {
             script: inputs.script.to_string(),
             task: inputs.task.to_string(),
             world: inputs.cell.world.spec.name.clone(),
             placement: inputs.cell.placement,
-            trials,
+            trials: inputs.trials,
             seed: inputs.config.seed,
+            shard: inputs.shard,
             rate_hz: inputs.config.rate_hz,
             success_definition: success_definition(&inputs.criteria, inputs.f_max_from_evidence),
             goal_tolerance_mm: inputs.criteria.goal_tolerance_mm,
@@ -229,10 +237,73 @@ impl SimReport {
         })
     }
 
+    /// One report of all the shards of a run: their trials pooled and the
+    /// summaries recomputed, so it is byte for byte the run's own report.
+    /// Refuses shards of different runs, a shard given twice, a missing
+    /// shard, and a trial in two shards.
+    pub fn merge(reports: Vec<SimReport>) -> Result<SimReport, MergeError> {
+        let first = reports.first().ok_or(MergeError::NoReports)?;
+        let mut merged = SimReport {
+            shard: None,
+            methods: first
+                .methods
+                .iter()
+                .map(|m| MethodReport {
+                    trials: Vec::new(),
+                    ..m.clone()
+                })
+                .collect(),
+            ..first.clone()
+        };
+        let count = complete_shards(&reports.iter().map(|r| r.shard).collect::<Vec<_>>())?;
+        for r in reports {
+            let header = |r: &SimReport| SimReport {
+                shard: None,
+                methods: Vec::new(),
+                ..r.clone()
+            };
+            let same_methods = r.methods.len() == merged.methods.len()
+                && r.methods
+                    .iter()
+                    .zip(&merged.methods)
+                    .all(|(a, b)| a.method == b.method && a.demonstration == b.demonstration);
+            if header(&r) != header(&merged) || !same_methods {
+                return Err(MergeError::DifferentRuns {
+                    detail: format!(
+                        "shard {} is not of the run of the first report",
+                        r.shard.map_or_else(String::new, |s| s.to_string())
+                    ),
+                });
+            }
+            for (into, from) in merged.methods.iter_mut().zip(r.methods) {
+                into.trials.extend(from.trials);
+            }
+        }
+        for m in &mut merged.methods {
+            m.trials.sort_by_key(|t| t.index);
+            if let Some(w) = m.trials.windows(2).find(|w| w[0].index == w[1].index) {
+                return Err(MergeError::Duplicate { index: w[0].index });
+            }
+            if m.trials.len() != merged.trials {
+                return Err(MergeError::Missing {
+                    found: m.trials.len(),
+                    expected: merged.trials,
+                    shards: count,
+                });
+            }
+            m.summary = Summary::of(&m.trials);
+        }
+        Ok(merged)
+    }
+
     /// The human-readable table `phd sim` prints.
     pub fn table(&self) -> String {
+        let part = self.shard.map_or_else(String::new, |s| {
+            let held = self.methods.first().map_or(0, |m| m.trials.len());
+            format!(" (shard {s}: {held} of them)")
+        });
         let mut out = format!(
-            "phd sim: `{}` ({}) on world `{}`, {} trials from seed {}, simulated control at {} Hz\n{}\n\n",
+            "phd sim: `{}` ({}) on world `{}`, {} trials{part} from seed {}, simulated control at {} Hz\n{}\n\n",
             self.task, self.script, self.world, self.trials, self.seed, self.rate_hz,
             self.success_definition
         );

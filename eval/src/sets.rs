@@ -9,6 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::shard::{complete_shards, MergeError, Shard};
 use crate::statistics::{wilson_interval, Summary, Z_95};
 
 /// How one set went.
@@ -150,63 +151,38 @@ pub struct SetsRun {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SetsReport {
     pub run: SetsRun,
+    /// The part of the run this report holds; None for a whole run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
     /// In index order.
     pub sets: Vec<SetResult>,
     pub totals: Totals,
 }
 
-/// Why shard reports cannot be merged.
-#[derive(Debug, Clone, PartialEq)]
-pub enum MergeError {
-    /// The shards were not asked the same thing.
-    DifferentRuns {
-        first: Box<SetsRun>,
-        other: Box<SetsRun>,
-    },
-    /// A set appears in two shards.
-    Duplicate {
-        index: usize,
-    },
-    NoReports,
-}
-
-impl std::fmt::Display for MergeError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            MergeError::DifferentRuns { first, other } => write!(
-                f,
-                "the reports are of different runs: {first:?} and {other:?}"
-            ),
-            MergeError::Duplicate { index } => {
-                write!(
-                    f,
-                    "set {index} is in two reports: it would be counted twice"
-                )
-            }
-            MergeError::NoReports => write!(f, "nothing to merge"),
-        }
-    }
-}
-
-impl std::error::Error for MergeError {}
-
 impl SetsReport {
-    /// The report of `sets` (any order) of `run`.
-    pub fn new(run: SetsRun, mut sets: Vec<SetResult>) -> SetsReport {
+    /// The report of `sets` (any order) of `run`, or of its `shard`.
+    pub fn new(run: SetsRun, shard: Option<Shard>, mut sets: Vec<SetResult>) -> SetsReport {
         sets.sort_by_key(|s| s.index);
         let totals = Totals::of(&sets);
-        SetsReport { run, sets, totals }
+        SetsReport {
+            run,
+            shard,
+            sets,
+            totals,
+        }
     }
 
-    /// One report of several shards of the same run.
+    /// One report of all the shards of a run: byte for byte the run's own.
+    /// Refuses shards of different runs, a shard given twice or missing,
+    /// and a set in two shards.
     pub fn merge(reports: Vec<SetsReport>) -> Result<SetsReport, MergeError> {
         let run = reports.first().ok_or(MergeError::NoReports)?.run.clone();
+        let shards = complete_shards(&reports.iter().map(|r| r.shard).collect::<Vec<_>>())?;
         let mut sets: Vec<SetResult> = Vec::new();
         for r in reports {
             if r.run != run {
                 return Err(MergeError::DifferentRuns {
-                    first: Box::new(run),
-                    other: Box::new(r.run),
+                    detail: format!("{run:?} and {:?}", r.run),
                 });
             }
             sets.extend(r.sets);
@@ -215,7 +191,14 @@ impl SetsReport {
         if let Some(w) = sets.windows(2).find(|w| w[0].index == w[1].index) {
             return Err(MergeError::Duplicate { index: w[0].index });
         }
-        Ok(SetsReport::new(run, sets))
+        if sets.len() != run.sets {
+            return Err(MergeError::Missing {
+                found: sets.len(),
+                expected: run.sets,
+                shards,
+            });
+        }
+        Ok(SetsReport::new(run, None, sets))
     }
 
     pub fn to_json(&self) -> String {
@@ -225,8 +208,11 @@ impl SetsReport {
     /// The table `phd eval` prints.
     pub fn table(&self) -> String {
         let r = &self.run;
+        let part = self
+            .shard
+            .map_or_else(String::new, |s| format!(" (shard {s} of {} sets)", r.sets));
         let mut out = format!(
-            "phd eval: world `{}`, {} sets of {} demonstrations (seeds {}..{}), {} trials per set and method\n",
+            "phd eval: world `{}`, {} sets{part} of {} demonstrations (seeds {}..{}), {} trials per set and method\n",
             r.world,
             self.sets.len(),
             r.demonstrations,

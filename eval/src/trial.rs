@@ -235,7 +235,21 @@ pub fn run_trials(
     trial: &(dyn Fn(usize, Misalignment) -> TrialRecord + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Vec<TrialRecord> {
-    let threads = threads.clamp(1, trials.max(1));
+    let all: Vec<usize> = (0..trials).collect();
+    run_trials_at(cell, &all, seed, threads, trial, progress)
+}
+
+/// [`run_trials`] for the trials `indices` only (a shard's): trial i is
+/// the same whichever others run beside it.
+pub fn run_trials_at(
+    cell: &Cell,
+    indices: &[usize],
+    seed: u64,
+    threads: usize,
+    trial: &(dyn Fn(usize, Misalignment) -> TrialRecord + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Vec<TrialRecord> {
+    let threads = threads.clamp(1, indices.len().max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut records: Vec<TrialRecord> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
@@ -243,10 +257,10 @@ pub fn run_trials(
                 scope.spawn(|| {
                     let mut mine = Vec::new();
                     loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        if i >= trials {
+                        let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&i) = indices.get(n) else {
                             return mine;
-                        }
+                        };
                         let m = cell.misalignment(seed.wrapping_add(i as u64));
                         mine.push(trial(i, m));
                         progress();

@@ -399,6 +399,7 @@ fn the_report_reads_back_as_written_and_does_not_depend_on_threads() {
             },
             threads,
             baseline: Some((&choice, ReplayConfig::default())),
+            shard: None,
         };
         phd_eval::evaluate(&e, &|_| {}).0
     };

@@ -88,9 +88,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }),
         keep: args.keep.clone(),
     };
-    let mine = (0..args.sets)
-        .filter(|i| args.shard.is_none_or(|s| i % s.count == s.k))
-        .count();
+    let mine = Shard::indices(args.shard, args.sets).len();
     let bar = bar(mine, args.trials)?;
     let report = run_sets(&opts, &|index, step| {
         let what = match step {

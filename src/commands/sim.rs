@@ -7,12 +7,14 @@
 //! success too) for a success-versus-misalignment curve.
 
 use super::check::RobotArgs;
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd::pipeline::check::{check_file, Target};
 use phd::pipeline::evaluate::{run as evaluate, SimOptions};
 use phd::pipeline::files::write_or_stdout;
 use phd_eval::replay::ReplayConfig;
+use phd_eval::shard::Shard;
+use phd_eval::SimReport;
 use phd_eval::{TrialConfig, EVALUATION_RATE_HZ};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -70,6 +72,21 @@ pub struct Args {
     /// The robot model (URDF) the script is checked against first.
     #[arg(long)]
     robot: Option<PathBuf>,
+    /// Run only the trials of shard K of N (trial i when i mod N = K - 1);
+    /// join the shards' JSON with `phd sim-merge`.
+    #[arg(long, value_parser = Shard::parse)]
+    shard: Option<Shard>,
+}
+
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// The shards' reports (`phd sim --shard K/N --json F`), all N of them.
+    #[arg(required = true)]
+    reports: Vec<PathBuf>,
+    /// Write the merged report here (`-`: standard output, instead of the
+    /// table).
+    #[arg(long, default_value = "-")]
+    json: PathBuf,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -98,11 +115,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }),
         world_range: args.world_range,
         replay_optional: false,
+        shard: args.shard,
         threads: args.threads.unwrap_or_else(|| {
             std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
         }),
     };
-    let total = args.trials * if opts.replay.is_some() { 2 } else { 1 };
+    let mine = Shard::indices(args.shard, args.trials).len();
+    let total = mine * if opts.replay.is_some() { 2 } else { 1 };
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} trials, {per_sec}, eta {eta}")
@@ -118,13 +137,37 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         eprintln!("warning: {w}");
     }
     let report = &evaluated.report;
-    let to_stdout = args.json.as_deref().is_some_and(|p| p.as_os_str() == "-");
+    let timing = evaluated.timing.line(mine);
+    print_or_write(report, args.json.as_ref(), Some(&timing))
+}
+
+fn print_or_write(
+    report: &SimReport,
+    json: Option<&PathBuf>,
+    timing: Option<&str>,
+) -> Result<ExitCode> {
+    let to_stdout = json.is_some_and(|p| p.as_os_str() == "-");
     if !to_stdout {
         print!("{}", report.table());
-        print!("{}", evaluated.timing.line(report.trials));
+        print!("{}", timing.unwrap_or_default());
     }
-    if let Some(path) = &args.json {
+    if let Some(path) = json {
         write_or_stdout(path, &report.to_json())?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `phd sim-merge`: the shards' reports joined into the run's report.
+pub fn merge(args: &MergeArgs) -> Result<ExitCode> {
+    let reports = args
+        .reports
+        .iter()
+        .map(|p| {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            Ok(SimReport::from_json(&text, &p.display().to_string())?)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let merged = SimReport::merge(reports)?;
+    print_or_write(&merged, Some(&args.json), None)
 }

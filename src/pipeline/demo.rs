@@ -408,6 +408,7 @@ fn monte_carlo(run: &Run<'_>, checked: &Checked) -> Result<StepResult> {
         replay: Some(ReplayConfig::default()),
         world_range: false,
         replay_optional: false,
+        shard: None,
         threads: std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
     };
     let bar = spinner(run.opts.progress, "monte carlo");

@@ -5,6 +5,7 @@
 use anyhow::{anyhow, bail, Result};
 use phd_compiler::plan::Plan;
 use phd_eval::replay::{choose, Choice, ReplayConfig};
+use phd_eval::shard::Shard;
 use phd_eval::{
     evaluate, Cell, Evaluation, Method, MisalignmentRange, SimReport, Timing, TrialConfig,
 };
@@ -28,6 +29,8 @@ pub struct SimOptions {
     pub replay: Option<ReplayConfig>,
     pub world_range: bool,
     pub threads: usize,
+    /// Run only this shard's trials.
+    pub shard: Option<Shard>,
     /// Evaluate the task alone when no demonstration can be the baseline
     /// (the reason goes to [`Evaluated::no_replay`]) instead of failing.
     pub replay_optional: bool,
@@ -139,6 +142,7 @@ pub fn run(
         config: opts.config,
         threads: opts.threads,
         baseline: choice.as_ref().zip(opts.replay),
+        shard: opts.shard,
     };
     let (report, timing) = evaluate(&evaluation, progress);
     Ok(Evaluated {

@@ -19,42 +19,7 @@ use super::check::{check_file_with, text_problems, Checked, LoadedRobot, RobotSp
 use super::evaluate::SimOptions;
 use super::files::write_atomically;
 
-/// The sets `index % count == k` of a run: one machine's part.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    pub k: usize,
-    pub count: usize,
-}
-
-/// Text that is not a shard `K/N`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct BadShard(pub String);
-
-impl std::fmt::Display for BadShard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "a shard is K/N with 1 <= K <= N, not `{}`", self.0)
-    }
-}
-
-impl std::error::Error for BadShard {}
-
-impl Shard {
-    /// `K/N` with 1 <= K <= N, as on the command line.
-    pub fn parse(text: &str) -> Result<Shard, BadShard> {
-        let bad = || BadShard(text.to_string());
-        let (k, n) = text.split_once('/').ok_or_else(bad)?;
-        let k: usize = k.trim().parse().map_err(|_| bad())?;
-        let n: usize = n.trim().parse().map_err(|_| bad())?;
-        if k == 0 || k > n {
-            return Err(bad());
-        }
-        Ok(Shard { k: k - 1, count: n })
-    }
-
-    fn holds(&self, index: usize) -> bool {
-        index % self.count == self.k
-    }
-}
+pub use phd_eval::shard::{BadShard, Shard};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -99,7 +64,7 @@ pub fn run(opts: &SetsOptions, progress: &(dyn Fn(usize, Step) + Sync)) -> Resul
     std::fs::write(&urdf, super::demo::RV_M1_URDF)
         .with_context(|| format!("cannot write {}", urdf.display()))?;
     let mut sets = Vec::new();
-    for index in (0..opts.run.sets).filter(|i| opts.shard.is_none_or(|s| s.holds(*i))) {
+    for index in Shard::indices(opts.shard, opts.run.sets) {
         let seed = opts.run.seed + index as u64;
         let dir = base.join(format!("set_{index:03}"));
         let set = Set {
@@ -113,7 +78,7 @@ pub fn run(opts: &SetsOptions, progress: &(dyn Fn(usize, Step) + Sync)) -> Resul
         sets.push(set.run(&world, &text)?);
         progress(index, Step::Done);
     }
-    Ok(SetsReport::new(opts.run.clone(), sets))
+    Ok(SetsReport::new(opts.run.clone(), opts.shard, sets))
 }
 
 struct Set<'a> {
@@ -174,6 +139,7 @@ impl Set<'_> {
             replay: Some(ReplayConfig::default()),
             world_range: self.opts.run.world_range,
             threads: self.opts.threads,
+            shard: None,
             replay_optional: true,
         };
         let index = self.index;
