@@ -67,6 +67,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         analyzed.demos.len(),
         analyzed.analysis.subtasks.len()
     );
+    for d in &analyzed.decimated {
+        eprintln!("warning: decimated for the analysis: {d}");
+    }
     for l in &analyzed.analysis.left_out {
         eprintln!("warning: left out: {l} (assumption 6)");
     }

@@ -59,6 +59,8 @@ pub struct Analyzed {
     /// robot it names ([`verified_text`]).
     pub script: String,
     pub demos: Vec<Demonstration>,
+    /// Demonstrations decimated as they were read, each in a sentence.
+    pub decimated: Vec<String>,
 }
 
 fn dir_name(dir: &Path) -> String {
@@ -165,6 +167,7 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         analysis,
         demos,
         script,
+        decimated: folder.decimated,
     })
 }
 

@@ -5,7 +5,9 @@
 
 use anyhow::{bail, Context, Result};
 use phd_analysis::contact::GravityLoad;
-use phd_demo::{DemoFile, Demonstration, GroundTruth, Misalignment};
+use phd_demo::{
+    decimate, DemoFile, Demonstration, GroundTruth, Misalignment, MAX_ANALYSIS_RATE_HZ,
+};
 use std::path::{Path, PathBuf};
 
 /// One demonstration of the folder, with its ground truth if it has one.
@@ -66,12 +68,27 @@ pub struct DemoFolder {
     pub demos: Vec<Demo>,
     /// `world.toml`, read.
     pub world: Option<phd_sim::World>,
+    /// Demonstrations recorded faster than the analysis needs, thinned as
+    /// they were read (phd_demo::decimate), each said in a sentence.
+    pub decimated: Vec<String>,
 }
 
 impl DemoFolder {
-    /// Reads every CSV of `dir` (in name order), its sidecars and world.
+    /// Reads every CSV of `dir` (in name order), its sidecars and world;
+    /// a demonstration faster than [`MAX_ANALYSIS_RATE_HZ`] is decimated
+    /// to it as soon as it is read, so only one is ever held at full rate.
     pub fn read(dir: &Path) -> Result<DemoFolder> {
-        let demos = read_csvs(dir)?
+        let mut decimated = Vec::new();
+        let demos = csv_paths(dir)?
+            .iter()
+            .map(|p| {
+                let mut file = read_one(p)?;
+                if let Some(d) = decimate(&mut file, MAX_ANALYSIS_RATE_HZ) {
+                    decimated.push(format!("{}: {d}", p.display()));
+                }
+                Ok(file)
+            })
+            .collect::<Result<Vec<_>>>()?
             .into_iter()
             .map(|file| {
                 let truth =
@@ -89,6 +106,7 @@ impl DemoFolder {
             dir: dir.to_path_buf(),
             demos,
             world,
+            decimated,
         })
     }
 
@@ -134,6 +152,11 @@ impl DemoFolder {
 
 /// Reads every demonstration CSV of `dir`, in name order.
 pub fn read_csvs(dir: &Path) -> Result<Vec<DemoFile>> {
+    csv_paths(dir)?.iter().map(|p| read_one(p)).collect()
+}
+
+/// The demonstration CSVs of `dir`, in name order; at least one.
+fn csv_paths(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut paths: Vec<_> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read directory {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -143,14 +166,13 @@ pub fn read_csvs(dir: &Path) -> Result<Vec<DemoFile>> {
     if paths.is_empty() {
         bail!("no .csv demonstrations in {}", dir.display());
     }
-    paths
-        .iter()
-        .map(|p| {
-            let shown = p.display().to_string();
-            let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
-            Ok(phd_demo::read_csv_from(file, &shown)?)
-        })
-        .collect()
+    Ok(paths)
+}
+
+fn read_one(p: &Path) -> Result<DemoFile> {
+    let shown = p.display().to_string();
+    let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
+    Ok(phd_demo::read_csv_from(file, &shown)?)
 }
 
 fn read_truth(path: &Path) -> Result<Option<GroundTruth>> {
