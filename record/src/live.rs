@@ -32,7 +32,19 @@ pub struct Progress {
     pub sample: ArmSample,
 }
 
-/// Records from `bus` until `stop` is set or a limit is met.
+fn bus_error(e: phd_runtime::bus::BusError) -> RecordError {
+    RecordError::new(RecordCode::BadLog, e.to_string())
+}
+
+/// Subscribes `bus` to what a recording of `arm` reads (before anything
+/// is published: liblcm delivers only to existing subscriptions).
+pub fn subscribe(bus: &mut Bus, arm: phd_runtime::arm::ArmKind) -> Result<(), RecordError> {
+    bus.subscribe(arm.status_channel()).map_err(bus_error)?;
+    bus.subscribe(GRIPPER_CHANNEL).map_err(bus_error)?;
+    Ok(())
+}
+
+/// Records from a [`subscribe`]d `bus` until `stop` is set or a limit is met.
 pub fn record_live(
     bus: &mut Bus,
     mut reader: StreamReader,
@@ -41,11 +53,6 @@ pub fn record_live(
     stop: &AtomicBool,
     mut progress: impl FnMut(&Progress),
 ) -> Result<(Recording, StreamReader), RecordError> {
-    let bus_error =
-        |e: phd_runtime::bus::BusError| RecordError::new(RecordCode::BadLog, e.to_string());
-    bus.subscribe(reader.arm().status_channel())
-        .map_err(bus_error)?;
-    bus.subscribe(GRIPPER_CHANNEL).map_err(bus_error)?;
     let mut openings = 0;
     let mut heard = false;
     while !stop.load(Ordering::SeqCst) {

@@ -149,6 +149,7 @@ fn live(
 ) -> Result<(Recording, StreamReader)> {
     let stop = phd_runtime::node::stop_on_ctrl_c()?;
     let mut bus = phd_runtime::bus::Bus::new(url)?;
+    phd_record::live::subscribe(&mut bus, reader.arm())?;
     let limits = LiveLimits {
         demonstrations: args.demos,
         silence: Duration::from_secs_f64(args.silence_s),
