@@ -16,6 +16,7 @@ pub(super) struct Slots<'a> {
     pub comply: Option<&'a Comply>,
     pub until: Option<&'a Until>,
     pub evidence: Option<&'a Evidence>,
+    pub recovery: Option<&'a Recovery>,
 }
 
 impl<'a> Slots<'a> {
@@ -30,6 +31,7 @@ impl<'a> Slots<'a> {
                 SubtaskItem::Comply(c) => s.comply = s.comply.or(Some(c)),
                 SubtaskItem::Until(u) => s.until = s.until.or(Some(u)),
                 SubtaskItem::Evidence(e) => s.evidence = s.evidence.or(Some(e)),
+                SubtaskItem::Recovery(r) => s.recovery = s.recovery.or(Some(r)),
                 SubtaskItem::Error => {}
             }
         }
@@ -44,6 +46,7 @@ impl<'a> Slots<'a> {
             self.comply.is_some() || other.comply.is_some(),
             self.until.is_some() || other.until.is_some(),
             self.evidence.is_some() || other.evidence.is_some(),
+            self.recovery.is_some() || other.recovery.is_some(),
         ]
         .iter()
         .filter(|&&p| p)
@@ -68,6 +71,7 @@ pub(super) fn compare(a: &Slots<'_>, b: &Slots<'_>) -> Vec<Change> {
     comply::compare(&mut out, a.comply, b.comply);
     termination::until(&mut out, a.until, b.until);
     evidence(&mut out, a.evidence, b.evidence);
+    super::recovery::compare(&mut out, a.recovery, b.recovery);
     out
 }
 
