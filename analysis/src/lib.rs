@@ -5,6 +5,7 @@
 
 pub mod contact;
 pub mod free_space;
+pub mod rate;
 pub mod segmentation;
 pub mod task;
 pub mod termination;
