@@ -343,3 +343,67 @@ fn a_torn_log_is_d0015_and_the_wrong_arm_d0016() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.starts_with("error[D0016]:"), "{err}");
 }
+
+/// The Panda at 1 kHz, its external torque of the opposite sign: a log
+/// made on the fly by the peer (not committed: 1 kHz is large), recorded
+/// with the Panda's URDF, against Drake's poses and the logged wrench.
+#[test]
+fn a_panda_log_at_1_khz_records_drakes_poses_and_the_logged_wrench() {
+    let python = root().join("target/drake-venv/bin/python");
+    if !python.exists() || !root().join("target/lcm-peer-venv").exists() {
+        eprintln!("SKIPPED: no target/drake-venv or target/lcm-peer-venv (scripts/bootstrap)");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp");
+    let (log, truth_path) = (dir.path().join("panda.lcmlog"), dir.path().join("t.json"));
+    let out = Command::new(python)
+        .arg(root().join("tests/record/make_log.py"))
+        .args(["--arm", "panda", "--out"])
+        .arg(&log)
+        .arg("--truth")
+        .arg(&truth_path)
+        .output()
+        .expect("python runs");
+    ok(&out);
+    let out_dir = dir.path().join("demos");
+    let out = phd()
+        .args(["record", "--arm", "drake-panda", "--robot"])
+        .arg("runtime/peers/models/franka_panda_primitive.urdf")
+        .arg("--log")
+        .arg(&log)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .expect("runs");
+    ok(&out);
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(&truth_path).expect("truth")).expect("json");
+    let bias: Vec<f64> = serde_json::from_value(v["bias_n"].clone()).expect("bias");
+    let rows = v["samples"].as_array().expect("rows");
+    let (mut worst_p, mut worst_f) = (0.0_f64, 0.0_f64);
+    for name in ["demo_00", "demo_01"] {
+        let text = std::fs::read_to_string(out_dir.join(format!("{name}.csv"))).expect("csv");
+        let file = phd_demo::read_csv(&text, name).expect("reads");
+        assert_eq!(file.metadata.sample_rate_hz, Some(1000.0));
+        let start: i64 = file
+            .metadata
+            .get("start_utime")
+            .expect("start")
+            .parse()
+            .expect("int");
+        for s in &file.demonstration.samples {
+            let utime = start + (s.t_s * 1e6).round() as i64;
+            let row = rows
+                .iter()
+                .find(|r| r["utime"].as_i64() == Some(utime))
+                .expect("row");
+            let p: Vec<f64> = serde_json::from_value(row["position_mm"].clone()).expect("p");
+            let f: Vec<f64> = serde_json::from_value(row["force_n"].clone()).expect("f");
+            worst_p = worst_p.max(distance(s.position_mm, [p[0], p[1], p[2]]));
+            let w = [f[0] - bias[0], f[1] - bias[1], f[2] - bias[2]];
+            worst_f = worst_f.max(distance(s.force_n, w));
+        }
+    }
+    assert!(worst_p < 1e-4, "position off Drake's by {worst_p} mm");
+    assert!(worst_f < 1e-4, "force off the logged wrench by {worst_f} N");
+}
