@@ -48,6 +48,9 @@ enum Command {
     Demonstrate(commands::demonstrate::Args),
     /// Draw demonstrations over their world, and force against time (SVG).
     Plot(commands::plot::Args),
+    /// Record demonstrations taught on an arm (Drake iiwa or Panda driver
+    /// over LCM), from an event log or live: CSV files for `phd analyze`.
+    Record(commands::record::Args),
     /// Run a checked script against a robot over LCM (compliance commands,
     /// robot state, task status); Ctrl-C stops safely.
     Run(commands::run::Args),
@@ -62,6 +65,8 @@ enum Command {
     /// Monte Carlo evaluation of a script on misaligned workpieces, beside
     /// a replay of the best demonstration.
     Sim(commands::sim::Args),
+    /// Join the reports of `phd sim --shard K/N` runs into one.
+    SimMerge(commands::sim::MergeArgs),
     /// The whole job on N fresh demonstration sets: how many analyse and
     /// check, pooled success against the replay baseline, the worst set.
     Eval(commands::eval::Args),
@@ -103,11 +108,13 @@ fn main() -> ExitCode {
         Command::Explain(args) => commands::explain::run(&args),
         Command::Demonstrate(args) => commands::demonstrate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Record(args) => commands::record::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::Scene(args) => commands::scene::run(&args),
         Command::SimRobot(args) => commands::sim_robot::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Sim(args) => commands::sim::run(&args),
+        Command::SimMerge(args) => commands::sim::merge(&args),
         Command::Eval(args) => commands::eval::run(&args),
         Command::EvalMerge(args) => commands::eval::merge(&args),
     };
