@@ -9,7 +9,8 @@
 //! scripts/setup_mujoco.sh made target/mujoco-venv: `mj_step` with the law
 //! in C (position actuators) and with the reference set from Python every
 //! step (sim/mujoco/bench_mujoco.py), in the same run. Prints the steps per
-//! second of each and the ratios ours / MuJoCo.
+//! CPU second of each (the thread's CPU time: the machine may be shared)
+//! and the ratios ours / MuJoCo.
 //!
 //! `cargo bench -p phd-eval --bench versus_mujoco` (criterion's own
 //! figures first, then the comparison).
@@ -56,30 +57,40 @@ fn circling(centre: Vec3, i: u64) -> Vec3 {
     centre + Vec3::new(0.5 * phase.cos(), 0.5 * phase.sin(), 0.0)
 }
 
-/// Steps per second of our robot step in the corner, best of three 1 s windows.
+/// This thread's CPU time, s (the kernel's schedstat, so a loaded shared
+/// machine slows both engines' figures alike), else wall time.
+fn cpu_s(wall: &Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+}
+
+/// Steps per CPU second of our robot step in the corner, best of three
+/// windows of 0.5 s.
 fn our_step_rate(world: &World) -> (f64, usize) {
     let (mut robot, centre) = robot_in_corner(world);
     let k = compliance();
+    let wall = Instant::now();
     let mut i = 0;
     let mut contacts = 0;
     let mut best: f64 = 0.0;
     for _ in 0..3 {
-        let (start, mut n) = (Instant::now(), 0u64);
-        while start.elapsed() < Duration::from_secs(1) {
+        let (start, mut n) = (cpu_s(&wall), 0u64);
+        while cpu_s(&wall) - start < 0.5 {
             for _ in 0..1000 {
                 i += 1;
-                contacts = black_box(robot.step(circling(centre, i), &k))
-                    .contacts
-                    .len();
+                let state = black_box(robot.step(circling(centre, i), &k));
+                contacts = state.contacts.len();
             }
             n += 1000;
         }
-        best = best.max(n as f64 / start.elapsed().as_secs_f64());
+        best = best.max(n as f64 / (cpu_s(&wall) - start));
     }
     (best, contacts)
 }
 
-/// Control cycles per second of whole corner trials (seeds 1000–1002).
+/// Control cycles per CPU second of whole corner trials (seeds 1000–1002).
 fn our_trial_rate(world: &World) -> (f64, u64) {
     let parsed = phd_compiler::parse(CORNER);
     let Ok(plan) = phd_compiler::plan::lower(&parsed.file, CORNER) else {
@@ -88,13 +99,14 @@ fn our_trial_rate(world: &World) -> (f64, u64) {
     let cell = Cell::of(world.clone());
     let criteria = Criteria::of(&plan, &cell);
     let config = TrialConfig::default();
-    let (start, mut cycles, mut successes) = (Instant::now(), 0, 0);
+    let wall = Instant::now();
+    let (start, mut cycles, mut successes) = (cpu_s(&wall), 0, 0);
     for (i, seed) in (1000..1003).enumerate() {
         let r = task_trial(&plan, &cell, &criteria, &config, i, cell.misalignment(seed));
         cycles += r.cycles;
         successes += u64::from(r.success);
     }
-    (cycles as f64 / start.elapsed().as_secs_f64(), successes)
+    (cycles as f64 / (cpu_s(&wall) - start), successes)
 }
 
 fn mujoco_python() -> Option<PathBuf> {
@@ -121,7 +133,7 @@ fn mujoco_rates(world: &World, python: &Path) -> Result<serde_json::Value, Strin
         .arg(root.join("sim/mujoco/bench_mujoco.py"))
         .arg(&model)
         .args(reference.iter().map(|c| (c * 1e-3).to_string()))
-        .arg("3")
+        .arg("1.5")
         .output()
         .map_err(|e| format!("running {}: {e}", python.display()))?;
     if !out.status.success() {

@@ -15,14 +15,15 @@ import mujoco
 
 
 def rate(step, seconds):
-    """Steps per second of `step()` (which returns its step count), best of
-    three windows of `seconds` / 3."""
+    """Steps per CPU second of this thread (the machine may be shared) of
+    `step()` (which returns its step count), best of three windows of
+    `seconds` / 3."""
     best = 0.0
     for _ in range(3):
-        n, t0 = 0, time.perf_counter()
-        while time.perf_counter() - t0 < seconds / 3:
+        n, t0 = 0, time.thread_time()
+        while time.thread_time() - t0 < seconds / 3:
             n += step()
-        best = max(best, n / (time.perf_counter() - t0))
+        best = max(best, n / (time.thread_time() - t0))
     return best
 
 
