@@ -46,7 +46,7 @@ for world in $worlds; do
         outcome=$(grep -o ': done (\|: safe stop[^(]*\|: failed[^(]*' "$scene.run" | head -1 | tr -d ':( ' || true)
         "$python" -c 'import json,sys
 s=json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
-print(f"{s[\"goal_error_mm\"]:.1f} {s[\"peak_contact_force_n\"]:.1f} {s[\"peak_constraint_force_n\"]:.1f} {s[\"steps\"]} {s[\"steps_per_s\"]}")' "$scene.peer" \
+print("%.1f %.1f %.1f %d %s" % (s["goal_error_mm"], s["peak_contact_force_n"], s["peak_constraint_force_n"], s["steps"], s["steps_per_s"]))' "$scene.peer" \
           | sed "s/^/$world $arm $set $seed ${outcome:-none} /"
         t=$((t + 1))
       done
