@@ -12,6 +12,7 @@ mod ending;
 mod envelope;
 mod error;
 mod motion;
+mod recovery;
 mod subtask;
 
 pub use envelope::{envelope, windowed_speeds, Envelope};

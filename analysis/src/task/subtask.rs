@@ -16,6 +16,7 @@ use phd_demo::Demonstration;
 use super::ending::{ending, Ending};
 use super::envelope::windowed_speeds;
 use super::motion::{plan_with_buffer, surface_path};
+use super::recovery::default_recovery;
 use super::{SubtaskError, TaskOptions};
 use crate::contact::{analyze_contact_state, Configuration, StateSamples};
 use crate::free_space::guarded_subtask;
@@ -205,10 +206,22 @@ pub(super) fn build(
     )?;
     body.push(item(SubtaskItem::Until(until)));
     merge(&mut evidence, until_evidence);
+    let pressed = body
+        .iter()
+        .any(|i| matches!(i.kind, SubtaskItem::Comply(_)));
+    let recovery = match pressed {
+        true => Some(default_recovery(
+            &evidence,
+            opts.contact.buffer_mm,
+            speed_mm_s,
+        )?),
+        false => None,
+    };
     body.push(item(SubtaskItem::Evidence(Evidence {
         entries: evidence,
         span: Span::DETACHED,
     })));
+    body.extend(recovery);
     let guarded = Guarded {
         name: ident(&name),
         body: block(body),

@@ -374,20 +374,27 @@ impl SubtaskCheck<'_> {
                         .straight_move(at, to, None, STEP_MM, &self.options())
                 {
                     let span = Span::new(source.start as usize..source.end as usize);
-                    self.out.push(
-                        Diagnostic::error(
-                            Code::Unreachable,
-                            format!(
-                                "subtask `{}`: its recovery's retract from {} to {} is unreachable",
-                                self.name,
-                                fmt_point(&at),
-                                fmt_point(&to)
-                            ),
-                        )
-                        .with_label(span, failure.reason.to_string())
-                        .with_note(format!("it fails at {}", fmt_point(&failure.position_mm)))
-                        .with_help("retract less far, or towards the arm"),
-                    );
+                    // A retract along a direction starts where the failure
+                    // happens, known only at run time (where the workspace
+                    // check stops it): from a point of the script it is a
+                    // warning; a point to retract to is an error.
+                    let along = matches!(action, RecoveryAction::RetractAlong { .. });
+                    let mut d = Diagnostic::error(
+                        Code::Unreachable,
+                        format!(
+                            "subtask `{}`: its recovery's retract from {} to {} is unreachable",
+                            self.name,
+                            fmt_point(&at),
+                            fmt_point(&to)
+                        ),
+                    )
+                    .with_label(span, failure.reason.to_string())
+                    .with_note(format!("it fails at {}", fmt_point(&failure.position_mm)))
+                    .with_help("retract less far, or towards the arm");
+                    if along {
+                        d.severity = Severity::Warning;
+                    }
+                    self.out.push(d);
                     return;
                 }
                 at = to;
