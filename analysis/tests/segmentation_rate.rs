@@ -6,7 +6,8 @@
 //! linearly (the gripper held from the sample before), so they carry the
 //! same noise at a higher rate.
 //!
-//! Seeds: 1000–1004 (the tuning range).
+//! Seeds: 1000–1002 (the tuning range); `PHD_RATE_SEEDS=first-last` runs
+//! others (the figures reported were on 70000–70019).
 
 use phd_analysis::contact::GravityLoad;
 use phd_analysis::rate::to_analysis_rate;
@@ -94,7 +95,12 @@ fn compare(world: &str, seed: u64, rate_hz: f64) -> (usize, usize, f64) {
 
 #[test]
 fn corner_segments_alike_at_37_200_and_1000_hz() {
-    for seed in 1000..1003 {
+    let seeds = std::env::var("PHD_RATE_SEEDS").ok().and_then(|v| {
+        let (a, b) = v.split_once('-')?;
+        Some(a.parse::<u64>().ok()?..=b.parse::<u64>().ok()?)
+    });
+    let (mut within_all, mut total_all) = (0, 0);
+    for seed in seeds.unwrap_or(1000..=1002) {
         for rate in [200.0, 1000.0] {
             let (within, total, worst) = compare("corner", seed, rate);
             eprintln!("corner {seed} {rate} Hz: {within}/{total} within 50 ms, worst {worst:.3} s");
