@@ -407,3 +407,31 @@ fn a_panda_log_at_1_khz_records_drakes_poses_and_the_logged_wrench() {
     assert!(worst_p < 1e-4, "position off Drake's by {worst_p} mm");
     assert!(worst_f < 1e-4, "force off the logged wrench by {worst_f} N");
 }
+
+/// A placement writes the samples in the world frame: with the world's
+/// origin at [550, 0, 0] mm and turned 180°, x_world = 550 − x_base,
+/// y_world = −y_base (forces turned alike).
+#[test]
+fn a_placement_turns_the_samples_into_the_world_frame() {
+    let dir = tempfile::tempdir().expect("temp");
+    let (base, world) = (dir.path().join("base"), dir.path().join("world"));
+    ok(&record(&root().join(LOG), &base, &[]));
+    let placed = ["--world-origin-mm", "550,0,0", "--world-yaw-deg", "180"];
+    ok(&record(&root().join(LOG), &world, &placed));
+    let read = |d: &Path| {
+        let text = std::fs::read_to_string(d.join("demo_00.csv")).expect("csv");
+        phd_demo::read_csv(&text, "demo_00")
+            .expect("reads")
+            .demonstration
+            .samples
+    };
+    for (b, w) in read(&base).iter().zip(read(&world)) {
+        let p = [
+            550.0 - b.position_mm[0],
+            -b.position_mm[1],
+            b.position_mm[2],
+        ];
+        let f = [-b.force_n[0], -b.force_n[1], b.force_n[2]];
+        assert!(distance(w.position_mm, p) < 2e-4 && distance(w.force_n, f) < 2e-4);
+    }
+}

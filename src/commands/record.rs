@@ -6,9 +6,8 @@
 //! state its `SCHUNK_WSG_STATUS`; each gripper closing begins a
 //! demonstration and its opening ends it.
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use phd::pipeline::record;
-use phd_demo::Placement;
 use phd_record::live::{record_live, LiveLimits, Progress};
 use phd_record::{Recording, Source, SplitConfig, StreamReader};
 use phd_runtime::arm::ArmKind;
@@ -38,18 +37,13 @@ pub struct Args {
     /// The chain's tool link; default: the chain's only leaf.
     #[arg(long)]
     tip: Option<String>,
-    /// Where the world's origin lies in the robot base frame, mm (samples
-    /// are written in the world frame).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        allow_negative_numbers = true,
-        default_value = "0,0,0"
-    )]
-    world_origin_mm: Vec<f64>,
-    /// The world's rotation about the base z axis, degrees.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
-    world_yaw_deg: f64,
+    /// The world taught in (a built-in name or a TOML file): samples are
+    /// written in its frame, placed for the URDF's robot
+    /// (`[placements.ROBOT]`, else `[placement]`); default: the base frame.
+    #[arg(long)]
+    world: Option<String>,
+    #[command(flatten)]
+    placement: super::placement::PlacementArgs,
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
@@ -85,19 +79,16 @@ pub struct Args {
 }
 
 impl Args {
-    fn split_config(&self) -> Result<SplitConfig> {
-        let origin_mm = <[f64; 3]>::try_from(self.world_origin_mm.as_slice())
-            .map_err(|_| anyhow!("--world-origin-mm needs 3 coordinates"))?;
+    fn split_config(&self, robot_name: &str) -> Result<SplitConfig> {
+        let placement =
+            record::placement(self.world.as_deref(), robot_name, &self.placement.parse()?)?;
         Ok(SplitConfig {
             rest_window_s: self.rest_s,
             remove_bias: !self.keep_bias,
             force_range_n: self.force_range_n,
             contact_n: self.contact_n,
             max_bias_drift_n: self.max_bias_drift_n,
-            placement: Placement {
-                origin_mm,
-                yaw_deg: self.world_yaw_deg,
-            },
+            placement,
             ..SplitConfig::default()
         })
     }
@@ -105,7 +96,6 @@ impl Args {
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     phd::pipeline::files::check_output_folder(&args.out, args.force)?;
-    let config = args.split_config()?;
     let reader = record::reader(
         &args.arm,
         &args.robot,
@@ -113,6 +103,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.tip.as_deref(),
         args.grip_force_n,
     )?;
+    let config = args.split_config(&reader.chain().robot_name)?;
     let result = match (&args.log, &args.lcm) {
         (Some(log), _) => record::from_log(log, reader, &config).map(|r| (r, log_source(log))),
         (None, Some(url)) => live(url, reader, &config, args).map(|r| (r, format!("lcm {url}"))),

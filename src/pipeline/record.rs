@@ -24,6 +24,24 @@ pub fn reader(
     Ok(StreamReader::new(StreamConfig { arm, grip_force_n }, chain))
 }
 
+/// Where the samples are written: `world`'s placement for `robot_name`
+/// (`WorldSpec::placement_for`) with the flags' parts over it; the base
+/// frame (the identity) without a world.
+pub fn placement(
+    world: Option<&str>,
+    robot_name: &str,
+    flags: &phd_demo::PlacementOverride,
+) -> Result<phd_demo::Placement> {
+    let base = match world {
+        Some(w) => super::world::resolve(w)?
+            .0
+            .spec
+            .placement_for(Some(robot_name)),
+        None => phd_demo::Placement::default(),
+    };
+    Ok(flags.over(base))
+}
+
 /// The recording of an event log.
 pub fn from_log(
     log: &Path,
