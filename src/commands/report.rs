@@ -4,17 +4,24 @@
 //! script, robot base frame) and, if present, `DIR/analysis.json` (the
 //! analysis's segmentation: each subtask's samples in each demonstration)
 //! and `DIR/sim.json` (the Monte Carlo result of `phd sim --json`);
-//! phd::pipeline::report reads them, phd::report draws.
+//! phd::pipeline::report reads them, phd::report draws. `phd report --eval
+//! eval.json --out sets.html`: the page of a `phd eval --json` report, how
+//! success spreads over its demonstration sets.
 
 use anyhow::Result;
-use phd::pipeline::report::write_report;
+use phd::pipeline::report::{write_report, write_sets_report};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub struct Args {
     /// The artefact folder (demos/, task.phd, optionally sim.json).
-    dir: PathBuf,
+    #[arg(required_unless_present = "eval")]
+    dir: Option<PathBuf>,
+    /// Instead of a folder, a `phd eval --json` report: the page shows how
+    /// success spreads over its demonstration sets.
+    #[arg(long, conflicts_with_all = ["dir", "svg_dir"])]
+    eval: Option<PathBuf>,
     /// The HTML file to write.
     #[arg(long, default_value = "report.html")]
     out: PathBuf,
@@ -28,14 +35,20 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let policy = phd::pipeline::files::Overwrite::new(args.force).reading_folder(&args.dir);
+    let overwrite = phd::pipeline::files::Overwrite::new(args.force);
+    let (Some(dir), None) = (&args.dir, &args.eval) else {
+        let Some(json) = &args.eval else {
+            anyhow::bail!("give the artefact folder or --eval FILE");
+        };
+        phd::pipeline::files::check_output(&args.out, &overwrite.reading(json))?;
+        println!("{}", write_sets_report(json, &args.out)?);
+        return Ok(ExitCode::SUCCESS);
+    };
+    let policy = overwrite.reading_folder(dir);
     phd::pipeline::files::check_output(&args.out, &policy)?;
     if let Some(svg) = &args.svg_dir {
         phd::pipeline::files::check_output_folder(svg, args.force)?;
     }
-    println!(
-        "{}",
-        write_report(&args.dir, &args.out, args.svg_dir.as_deref())?
-    );
+    println!("{}", write_report(dir, &args.out, args.svg_dir.as_deref())?);
     Ok(ExitCode::SUCCESS)
 }

@@ -132,3 +132,19 @@ pub fn write_report(dir: &Path, out: &Path, svg_dir: Option<&Path>) -> Result<St
         }
     ))
 }
+
+/// Writes the page of a `phd eval --json` report (`json`) to `out`: the
+/// distribution of success over the sets; returns a one-line summary.
+pub fn write_sets_report(json: &Path, out: &Path) -> Result<String> {
+    let shown = json.display().to_string();
+    let text = std::fs::read_to_string(json).with_context(|| format!("cannot read {shown}"))?;
+    let report: phd_eval::sets::SetsReport = serde_json::from_str(&text)
+        .with_context(|| format!("{shown}: not a `phd eval --json` report"))?;
+    write_atomically(out, &crate::report::sets::page(&report, &shown))?;
+    Ok(format!(
+        "{}: {} sets of {}, success over sets from {shown}",
+        out.display(),
+        report.sets.len(),
+        report.run.world
+    ))
+}

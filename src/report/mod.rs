@@ -11,6 +11,7 @@
 
 mod forces;
 mod html;
+pub mod sets;
 mod success;
 mod views;
 
