@@ -119,9 +119,11 @@ fn holding_still_lowers_to_a_timer_only_when_the_profile_enables_ti() {
     let mut profile = common::profile();
     // Shipped profile: TI is unverified and not enabled.
     let ds = common::build_text("wait.phd", text, &profile).expect_err("needs TI");
-    assert!(ds
-        .iter()
-        .all(|d| d.code == phd_compiler::Code::UnverifiedCommand), "{ds:?}");
+    assert!(
+        ds.iter()
+            .all(|d| d.code == phd_compiler::Code::UnverifiedCommand),
+        "{ds:?}"
+    );
     profile.commands.unverified.push("TI".into());
     let file = common::build_text("wait.phd", text, &profile).expect("builds");
     // TI counts tenths of a second (MOVEMASTER.md §2): 2.5 s is TI 25.
