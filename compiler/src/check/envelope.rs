@@ -156,6 +156,9 @@ fn inside_workspace(
             ))
             .with_help("move the point into the box, or widen the workspace if the cell allows it"),
         );
+    }
+}
+
 /// A retract runs under the same supervision: at or above the speed limit
 /// the supervisor stops it as it starts (E0315).
 fn recovery_speeds(out: &mut Vec<Diagnostic>, owner: &str, r: &Recovery, limits: &Limits) {
