@@ -115,13 +115,17 @@ fn program_lines_are_numbered_from_one_without_gaps() {
 
 #[test]
 fn holding_still_lowers_to_a_timer_only_when_the_profile_enables_ti() {
-    let text = "task wait {\n  robot rv_m1\n  tool gripper at [0, 0, 110] mm\n\n  supervise {\n    force < 20 N\n    speed < 100 mm/s\n  }\n\n  guarded settle {\n    until time >= 2.5 s\n  }\n}\n";
+    let text = "task hold_still {\n  robot rv_m1\n  tool gripper at [0, 0, 110] mm\n\n  supervise {\n    force < 20 N\n    speed < 100 mm/s\n  }\n\n  guarded settle {\n    until time >= 2.5 s\n  }\n}\n";
     let mut profile = common::profile();
     // Shipped profile: TI is unverified and not enabled.
     let ds = common::build_text("wait.phd", text, &profile).expect_err("needs TI");
-    assert!(ds
-        .iter()
-        .all(|d| d.code == phd_compiler::Code::UnverifiedCommand));
+    assert!(
+        ds.iter()
+            .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
+            .all(|d| d.code == phd_compiler::Code::UnverifiedCommand),
+        "{:?}",
+        ds.iter().map(|d| d.code.id()).collect::<Vec<_>>()
+    );
     profile.commands.unverified.push("TI".into());
     let file = common::build_text("wait.phd", text, &profile).expect("builds");
     // TI counts tenths of a second (MOVEMASTER.md §2): 2.5 s is TI 25.

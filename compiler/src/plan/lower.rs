@@ -135,7 +135,8 @@ impl Scope {
 /// Lowers a file that parsed and checked without errors.
 pub fn lower(file: &ast::File, source: &str) -> Result<Plan, LowerError> {
     let problems = check::check(file);
-    if !problems.is_empty() {
+    // Warnings (an action after `stop`, E0316) leave a plan to lower.
+    if crate::diagnostics::has_errors(&problems) {
         return Err(LowerError::NotChecked(problems));
     }
     let task = file.task.as_ref().ok_or(LowerError::NoTask)?;

@@ -54,6 +54,8 @@ pub enum Command {
     GripClose,
     /// `PD n, x, y, z, p, r`: define position n.
     PositionDefine(u32, Pose),
+    /// `HE n`: store the current pose as position n.
+    Here(u32),
     /// `PC n`: clear position n.
     PositionClear(u32),
     /// `MO n, O|C`: joint-interpolated move to position n.
@@ -103,6 +105,7 @@ pub const MNEMONICS: &[(&str, bool, bool)] = &[
     ("GC", true, false),
     ("PD", true, false),
     ("PC", true, false),
+    ("HE", true, false),
     ("MO", true, false),
     ("MS", true, false),
     ("MP", true, false),
@@ -136,6 +139,7 @@ impl Command {
             Command::GripClose => "GC",
             Command::PositionDefine(..) => "PD",
             Command::PositionClear(_) => "PC",
+            Command::Here(_) => "HE",
             Command::Move(..) => "MO",
             Command::MoveStraight(..) => "MS",
             Command::MovePose(_) => "MP",
@@ -190,7 +194,7 @@ impl fmt::Display for Command {
             Command::ToolLength(mm) => write!(f, "{m} {mm}"),
             Command::GripForce(s, r, t) => write!(f, "{m} {s}, {r}, {t}"),
             Command::PositionDefine(n, p) => write!(f, "{m} {n}, {}", pose(p)),
-            Command::PositionClear(n) => write!(f, "{m} {n}"),
+            Command::PositionClear(n) | Command::Here(n) => write!(f, "{m} {n}"),
             Command::Move(n, h) => write!(f, "{m} {n}, {}", h.letter()),
             Command::MoveStraight(n, k, h) => write!(f, "{m} {n}, {k}, {}", h.letter()),
             Command::MovePose(p) => write!(f, "{m} {}", pose(p)),
@@ -299,13 +303,14 @@ pub fn parse_command(text: &str) -> Result<Command, SyntaxError> {
                 _ => Command::End,
             }
         }
-        "RN" | "SP" | "TL" | "PC" | "GT" | "TI" | "RC" | "DC" | "CP" => {
+        "RN" | "SP" | "TL" | "PC" | "GT" | "TI" | "RC" | "DC" | "CP" | "HE" => {
             count(m, &a, 1)?;
             match m {
                 "RN" => Command::Run(int(m, a[0])?),
                 "SP" => Command::Speed(int(m, a[0])?),
                 "TL" => Command::ToolLength(int(m, a[0])?),
                 "PC" => Command::PositionClear(int(m, a[0])?),
+                "HE" => Command::Here(int(m, a[0])?),
                 "GT" => Command::Goto(int(m, a[0])?),
                 "RC" => Command::Repeat(int(m, a[0])?),
                 "DC" => Command::DecrementCounter(int(m, a[0])?),

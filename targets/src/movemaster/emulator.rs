@@ -126,7 +126,7 @@ impl Checker<'_> {
                 self.pose(pose);
             }
             Command::MovePose(pose) => self.pose(pose),
-            Command::PositionClear(n) | Command::Move(n, _) => self.position(*n),
+            Command::PositionClear(n) | Command::Move(n, _) | Command::Here(n) => self.position(*n),
             Command::MoveStraight(n, k, _) => {
                 self.position(*n);
                 self.range("interpolation points", *k, 1, 99);
@@ -201,6 +201,9 @@ pub fn load(text: &str, profile: &Profile, arm: Option<&Arm>) -> Result<Loaded, 
                     );
                 }
             }
+        }
+        if let Command::Here(n) = &command {
+            defined.insert(*n);
         }
         if let Command::Move(n, _) | Command::MoveStraight(n, ..) = &command {
             used.push((ck.line, *n));

@@ -101,6 +101,9 @@ pub fn execute(
                     break;
                 }
             }
+            Command::Here(k) => {
+                positions.insert(*k, arm_state.pose);
+            }
             Command::GripOpen => cell.grip(false),
             Command::GripClose => cell.grip(true),
             Command::TestBit { on, bit, line: to } if cell.input(*bit) == *on => {

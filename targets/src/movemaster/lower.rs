@@ -7,10 +7,11 @@
 
 use super::command::{Command, Hand, Pose};
 use super::reach::Arm;
+use super::recovery::{returns_to_start, Pending};
 use crate::profile::{Profile, StepLowering};
 use nalgebra::Vector3;
 use phd_compiler::check::robot::same_robot;
-use phd_compiler::plan::{Plan, Source, Step};
+use phd_compiler::plan::{Plan, Recovery, Source, Step};
 use phd_compiler::{Code, Diagnostic, Span};
 
 /// The script span of a plan element, for a diagnostic's label.
@@ -33,6 +34,8 @@ pub enum Origin {
     Press { subtask: Source },
     /// The subtask as a whole (a bound from the profile, not the script).
     Subtask { subtask: Source },
+    /// A statement with its own span (a recovery action).
+    Statement { source: Source },
 }
 
 impl Origin {
@@ -42,6 +45,7 @@ impl Origin {
             | Origin::Until { subtask, .. }
             | Origin::Press { subtask }
             | Origin::Subtask { subtask } => subtask,
+            Origin::Statement { source } => source,
         }
     }
 }
@@ -165,6 +169,13 @@ pub(super) struct Lowering<'a> {
     pub(super) speed: Option<u8>,
     pub fail: Label,
     pub(super) fail_used: bool,
+    /// The current subtask's recovery (its own, else the task's).
+    pub(super) recovery: Option<Recovery>,
+    /// Recovery blocks failures jump to, written after the program.
+    pub(super) pending: Vec<Pending>,
+    /// The position `HE` stores each subtask's start in, when a recovery
+    /// goes back there.
+    pub(super) start_position: Option<u32>,
     /// Program lines the steps unrolled so far: checked before each
     /// unrolling, so `until distance >= 1e308 mm` is refused instead of
     /// generated (a program a little too long is counted exactly by
@@ -259,7 +270,8 @@ impl<'a> Lowering<'a> {
             }
         }
         let n = self.positions.len() as u32 + 1;
-        if n == self.profile.memory.positions + 1 {
+        let reserved = u32::from(self.start_position.is_some());
+        if n == self.profile.memory.positions + 1 - reserved {
             self.diagnostics.push(
                 Diagnostic::error(
                     Code::TooManyPositions,
@@ -438,10 +450,10 @@ impl<'a> Lowering<'a> {
 
     pub(super) fn jump_fail(&mut self, source: Source) {
         self.need("GT", source);
-        self.fail_used = true;
+        let to = self.failure_label();
         self.ops
             .push(Op::Trace(Origin::Subtask { subtask: source }));
-        self.ops.push(Op::Jump(self.fail));
+        self.ops.push(Op::Jump(to));
     }
 }
 
@@ -465,6 +477,9 @@ pub fn lower(
         speed: None,
         fail: 0,
         fail_used: false,
+        recovery: None,
+        pending: Vec::new(),
+        start_position: returns_to_start(plan).then_some(profile.memory.positions),
         step_lines: 0,
     };
     l.fail = l.label();
@@ -521,7 +536,10 @@ pub fn lower(
     let mut at = None;
     for step in &plan.steps {
         match step {
-            Step::Subtask(s) => l.subtask(s, &mut at),
+            Step::Subtask(s) => {
+                l.recovery = plan.recovery_for(s).cloned();
+                l.subtask(s, &mut at)
+            }
             Step::Grip { close, source } => {
                 let what = if *close { "close" } else { "open" };
                 l.ops.push(Op::Comment(format!(
@@ -553,6 +571,7 @@ pub fn lower(
         l.ops.push(Op::Mark(l.fail));
         l.cmd(Command::End);
     }
+    l.recovery_blocks(script_name);
     if l.diagnostics.is_empty() {
         Ok(Lowered {
             tool_length_mm,

@@ -11,6 +11,7 @@ pub mod fnv;
 pub mod lower;
 mod motion;
 pub mod reach;
+mod recovery;
 pub mod serial;
 mod termination;
 pub mod trace;

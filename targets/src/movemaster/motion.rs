@@ -18,6 +18,7 @@ impl Lowering<'_> {
             "subtask {} ({name}:{file_line})",
             s.name
         )));
+        self.mark_start(s.source);
         self.set_speed(s.speed_mm_s);
         let Some(tests) = tests_for(self, s) else {
             return;

@@ -41,6 +41,12 @@ impl<'a> Resolver<'a> {
             start: at.start,
             end: at.end,
         };
+        if let Origin::Statement { source } = origin {
+            return Span {
+                start: source.start,
+                end: source.end,
+            };
+        }
         let Some(g) = self.subtask(at.start) else {
             return whole;
         };
@@ -72,7 +78,7 @@ impl<'a> Resolver<'a> {
                     _ => None,
                 })
                 .next(),
-            Origin::Subtask { .. } => None,
+            Origin::Subtask { .. } | Origin::Statement { .. } => None,
         };
         found.unwrap_or(whole)
     }
