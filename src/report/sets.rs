@@ -197,6 +197,7 @@ mod tests {
                 sets: 4,
                 world_range: false,
             },
+            None,
             vec![
                 set(0, evaluated(10, 2)),
                 set(1, evaluated(3, 0)),

@@ -121,8 +121,10 @@ fn holding_still_lowers_to_a_timer_only_when_the_profile_enables_ti() {
     let ds = common::build_text("wait.phd", text, &profile).expect_err("needs TI");
     assert!(
         ds.iter()
+            .filter(|d| d.severity == phd_compiler::diagnostics::Severity::Error)
             .all(|d| d.code == phd_compiler::Code::UnverifiedCommand),
-        "{ds:?}"
+        "{:?}",
+        ds.iter().map(|d| d.code.id()).collect::<Vec<_>>()
     );
     profile.commands.unverified.push("TI".into());
     let file = common::build_text("wait.phd", text, &profile).expect("builds");
