@@ -4,6 +4,7 @@
 //! and bounded memory. The long run is
 //! `cargo run --release --example fuzz_pipeline -- 1000000`.
 
+#[allow(unused_imports)] // the long-run example includes this file for `seeds` only
 use phd::fuzz::{peak_memory_bytes, Harness};
 use std::path::Path;
 
