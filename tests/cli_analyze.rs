@@ -72,9 +72,36 @@ fn analyze_obstacles2d() {
 
 /// The numbers of `[` … `]` triples in a script's statements (not its
 /// comments), in order.
+/// The lines of a script with each `in start` path cut to its first and
+/// last point. A relative path's interior vertices come from the free-space
+/// analysis of the demonstrations compared from their starts, which is not
+/// equivariant under a turn of the frame (a different vertex count), so
+/// only its ends, which are demonstrated displacements, must correspond.
+fn ends_of_relative_paths(text: &str) -> Vec<&str> {
+    let (mut out, mut path): (Vec<&str>, Option<Vec<&str>>) = (Vec::new(), None);
+    for line in text.lines() {
+        match path.as_mut() {
+            None if line.trim() == "path [" => path = Some(Vec::new()),
+            None => out.push(line),
+            Some(points) if line.trim_start().starts_with("] mm") => {
+                let keep = if line.contains("in start") && points.len() > 2 {
+                    vec![points[0], points[points.len() - 1]]
+                } else {
+                    points.clone()
+                };
+                out.extend(keep);
+                out.push(line);
+                path = None;
+            }
+            Some(points) => points.push(line),
+        }
+    }
+    out
+}
+
 fn triples(text: &str) -> Vec<[f64; 3]> {
-    let code: String = text
-        .lines()
+    let code: String = ends_of_relative_paths(text)
+        .into_iter()
         .filter(|l| !l.trim_start().starts_with("//"))
         .collect::<Vec<_>>()
         .join("\n");
