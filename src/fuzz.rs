@@ -68,41 +68,15 @@ const EXTREMES: &[&str] = &[
     "360",
 ];
 
-/// Words a script is made of, and a few it should not contain.
+/// Words a script is made of besides the keywords (the parser's list,
+/// picked by `word`), and a few it should not contain.
 const WORDS: &[&str] = &[
-    "task",
-    "robot",
-    "tool",
-    "at",
-    "supervise",
-    "guarded",
-    "comply",
-    "in",
-    "stiffness",
-    "force",
-    "along",
-    "into",
-    "path",
-    "buffer",
-    "move",
-    "to",
-    "speed",
-    "until",
-    "or",
-    "velocity",
-    "distance",
-    "within",
-    "of",
-    "evidence",
-    "grip",
     "open",
     "close",
     "time",
-    "workspace",
     "world",
     "surface",
     "edge",
-    "tool",
     "normal",
     "direction",
     "across",
@@ -132,6 +106,15 @@ const WORDS: &[&str] = &[
     "ur5",
     "panda",
 ];
+
+/// A keyword or another word, as a script is made of.
+fn word(rng: &mut Rng) -> &'static str {
+    if rng.below(2) == 0 {
+        rng.pick(phd_compiler::syntax::KEYWORDS)
+    } else {
+        rng.pick(WORDS)
+    }
+}
 
 const PUNCT: &[&str] = &[
     "{", "}", "[", "]", "(", ")", ",", "<", "<=", ">", ">=", "=", "/", "//", "/*", "\n",
@@ -188,16 +171,16 @@ const MAX_TEXT_BYTES: usize = 64 << 10;
 fn mutate_once(text: &str, rng: &mut Rng) -> String {
     let toks = tokens(text);
     if toks.is_empty() {
-        return format!("{text}{}", rng.pick(WORDS));
+        return format!("{text}{}", word(rng));
     }
     let (a, b, kind) = toks[rng.below(toks.len())];
     let replace = |with: &str| format!("{}{with}{}", &text[..a], &text[b..]);
     match rng.below(10) {
         0..=2 if kind == Kind::Number => replace(rng.pick(EXTREMES)),
-        0..=2 => replace(rng.pick(WORDS)),
+        0..=2 => replace(word(rng)),
         3 => replace(rng.pick(PUNCT)),
         4 => replace(""),
-        5 => format!("{} {}{}", &text[..a], rng.pick(WORDS), &text[a..]),
+        5 => format!("{} {}{}", &text[..a], word(rng), &text[a..]),
         6 => lines(text, rng, |lines, i, _| {
             lines.remove(i);
         }),
