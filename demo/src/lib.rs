@@ -8,14 +8,12 @@
 //! and readers, so the caller decides where files come from.
 
 pub mod csv;
-pub mod decimate;
 pub mod error;
 pub mod metadata;
 pub mod placement;
 pub mod truth;
 
 pub use csv::{read_csv, read_csv_from, write_csv, DemoFile};
-pub use decimate::{decimate, Decimation, MAX_ANALYSIS_RATE_HZ};
 pub use error::{DemoError, ErrorCode};
 pub use metadata::Metadata;
 pub use placement::{Placement, PlacementOverride};

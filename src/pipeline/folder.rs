@@ -5,9 +5,7 @@
 
 use anyhow::{bail, Context, Result};
 use phd_analysis::contact::GravityLoad;
-use phd_demo::{
-    decimate, DemoFile, Demonstration, GroundTruth, Misalignment, MAX_ANALYSIS_RATE_HZ,
-};
+use phd_demo::{DemoFile, Demonstration, GroundTruth, Misalignment};
 use std::path::{Path, PathBuf};
 
 /// One demonstration of the folder, with its ground truth if it has one.
@@ -79,16 +77,23 @@ pub struct DemoFolder {
 
 impl DemoFolder {
     /// Reads every CSV of `dir` (in name order), its sidecars and world;
-    /// a demonstration faster than [`MAX_ANALYSIS_RATE_HZ`] is decimated
-    /// to it as soon as it is read, so only one is ever held at full rate.
+    /// a demonstration faster than the analysis's rate range is averaged
+    /// down to it (`phd_analysis::rate`) as soon as it is read, so only one
+    /// is ever held at full rate.
     pub fn read(dir: &Path) -> Result<DemoFolder> {
         let mut decimated = Vec::new();
         let demos = csv_paths(dir)?
             .iter()
             .map(|p| {
                 let mut file = read_one(p)?;
-                if let Some(d) = decimate(&mut file, MAX_ANALYSIS_RATE_HZ) {
-                    decimated.push(format!("{}: {d}", p.display()));
+                let of = file.demonstration.samples.len();
+                file.demonstration = phd_analysis::rate::to_analysis_rate(&file.demonstration);
+                let kept = file.demonstration.samples.len();
+                if kept < of {
+                    decimated.push(format!(
+                        "{}: {of} samples averaged into {kept} (the analysis holds from 25 to 60 Hz)",
+                        p.display()
+                    ));
                 }
                 Ok(file)
             })
