@@ -19,11 +19,9 @@ pub struct Demo {
 }
 
 impl Demo {
-    /// A demonstration as the analysis takes it: a recording faster than
-    /// the analysis's rate range (an arm's 200 Hz or 1 kHz) decimated to
-    /// it (`phd_analysis::rate`); the simulator's 37 Hz is kept as is.
-    pub fn new(mut file: DemoFile, truth: Option<GroundTruth>) -> Result<Demo> {
-        file.demonstration = phd_analysis::rate::to_analysis_rate(&file.demonstration);
+    /// A demonstration with the tool weight to remove from it; its rate is
+    /// already the analysis's ([`DemoFolder::read`] brings it there).
+    pub fn new(file: DemoFile, truth: Option<GroundTruth>) -> Result<Demo> {
         let gravity = match &truth {
             Some(t) => GravityLoad {
                 tool_mass_kg: t.tool_mass_kg,
