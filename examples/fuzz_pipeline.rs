@@ -5,12 +5,8 @@
 //! Under a memory limit: `cargo build --release --example fuzz_pipeline &&
 //! (ulimit -v 2000000; target/release/examples/fuzz_pipeline 1000000)`.
 
-use phd::fuzz::{peak_memory_bytes, Harness};
+use phd::fuzz::{peak_memory_bytes, seed_scripts, Harness};
 use std::path::Path;
-
-#[path = "../tests/fuzz_pipeline.rs"]
-#[allow(dead_code)]
-mod ci;
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -18,7 +14,7 @@ fn main() {
     let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(70_000);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let urdf = std::fs::read_to_string(root.join("targets/robots/rv_m1.urdf")).expect("urdf");
-    let harness = Harness::new(&urdf, ci::seeds(root));
+    let harness = Harness::new(&urdf, seed_scripts(root).expect("seed scripts"));
     // A panic is a finding, reported below: keep the default hook quiet.
     std::panic::set_hook(Box::new(|_| {}));
     let report = harness.run(seed, cases, |r| {

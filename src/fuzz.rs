@@ -472,3 +472,21 @@ pub fn peak_memory_bytes() -> u64 {
         .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
         .map_or(0, |kb| kb * 1024)
 }
+
+/// The scripts mutations start from: the examples, the arm scripts and
+/// every checker case file below the repository `root`, in name order.
+pub fn seed_scripts(root: &std::path::Path) -> std::io::Result<Vec<String>> {
+    let mut files = Vec::new();
+    for dir in ["examples/tasks", "tests/arm", "compiler/tests/cases/check"] {
+        let mut found = Vec::new();
+        for entry in std::fs::read_dir(root.join(dir))? {
+            let path = entry?.path();
+            if path.extension().is_some_and(|e| e == "phd") {
+                found.push(path);
+            }
+        }
+        found.sort();
+        files.extend(found);
+    }
+    files.iter().map(std::fs::read_to_string).collect()
+}

@@ -4,35 +4,14 @@
 //! and bounded memory. The long run is
 //! `cargo run --release --example fuzz_pipeline -- 1000000`.
 
-#[allow(unused_imports)] // the long-run example includes this file for `seeds` only
-use phd::fuzz::{peak_memory_bytes, Harness};
+use phd::fuzz::{peak_memory_bytes, seed_scripts, Harness};
 use std::path::Path;
-
-/// The scripts mutations start from: the examples, the arm scripts and
-/// every checker case file.
-pub fn seeds(root: &Path) -> Vec<String> {
-    let mut files = Vec::new();
-    for dir in ["examples/tasks", "tests/arm", "compiler/tests/cases/check"] {
-        let mut found: Vec<_> = std::fs::read_dir(root.join(dir))
-            .expect("seed folder")
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .filter(|p| p.extension().is_some_and(|e| e == "phd"))
-            .collect();
-        found.sort();
-        files.extend(found);
-    }
-    files
-        .iter()
-        .map(|p| std::fs::read_to_string(p).expect("seed"))
-        .collect()
-}
 
 #[test]
 fn mutated_scripts_break_no_stage() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let urdf = std::fs::read_to_string(root.join("targets/robots/rv_m1.urdf")).expect("urdf");
-    let harness = Harness::new(&urdf, seeds(root));
+    let harness = Harness::new(&urdf, seed_scripts(root).expect("seed scripts"));
     // Campaign seed 1000 (the tuning range); 300 cases run in seconds.
     let report = harness.run(1000, 300, |_| {});
     eprintln!(
