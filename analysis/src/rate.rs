@@ -41,14 +41,14 @@ pub fn decimation(rate_hz: f64) -> usize {
 /// The demonstration at the analysis's rate: unchanged within the range,
 /// else each group of [`decimation`] samples averaged into one (time,
 /// position and force; the gripper as the group's middle sample reads).
-pub fn to_analysis_rate(demo: &Demonstration) -> Demonstration {
-    let k = median_rate_hz(demo).map_or(1, decimation);
+pub fn to_analysis_rate(demo: Demonstration) -> Demonstration {
+    let k = median_rate_hz(&demo).map_or(1, decimation);
     if k == 1 {
-        return demo.clone();
+        return demo;
     }
     let samples = demo.samples.chunks(k).map(mean).collect();
     Demonstration {
-        name: demo.name.clone(),
+        name: demo.name,
         samples,
     }
 }
@@ -91,7 +91,7 @@ mod tests {
         assert_eq!(decimation(37.0), 1);
         assert_eq!(decimation(200.0), 5);
         assert_eq!(decimation(1000.0), 27);
-        let d = to_analysis_rate(&line(200.0, 400));
+        let d = to_analysis_rate(line(200.0, 400));
         assert_eq!(d.samples.len(), 80);
         let rate = median_rate_hz(&d).expect("rate");
         assert!((rate - 40.0).abs() < 1e-6, "{rate}");
@@ -106,6 +106,6 @@ mod tests {
             "{}",
             first_closed.t_s
         );
-        assert_eq!(to_analysis_rate(&line(37.0, 50)), line(37.0, 50));
+        assert_eq!(to_analysis_rate(line(37.0, 50)), line(37.0, 50));
     }
 }

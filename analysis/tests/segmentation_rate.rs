@@ -78,7 +78,7 @@ fn compare(world: &str, seed: u64, rate_hz: f64) -> (usize, usize, f64) {
     let slow: Vec<Demonstration> = sets.iter().map(|(d, _)| d.clone()).collect();
     let fast: Vec<Demonstration> = slow
         .iter()
-        .map(|d| to_analysis_rate(&resampled(d, rate_hz)))
+        .map(|d| to_analysis_rate(resampled(d, rate_hz)))
         .collect();
     let (a, b) = (boundaries(&slow, &opts), boundaries(&fast, &opts));
     let (mut within, mut total, mut worst) = (0, 0, 0.0_f64);
@@ -99,7 +99,6 @@ fn corner_segments_alike_at_37_200_and_1000_hz() {
         let (a, b) = v.split_once('-')?;
         Some(a.parse::<u64>().ok()?..=b.parse::<u64>().ok()?)
     });
-    let (mut within_all, mut total_all) = (0, 0);
     for seed in seeds.unwrap_or(1000..=1002) {
         for rate in [200.0, 1000.0] {
             let (within, total, worst) = compare("corner", seed, rate);

@@ -85,7 +85,7 @@ impl DemoFolder {
             .map(|p| {
                 let mut file = read_one(p)?;
                 let of = file.demonstration.samples.len();
-                file.demonstration = phd_analysis::rate::to_analysis_rate(&file.demonstration);
+                file.demonstration = phd_analysis::rate::to_analysis_rate(file.demonstration);
                 let kept = file.demonstration.samples.len();
                 if kept < of {
                     decimated.push(format!(
