@@ -329,6 +329,7 @@ impl Printer {
                 }
             }],
             SubtaskItem::Speed(q) => vec![format!("speed {}", quantity(q))],
+            SubtaskItem::Limit(l) => vec![format!("limit distance {}", quantity(&l.distance))],
             SubtaskItem::Until(u) => {
                 let preds: Vec<String> = u.predicates.iter().map(predicate).collect();
                 let flat = format!("until {}", preds.join(" or "));

@@ -284,6 +284,7 @@ fn subtask_item() -> impl Strategy<Value = SubtaskItem> {
         })),
         vec(entry, 0..12).prop_map(|entries| SubtaskItem::Evidence(Evidence { entries, span: S })),
         recovery().prop_map(SubtaskItem::Recovery),
+        quantity().prop_map(|distance| SubtaskItem::Limit(SubtaskLimit { distance, span: S })),
     ]
 }
 

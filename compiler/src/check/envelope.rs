@@ -56,8 +56,9 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let Some(task) = &file.task else { return out };
     let Some(limits) = limits(task) else {
-        for (g, _) in subtasks(file, plan) {
+        for (g, s) in subtasks(file, plan) {
             can_end(&mut out, g);
+            limit_before_end(&mut out, g, s);
         }
         out.push(
             Diagnostic::error(Code::MissingSupervise, format!("task `{}` has no `supervise` block", task.name.name))
@@ -68,6 +69,7 @@ pub fn check(file: &File, plan: &Plan) -> Vec<Diagnostic> {
     };
     for (g, s) in subtasks(file, plan) {
         can_end(&mut out, g);
+        limit_before_end(&mut out, g, s);
         for item in &g.body.items {
             match &item.kind {
                 SubtaskItem::Comply(c) => nominal_force(&mut out, &g.name.name, c, &limits),
@@ -241,6 +243,55 @@ pub(super) fn can_end(out: &mut Vec<Diagnostic>, g: &Guarded) {
         )
         .with_label(span, "cannot end")
         .with_help(help),
+    );
+}
+
+/// A `limit distance` the subtask reaches before its `until distance` can
+/// hold, or before a point of a path relative to its start (E0317): such a
+/// subtask can only fail.
+fn limit_before_end(out: &mut Vec<Diagnostic>, g: &Guarded, s: &crate::plan::Subtask) {
+    let Some(limit_mm) = s.distance_limit_mm else {
+        return;
+    };
+    let ends = s.until.iter().filter_map(|t| match t {
+        Termination::Distance { threshold_mm, .. } => Some(*threshold_mm),
+        _ => None,
+    });
+    let relative = match &s.motion {
+        Motion::Path {
+            frame: PointFrame::Constraint,
+            points_mm,
+            ..
+        } => points_mm.iter().map(|p| p.norm()).collect(),
+        Motion::To {
+            frame: PointFrame::Constraint,
+            point_mm,
+        } => vec![point_mm.norm()],
+        _ => Vec::new(),
+    };
+    let (what, at_mm) = match ends.fold(f64::NAN, f64::max) {
+        d if d >= limit_mm => ("its `until distance`", d),
+        _ => match relative.into_iter().fold(f64::NAN, f64::max) {
+            d if d >= limit_mm => ("a point of its relative motion", d),
+            _ => return,
+        },
+    };
+    let span = g.body.items.iter().find_map(|i| match &i.kind {
+        SubtaskItem::Limit(l) => Some(l.span),
+        _ => None,
+    });
+    out.push(
+        Diagnostic::error(
+            Code::LimitBeforeEnd,
+            format!(
+                "subtask `{}` fails at its `limit distance` {} mm before {what} at {} mm",
+                g.name.name,
+                number(limit_mm),
+                number(at_mm)
+            ),
+        )
+        .with_label(span.unwrap_or(g.name.span), "reached first")
+        .with_help("raise the limit past where the subtask ends, or end it sooner"),
     );
 }
 

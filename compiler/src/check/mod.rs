@@ -357,6 +357,10 @@ impl Checker {
                     self.once(&mut seen, "`on failure`", item.span, &scope_name);
                     self.recovery(r, &scope);
                 }
+                SubtaskItem::Limit(l) => {
+                    self.once(&mut seen, "`limit`", item.span, &scope_name);
+                    self.positive(&l.distance, "the distance limit", LENGTH, false);
+                }
                 SubtaskItem::Error => {}
             }
         }

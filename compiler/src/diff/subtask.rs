@@ -17,6 +17,7 @@ pub(super) struct Slots<'a> {
     pub until: Option<&'a Until>,
     pub evidence: Option<&'a Evidence>,
     pub recovery: Option<&'a Recovery>,
+    pub limit: Option<&'a SubtaskLimit>,
 }
 
 impl<'a> Slots<'a> {
@@ -32,6 +33,7 @@ impl<'a> Slots<'a> {
                 SubtaskItem::Until(u) => s.until = s.until.or(Some(u)),
                 SubtaskItem::Evidence(e) => s.evidence = s.evidence.or(Some(e)),
                 SubtaskItem::Recovery(r) => s.recovery = s.recovery.or(Some(r)),
+                SubtaskItem::Limit(l) => s.limit = s.limit.or(Some(l)),
                 SubtaskItem::Error => {}
             }
         }
@@ -47,6 +49,7 @@ impl<'a> Slots<'a> {
             self.until.is_some() || other.until.is_some(),
             self.evidence.is_some() || other.evidence.is_some(),
             self.recovery.is_some() || other.recovery.is_some(),
+            self.limit.is_some() || other.limit.is_some(),
         ]
         .iter()
         .filter(|&&p| p)
@@ -70,6 +73,16 @@ pub(super) fn compare(a: &Slots<'_>, b: &Slots<'_>) -> Vec<Change> {
     }
     comply::compare(&mut out, a.comply, b.comply);
     termination::until(&mut out, a.until, b.until);
+    match (a.limit.map(|l| &l.distance), b.limit.map(|l| &l.distance)) {
+        (Some(x), Some(y)) if quantity_eq(x, y) => {}
+        (None, None) => {}
+        (x, y) => out.push(change(
+            Part::Until,
+            "limit distance",
+            x.map(|q| show_quantity(q, y)),
+            y.map(|q| show_quantity(q, x)),
+        )),
+    }
     evidence(&mut out, a.evidence, b.evidence);
     super::recovery::compare(&mut out, a.recovery, b.recovery);
     out

@@ -220,6 +220,7 @@ fn subtask(g: &ast::Guarded, source: Source, src: &dyn Fn(crate::Span) -> Source
         until: Vec::new(),
         evidence: BTreeMap::new(),
         recovery: None,
+        distance_limit_mm: None,
     };
     for item in &g.body.items {
         match &item.kind {
@@ -263,6 +264,7 @@ fn subtask(g: &ast::Guarded, source: Source, src: &dyn Fn(crate::Span) -> Source
             ast::SubtaskItem::Recovery(r) => {
                 s.recovery = Some(recovery(r, &scope, src, src(item.span)))
             }
+            ast::SubtaskItem::Limit(l) => s.distance_limit_mm = Some(q(&l.distance)),
             ast::SubtaskItem::Comply(_) | ast::SubtaskItem::Error => {}
         }
     }

@@ -88,6 +88,9 @@ pub struct Subtask {
     pub evidence: BTreeMap<String, f64>,
     /// The subtask's own `on failure`.
     pub recovery: Option<Recovery>,
+    /// `limit distance`: the distance from the subtask's start at which it
+    /// fails (into its recovery), mm.
+    pub distance_limit_mm: Option<f64>,
 }
 
 /// `on failure { … }`, lowered: actions in order, each a motion the robot

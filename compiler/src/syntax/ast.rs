@@ -210,7 +210,19 @@ pub enum SubtaskItem {
     Evidence(Evidence),
     /// What to do when this subtask fails.
     Recovery(Recovery),
+    /// `limit distance 120 mm`: past it the subtask fails.
+    Limit(SubtaskLimit),
     Error,
+}
+
+/// `limit distance 120 mm`: how far the tool point may get from where the
+/// subtask started (the measure of the `distance` predicate). Reaching it
+/// *fails* the subtask, into its `on failure` (else the task's, else a safe
+/// stop), where an `until distance` would end it normally.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubtaskLimit {
+    pub distance: Quantity,
+    pub span: Span,
 }
 
 /// `comply in surface(normal [..]) { … }`: compliance in a constraint frame.

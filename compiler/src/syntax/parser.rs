@@ -43,6 +43,7 @@ pub const KEYWORDS: &[&str] = &[
     "retract",
     "wait",
     "stop",
+    "limit",
 ];
 
 /// Keywords that begin a statement: where recovery after an error resumes.
@@ -64,6 +65,7 @@ const STATEMENT_STARTS: &[&str] = &[
     "retract",
     "wait",
     "stop",
+    "limit",
 ];
 
 pub fn is_keyword(word: &str) -> bool {
@@ -560,6 +562,15 @@ where
                 span: sp(e.span()),
             })
         });
+    let limit = kw("limit")
+        .ignore_then(kw("distance").labelled("`distance`"))
+        .ignore_then(quantity())
+        .map_with(|distance, e| {
+            SubtaskItem::Limit(SubtaskLimit {
+                distance,
+                span: sp(e.span()),
+            })
+        });
     let item = choice((
         comply().map(SubtaskItem::Comply),
         path,
@@ -568,8 +579,9 @@ where
         until,
         evidence,
         recovery().map(SubtaskItem::Recovery),
+        limit,
     ))
-    .labelled("subtask statement (comply, path, move, speed, until, evidence, on failure)");
+    .labelled("subtask statement (comply, path, move, speed, until, limit, evidence, on failure)");
     kw("guarded")
         .ignore_then(ident())
         .then(block(item, SubtaskItem::Error))
