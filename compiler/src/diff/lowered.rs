@@ -64,6 +64,7 @@ impl Plans {
                         .zip(&sb.until)
                         .all(|(x, y)| termination_eq(x, y))
             }
+            Part::Limit => option_eq(sa.distance_limit_mm, sb.distance_limit_mm),
             // The plan keeps only scalar evidence; the tree's comparison stands.
             Part::Evidence | Part::Task | Part::Recovery => false,
         };

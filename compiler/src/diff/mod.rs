@@ -38,6 +38,8 @@ pub enum Part {
     Speed,
     Comply,
     Until,
+    /// `limit distance`.
+    Limit,
     Evidence,
     /// `on failure`, a subtask's or the task's.
     Recovery,

@@ -77,7 +77,7 @@ pub(super) fn compare(a: &Slots<'_>, b: &Slots<'_>) -> Vec<Change> {
         (Some(x), Some(y)) if quantity_eq(x, y) => {}
         (None, None) => {}
         (x, y) => out.push(change(
-            Part::Until,
+            Part::Limit,
             "limit distance",
             x.map(|q| show_quantity(q, y)),
             y.map(|q| show_quantity(q, x)),
