@@ -89,7 +89,8 @@ pub struct TrialRecord {
 /// What failed in a trial and what its recovery did.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RecoveryRecord {
-    /// `over-force`, `over-speed`, `guard timeout`, `stale state`, `lost contact`.
+    /// `over-force`, `over-speed`, `guard timeout`, `stale state`, `lost contact`,
+    /// `distance limit`.
     pub failure: String,
     pub subtask: String,
     /// The actions that completed.

@@ -107,3 +107,40 @@ fn no_recovery_keeps_the_plain_failure_end() {
     assert!(file.contains("; failure: a guarded move ran out before its event"));
     assert_eq!(t.ended, Ended::FailureEnd);
 }
+
+#[test]
+fn a_distance_limit_cuts_the_guarded_move_short_and_fails_there() {
+    // to_side starts at [330, -80, 25] mm (where grip close left the lid)
+    // and runs 35 + 207.06 + 55 = 297.06 mm along its path; its steps would
+    // go on 40 mm (`guarded.max_travel_mm`) past the end. `limit distance
+    // 310 mm` leaves 12.94 of them: the move runs out there and fails.
+    let text = common::read("examples/tasks/lid_on_box.phd");
+    let script = text.replacen(
+        "    until force along [-1, 0, 0] > 2.5 N // type 1: touching the side\n",
+        "    until force along [-1, 0, 0] > 2.5 N // type 1: touching the side\n    limit distance 310 mm\n",
+        1,
+    );
+    assert_ne!(script, text);
+    let start = Vector3::new(330.0, -80.0, 25.0);
+    let points = [
+        Vector3::new(330.0, -80.0, 60.0),
+        Vector3::new(380.0, 120.0, 40.0),
+        Vector3::new(325.0, 120.0, 40.0),
+    ];
+    let run_mm = (points[0] - start).norm()
+        + (points[1] - points[0]).norm()
+        + (points[2] - points[1]).norm();
+    let expected: Vector3<f64> = points[2] + (points[2] - points[1]).normalize() * (310.0 - run_mm);
+    for form in [StepLowering::Unrolled, StepLowering::Repeat] {
+        let (file, t) = trial(&script, form);
+        assert!(file.contains("; failure: a guarded move ran out before its event"));
+        assert_eq!(t.ended, Ended::FailureEnd, "{form:?}: {}", t.why);
+        let at: Vector3<f64> = at_failure(&t, 0);
+        // To the controller's 0.1 mm position resolution.
+        assert!(
+            (at - expected).norm() < 0.05,
+            "{form:?}: {at:?} vs {expected:?}"
+        );
+        assert!((at - start).norm() <= 310.0, "{form:?}: {at:?}");
+    }
+}

@@ -643,6 +643,9 @@ impl Executor {
                 ) {
                     return StepProgress::Failed(Some(FailureKind::LostContact), why);
                 }
+                if let Some(why) = past_limit(subtask, &measured) {
+                    return StepProgress::Failed(Some(FailureKind::DistanceLimit), why);
+                }
                 // eq. 3.36: past d_start the detected direction replaces
                 // the nominal one.
                 if let Some(direction) = two_stage
@@ -690,6 +693,19 @@ enum StepProgress {
     Ended(Option<usize>),
     /// What failed (None: a failure no recovery answers) and why.
     Failed(Option<FailureKind>, String),
+}
+
+/// A subtask fails at its `limit distance` from where it started (the
+/// measure of the `distance` predicate), its `until` tested first.
+fn past_limit(subtask: &Subtask, measured: &Measured) -> Option<String> {
+    let limit_mm = subtask.distance_limit_mm?;
+    let d_mm = (measured.position_mm - measured.start_mm).norm();
+    (d_mm >= limit_mm).then(|| {
+        format!(
+            "subtask `{}` (line {}): {d_mm:.1} mm from its start, at its limit distance {limit_mm} mm, with no termination",
+            subtask.name, subtask.source.line
+        )
+    })
 }
 
 /// A pressing subtask has lost its contact when the force against its

@@ -23,6 +23,9 @@ pub enum FailureKind {
     StaleState,
     /// The contact the subtask presses on was lost.
     LostContact,
+    /// The tool reached the subtask's `limit distance` from its start with
+    /// no `until` predicate met.
+    DistanceLimit,
 }
 
 impl FailureKind {
@@ -48,6 +51,7 @@ impl FailureKind {
             FailureKind::GuardTimeout => "guard timeout",
             FailureKind::StaleState => "stale state",
             FailureKind::LostContact => "lost contact",
+            FailureKind::DistanceLimit => "distance limit",
         }
     }
 }

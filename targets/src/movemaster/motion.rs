@@ -67,6 +67,8 @@ impl Lowering<'_> {
                 let Some((last, head)) = points_mm.split_last() else {
                     return self.unknown_direction(s);
                 };
+                // From where the subtask starts, when that is known.
+                let run_mm = path_length(points_mm) + at.map_or(0.0, |a| (points_mm[0] - a).norm());
                 for (i, p) in head.iter().enumerate() {
                     self.move_to(*at, p, point(i));
                     *at = Some(*p);
@@ -75,7 +77,7 @@ impl Lowering<'_> {
                 match from {
                     Some(f) if (last - f).norm() > 1e-9 => {
                         let seg = last - f;
-                        let extra = seg.normalize() * travel;
+                        let extra = seg.normalize() * self.past_end_mm(s, run_mm);
                         self.steps(seg + extra, step, &tests.bits, exit, bound);
                         *at = None;
                         if !tests.ends_by_distance() {
@@ -92,6 +94,7 @@ impl Lowering<'_> {
             Motion::Along { direction } => {
                 let length = tests
                     .distance_mm
+                    .or(s.distance_limit_mm)
                     .unwrap_or_else(|| s.evidence.get("d").copied().unwrap_or(0.0) + travel);
                 let st = if guarded || in_contact {
                     step
@@ -119,6 +122,7 @@ impl Lowering<'_> {
                     .unwrap_or_else(nalgebra::Matrix3::identity);
                 let pts = motion_points(&s.motion);
                 let mut prev = Vector3::zeros();
+                let past_end = self.past_end_mm(s, path_length(&[&[prev], &pts[..]].concat()));
                 let st = if guarded || in_contact {
                     step
                 } else {
@@ -127,7 +131,7 @@ impl Lowering<'_> {
                 for (i, p) in pts.iter().enumerate() {
                     let mut seg = rot * (p - prev);
                     if i + 1 == pts.len() && guarded && seg.norm() > 1e-9 {
-                        seg += seg.normalize() * travel;
+                        seg += seg.normalize() * past_end;
                     }
                     if seg.norm() > 1e-9 {
                         self.steps(seg, st, &tests.bits, exit, bound);
@@ -149,6 +153,16 @@ impl Lowering<'_> {
         }
     }
 
+    /// How far a guarded path goes on past its last point: the profile's
+    /// travel, cut so the whole run stays within the subtask's `limit
+    /// distance` (a path's length bounds its distance from the start, so
+    /// the steps run out no later than the limit).
+    fn past_end_mm(&self, s: &Subtask, path_mm: f64) -> f64 {
+        let travel = self.profile.guarded.max_travel_mm;
+        s.distance_limit_mm
+            .map_or(travel, |limit| travel.min((limit - path_mm).max(0.0)))
+    }
+
     fn unknown_direction(&mut self, s: &Subtask) {
         self.diagnostics.push(
             Diagnostic::error(
@@ -168,4 +182,9 @@ fn motion_points(m: &Motion) -> Vec<Vector3<f64>> {
         Motion::Path { points_mm, .. } => points_mm.clone(),
         Motion::Hold | Motion::Along { .. } => Vec::new(),
     }
+}
+
+/// The length of a polyline, mm.
+fn path_length(points_mm: &[Vector3<f64>]) -> f64 {
+    points_mm.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
 }
