@@ -34,8 +34,12 @@ pub const BUFFER_MARGIN_MM: f64 = 1e-3;
 /// The region the robot path may use.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BufferedRegion2d {
-    /// Counter-clockwise simple polygon; start and target lie on it.
+    /// Counter-clockwise outer contour; start and target lie on it.
     pub polygon: Vec<P2>,
+    /// Clockwise contours the path must go round: parts of the region
+    /// nearer its boundary than the buffer that the buffered region
+    /// encloses (empty in a simple region).
+    pub holes: Vec<Vec<P2>>,
     pub buffer_mm: f64,
     /// Radius of the disc around the start where the buffer is waived.
     pub start_zone_mm: f64,
@@ -85,6 +89,7 @@ pub fn buffered_region(
         pin_ends(&mut polygon, region);
         return Ok(BufferedRegion2d {
             polygon,
+            holes: Vec::new(),
             buffer_mm: 0.0,
             start_zone_mm: 0.0,
             target_zone_mm: 0.0,
@@ -149,18 +154,24 @@ pub fn buffered_region(
         start_zone_mm *= 1.5;
         target_zone_mm *= 1.5;
     };
-    if shape.len() > 1 {
-        return Err(FreeSpaceError::RegionNotSimple {
-            detail: "the buffered region encloses a hole".into(),
-        });
-    }
     let mut polygon = super::region2d::without_spikes(&shape[0]);
     if signed_area(&polygon) < 0.0 {
         polygon.reverse();
     }
     pin_ends(&mut polygon, region);
+    let holes = shape[1..]
+        .iter()
+        .map(|h| {
+            let mut h = super::region2d::without_spikes(h);
+            if signed_area(&h) > 0.0 {
+                h.reverse();
+            }
+            h
+        })
+        .collect();
     Ok(BufferedRegion2d {
         polygon,
+        holes,
         buffer_mm,
         start_zone_mm,
         target_zone_mm,

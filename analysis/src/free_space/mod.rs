@@ -6,7 +6,8 @@
 //! common start and target with appended segments and loop removal
 //! ([`loops`], eq. 2.2), then in the plane the region between the
 //! demonstrations ([`region2d`]), its buffered interior ([`buffer`]) and the
-//! exact shortest path in it ([`shortest_path`]); in space the start and
+//! exact shortest path in it ([`shortest_path`], or [`visibility`] round
+//! the holes the buffered region may enclose); in space the start and
 //! target zones from the bundle's cross-sections ([`zones`]), its spine
 //! ([`spine`]), the quadrant test ([`quadrant`]) and the App. III synthesis
 //! ([`quadrant_path`]) as the baseline, and a shorter path in the same
@@ -34,6 +35,7 @@ pub mod shortest_path;
 mod spatial;
 pub mod spine;
 pub mod subtask;
+pub mod visibility;
 pub mod zones;
 
 pub use error::FreeSpaceError;

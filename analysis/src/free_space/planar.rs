@@ -10,6 +10,7 @@ use super::geometry::{polyline_length, P2};
 use super::loops::remove_loops_2d;
 use super::region2d::{check_same_side, obstacle_free_region, ObstacleFreeRegion2d};
 use super::shortest_path::shortest_path_in_polygon;
+use super::visibility::shortest_path_with_holes;
 use super::{
     positions_and_events, validate, FreeMotionConfig, FreeMotionEvidence, FreeMotionPlan,
     FreeSpaceError,
@@ -80,7 +81,12 @@ pub fn analyse_planar(
     let region = obstacle_free_region(&loop_free, start, target, config.max_unvisited_radius_mm)?;
     check_same_side(&loop_free, &names, &region, config.max_unvisited_radius_mm)?;
     let buffered = buffered_region(&region, config.buffer_mm, config.zone_mm)?;
-    let path = shortest_path_in_polygon(&buffered.polygon, start, target)?;
+    // Round a hole by the visibility graph; otherwise the funnel.
+    let path = if buffered.holes.is_empty() {
+        shortest_path_in_polygon(&buffered.polygon, start, target)?
+    } else {
+        shortest_path_with_holes(&buffered.polygon, &buffered.holes, start, target)?
+    };
     let zones = [
         (start, buffered.start_zone_mm),
         (target, buffered.target_zone_mm),
