@@ -310,3 +310,96 @@ fn a_real_set_whose_buffered_region_has_holes_keeps_the_buffer() {
         "{got} mm, reference {reference} mm"
     );
 }
+
+/// A demonstration sampled every `step_mm` along a polyline, noise-free.
+fn demo(name: &str, corners: &[P2], step_mm: f64) -> phd_demo::Demonstration {
+    let mut points = vec![corners[0]];
+    for w in corners.windows(2) {
+        let n = (d(w[0], w[1]) / step_mm).ceil() as usize;
+        for i in 1..=n {
+            let t = i as f64 / n as f64;
+            points.push([
+                w[0][0] + t * (w[1][0] - w[0][0]),
+                w[0][1] + t * (w[1][1] - w[0][1]),
+            ]);
+        }
+    }
+    phd_demo::Demonstration {
+        name: name.into(),
+        samples: points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| phd_demo::Sample {
+                t_s: i as f64 * 0.05,
+                position_mm: [p[0], p[1], 50.0],
+                force_n: [0.0; 3],
+                grip_closed: true,
+            })
+            .collect(),
+    }
+}
+
+/// Three demonstrations that leave an area on the straight line from
+/// start to target that no pair of them sweeps: `b` hooks back round it
+/// (its pair region with `a` has a pocket opening to the left) and `c`
+/// closes the pocket's mouth. The path must go round the area with the
+/// buffer, not through it.
+#[test]
+fn an_area_no_pair_of_demonstrations_sweeps_is_gone_round_with_the_buffer() {
+    let (s, t) = ([0.0, 0.0], [100.0, 0.0]);
+    let demos = vec![
+        demo("a", &[s, [20.0, -30.0], [80.0, -30.0], t], 1.0),
+        demo(
+            "b",
+            &[
+                s,
+                [60.0, -10.0],
+                [60.0, 10.0],
+                [40.0, 10.0],
+                [40.0, 30.0],
+                [100.0, 30.0],
+                t,
+            ],
+            1.0,
+        ),
+        demo("c", &[s, [42.0, 28.0], [42.0, -8.0], t], 1.0),
+    ];
+    let config = FreeMotionConfig::default();
+    let a = analyse_planar(&demos, &config).expect("the demonstrations analyse");
+    assert_eq!(
+        a.region.holes.len(),
+        1,
+        "the pocket is a hole of the region"
+    );
+    // The pocket's centre is in no pair's region (filling the hole, as
+    // the outermost boundaries of §2.2.3 would, puts it inside).
+    assert!(!a.region.contains([50.0, 0.0]));
+    let (outer, holes) = (&a.buffered.polygon, &a.buffered.holes);
+    assert!(!holes.is_empty());
+    assert_inside(&a.path, outer, holes);
+    assert!(
+        a.plan.evidence.min_clearance_mm >= config.buffer_mm,
+        "clearance {} mm",
+        a.plan.evidence.min_clearance_mm
+    );
+    // No point of the path lies in the unswept pocket: every sample at
+    // least the buffer from it or outside the zones' reach.
+    let pocket = &a.region.holes[0];
+    for w in a.path.windows(2) {
+        for i in 0..=200 {
+            let k = i as f64 / 200.0;
+            let p = [
+                w[0][0] + k * (w[1][0] - w[0][0]),
+                w[0][1] + k * (w[1][1] - w[0][1]),
+            ];
+            assert!(!strictly_inside(p, pocket), "{p:?} is in the pocket");
+        }
+    }
+    let got = length(&a.path);
+    let reference = reference_length(outer, holes, a.region.start, a.region.target, 0.02);
+    assert!(
+        (got - reference).abs() < 1e-6,
+        "{got} mm, reference {reference} mm"
+    );
+    assert!(got <= a.plan.evidence.shortest_demo_mm);
+}

@@ -89,7 +89,7 @@ pub fn buffered_region(
         pin_ends(&mut polygon, region);
         return Ok(BufferedRegion2d {
             polygon,
-            holes: Vec::new(),
+            holes: region.holes.clone(),
             buffer_mm: 0.0,
             start_zone_mm: 0.0,
             target_zone_mm: 0.0,
@@ -101,7 +101,8 @@ pub fn buffered_region(
     // region.
     let step = ARC_STEP_RAD;
     let r = (buffer_mm + BUFFER_MARGIN_MM) / (step / 2.0).cos();
-    let subject = vec![region.boundary.clone()];
+    // Shrinking the region grows its holes by the same buffer.
+    let subject = region.contours();
     let style = OutlineStyle::new(-r).line_join(LineJoin::Round(step));
     let shrunk: Shapes = subject.outline(&style);
     let too_wide = |detail: String| FreeSpaceError::BufferTooWide { buffer_mm, detail };
@@ -227,18 +228,16 @@ pub fn outside_discs(a: P2, b: P2, discs: &[(P2, f64)]) -> Vec<(P2, P2)> {
 /// Smallest distance from `path` to the boundary of `region`, ignoring the
 /// parts of the path inside the start and target zones (∞ if none is left).
 pub fn clearance_mm(path: &[P2], region: &ObstacleFreeRegion2d, zones: &[(P2, f64)]) -> f64 {
-    let n = region.boundary.len();
     let mut best = f64::INFINITY;
+    let rings = region.contours();
     for w in path.windows(2) {
         for (a, b) in outside_discs(w[0], w[1], zones) {
-            for i in 0..n {
-                let d = segment_segment_distance(
-                    a,
-                    b,
-                    region.boundary[i],
-                    region.boundary[(i + 1) % n],
-                );
-                best = best.min(d);
+            for ring in &rings {
+                let n = ring.len();
+                for i in 0..n {
+                    let d = segment_segment_distance(a, b, ring[i], ring[(i + 1) % n]);
+                    best = best.min(d);
+                }
             }
         }
     }

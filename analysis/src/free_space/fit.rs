@@ -19,6 +19,17 @@ pub enum NoiseModel {
     Uniform { half_width_mm: f64 },
 }
 
+impl NoiseModel {
+    /// The distance a sample strays from the true position: the uniform
+    /// half-width, or 2σ.
+    pub fn bound_mm(&self) -> f64 {
+        match *self {
+            NoiseModel::Gaussian { sigma_mm } => 2.0 * sigma_mm,
+            NoiseModel::Uniform { half_width_mm } => half_width_mm,
+        }
+    }
+}
+
 /// Largest accepted squared error (mm²) of a straight-line fit of
 /// `n_points` samples with `dependent_coordinates` coordinates fitted
 /// against the independent one (1 in the plane, 2 in space), at 95 %.

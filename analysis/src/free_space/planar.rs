@@ -78,7 +78,7 @@ pub fn analyse_planar(
         })
         .collect();
     let names: Vec<String> = demos.iter().map(|d| d.name.clone()).collect();
-    let region = obstacle_free_region(&loop_free, start, target, config.max_unvisited_radius_mm)?;
+    let region = obstacle_free_region(&loop_free, start, target, config.noise.bound_mm())?;
     check_same_side(&loop_free, &names, &region, config.max_unvisited_radius_mm)?;
     let buffered = buffered_region(&region, config.buffer_mm, config.zone_mm)?;
     // Round a hole by the visibility graph; otherwise the funnel.

@@ -17,31 +17,45 @@ use super::geometry::{
 };
 use super::polygons::simplify;
 
-/// The obstacle-free region `R_F` as one counter-clockwise polygon.
+/// The obstacle-free region `R_F`: a counter-clockwise polygon and the
+/// clockwise holes in it that no pair of demonstrations sweeps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObstacleFreeRegion2d {
     pub boundary: Vec<P2>,
+    pub holes: Vec<Vec<P2>>,
     pub start: P2,
     pub target: P2,
 }
 
 impl ObstacleFreeRegion2d {
     pub fn contains(&self, p: P2) -> bool {
-        point_in_polygon(p, &self.boundary)
+        point_in_polygon(p, &self.boundary) && !self.holes.iter().any(|h| point_in_polygon(p, h))
     }
 
+    /// Distance to the outer boundary or the nearest hole.
     pub fn distance_to_boundary(&self, p: P2) -> f64 {
-        distance_to_contour(p, &self.boundary)
+        self.holes
+            .iter()
+            .map(|h| distance_to_contour(p, h))
+            .fold(distance_to_contour(p, &self.boundary), f64::min)
+    }
+
+    /// The outer boundary followed by the holes.
+    pub fn contours(&self) -> Vec<Vec<P2>> {
+        let mut all = vec![self.boundary.clone()];
+        all.extend(self.holes.iter().cloned());
+        all
     }
 }
 
 /// Builds `R_F` from loop-free demonstrations that all start at `start` and
-/// end at `target` (the appended segments of assumption 3).
+/// end at `target` (the appended segments of assumption 3); holes with a
+/// clear radius up to `min_hole_radius_mm` are filled.
 pub fn obstacle_free_region(
     demos: &[Vec<P2>],
     start: P2,
     target: P2,
-    max_hole_radius_mm: f64,
+    min_hole_radius_mm: f64,
 ) -> Result<ObstacleFreeRegion2d, FreeSpaceError> {
     if demos.len() < 2 {
         return Err(FreeSpaceError::TooFewDemonstrations { found: demos.len() });
@@ -90,22 +104,22 @@ pub fn obstacle_free_region(
         });
     };
     // The thesis bounds R_F by its outermost left and right boundaries
-    // (§2.2.3), which fills any hole the pairwise union leaves. Such holes
-    // come from demonstrations crossing within the noise; a hole that could
-    // hold something (clear radius above the same-side limit) is refused.
-    for hole in &shape[1..] {
-        let clear = clear_radius(hole);
-        if clear > max_hole_radius_mm {
-            let c = centroid(hole);
-            return Err(FreeSpaceError::RegionNotSimple {
-                detail: format!(
-                    "it encloses a hole near ({:.1}, {:.1}) mm, clear radius {clear:.1} mm: a demonstration re-enters \
-                     a region it already bounded (assumption 6)",
-                    c[0], c[1]
-                ),
-            });
-        }
-    }
+    // (§2.2.3), which fills any hole the pairwise union leaves. Holes no
+    // wider than the sensor noise come from demonstrations crossing within
+    // it and are filled so; a wider one is an area no pair of
+    // demonstrations sweeps, which the path must go round.
+    let holes: Vec<Vec<P2>> = shape[1..]
+        .iter()
+        .filter(|h| clear_radius(h) > min_hole_radius_mm)
+        .map(|h| {
+            let mut h = without_spikes(h);
+            if signed_area(&h) > 0.0 {
+                h.reverse();
+            }
+            h
+        })
+        .filter(|h| h.len() >= 3)
+        .collect();
     let mut boundary = without_spikes(&shape[0]);
     if signed_area(&boundary) < 0.0 {
         boundary.reverse();
@@ -124,6 +138,7 @@ pub fn obstacle_free_region(
     }
     Ok(ObstacleFreeRegion2d {
         boundary,
+        holes,
         start,
         target,
     })
@@ -188,13 +203,6 @@ fn clear_radius(contour: &[P2]) -> f64 {
         }
     }
     best
-}
-
-fn centroid(points: &[P2]) -> P2 {
-    let n = points.len().max(1) as f64;
-    let sx: f64 = points.iter().map(|p| p[0]).sum();
-    let sy: f64 = points.iter().map(|p| p[1]).sum();
-    [sx / n, sy / n]
 }
 
 /// Parity of the crossings of a ray from `p` with polyline `demo`. Two
