@@ -43,11 +43,19 @@ the scene's goal, and the peak contact and constraint forces: what a trial
 is judged by.
 """
 
+import os
+
+# One BLAS thread: numpy's pool only spins on a loaded machine (the peer's
+# vectors are 3- and 7-long).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
+import gc
 import json
 import math
 import pathlib
 import re
+import struct
 import sys
 import tempfile
 import time
@@ -87,7 +95,7 @@ from pydrake.multibody.plant import (
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder, TriggerType
-from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem
+from pydrake.systems.lcm import LcmPublisherSystem, LcmSubscriberSystem, _Serializer_
 from pydrake.systems.primitives import (
     Adder,
     Demultiplexer,
@@ -179,6 +187,37 @@ def controller_plant(arm, text):
     return plant
 
 
+COMMAND_PORT = "command_message"
+
+
+def command_input(builder, channel, lcm_type, lcm_in, receiver):
+    """The command receiver's message input: from an LCM subscriber on
+    `lcm_in`, or, with `lcm_in` None, the diagram's input port
+    COMMAND_PORT, which the caller sets per command (`CommandPort`): no
+    subscriber's update event per step, whose invalidation of the whole
+    state made a step cost twice as much."""
+    if lcm_in is None:
+        builder.ExportInput(receiver.get_message_input_port(), COMMAND_PORT)
+        return None
+    sub = builder.AddSystem(LcmSubscriberSystem.Make(channel, lcm_type, lcm_in, use_cpp_serializer=True))
+    builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
+    return sub
+
+
+class CommandPort:
+    """The diagram's COMMAND_PORT fixed to a message that each command's
+    bytes overwrite (decoded by Drake's C++ serializer, as the subscriber
+    decodes them)."""
+
+    def __init__(self, diagram, context, lcm_type):
+        self.serializer = _Serializer_[lcm_type]()
+        port = diagram.GetInputPort(COMMAND_PORT)
+        self.fixed = port.FixValue(context, self.serializer.CreateDefaultValue())
+
+    def set(self, data):
+        self.serializer.Deserialize(data, self.fixed.GetMutableData())
+
+
 def wire_iiwa(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's BuildIiwaControl, torque-only, with forced publishing."""
     driver = builder.AddSystem(SimIiwaDriver(
@@ -187,10 +226,8 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm_in, lcm):
     builder.Connect(plant.get_generalized_contact_forces_output_port(instance),
                     driver.GetInputPort("generalized_contact_forces"))
     builder.Connect(driver.GetOutputPort("actuation"), plant.get_actuation_input_port(instance))
-    sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "IIWA_COMMAND", lcmt_iiwa_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(IiwaCommandReceiver(7, IiwaControlMode.kTorqueOnly))
-    builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
+    sub = command_input(builder, "IIWA_COMMAND", lcmt_iiwa_command, lcm_in, receiver)
     demux = builder.AddSystem(Demultiplexer(14, 7))
     builder.Connect(plant.get_state_output_port(instance), demux.get_input_port())
     builder.Connect(demux.get_output_port(0), receiver.get_position_measured_input_port())
@@ -218,10 +255,8 @@ def wire_iiwa(builder, plant, instance, ctrl, lcm_in, lcm):
 def wire_panda(builder, plant, instance, ctrl, lcm_in, lcm):
     """Drake's Panda command/status blocks with robot-side gravity
     compensation and saturation at the URDF's effort limits."""
-    sub = builder.AddSystem(LcmSubscriberSystem.Make(
-        "PANDA_COMMAND", lcmt_panda_command, lcm_in, use_cpp_serializer=True))
     receiver = builder.AddSystem(PandaCommandReceiver(7, PandaControlMode.kTorque))
-    builder.Connect(sub.get_output_port(), receiver.get_message_input_port())
+    sub = command_input(builder, "PANDA_COMMAND", lcmt_panda_command, lcm_in, receiver)
     demux = builder.AddSystem(Demultiplexer(14, 7))
     builder.Connect(plant.get_state_output_port(instance), demux.get_input_port())
     builder.Connect(demux.get_output_port(0), receiver.get_position_measured_input_port())
@@ -256,8 +291,8 @@ def wire_panda(builder, plant, instance, ctrl, lcm_in, lcm):
 
 
 def build(scene, arm, lcm_in, lcm, tmp):
-    """The diagram; commands reach it through `lcm_in` (in-process, fed by
-    `Commands`), statuses leave through `lcm`."""
+    """The diagram; commands reach it through `lcm_in` (None: through the
+    diagram's input port COMMAND_PORT), statuses leave through `lcm`."""
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(time_step=TIME_STEP_S, contact_model="hydroelastic_with_fallback")
     plant, scene_graph = AddMultibodyPlant(config, builder)
@@ -277,34 +312,41 @@ def build(scene, arm, lcm_in, lcm, tmp):
     return diagram, plant, instance, tool, sub, pub
 
 
-def tool_wrench(plant, plant_context, tool):
+def _cross(a, b):
+    """a × b of two 3-vectors (numpy's cross costs ~20 µs per call)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def tool_wrench(plant, plant_context, tool, tool_geometries=None):
     """Force and moment (about the sphere centre) the environment exerts on
-    the tool, world = base frame, from Drake's ContactResults."""
+    the tool, world = base frame, from Drake's ContactResults.
+    `tool_geometries`: the tool's collision geometry ids (a set), to spare
+    looking them up on every call."""
     results = plant.get_contact_results_output_port().Eval(plant_context)
-    centre = plant.EvalBodyPoseInWorld(plant_context, tool).translation()
     force, moment = np.zeros(3), np.zeros(3)
-    inspector = None
-    for i in range(results.num_point_pair_contacts()):
+    n_point, n_hydro = results.num_point_pair_contacts(), results.num_hydroelastic_contacts()
+    if n_point == 0 and n_hydro == 0:
+        return force, moment
+    centre = plant.EvalBodyPoseInWorld(plant_context, tool).translation()
+    tool_index = tool.index()
+    for i in range(n_point):
         info = results.point_pair_contact_info(i)
-        f_on_b = info.contact_force()  # on body B, at the contact point
         for body, sign in ((info.bodyB_index(), 1.0), (info.bodyA_index(), -1.0)):
-            if body == tool.index():
-                f = sign * f_on_b
+            if body == tool_index:
+                f = sign * info.contact_force()  # on body B, at the contact point
                 force += f
-                moment += np.cross(info.contact_point() - centre, f)
-    for i in range(results.num_hydroelastic_contacts()):
+                moment += _cross(info.contact_point() - centre, f)
+    if n_hydro and tool_geometries is None:
+        tool_geometries = set(plant.GetCollisionGeometriesForBody(tool))
+    for i in range(n_hydro):
         info = results.hydroelastic_contact_info(i)
-        if inspector is None:
-            inspector = plant.get_geometry_query_input_port().Eval(plant_context).inspector()
         surface = info.contact_surface()
-        body_m = plant.GetBodyFromFrameId(inspector.GetFrameId(surface.id_M())).index()
-        body_n = plant.GetBodyFromFrameId(inspector.GetFrameId(surface.id_N())).index()
-        spatial = info.F_Ac_W()  # on body A (the body of id_M), at the centroid
-        for body, sign in ((body_m, 1.0), (body_n, -1.0)):
-            if body == tool.index():
+        spatial = info.F_Ac_W()  # on the body of id_M, at the centroid
+        for gid, sign in ((surface.id_M(), 1.0), (surface.id_N(), -1.0)):
+            if gid in tool_geometries:
                 f = sign * spatial.translational()
                 force += f
-                moment += sign * spatial.rotational() + np.cross(surface.centroid() - centre, f)
+                moment += sign * spatial.rotational() + _cross(surface.centroid() - centre, f)
     return force, moment
 
 
@@ -349,14 +391,14 @@ class Peaks:
 
 
 class Commands:
-    """The arm's commands from the network, passed on in-process to the
-    diagram's subscriber (whose own count Python cannot read), counted.
-    With `check_wall_clock` a Panda command whose utime is more than 0.1 s
-    from the wall clock is dropped, as drake-franka-driver rejects it."""
+    """The arm's commands from the network, handed to `deliver` (the
+    peer's command port), counted. With `check_wall_clock` a Panda command
+    whose utime is more than 0.1 s from the wall clock is dropped, as
+    drake-franka-driver rejects it."""
 
-    def __init__(self, arm, lcm, inner, check_wall_clock):
+    def __init__(self, arm, lcm, deliver, check_wall_clock):
         self.channel = ARMS[arm]["command"][0]
-        self.lcm, self.inner = lcm, inner
+        self.lcm, self.deliver = lcm, deliver
         self.check = check_wall_clock and arm == "panda"
         self.accepted = self.rejected = 0
         lcm.Subscribe(self.channel, self._on_command)
@@ -368,11 +410,10 @@ class Commands:
                 self.rejected += 1
                 return
         self.accepted += 1
-        self.inner.Publish(self.channel, data)
+        self.deliver(data)
 
     def handle(self, timeout_ms):
         self.lcm.HandleSubscriptions(timeout_ms)
-        self.inner.HandleSubscriptions(0)
 
 
 def initial_positions(scene, args):
@@ -384,48 +425,80 @@ def initial_positions(scene, args):
     return np.array(q)
 
 
-def run(args):
-    scene = json.loads(pathlib.Path(args.scene).read_text())
-    if scene.get("format") != "phd-scene 1":
-        sys.exit(f"drake peer: {args.scene} is not a phd-scene 1 file")
-    lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
-    inner = DrakeLcm("memq://")
-    with tempfile.TemporaryDirectory() as tmp:
-        diagram, plant, instance, tool, sub, pub = build(scene, args.arm, inner, lcm, tmp)
-    if args.dump_hulls:
-        dump_hulls(diagram, plant)
-        return
-    simulator = Simulator(diagram)
-    context = simulator.get_mutable_context()
-    plant_context = plant.GetMyMutableContextFromRoot(context)
-    plant.SetPositions(plant_context, instance, initial_positions(scene, args))
-    simulator.Initialize()
-    pub_context = pub.GetMyContextFromRoot(context)
-    log = open(args.contact_log, "w") if args.contact_log else None
-    commands = Commands(args.arm, lcm, inner, check_wall_clock=not args.lock_step)
-    received = 0
-    started, steps = time.monotonic(), 0
-    wall_next = time.monotonic()
+class Peer:
+    """The diagram of `scene` in a simulator, stepped 1 ms at a time: each
+    step's status goes out through `lcm`, its contact wrench into the
+    peaks (and the contact log)."""
 
-    peaks = Peaks()
+    def __init__(self, scene, arm, lcm, q0, contact_log=None):
+        self.scene, self.arm = scene, arm
+        with tempfile.TemporaryDirectory() as tmp:
+            built = build(scene, arm, None, lcm, tmp)
+        self.diagram, self.plant, self.instance, self.tool, self.sub, self.pub = built
+        self.simulator = Simulator(self.diagram)
+        self.context = self.simulator.get_mutable_context()
+        self.plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
+        self.plant.SetPositions(self.plant_context, self.instance, q0)
+        self.commands = CommandPort(self.diagram, self.context, ARMS[arm]["command"][1])
+        self.simulator.Initialize()
+        self.pub_context = self.pub.GetMyContextFromRoot(self.context)
+        self.tool_geometries = set(self.plant.GetCollisionGeometriesForBody(self.tool))
+        self.log = open(contact_log, "w") if contact_log else None
+        self.peaks = Peaks()
+        self.steps = 0
+        self.cpu_started_s = time.process_time()
+        self.publish_and_log()
 
-    def publish_and_log():
-        pub.ForcedPublish(pub_context)
-        f, m = tool_wrench(plant, plant_context, tool)
-        centre_mm = 1000 * plant.EvalBodyPoseInWorld(plant_context, tool).translation()
-        v_mm_s = 1000 * plant.EvalBodySpatialVelocityInWorld(plant_context, tool).translational()
-        f_c = peaks.observe(f, v_mm_s, centre_mm)
-        if log:
-            log.write(json.dumps({
-                "time_s": round(context.get_time(), 9),
-                "q_rad": plant.GetPositions(plant_context, instance).tolist(),
+    def publish_status(self):
+        self.pub.ForcedPublish(self.pub_context)
+
+    def publish_and_log(self):
+        self.publish_status()
+        plant, pc = self.plant, self.plant_context
+        f, m = tool_wrench(plant, pc, self.tool, self.tool_geometries)
+        centre_mm = 1000 * plant.EvalBodyPoseInWorld(pc, self.tool).translation()
+        v_mm_s = 1000 * plant.EvalBodySpatialVelocityInWorld(pc, self.tool).translational()
+        f_c = self.peaks.observe(f, v_mm_s, centre_mm)
+        if self.log:
+            self.log.write(json.dumps({
+                "time_s": round(self.context.get_time(), 9),
+                "q_rad": plant.GetPositions(pc, self.instance).tolist(),
                 "tool_mm": centre_mm.tolist(),
                 "tool_force_n": f.tolist(), "tool_moment_n_m": m.tolist(),
                 "constraint_force_n": f_c}) + "\n")
 
-    publish_and_log()
+    def command(self, data):
+        """The arm's next command (its LCM bytes)."""
+        self.commands.set(data)
+
+    def step(self):
+        """One 1 ms step under the last command, then its status."""
+        self.steps += 1
+        self.simulator.AdvanceTo(self.steps * TIME_STEP_S)  # not a running sum: utime stays exact
+        self.publish_and_log()
+
+    def summary(self, elapsed_s, accepted, rejected):
+        if self.log:
+            self.log.close()
+        last = self.peaks.last_mm
+        goal_error_mm = float(np.linalg.norm(last - np.array(self.scene["goal_mm"])))
+        return {"steps": self.steps, "wall_s": round(elapsed_s, 3),
+                "commands": accepted, "rejected_stale": rejected,
+                "final_tool_mm": last.tolist(), "goal_error_mm": goal_error_mm,
+                "peak_contact_force_n": self.peaks.force_n,
+                "peak_constraint_force_n": self.peaks.constraint_force_n,
+                "steps_per_s": round(self.steps / elapsed_s, 1) if elapsed_s > 0 else None,
+                "cpu_s": round(time.process_time() - self.cpu_started_s, 3)}
+
+
+def run_lcm(peer, args, lcm):
+    """Over LCM: lock-step (one step per command) or real time."""
+    commands = Commands(args.arm, lcm, peer.command, check_wall_clock=not args.lock_step)
+    received = 0
+    started = time.monotonic()
+    wall_next = time.monotonic()
     last_command = time.monotonic()
-    while args.max_steps is None or steps < args.max_steps:
+    while args.max_steps is None or peer.steps < args.max_steps:
         if args.lock_step:
             waited_since = time.monotonic()
             while commands.accepted == received:
@@ -434,7 +507,7 @@ def run(args):
                     break
                 if time.monotonic() - waited_since > 0.1:
                     # A controller that started after our status: say it again.
-                    pub.ForcedPublish(pub_context)
+                    peer.publish_status()
                     waited_since = time.monotonic()
             if commands.accepted == received:
                 break
@@ -452,19 +525,78 @@ def run(args):
                 last_command = time.monotonic()
             elif time.monotonic() - last_command > args.idle_s:
                 break
-        steps += 1
-        simulator.AdvanceTo(steps * TIME_STEP_S)  # not a running sum: utime stays exact
-        publish_and_log()
-    elapsed = time.monotonic() - started
-    if log:
-        log.close()
-    goal_error_mm = float(np.linalg.norm(peaks.last_mm - np.array(scene["goal_mm"])))
-    print(json.dumps({"steps": steps, "wall_s": round(elapsed, 3),
-                      "commands": commands.accepted, "rejected_stale": commands.rejected,
-                      "final_tool_mm": peaks.last_mm.tolist(), "goal_error_mm": goal_error_mm,
-                      "peak_contact_force_n": peaks.force_n,
-                      "peak_constraint_force_n": peaks.constraint_force_n,
-                      "steps_per_s": round(steps / elapsed, 1) if elapsed > 0 else None}))
+        peer.step()
+    return peer.summary(time.monotonic() - started, commands.accepted, commands.rejected)
+
+
+SUMMARY_CHANNEL = "PEER_SUMMARY"
+
+
+def read_frame(stream):
+    """One frame of the pipe: u32 BE channel length, channel, u32 BE data
+    length, data; None at the end of the stream."""
+    head = stream.read(4)
+    if len(head) < 4:
+        return None
+    channel = stream.read(struct.unpack(">I", head)[0]).decode()
+    size = struct.unpack(">I", stream.read(4))[0]
+    return channel, stream.read(size)
+
+
+def write_frame(stream, channel, data):
+    name = channel.encode()
+    stream.write(struct.pack(">I", len(name)) + name + struct.pack(">I", len(data)) + data)
+    stream.flush()
+
+
+def run_pipe(peer, args, outbox):
+    """Lock-step over this process's standard input and output (a
+    controller that started the peer): each status leaves as a frame on
+    stdout as the peer publishes it; each command frame on stdin steps
+    once; the end of stdin ends the run, and the summary is the last
+    frame (channel PEER_SUMMARY, JSON)."""
+    command_channel = ARMS[args.arm]["command"][0]
+    accepted = 0
+    started = time.monotonic()
+    while args.max_steps is None or peer.steps < args.max_steps:
+        frame = read_frame(sys.stdin.buffer)
+        if frame is None:
+            break
+        if frame[0] != command_channel:
+            continue
+        accepted += 1
+        peer.command(frame[1])
+        peer.step()
+        outbox.HandleSubscriptions(0)
+    summary = peer.summary(time.monotonic() - started, accepted, 0)
+    write_frame(sys.stdout.buffer, SUMMARY_CHANNEL, json.dumps(summary).encode())
+
+
+def run(args):
+    scene = json.loads(pathlib.Path(args.scene).read_text())
+    if scene.get("format") != "phd-scene 1":
+        sys.exit(f"drake peer: {args.scene} is not a phd-scene 1 file")
+    if args.dump_hulls:
+        with tempfile.TemporaryDirectory() as tmp:
+            diagram, plant, *_ = build(scene, args.arm, DrakeLcm("memq://"), DrakeLcm("memq://"), tmp)
+        dump_hulls(diagram, plant)
+        return
+    if args.pipe:
+        lcm = DrakeLcm("memq://")
+        status_channel = ARMS[args.arm]["status"][0]
+        lcm.Subscribe(status_channel, lambda data: write_frame(sys.stdout.buffer, status_channel, data))
+    else:
+        lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
+    peer = Peer(scene, args.arm, lcm, initial_positions(scene, args), args.contact_log)
+    # Each step makes only acyclic garbage: the cyclic collector's passes
+    # over the diagram's many objects are pure cost.
+    gc.freeze()
+    gc.disable()
+    if args.pipe:
+        lcm.HandleSubscriptions(0)
+        run_pipe(peer, args, lcm)
+    else:
+        print(json.dumps(run_lcm(peer, args, lcm)))
 
 
 def main():
@@ -473,6 +605,8 @@ def main():
     p.add_argument("--arm", choices=sorted(ARMS), default="iiwa")
     p.add_argument("--lcm", help="LCM URL (default: LCM_DEFAULT_URL)")
     p.add_argument("--lock-step", action="store_true", help="one step per command")
+    p.add_argument("--pipe", action="store_true",
+                   help="lock-step over stdin/stdout frames instead of LCM (the summary is the last frame)")
     p.add_argument("--max-steps", type=int)
     p.add_argument("--idle-s", type=float, default=5.0, help="stop after this long without a command")
     p.add_argument("--q0", help="start joint positions, rad, comma-separated")
