@@ -60,7 +60,12 @@ impl Cell {
     /// the tool), judged against the goal for `misalignment`: the one goal
     /// test of the task trials, the replay baseline and `phd demo`'s run.
     pub fn end(&self, robot: &SimRobot, release: &Release, misalignment: &Misalignment) -> End {
-        let world_mm = robot.to_world(release.part_mm(robot.position_mm()));
+        self.end_at(release.part_mm(robot.position_mm()), misalignment)
+    }
+
+    /// [`Cell::end`] of a part left at `part_mm` (base frame), by any robot.
+    pub fn end_at(&self, part_mm: Vector3<f64>, misalignment: &Misalignment) -> End {
+        let world_mm = Vector3::from(self.placement.to_world(part_mm.into()));
         End {
             world_mm,
             goal_error_mm: (world_mm - self.world.goal_world_mm(misalignment)).norm(),

@@ -1,7 +1,10 @@
 //! A whole evaluation: the task's trials and, when a baseline was chosen,
 //! the replay's on the same misaligned workpieces, into one [`SimReport`].
 
+use std::convert::Infallible;
 use std::time::Instant;
+
+use phd_demo::Misalignment;
 
 use phd_compiler::plan::Plan;
 
@@ -9,7 +12,8 @@ use crate::cell::Cell;
 use crate::replay::{replay_trial, Choice, ReplayConfig};
 use crate::report::{Method, MethodReport, ReplayInfo, ReportInputs, SimReport};
 use crate::shard::Shard;
-use crate::trial::{f_max_evidence_n, run_trials_at, task_trial, Criteria, TrialConfig};
+use crate::trial::{f_max_evidence_n, task_trial, Criteria, TrialConfig};
+use crate::trial::{try_run_trials_at, TrialRecord};
 
 /// What to evaluate, and how.
 #[derive(Debug, Clone)]
@@ -39,51 +43,70 @@ pub struct Timing {
 impl Timing {
     /// The line `phd sim` prints under its table.
     pub fn line(&self, trials: usize) -> String {
+        let per_s = trials as f64 / self.task_wall_s.max(1e-9);
+        let rate = if per_s >= 1.0 {
+            format!("{per_s:.1} trials/s")
+        } else {
+            format!("{:.1} s per trial", 1.0 / per_s)
+        };
         format!(
-            "wall time {:.1} s on {} threads (task: {:.1} trials/s)\n",
-            self.wall_s,
-            self.threads,
-            trials as f64 / self.task_wall_s.max(1e-9)
+            "wall time {:.1} s on {} threads (task: {rate})\n",
+            self.wall_s, self.threads
         )
     }
 }
 
-/// Runs the evaluation; `progress` is called once per finished trial with
-/// the method it belongs to.
+/// One trial of a method, on any engine: trial `index` on a workpiece with
+/// the misalignment; an error voids the run (not the trial).
+pub type TrialFn<'a, E> = dyn Fn(usize, Misalignment) -> Result<TrialRecord, E> + Sync + 'a;
+
+/// Runs the evaluation on phd-sim; `progress` is called once per finished
+/// trial with the method it belongs to.
 pub fn evaluate(e: &Evaluation<'_>, progress: &(dyn Fn(Method) + Sync)) -> (SimReport, Timing) {
+    let criteria = Criteria::of(e.plan, e.cell);
+    let task = |i, m| Ok(task_trial(e.plan, e.cell, &criteria, &e.config, i, m));
+    let replay = e.baseline.map(|(choice, replay_config)| {
+        move |i, m| {
+            Ok(replay_trial(
+                &choice.replay,
+                &replay_config,
+                &e.plan.supervision,
+                e.cell,
+                &criteria,
+                &e.config,
+                i,
+                m,
+            ))
+        }
+    });
+    let replay = replay.as_ref().map(|f| f as &TrialFn<'_, Infallible>);
+    match evaluate_with(e, &task, replay, progress) {
+        Ok(done) => done,
+        Err(never) => match never {},
+    }
+}
+
+/// Runs the evaluation with these trial functions (the task's, and the
+/// baseline's when `e` has one), on whatever engine they run.
+pub fn evaluate_with<E: Send>(
+    e: &Evaluation<'_>,
+    task: &TrialFn<'_, E>,
+    replay: Option<&TrialFn<'_, E>>,
+    progress: &(dyn Fn(Method) + Sync),
+) -> Result<(SimReport, Timing), E> {
     let criteria = Criteria::of(e.plan, e.cell);
     let started = Instant::now();
     let indices = Shard::indices(e.shard, e.trials);
-    let task = run_trials_at(
-        e.cell,
-        &indices,
-        e.config.seed,
-        e.threads,
-        &|i, m| task_trial(e.plan, e.cell, &criteria, &e.config, i, m),
-        &|| progress(Method::Task),
-    );
+    let task = try_run_trials_at(e.cell, &indices, e.config.seed, e.threads, task, &|| {
+        progress(Method::Task)
+    })?;
     let task_wall_s = started.elapsed().as_secs_f64();
     let mut methods = vec![MethodReport::new(Method::Task, task)];
-    if let Some((choice, replay_config)) = &e.baseline {
-        let replays = run_trials_at(
-            e.cell,
-            &indices,
-            e.config.seed,
-            e.threads,
-            &|i, m| {
-                replay_trial(
-                    &choice.replay,
-                    replay_config,
-                    &e.plan.supervision,
-                    e.cell,
-                    &criteria,
-                    &e.config,
-                    i,
-                    m,
-                )
-            },
-            &|| progress(Method::Replay),
-        );
+    if let (Some((choice, replay_config)), Some(replay)) = (&e.baseline, replay) {
+        let replays =
+            try_run_trials_at(e.cell, &indices, e.config.seed, e.threads, replay, &|| {
+                progress(Method::Replay)
+            })?;
         let mut method = MethodReport::new(Method::Replay, replays);
         method.demonstration = Some(ReplayInfo::of(choice, replay_config));
         methods.push(method);
@@ -103,5 +126,5 @@ pub fn evaluate(e: &Evaluation<'_>, progress: &(dyn Fn(Method) + Sync)) -> (SimR
         wall_s: started.elapsed().as_secs_f64(),
         threads: e.threads,
     };
-    (SimReport::new(&inputs, methods), timing)
+    Ok((SimReport::new(&inputs, methods), timing))
 }

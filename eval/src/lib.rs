@@ -35,6 +35,7 @@
 //! goes to the robot), without the bus: the codecs stay in the loop, and
 //! trials run on several threads (a bus is one per thread).
 
+pub mod arm_trial;
 pub mod cell;
 pub mod evaluation;
 pub mod lockstep;
@@ -48,11 +49,11 @@ pub mod statistics;
 pub mod trial;
 
 pub use cell::Cell;
-pub use evaluation::{evaluate, Evaluation, Timing};
+pub use evaluation::{evaluate, evaluate_with, Evaluation, Timing, TrialFn};
 pub use measures::{ForcePeaks, Release, StateForces};
 pub use phd_sim::MisalignmentRange;
 pub use report::{Method, SimReport};
 pub use trial::{
-    f_max_evidence_n, f_max_n, run_trials, run_trials_at, task_trial, Criteria, TrialConfig,
-    TrialRecord, EVALUATION_RATE_HZ,
+    f_max_evidence_n, f_max_n, run_trials, run_trials_at, task_trial, try_run_trials_at, Criteria,
+    EngineRecord, TrialConfig, TrialRecord, EVALUATION_RATE_HZ,
 };

@@ -158,6 +158,10 @@ pub struct SimReport {
     /// `supervise` limit).
     pub f_max_from_evidence: bool,
     pub misalignment_range: RangeReport,
+    /// The physics the trials ran on, when not phd-sim (`phd sim --engine
+    /// drake`: the Drake peer and the runtime's arm driver).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<String>,
     /// The task first, then the baseline if one ran.
     pub methods: Vec<MethodReport>,
 }
@@ -214,6 +218,7 @@ impl SimReport {
             f_max_n: inputs.criteria.f_max_n,
             f_max_from_evidence: inputs.f_max_from_evidence,
             misalignment_range: RangeReport::of(inputs.cell),
+            engine: None,
             methods,
         }
     }
@@ -315,6 +320,9 @@ impl SimReport {
             "misalignment uniform in the {from} range: {}\n\n",
             self.misalignment_range.text()
         ));
+        if let Some(engine) = &self.engine {
+            out.push_str(&format!("engine: {engine}\n\n"));
+        }
         out.push_str(&format!(
             "{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n{:<20} {:>9} {:>16} {:>16} {:>16} {:>8}\n",
             "method",
@@ -333,6 +341,7 @@ impl SimReport {
         for m in &self.methods {
             out.push_str(&method_row(m));
         }
+        out.push_str(&engine_peaks(self));
         out.push_str(&recoveries(self));
         if let Some(d) = self
             .method(Method::Replay)
@@ -346,6 +355,30 @@ impl SimReport {
         }
         out
     }
+}
+
+/// The engine's own contact peaks per method (every step, not the
+/// sensor-rate estimate the success is judged by).
+fn engine_peaks(report: &SimReport) -> String {
+    let mut out = String::new();
+    for m in &report.methods {
+        let engine: Vec<_> = m.trials.iter().filter_map(|t| t.engine.as_ref()).collect();
+        if engine.is_empty() {
+            continue;
+        }
+        let stats = |f: &dyn Fn(&crate::trial::EngineRecord) -> f64| {
+            let mut v: Vec<f64> = engine.iter().map(|e| f(e)).collect();
+            v.sort_by(f64::total_cmp);
+            (v[v.len() / 2], v[v.len() - 1])
+        };
+        let (f_med, f_max) = stats(&|e| e.peak_contact_force_n);
+        let (c_med, c_max) = stats(&|e| e.peak_constraint_force_n);
+        out.push_str(&format!(
+            "{:<20} engine contact peaks per step: |f| {f_med:.2} / {f_max:.2} N, |f_c| {c_med:.2} / {c_max:.2} N (median / max)\n",
+            m.method.name()
+        ));
+    }
+    out
 }
 
 /// How many task trials recovered from a failure, and the largest force

@@ -6,10 +6,10 @@ use nalgebra::Vector3;
 use phd_compiler::plan::{Plan, Step};
 use phd_demo::Misalignment;
 use phd_runtime::executor::{Executor, ExecutorConfig, Outcome};
-use phd_runtime::messages::{channels, Message};
+use phd_runtime::messages::{channels, Message, RobotState};
 use serde::{Deserialize, Serialize};
 
-use crate::cell::Cell;
+use crate::cell::{Cell, End};
 use crate::measures::{ForcePeaks, Release, StateForces};
 use phd_runtime::robot::Robot;
 
@@ -84,6 +84,25 @@ pub struct TrialRecord {
     /// The recovery, when a subtask failed and its `on failure` ran.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recovery: Option<RecoveryRecord>,
+    /// What the engine measured itself, on an engine other than phd-sim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineRecord>,
+}
+
+/// A trial's figures by the engine that simulated it (the Drake peer:
+/// ContactResults on the tool at every 1 ms step, its plant's final
+/// state), reported beside the judged ones, not judged: per-step contact
+/// peaks hold the impacts of an arm with inertia, which the sensor-rate
+/// estimate the analysis measured f_max with averages out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EngineRecord {
+    /// Peak magnitude of the contact force on the tool, N.
+    pub peak_contact_force_n: f64,
+    /// Peak of its constraint part (eq. 3.6, all of it at rest), N.
+    pub peak_constraint_force_n: f64,
+    /// The tool's final distance from the goal by the engine's state, mm.
+    pub goal_error_mm: f64,
+    pub steps: u64,
 }
 
 /// What failed in a trial and what its recovery did.
@@ -151,6 +170,7 @@ impl TrialRecord {
             time_s: cycles as f64 / rate_hz,
             cycles,
             recovery: None,
+            engine: None,
         }
     }
 }
@@ -183,6 +203,92 @@ impl Default for TrialConfig {
     }
 }
 
+/// The executor of a trial at `rate_hz` and the cycles it may run.
+pub(crate) fn trial_executor(plan: &Plan, rate_hz: f64) -> (Executor, u64) {
+    let executor_config = ExecutorConfig {
+        rate_hz,
+        ..ExecutorConfig::default()
+    };
+    // A backstop only: every subtask fails by itself at its timeout.
+    let max_s = executor_config.startup_cycles as f64 / rate_hz
+        + (plan.steps.len() as f64 + 1.0)
+            * (executor_config.subtask_timeout_s + executor_config.grip_timeout_s);
+    let max_cycles = (max_s * rate_hz).ceil() as u64;
+    (Executor::new(plan.clone(), executor_config), max_cycles)
+}
+
+/// What a run measures from the states its robot reports.
+#[derive(Debug, Clone)]
+pub(crate) struct Measures {
+    pub peaks: ForcePeaks,
+    pub states: StateForces,
+    pub release: Release,
+}
+
+impl Measures {
+    pub fn new(cell: &Cell) -> Measures {
+        Measures {
+            peaks: ForcePeaks::default(),
+            states: StateForces::new(cell.world.spec.sample_rate_hz),
+            release: Release::default(),
+        }
+    }
+
+    /// A state at `t_s` in contact state `state_index`.
+    pub fn observe(&mut self, state_index: usize, t_s: f64, state: &RobotState, dt_s: f64) {
+        self.release.observe(state);
+        self.peaks.observe(state, dt_s);
+        self.states.observe(state_index, t_s, state);
+    }
+}
+
+/// How a task run went, for its record.
+pub(crate) struct TaskRun<'a> {
+    pub executor: &'a Executor,
+    pub measures: &'a Measures,
+    pub end: End,
+    pub cycles: u64,
+    pub max_cycles: u64,
+}
+
+/// The judged record of a task run.
+pub(crate) fn task_record(
+    plan: &Plan,
+    criteria: &Criteria,
+    config: &TrialConfig,
+    index: usize,
+    misalignment: Misalignment,
+    run: &TaskRun<'_>,
+) -> TrialRecord {
+    let outcome = run.executor.outcome().cloned();
+    let mut subtasks = plan.steps.iter().filter_map(|s| match s {
+        Step::Subtask(s) => Some(s.name.clone()),
+        Step::Grip { .. } => None,
+    });
+    let (constraint_force_n, peak_state) = run.measures.states.peak();
+    let peak_during = peak_state.and_then(|i| subtasks.nth(i)).unwrap_or_default();
+    let mut record = TrialRecord::judged(
+        index,
+        config.seed.wrapping_add(index as u64),
+        misalignment,
+        outcome == Some(Outcome::Done),
+        outcome.map_or_else(
+            || format!("no end within {} cycles", run.max_cycles),
+            |o| o.to_string(),
+        ),
+        run.end.goal_error_mm,
+        &run.measures.peaks,
+        constraint_force_n,
+        run.cycles,
+        config.rate_hz,
+        criteria,
+    );
+    record.peak_during = peak_during;
+    record.end_mm = run.end.in_goal_frame_mm;
+    record.recovery = run.executor.recovery().map(RecoveryRecord::of);
+    record
+}
+
 /// Runs the plan once in the cell on a workpiece with `misalignment`.
 pub fn task_trial(
     plan: &Plan,
@@ -192,30 +298,17 @@ pub fn task_trial(
     index: usize,
     misalignment: Misalignment,
 ) -> TrialRecord {
-    let executor_config = ExecutorConfig {
-        rate_hz: config.rate_hz,
-        ..ExecutorConfig::default()
-    };
-    // A backstop only: every subtask fails by itself at its timeout.
-    let max_s = executor_config.startup_cycles as f64 / config.rate_hz
-        + (plan.steps.len() as f64 + 1.0)
-            * (executor_config.subtask_timeout_s + executor_config.grip_timeout_s);
-    let max_cycles = (max_s * config.rate_hz).ceil() as u64;
-    let mut executor = Executor::new(plan.clone(), executor_config);
+    let (mut executor, max_cycles) = trial_executor(plan, config.rate_hz);
     let mut robot = cell.robot(misalignment);
     let dt_s = 1.0 / config.rate_hz;
-    let mut peaks = ForcePeaks::default();
-    let mut states = StateForces::new(cell.world.spec.sample_rate_hz);
-    let mut release = Release::default();
+    let mut measures = Measures::new(cell);
     let mut cycles = 0;
     while cycles < max_cycles {
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
-        release.observe(&state);
-        peaks.observe(&state, dt_s);
         // The subtask running: one contact state each.
-        states.observe(executor.ended.len(), cycles as f64 * dt_s, &state);
+        measures.observe(executor.ended.len(), cycles as f64 * dt_s, &state, dt_s);
         executor.receive(channels::ROBOT_STATE, &state.encode());
         let out = executor.cycle(time_us);
         if let Some(command) = &out.command {
@@ -225,34 +318,14 @@ pub fn task_trial(
             break;
         }
     }
-    let outcome = executor.outcome().cloned();
-    let end = cell.end(&robot, &release, &misalignment);
-    let mut subtasks = plan.steps.iter().filter_map(|s| match s {
-        Step::Subtask(s) => Some(s.name.clone()),
-        Step::Grip { .. } => None,
-    });
-    let (constraint_force_n, peak_state) = states.peak();
-    let peak_during = peak_state.and_then(|i| subtasks.nth(i)).unwrap_or_default();
-    let mut record = TrialRecord::judged(
-        index,
-        config.seed.wrapping_add(index as u64),
-        misalignment,
-        outcome == Some(Outcome::Done),
-        outcome.map_or_else(
-            || format!("no end within {max_cycles} cycles"),
-            |o| o.to_string(),
-        ),
-        end.goal_error_mm,
-        &peaks,
-        constraint_force_n,
+    let run = TaskRun {
+        executor: &executor,
+        measures: &measures,
+        end: cell.end(&robot, &measures.release, &misalignment),
         cycles,
-        config.rate_hz,
-        criteria,
-    );
-    record.peak_during = peak_during;
-    record.end_mm = end.in_goal_frame_mm;
-    record.recovery = executor.recovery().map(RecoveryRecord::of);
-    record
+        max_cycles,
+    };
+    task_record(plan, criteria, config, index, misalignment, &run)
 }
 
 /// Runs `trial(index, misalignment)` for trials `0..trials` (trial i on the
@@ -280,30 +353,59 @@ pub fn run_trials_at(
     trial: &(dyn Fn(usize, Misalignment) -> TrialRecord + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Vec<TrialRecord> {
+    let infallible = |i, m| Ok::<_, std::convert::Infallible>(trial(i, m));
+    match try_run_trials_at(cell, indices, seed, threads, &infallible, progress) {
+        Ok(records) => records,
+        Err(never) => match never {},
+    }
+}
+
+/// [`run_trials_at`] with trials that can fail: the first error stops the
+/// workers (after the trials they are running) and is returned.
+pub fn try_run_trials_at<E: Send>(
+    cell: &Cell,
+    indices: &[usize],
+    seed: u64,
+    threads: usize,
+    trial: &(dyn Fn(usize, Misalignment) -> Result<TrialRecord, E> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<TrialRecord>, E> {
     let threads = threads.clamp(1, indices.len().max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut records: Vec<TrialRecord> = std::thread::scope(|scope| {
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let results: Vec<Result<Vec<TrialRecord>, E>> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
             .map(|_| {
                 scope.spawn(|| {
                     let mut mine = Vec::new();
-                    loop {
+                    while !failed.load(std::sync::atomic::Ordering::Relaxed) {
                         let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(&i) = indices.get(n) else {
-                            return mine;
+                            break;
                         };
                         let m = cell.misalignment(seed.wrapping_add(i as u64));
-                        mine.push(trial(i, m));
+                        match trial(i, m) {
+                            Ok(record) => mine.push(record),
+                            Err(e) => {
+                                failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                                return Err(e);
+                            }
+                        }
                         progress();
                     }
+                    Ok(mine)
                 })
             })
             .collect();
         workers
             .into_iter()
-            .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
             .collect()
     });
+    let mut records = Vec::new();
+    for r in results {
+        records.extend(r?);
+    }
     records.sort_by_key(|r| r.index);
-    records
+    Ok(records)
 }

@@ -2,7 +2,7 @@
 """The Drake peer: a KUKA iiwa (or a Franka Panda) simulated by Drake behind
 the arm's own LCM interface, in a scene exported by `phd scene`.
 
-    drake_iiwa.py --scene scene.json [--arm iiwa|panda] [--lock-step]
+    drake_iiwa.py --scene scene.json [--arm iiwa|panda] [--lock-step | --pipe]
                   [--contact-log log.jsonl] [--max-steps N]
 
 The plant is a MultibodyPlant (time_step 0.001 s, hydroelastic_with_fallback)
@@ -32,7 +32,18 @@ runs on simulated time and does not check).
 Lock-step (tests): status at t = 0, then for each command received exactly
 one 1 ms step and one status; deterministic. Real time (demos): one step and
 one status per wall-clock millisecond, the latest command applied. The run
-ends after --max-steps, or --idle-s without a command.
+ends after --max-steps, or --idle-s without a command. --pipe: lock-step
+over this process's stdin/stdout instead of LCM (frames: u32 BE channel
+length, channel, u32 BE data length, data, each an LCM message of the arm's
+own types; the end of stdin ends the run and the summary is the last frame,
+channel PEER_SUMMARY), for a controller that starts the peer itself
+(`phd sim --engine drake`): no network, nobody else's messages.
+
+Commands reach the arm's command receiver through the diagram's input port
+(CommandPort: Drake's C++ serializer decodes the bytes, as its
+LcmSubscriberSystem would), not through a subscriber: the subscriber's
+unrestricted update each step invalidated the whole diagram's caches and
+cost a third of a free-motion step.
 
 --contact-log writes one JSON line per step: time, joint positions, the
 sphere centre, the force and moment (about the centre) the environment
@@ -447,6 +458,10 @@ class Peer:
         self.peaks = Peaks()
         self.steps = 0
         self.cpu_started_s = time.process_time()
+
+    def start(self):
+        """The status at t = 0 (once the commands are listened to: a fast
+        controller answers it at once)."""
         self.publish_and_log()
 
     def publish_status(self):
@@ -494,6 +509,7 @@ class Peer:
 def run_lcm(peer, args, lcm):
     """Over LCM: lock-step (one step per command) or real time."""
     commands = Commands(args.arm, lcm, peer.command, check_wall_clock=not args.lock_step)
+    peer.start()
     received = 0
     started = time.monotonic()
     wall_next = time.monotonic()
@@ -593,6 +609,7 @@ def run(args):
     gc.freeze()
     gc.disable()
     if args.pipe:
+        peer.start()
         lcm.HandleSubscriptions(0)
         run_pipe(peer, args, lcm)
     else:

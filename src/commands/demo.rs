@@ -1,4 +1,5 @@
-//! `phd demo`: the whole pipeline on a simulated task (phd::pipeline::demo).
+//! `phd demo`: the whole pipeline on a simulated task (phd::pipeline::demo),
+//! on the RV-M1 and phd-sim, or with `--arm` on a Drake arm.
 
 use anyhow::Result;
 use phd::pipeline::demo::{run as run_demo, DemoOptions};
@@ -21,19 +22,27 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Monte Carlo trials of the script and of the replay baseline on
-    /// misaligned workpieces (`phd sim`); 0 skips them.
-    #[arg(long, default_value_t = 20)]
-    trials: usize,
+    /// misaligned workpieces (`phd sim`); 0 skips them. Default 20, with
+    /// `--arm` 2 (a Drake trial takes half a minute to minutes).
+    #[arg(long)]
+    trials: Option<usize>,
+    /// Analyse, check, run and evaluate for this arm on the Drake peer
+    /// (runtime/peers/drake_iiwa.py; needs target/drake-venv) instead of
+    /// the RV-M1 on phd-sim.
+    #[arg(long, value_enum)]
+    arm: Option<super::sim::DrakeArm>,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
+    let arm = args.arm.map(super::sim::DrakeArm::peer);
     let summary = run_demo(&DemoOptions {
         world: args.world.clone(),
         out: args.out.clone(),
         count: args.count,
         seed: args.seed,
-        trials: args.trials,
+        trials: args.trials.unwrap_or(if arm.is_some() { 2 } else { 20 }),
         progress: true,
+        arm,
     })?;
     println!(
         "phd demo: `{}` in {}/ ({:.1} s)",

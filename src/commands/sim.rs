@@ -10,14 +10,40 @@ use super::check::RobotArgs;
 use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd::pipeline::check::{check_file, Target};
+use phd::pipeline::drake_peer::{self, PeerArm};
+use phd::pipeline::drake_sim::{self, DrakeOptions};
 use phd::pipeline::evaluate::{run as evaluate, SimOptions};
 use phd::pipeline::files::write_or_stdout;
 use phd_eval::replay::ReplayConfig;
 use phd_eval::shard::Shard;
-use phd_eval::SimReport;
+use phd_eval::{Method, SimReport};
 use phd_eval::{TrialConfig, EVALUATION_RATE_HZ};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq)]
+pub enum Engine {
+    /// This project's simulated compliant robot (thesis App. IV).
+    Phd,
+    /// A Drake arm behind its LCM messages (runtime/peers/drake_iiwa.py),
+    /// driven by the runtime's arm driver: one peer per trial, lock-step.
+    Drake,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq)]
+pub enum DrakeArm {
+    Iiwa,
+    Panda,
+}
+
+impl DrakeArm {
+    pub fn peer(self) -> PeerArm {
+        match self {
+            DrakeArm::Iiwa => PeerArm::Iiwa,
+            DrakeArm::Panda => PeerArm::Panda,
+        }
+    }
+}
 
 #[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq)]
 pub enum Baseline {
@@ -70,9 +96,17 @@ pub struct Args {
     /// success only for misalignment no larger than the demonstrations saw.
     #[arg(long)]
     world_range: bool,
-    /// The robot model (URDF) the script is checked against first.
+    /// The robot model (URDF) the script is checked against first; with
+    /// `--engine drake` also the arm driver's kinematics (default: the
+    /// peer's model of the arm, runtime/peers/models/).
     #[arg(long)]
     robot: Option<PathBuf>,
+    /// The physics the trials run on.
+    #[arg(long, value_enum, default_value = "phd")]
+    engine: Engine,
+    /// The arm of `--engine drake`.
+    #[arg(long, value_enum, default_value = "iiwa")]
+    arm: DrakeArm,
     /// Run only the trials of shard K of N (trial i when i mod N = K - 1);
     /// join the shards' JSON with `phd sim-merge`.
     #[arg(long, value_parser = Shard::parse)]
@@ -90,9 +124,26 @@ pub struct MergeArgs {
     json: PathBuf,
 }
 
+/// The Drake arm's options, when the trials run on Drake.
+fn drake_options(args: &Args) -> Result<Option<DrakeOptions>> {
+    if args.engine != Engine::Drake {
+        return Ok(None);
+    }
+    let python = drake_peer::python().ok_or_else(|| anyhow!("{}", drake_peer::INSTALL_HINT))?;
+    Ok(Some(DrakeOptions {
+        arm: args.arm.peer(),
+        python,
+        urdf: args.robot.clone(),
+    }))
+}
+
 pub fn run(args: &Args) -> Result<ExitCode> {
+    let drake = drake_options(args)?;
     let robot = RobotArgs {
-        robot: args.robot.clone(),
+        robot: args
+            .robot
+            .clone()
+            .or_else(|| drake.as_ref().map(|d| d.arm.model())),
         base: None,
         tip: None,
         target: None,
@@ -129,10 +180,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             .map_err(|e| anyhow!("progress style: {e}"))?
             .progress_chars("=> "),
     );
-    let evaluated = evaluate(&opts, &plan, &|method| {
+    let progress = |method: Method| {
         bar.set_message(method.name());
         bar.inc(1);
-    })?;
+    };
+    let evaluated = match &drake {
+        Some(d) => drake_sim::run(&opts, d, &plan, &progress)?,
+        None => evaluate(&opts, &plan, &progress)?,
+    };
     bar.finish_and_clear();
     for w in &evaluated.warnings {
         eprintln!("warning: {w}");

@@ -4,9 +4,13 @@
 //! emulator's loader) → a run over LCM (memq://, in process, recorded as an
 //! event log) against the simulated robot on a misaligned workpiece →
 //! Monte Carlo against the replay baseline → the report. Every artefact
-//! goes to one folder; [`DemoSummary`] says how each step went.
+//! goes to one folder; [`DemoSummary`] says how each step went. With an
+//! arm ([`DemoOptions::arm`]) the script is analysed and checked for the
+//! Drake peer's model of it, the Movemaster file is not built (it is the
+//! RV-M1's), and the run and the Monte Carlo are on the Drake peer
+//! ([`super::drake_sim`]).
 
-use anyhow::{Context, Result};
+use anyhow::{anyhow, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd_eval::replay::ReplayConfig;
 use phd_eval::{SimReport, TrialConfig, EVALUATION_RATE_HZ};
@@ -16,6 +20,8 @@ use std::time::Instant;
 
 use super::analyze::{kind_name, AnalysisSummary, AnalyzeOptions};
 use super::check::{build_movemaster, check_file, Built, Checked, RobotSpec, Target};
+use super::drake_peer::PeerArm;
+use super::drake_sim::DrakeOptions;
 use super::evaluate::SimOptions;
 use super::files::write_atomically;
 
@@ -37,6 +43,16 @@ pub struct DemoOptions {
     pub trials: usize,
     /// Spinners and progress bars on standard error.
     pub progress: bool,
+    /// Run on this Drake arm instead of the RV-M1 and phd-sim.
+    pub arm: Option<PeerArm>,
+}
+
+/// What `phd demo --arm` says without the Drake venv.
+pub fn drake_missing(arm: PeerArm) -> String {
+    format!(
+        "`phd demo --arm {}` runs the pipeline on the Drake peer, which needs its Python venv (target/drake-venv, drake==1.51.1): run runtime/peers/setup_drake.sh in the checkout this phd was built from (scripts/bootstrap does), or leave out --arm for the RV-M1 on phd-sim",
+        arm.name()
+    )
 }
 
 /// How a step went.
@@ -127,6 +143,7 @@ struct Run<'a> {
     world_text: String,
     out: PathBuf,
     urdf: PathBuf,
+    drake: Option<DrakeOptions>,
 }
 
 impl Run<'_> {
@@ -136,6 +153,14 @@ impl Run<'_> {
 
     fn script(&self) -> PathBuf {
         self.out.join("task.phd")
+    }
+
+    /// The robot the script is for, in words.
+    fn robot_name(&self) -> String {
+        match &self.drake {
+            Some(d) => format!("the Drake {}'s model", d.arm.name()),
+            None => "the RV-M1 model".into(),
+        }
     }
 
     fn robot(&self, target: Target) -> RobotSpec {
@@ -157,23 +182,41 @@ pub fn run(opts: &DemoOptions) -> Result<DemoSummary> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("phd-demo-{}", world.spec.name)));
+    let drake = match opts.arm {
+        Some(arm) => Some(DrakeOptions {
+            arm,
+            python: super::drake_peer::python().ok_or_else(|| anyhow!(drake_missing(arm)))?,
+            urdf: None,
+        }),
+        None => None,
+    };
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let urdf = out.join("rv_m1.urdf");
-    std::fs::write(&urdf, RV_M1_URDF)
-        .with_context(|| format!("cannot write {}", urdf.display()))?;
+    let urdf = match &drake {
+        Some(d) => d.arm.model(),
+        None => {
+            let urdf = out.join("rv_m1.urdf");
+            std::fs::write(&urdf, RV_M1_URDF)
+                .with_context(|| format!("cannot write {}", urdf.display()))?;
+            urdf
+        }
+    };
     let run = Run {
         opts,
         world,
         world_text,
         out,
         urdf,
+        drake,
     };
     let mut steps = vec![demonstrate(&run)?, analyze(&run)?];
     let checked = check(&run)?;
     steps.push(checked.1);
     let checked = checked.0;
     steps.push(movemaster(&run, checked.as_ref())?);
-    steps.push(lcm_run(&run, checked.as_ref())?);
+    steps.push(match run.drake {
+        Some(_) => drake_run(&run, checked.as_ref())?,
+        None => lcm_run(&run, checked.as_ref())?,
+    });
     if opts.trials > 0 {
         if let Some(c) = &checked {
             steps.push(monte_carlo(&run, c)?);
@@ -232,6 +275,7 @@ fn analyze(run: &Run<'_>) -> Result<StepResult> {
     let script = run.script();
     let opts = AnalyzeOptions {
         name: Some(run.world.spec.name.clone()),
+        urdf: run.drake.as_ref().map(|_| run.urdf.clone()),
         ..AnalyzeOptions::new(run.demos_dir())
     };
     let analyzed = super::analyze::analyze(&opts, run.opts.progress)?;
@@ -272,7 +316,7 @@ fn brief(checked: &Checked) -> Vec<String> {
         .collect()
 }
 
-/// The canonical layout and the checks against the RV-M1 model: the
+/// The canonical layout and the checks against the robot's model: the
 /// checked script when it passes.
 fn check(run: &Run<'_>) -> Result<(Option<Checked>, StepResult)> {
     let checked = check_file(&run.script(), &run.robot(Target::Lcm))?;
@@ -284,13 +328,14 @@ fn check(run: &Run<'_>) -> Result<(Option<Checked>, StepResult)> {
         "check",
         Status::of(formatted && passes),
         format!(
-            "{}; {} against the RV-M1 model and the LCM target ({} diagnostics)",
+            "{}; {} against {} and the LCM target ({} diagnostics)",
             if formatted {
                 "formatted"
             } else {
                 "NOT in canonical layout"
             },
             if passes { "passes" } else { "FAILS" },
+            run.robot_name(),
             checked.diagnostics.len()
         ),
     );
@@ -303,6 +348,10 @@ fn movemaster(run: &Run<'_>, checked: Option<&Checked>) -> Result<StepResult> {
     const STEP: &str = "movemaster";
     let mvm = run.out.join("task.mvm");
     let _ = std::fs::remove_file(&mvm);
+    if run.drake.is_some() {
+        let why = "not built: the Movemaster file is the RV-M1's, the script is the arm's".into();
+        return Ok(StepResult::new(STEP, Status::NotPossible, why));
+    }
     if checked.is_none() {
         let why = "not built: the script does not check".into();
         return Ok(StepResult::new(STEP, Status::Failed, why));
@@ -386,6 +435,60 @@ fn lcm_run(run: &Run<'_>, checked: Option<&Checked>) -> Result<StepResult> {
     ))
 }
 
+/// One run on the Drake peer on a workpiece misaligned as the run on
+/// phd-sim draws it for the seed (the world's full range).
+fn drake_run(run: &Run<'_>, checked: Option<&Checked>) -> Result<StepResult> {
+    const STEP: &str = "run (Drake)";
+    let (Some(drake), Some(checked)) = (&run.drake, checked) else {
+        let why = "not run: the script does not check".into();
+        return Ok(StepResult::new(STEP, Status::Failed, why));
+    };
+    let Some(plan) = checked.plan()? else {
+        let why = "not run: the script does not check".into();
+        return Ok(StepResult::new(STEP, Status::Failed, why));
+    };
+    let opts = SimOptions {
+        script: checked.name.clone(),
+        world: run.opts.world.clone(),
+        trials: 1,
+        config: TrialConfig {
+            rate_hz: EVALUATION_RATE_HZ,
+            seed: run.opts.seed,
+        },
+        demos: None,
+        replay: None,
+        world_range: true,
+        replay_optional: false,
+        shard: None,
+        threads: 1,
+    };
+    let bar = spinner(run.opts.progress, STEP);
+    let evaluated = super::drake_sim::run(&opts, drake, &plan, &|_| {})?;
+    bar.finish_and_clear();
+    let Some(t) = evaluated.report.methods[0].trials.first() else {
+        return Ok(StepResult::new(STEP, Status::Failed, "no trial ran".into()));
+    };
+    let engine = t.engine.as_ref();
+    let m = t.misalignment;
+    let round = |v: [f64; 3], k: f64| v.map(|x| (x * k).round() / k);
+    Ok(StepResult::new(
+        STEP,
+        Status::of(t.success),
+        format!(
+            "{} on the Drake {} after {:.1} s simulated; {:.1} mm from the goal (tolerance {} mm), peak constraint force {:.2} N at the sensor rate (Drake's contact results, every step: {:.2} N); misalignment {:?} mm, {:?} deg",
+            t.outcome,
+            drake.arm.name(),
+            t.time_s,
+            t.goal_error_mm,
+            evaluated.report.goal_tolerance_mm,
+            t.peak_constraint_force_n,
+            engine.map_or(f64::NAN, |e| e.peak_constraint_force_n),
+            round(m.translation_mm, 10.0),
+            round(m.rotation_deg, 100.0),
+        ),
+    ))
+}
+
 /// The script and the replay baseline on the same misaligned workpieces;
 /// `sim.json` is the report.
 fn monte_carlo(run: &Run<'_>, checked: &Checked) -> Result<StepResult> {
@@ -412,7 +515,10 @@ fn monte_carlo(run: &Run<'_>, checked: &Checked) -> Result<StepResult> {
         threads: std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get),
     };
     let bar = spinner(run.opts.progress, "monte carlo");
-    let evaluated = super::evaluate::run(&opts, &plan, &|_| {})?;
+    let evaluated = match &run.drake {
+        Some(d) => super::drake_sim::run(&opts, d, &plan, &|_| {})?,
+        None => super::evaluate::run(&opts, &plan, &|_| {})?,
+    };
     bar.finish_and_clear();
     let path = run.out.join("sim.json");
     write_atomically(&path, &evaluated.report.to_json())?;

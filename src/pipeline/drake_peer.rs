@@ -3,9 +3,12 @@
 //! [`super::scene`], and the summary it prints when it ends (what a trial
 //! on it is judged by).
 
+use anyhow::{bail, Context, Result};
+use phd_eval::arm_trial::{ArmLinkError, LockStepArm};
 use serde::{Deserialize, Serialize};
+use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
 /// The arm the peer simulates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,4 +105,116 @@ pub struct PeerSummary {
     pub peak_contact_force_n: f64,
     /// Less the component along the motion (eq. 3.5-3.6), N.
     pub peak_constraint_force_n: f64,
+    /// The peer's CPU time for the run, s (absent from older peers).
+    #[serde(default)]
+    pub cpu_s: Option<f64>,
+}
+
+/// The channel of the pipe's last frame: the peer's summary (JSON).
+const SUMMARY_CHANNEL: &str = "PEER_SUMMARY";
+
+/// The peer in lock-step over its standard input and output (`--pipe`):
+/// each frame is a u32 (big-endian) channel length, the channel, a u32
+/// data length and the data, an LCM message as the arm's driver sends or
+/// receives it. No network, so no namespace, and nobody else's messages.
+#[derive(Debug)]
+pub struct PipePeer {
+    child: Child,
+    stdin: Option<BufWriter<ChildStdin>>,
+    stdout: BufReader<ChildStdout>,
+    status_channel: &'static str,
+}
+
+impl PipePeer {
+    /// Starts the peer of `run` (lock-step implied); its stderr goes to
+    /// `stderr`.
+    pub fn start(python: &Path, run: &PeerRun, stderr: Stdio) -> Result<PipePeer> {
+        let mut cmd = command(python, run);
+        cmd.arg("--pipe")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(stderr);
+        let mut child = cmd
+            .spawn()
+            .with_context(|| format!("starting the Drake peer with {}", python.display()))?;
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            bail!("the Drake peer's pipes did not open");
+        };
+        Ok(PipePeer {
+            child,
+            stdin: Some(BufWriter::new(stdin)),
+            stdout: BufReader::new(stdout),
+            status_channel: match run.arm {
+                PeerArm::Iiwa => "IIWA_STATUS",
+                PeerArm::Panda => "PANDA_STATUS",
+            },
+        })
+    }
+
+    fn read_frame(&mut self) -> std::io::Result<(String, Vec<u8>)> {
+        let mut read_block = |out: &mut Vec<u8>| -> std::io::Result<()> {
+            let mut len = [0u8; 4];
+            self.stdout.read_exact(&mut len)?;
+            out.resize(u32::from_be_bytes(len) as usize, 0);
+            self.stdout.read_exact(out)
+        };
+        let (mut channel, mut data) = (Vec::new(), Vec::new());
+        read_block(&mut channel)?;
+        read_block(&mut data)?;
+        Ok((String::from_utf8_lossy(&channel).into_owned(), data))
+    }
+
+    /// Ends the run (the end of the peer's input) and returns its summary.
+    pub fn finish(mut self) -> Result<PeerSummary> {
+        drop(self.stdin.take());
+        loop {
+            let (channel, data) = self
+                .read_frame()
+                .context("the Drake peer ended without its summary")?;
+            if channel == SUMMARY_CHANNEL {
+                let status = self.child.wait().context("waiting for the Drake peer")?;
+                if !status.success() {
+                    bail!("the Drake peer exited with {status}");
+                }
+                return serde_json::from_slice(&data).context("the Drake peer's summary");
+            }
+        }
+    }
+}
+
+impl LockStepArm for PipePeer {
+    fn next_status(&mut self) -> Result<Vec<u8>, ArmLinkError> {
+        loop {
+            let (channel, data) = self
+                .read_frame()
+                .map_err(|e| ArmLinkError(format!("reading the Drake peer's status: {e}")))?;
+            if channel == self.status_channel {
+                return Ok(data);
+            }
+        }
+    }
+
+    fn send(&mut self, channel: &str, bytes: &[u8]) -> Result<(), ArmLinkError> {
+        let Some(stdin) = self.stdin.as_mut() else {
+            return Err(ArmLinkError("the Drake peer's input is closed".into()));
+        };
+        let frame = |w: &mut BufWriter<ChildStdin>| -> std::io::Result<()> {
+            w.write_all(&(channel.len() as u32).to_be_bytes())?;
+            w.write_all(channel.as_bytes())?;
+            w.write_all(&(bytes.len() as u32).to_be_bytes())?;
+            w.write_all(bytes)?;
+            w.flush()
+        };
+        frame(stdin).map_err(|e| ArmLinkError(format!("commanding the Drake peer: {e}")))
+    }
+}
+
+impl Drop for PipePeer {
+    /// A peer left behind by an error is stopped (it is this process's child).
+    fn drop(&mut self) {
+        if self.stdin.is_some() {
+            let _ = self.child.kill();
+        }
+        let _ = self.child.wait();
+    }
 }

@@ -119,12 +119,19 @@ fn from_demos(
     Ok((range, Some(choice)))
 }
 
-/// Runs the evaluation of `plan`; `progress` is called once per trial.
-pub fn run(
-    opts: &SimOptions,
-    plan: &Plan,
-    progress: &(dyn Fn(Method) + Sync),
-) -> Result<Evaluated> {
+/// The cell of an evaluation and its baseline, before any trial runs.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The world placed for the plan's robot, in the demonstrated range
+    /// unless `world_range`.
+    pub cell: Cell,
+    pub choice: Option<Choice>,
+    pub warnings: Vec<String>,
+    pub no_replay: Option<String>,
+}
+
+/// Checks the options and reads the world and the demonstrations.
+pub fn prepare(opts: &SimOptions, plan: &Plan) -> Result<Prepared> {
     validate(opts)?;
     let (world, _) = super::world::resolve(&opts.world)?;
     // The script is in its robot's base frame: place the world for it.
@@ -135,21 +142,36 @@ pub fn run(
     if !opts.world_range {
         cell.range = range;
     }
+    Ok(Prepared {
+        cell,
+        choice,
+        warnings,
+        no_replay,
+    })
+}
+
+/// Runs the evaluation of `plan`; `progress` is called once per trial.
+pub fn run(
+    opts: &SimOptions,
+    plan: &Plan,
+    progress: &(dyn Fn(Method) + Sync),
+) -> Result<Evaluated> {
+    let prepared = prepare(opts, plan)?;
     let evaluation = Evaluation {
         script: &opts.script,
         plan,
-        cell: &cell,
+        cell: &prepared.cell,
         trials: opts.trials,
         config: opts.config,
         threads: opts.threads,
-        baseline: choice.as_ref().zip(opts.replay),
+        baseline: prepared.choice.as_ref().zip(opts.replay),
         shard: opts.shard,
     };
     let (report, timing) = evaluate(&evaluation, progress);
     Ok(Evaluated {
         report,
         timing,
-        warnings,
-        no_replay,
+        warnings: prepared.warnings,
+        no_replay: prepared.no_replay,
     })
 }

@@ -8,6 +8,7 @@ pub mod check;
 pub mod demo;
 pub mod demonstrate;
 pub mod drake_peer;
+pub mod drake_sim;
 pub mod evaluate;
 pub mod files;
 pub mod folder;

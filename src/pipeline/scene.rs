@@ -6,7 +6,7 @@
 
 use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use phd_demo::PlacementOverride;
+use phd_demo::{Misalignment, PlacementOverride};
 use phd_eval::cell::Cell;
 use phd_kinematics::{IkOptions, IkOutcome, IkTarget, RobotModel};
 use phd_sim::export::SceneExport;
@@ -58,8 +58,20 @@ pub fn export(request: &SceneRequest) -> Result<SceneFile> {
         .placement
         .over(cell.world.spec.placement_for(Some(model.name())));
     let misalignment = cell.misalignment(request.seed);
-    let scene = phd_sim::export::scene(&cell.world, &misalignment, &cell.placement);
-    let robot = start(request, &model, &scene)?;
+    export_in(&cell, &misalignment, &model, request)
+}
+
+/// The scene of `cell` on a workpiece with `misalignment`, for the robot
+/// `model` of `request.urdf` (the request's world, seed and placement are
+/// the cell's already).
+pub fn export_in(
+    cell: &Cell,
+    misalignment: &Misalignment,
+    model: &RobotModel,
+    request: &SceneRequest,
+) -> Result<SceneFile> {
+    let scene = phd_sim::export::scene(&cell.world, misalignment, &cell.placement);
+    let robot = start(request, model, &scene)?;
     Ok(SceneFile { scene, robot })
 }
 

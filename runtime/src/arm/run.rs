@@ -16,7 +16,7 @@ use super::driver::ArmDriver;
 use super::limits::ArmFault;
 use crate::bus::{Bus, BusError};
 use crate::executor::{Executor, Outcome};
-use crate::messages::{channels, Message};
+use crate::messages::{channels, Message, RobotState};
 use crate::node::{drain, utime_now, wait_until, LoopStats};
 use crate::robot::Robot;
 use crate::safety::StopReason;
@@ -45,23 +45,40 @@ pub struct ArmRun {
     pub commands: u64,
 }
 
-/// One cycle at `time_us`: the driver's step, the executor's cycle, and
-/// what both publish. Returns the executor's outcome once the run ends.
-fn cycle(
-    bus: &mut Bus,
+/// What one cycle gave besides the arm's command.
+#[derive(Debug, Clone, Default)]
+pub struct Cycle {
+    /// The state the executor received (None before the arm's first status).
+    pub state: Option<RobotState>,
+    /// The `phd` messages of the cycle, for the bus: the state, the
+    /// executor's command and its status.
+    pub messages: Vec<(&'static str, Vec<u8>)>,
+    /// The executor's outcome once the run ends.
+    pub outcome: Option<Outcome>,
+}
+
+/// One cycle at `time_us`, over any transport: the driver's step (its
+/// command to the arm goes out through `send_arm` at once, so that a
+/// lock-stepped arm steps while the executor cycles), then the executor's
+/// cycle on the driver's state, whose command the driver follows from the
+/// next status on.
+pub fn arm_cycle<E>(
     executor: &mut Executor,
     driver: &mut ArmDriver,
     time_us: i64,
     dt_s: f64,
-) -> Result<Option<Outcome>, BusError> {
+    mut send_arm: impl FnMut(&'static str, &[u8]) -> Result<(), E>,
+) -> Result<Cycle, E> {
     let state = driver.step(time_us, dt_s);
     for (channel, bytes) in driver.outgoing() {
-        bus.publish_bytes(channel, &bytes)?;
+        send_arm(channel, &bytes)?;
     }
+    let mut cycle = Cycle::default();
     if driver.has_state() {
         let bytes = state.encode();
         executor.receive(channels::ROBOT_STATE, &bytes);
-        bus.publish_bytes(channels::ROBOT_STATE, &bytes)?;
+        cycle.messages.push((channels::ROBOT_STATE, bytes));
+        cycle.state = Some(state);
     }
     if let Some(fault) = driver.fault() {
         executor.force_safe_stop(StopReason::ArmFault(fault.to_string()));
@@ -70,12 +87,32 @@ fn cycle(
     if let Some(command) = &out.command {
         let bytes = command.encode();
         driver.receive(channels::COMPLIANCE_COMMAND, &bytes);
-        bus.publish_bytes(channels::COMPLIANCE_COMMAND, &bytes)?;
+        cycle.messages.push((channels::COMPLIANCE_COMMAND, bytes));
     }
     if let Some(status) = &out.status {
-        bus.publish(channels::TASK_STATUS, status)?;
+        cycle
+            .messages
+            .push((channels::TASK_STATUS, status.encode()));
     }
-    Ok(out.outcome)
+    cycle.outcome = out.outcome;
+    Ok(cycle)
+}
+
+/// [`arm_cycle`] on the bus.
+fn cycle(
+    bus: &mut Bus,
+    executor: &mut Executor,
+    driver: &mut ArmDriver,
+    time_us: i64,
+    dt_s: f64,
+) -> Result<Option<Outcome>, BusError> {
+    let cycle = arm_cycle(executor, driver, time_us, dt_s, |channel, bytes| {
+        bus.publish_bytes(channel, bytes)
+    })?;
+    for (channel, bytes) in &cycle.messages {
+        bus.publish_bytes(channel, bytes)?;
+    }
+    Ok(cycle.outcome)
 }
 
 /// Runs the executor on the arm until the run ends (`stop` is a safe stop).
