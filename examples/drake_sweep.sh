@@ -1,24 +1,20 @@
 #!/bin/sh
-# Generated scripts on the Drake peer: for each world and arm, fresh
-# demonstration sets (10 demonstrations each), analysed for the arm
-# (`phd analyze --robot`), each run in lock-step on misaligned workpieces
-# (`phd scene --seed`: the world's full misalignment range). One line per
-# trial: world, arm, set, trial seed, outcome, goal error (mm), peak contact
-# and constraint force from Drake's ContactResults (N), steps, steps/s.
-# Needs root (a network namespace for udpm) and target/drake-venv.
-#   examples/drake_sweep.sh OUT_DIR "corner lid_on_box" "iiwa panda" "70000 70001" 5
+# Generated scripts on the Drake peer: for each world and demonstration set
+# (10 demonstrations, `phd demonstrate --seed SET`), the script analysed
+# for the arm's model (`phd analyze --robot`), then `phd sim --engine
+# drake` within the demonstrated misalignment range (trial seeds SET*100 +
+# i) beside the replay baseline on the same arm. The trials run as shards
+# (`--trials MAX --shard K/MAX`, one trial each) in rounds over all the
+# runs, JOBS at a time, so that a sweep cut short has as many trials of
+# each run; OUT_DIR/WORLD-SET-ARM.K.json are the shards (`phd sim-merge`
+# joins a complete set), examples/drake_sweep_summary.py pools them.
+# No network or root needed: each trial's peer runs over a pipe.
+#   examples/drake_sweep.sh OUT_DIR "corner lid_on_box" "iiwa" "70000 70001" MAX [JOBS]
 set -eu
-out=$1; worlds=$2; arms=$3; sets=$4; trials=$5
+out=$1; worlds=$2; arms=$3; sets=$4; max=$5; jobs=${6:-2}
 phd=${PHD:-target/release/phd}
-python=target/drake-venv/bin/python
-url="udpm://239.255.76.73:7673?ttl=0"
-ns="phd-sweep-$$"
-ip netns add "$ns"
-trap 'ip netns delete "$ns"' EXIT
-ip -n "$ns" link set lo up
-ip -n "$ns" link set lo multicast on
-ip -n "$ns" route add 224.0.0.0/4 dev lo
 mkdir -p "$out"
+runs=""
 for world in $worlds; do
   for set in $sets; do
     demos="$out/$world-$set"
@@ -28,28 +24,27 @@ for world in $worlds; do
         iiwa) urdf=runtime/peers/models/kuka_iiwa_primitive.urdf ;;
         panda) urdf=runtime/peers/models/franka_panda_primitive.urdf ;;
       esac
-      script="$out/$world-$set-$arm.phd"
-      if ! "$phd" analyze "$demos" --robot "$urdf" -o "$script" --force >/dev/null 2>"$script.err"; then
-        echo "$world $arm $set - not-analysed"; continue
+      run="$out/$world-$set-$arm"
+      if "$phd" analyze "$demos" --robot "$urdf" -o "$run.phd" --force >/dev/null 2>"$run.err"; then
+        runs="$runs $world:$set:$arm"
+      else
+        echo "$world $arm $set: not analysed ($(head -1 "$run.err"))"
       fi
-      t=0
-      while [ "$t" -lt "$trials" ]; do
-        seed=$((set * 100 + t))
-        scene="$out/$world-$arm-$seed.json"
-        "$phd" scene --world "$world" --seed "$seed" --robot "$urdf" --out "$scene" 2>/dev/null
-        ip netns exec "$ns" env LCM_DEFAULT_URL="$url" timeout 900 "$python" runtime/peers/drake_iiwa.py \
-          --scene "$scene" --arm "$arm" --lock-step --idle-s 5 --max-steps 60000 >"$scene.peer" 2>/dev/null &
-        peer=$!
-        ip netns exec "$ns" timeout 900 "$phd" run "$script" --robot "$urdf" --arm "drake-$arm" \
-          --lock-step --lcm "$url" 2>"$scene.run" || true
-        wait "$peer" || true
-        outcome=$(grep -o ': done (\|: safe stop[^(]*\|: failed[^(]*' "$scene.run" | head -1 | tr -d ':( ' || true)
-        "$python" -c 'import json,sys
-s=json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
-print("%.1f %.1f %.1f %d %s" % (s["goal_error_mm"], s["peak_contact_force_n"], s["peak_constraint_force_n"], s["steps"], s["steps_per_s"]))' "$scene.peer" \
-          | sed "s/^/$world $arm $set $seed ${outcome:-none} /"
-        t=$((t + 1))
-      done
     done
   done
 done
+k=1
+while [ "$k" -le "$max" ]; do
+  for r in $runs; do echo "$r:$k" | tr : ' '; done
+  k=$((k + 1))
+done | OUT="$out" PHD="$phd" MAX="$max" xargs -P "$jobs" -n 4 sh -c '
+  world=$1 set=$2 arm=$3 k=$4
+  run="$OUT/$world-$set-$arm"
+  start=$(date +%s)
+  if "$PHD" sim "$run.phd" --world "$world" --engine drake --arm "$arm" --trials "$MAX" --shard "$k/$MAX" \
+      --seed "$((set * 100))" --demos "$OUT/$world-$set" --baseline replay --json "$run.$k.json" >/dev/null 2>"$run.$k.err"; then
+    echo "$world $arm $set shard $k: $(($(date +%s) - start)) s"
+  else
+    echo "$world $arm $set shard $k: FAILED ($(tail -1 "$run.$k.err"))"
+  fi
+' sh

@@ -276,6 +276,12 @@ fn analyze(run: &Run<'_>) -> Result<StepResult> {
     let opts = AnalyzeOptions {
         name: Some(run.world.spec.name.clone()),
         urdf: run.drake.as_ref().map(|_| run.urdf.clone()),
+        // The peer's models end in the `tool` link at the sphere's centre,
+        // as `phd analyze --robot` assumes.
+        tool_mm: match run.drake {
+            Some(_) => [0.0; 3],
+            None => super::analyze::RV_M1_TOOL_MM,
+        },
         ..AnalyzeOptions::new(run.demos_dir())
     };
     let analyzed = super::analyze::analyze(&opts, run.opts.progress)?;
