@@ -126,6 +126,27 @@ fn samples() -> BTreeMap<&'static str, Sample> {
         ],
         label: "root".into(),
     };
+    let hand = Hand {
+        sequence: -9_000_000_001,
+        demonstration: 3,
+        scene: "scenes/demo_03.json".into(),
+        steps: 27,
+        from_mm: [500.25, -1.5, 120.0],
+        to_mm: [501.0, -1.5, 119.875],
+        stiffness_n_per_mm: 1.125,
+        damping_n_s_per_mm: 0.0625,
+        grip_closed: true,
+        holding: false,
+    };
+    let teacher = TeacherStatus {
+        sequence: 41,
+        utime: 1_234_567,
+        demonstration: -2,
+        tool_mm: [1.0, -2.0, 3.5],
+        tool_velocity_mm_s: [0.0, 10.25, -4.0],
+        hand_force_n: [0.5, 0.0, -7.0],
+        piece_force_n: vec![[0.0, 0.0, 2.5], [-1.0, 0.25, 0.0]],
+    };
     let sink = Sink {
         a: -128,
         b: -12345,
@@ -207,6 +228,30 @@ fn samples() -> BTreeMap<&'static str, Sample> {
                 }),
             ),
         ),
+        (
+            "hand",
+            sample(
+                hand,
+                json!({
+                    "sequence": -9_000_000_001_i64, "demonstration": 3, "scene": "scenes/demo_03.json",
+                    "steps": 27, "from_mm": [500.25, -1.5, 120.0], "to_mm": [501.0, -1.5, 119.875],
+                    "stiffness_n_per_mm": 1.125, "damping_n_s_per_mm": 0.0625,
+                    "grip_closed": true, "holding": false,
+                }),
+            ),
+        ),
+        (
+            "teacher_status",
+            sample(
+                teacher,
+                json!({
+                    "sequence": 41, "utime": 1_234_567, "demonstration": -2,
+                    "tool_mm": [1.0, -2.0, 3.5], "tool_velocity_mm_s": [0.0, 10.25, -4.0],
+                    "hand_force_n": [0.5, 0.0, -7.0], "num_pieces": 2,
+                    "piece_force_n": [[0.0, 0.0, 2.5], [-1.0, 0.25, 0.0]],
+                }),
+            ),
+        ),
         ("sink", sample(sink, sink_json)),
         ("node", sample(tree.clone(), tree.json())),
     ])
@@ -235,6 +280,8 @@ fn fingerprints_match_both_lcm_gen_builds() {
         ("phd.compliance_command_t", ComplianceCommand::FINGERPRINT),
         ("phd.task_status_t", TaskStatus::FINGERPRINT),
         ("phd.demo_sample_t", DemoSample::FINGERPRINT),
+        ("phd.hand_t", Hand::FINGERPRINT),
+        ("phd.teacher_status_t", TeacherStatus::FINGERPRINT),
         ("phdtest.node_t", Node::FINGERPRINT),
         ("phdtest.sink_t", Sink::FINGERPRINT),
     ]);

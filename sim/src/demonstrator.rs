@@ -17,7 +17,7 @@ use crate::misalignment::MisalignmentRange;
 use crate::task::{Frame, PhaseSpec};
 use crate::world::{NoiseKind, Pose, World};
 use nalgebra::Matrix3;
-use phd_demo::{Demonstration, GroundTruth, Sample};
+use phd_demo::{Demonstration, GroundTruth, Misalignment, Sample};
 
 /// Largest hand-reference motion per physics sub-step, mm.
 const SUBSTEP_MM: f64 = 0.5;
@@ -56,12 +56,75 @@ pub fn demonstrate(world: &World, count: usize, seed: u64) -> Vec<(Demonstration
         .collect()
 }
 
+/// What moves the held part when the hand moves: phd-sim's quasi-static
+/// contact ([`QuasiStatic`]), or another engine behind the same hand (the
+/// Drake teacher, whose arm and contacts are Drake's).
+pub trait HandPhysics {
+    /// A demonstration begins with the workpiece at `misalignment`.
+    fn begin(&mut self, _world: &World, _misalignment: &Misalignment) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// One sample: the part starts at `x`, the hand reference goes from
+    /// `from` to `to` with `stiffness` (N/mm); `grip`: the gripper holds
+    /// the part (once it has opened, the hand has let go). World frame.
+    fn step(
+        &mut self,
+        scene: &Scene,
+        x: Vec3,
+        from: Vec3,
+        to: Vec3,
+        stiffness: &Matrix3<f64>,
+        grip: bool,
+    ) -> StepResult;
+}
+
+/// phd-sim's own physics: the sphere settles quasi-statically against the
+/// pieces (contact/), the solver carried from sample to sample.
+#[derive(Debug, Default)]
+pub struct QuasiStatic {
+    solver: Solver,
+}
+
+impl HandPhysics for QuasiStatic {
+    fn step(
+        &mut self,
+        scene: &Scene,
+        x: Vec3,
+        from: Vec3,
+        to: Vec3,
+        stiffness: &Matrix3<f64>,
+        _grip: bool,
+    ) -> StepResult {
+        scene.settle_with(&mut self.solver, x, from, to, stiffness, SUBSTEP_MM)
+    }
+}
+
+/// The workpiece misalignment of demonstration `index` of the set `seed`
+/// (the first draw of its random stream, as [`simulate`] draws it).
+pub fn misalignment_of(world: &World, seed: u64, index: usize) -> Misalignment {
+    let mut chance = Chance::new(seed, index);
+    MisalignmentRange::of_world(world).draw_with(|lo, hi| chance.uniform(lo, hi))
+}
+
 /// Demonstration `index` of the set `seed`.
 pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
+    simulate_with(world, seed, index, &mut QuasiStatic::default())
+}
+
+/// Demonstration `index` of the set `seed` on `physics`: the same human
+/// (the same random stream, so the same intentions) on another engine.
+pub fn simulate_with(
+    world: &World,
+    seed: u64,
+    index: usize,
+    physics: &mut dyn HandPhysics,
+) -> Simulated {
     let mut chance = Chance::new(seed, index);
     let spec = &world.spec;
     let misalignment =
         MisalignmentRange::of_world(world).draw_with(|lo, hi| chance.uniform(lo, hi));
+    let begun = physics.begin(world, &misalignment);
     let pose = world.workpiece_pose(&misalignment);
     let scene = Scene {
         pieces: world.placed_pieces(&pose),
@@ -72,7 +135,7 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
     let mut run = Run {
         world,
         scene,
-        solver: Solver::default(),
+        physics,
         pose,
         chance,
         character,
@@ -90,7 +153,10 @@ pub fn simulate(world: &World, seed: u64, index: usize) -> Simulated {
         min_clearance: f64::INFINITY,
         responses: Vec::new(),
     };
-    let failure = run.perform();
+    let failure = match begun {
+        Ok(()) => run.perform(),
+        Err(why) => Some(why),
+    };
     let goal_error_mm = (run.x - world.goal_world_mm(&misalignment)).norm();
     let truth = GroundTruth {
         world: spec.name.clone(),
@@ -135,8 +201,7 @@ pub(crate) enum Ending {
 pub(crate) struct Run<'w> {
     pub(crate) world: &'w World,
     pub(crate) scene: Scene,
-    /// Carried from sample to sample: the contact state changes rarely.
-    pub(crate) solver: Solver,
+    pub(crate) physics: &'w mut dyn HandPhysics,
     pub(crate) pose: Pose,
     pub(crate) chance: Chance,
     pub(crate) character: Character,
@@ -191,13 +256,13 @@ impl Run<'_> {
 
     /// One sample: move the hand to `h_new`, settle the sphere, record.
     pub(crate) fn advance(&mut self, h_new: Vec3, label: u8) {
-        let res = self.scene.settle_with(
-            &mut self.solver,
+        let res = self.physics.step(
+            &self.scene,
             self.x,
             self.h,
             h_new,
             &self.stiffness,
-            SUBSTEP_MM,
+            self.grip,
         );
         self.h = h_new;
         self.x = res.position_mm;

@@ -28,7 +28,10 @@ pub mod world;
 pub mod worlds;
 
 pub use contact::{stiffness_in_frame, Contact, Contacts, Scene, Solver, SolverCounts, StepResult};
-pub use demonstrator::{csv_metadata, demonstrate, simulate, Simulated};
+pub use demonstrator::{
+    csv_metadata, demonstrate, misalignment_of, simulate, simulate_with, HandPhysics, QuasiStatic,
+    Simulated,
+};
 pub use error::WorldError;
 pub use geometry::{ConvexPolyhedron, Vec3};
 pub use misalignment::MisalignmentRange;

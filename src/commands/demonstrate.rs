@@ -1,10 +1,13 @@
 //! `phd demonstrate --world W --count N --seed S --out DIR`: simulated
 //! demonstrations of a world (a TOML file or a built-in world's name), one
 //! CSV per demonstration plus a `.truth.json` sidecar with the ground truth,
-//! and a copy of the world as `world.toml`.
+//! and a copy of the world as `world.toml`. With `--engine drake` the same
+//! human teaches a Drake iiwa (phd::pipeline::teach) while the arm's stream
+//! goes out on `--lcm` for `phd record`.
 
 use anyhow::{bail, Result};
-use phd::pipeline::demonstrate::write_demonstrations;
+use phd::pipeline::demonstrate::{write_demonstrations, Written};
+use phd::pipeline::teach::{teach, TeachRequest};
 use phd::pipeline::world::resolve;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -28,6 +31,26 @@ pub struct Args {
     /// with these).
     #[arg(long)]
     force: bool,
+    /// `sim`: phd-sim's quasi-static contact; `drake`: the human guides a
+    /// gravity-compensated Drake iiwa at zero stiffness
+    /// (runtime/peers/drake_teacher.py), whose IIWA_STATUS and
+    /// SCHUNK_WSG_STATUS `phd record --lcm` records.
+    #[arg(long, default_value = "sim", value_parser = ["sim", "drake"])]
+    engine: String,
+    /// With --engine drake: the LCM URL of the peer and the recorder
+    /// (udpm: the peer is another process); default: LCM_DEFAULT_URL.
+    #[arg(long)]
+    lcm: Option<String>,
+    /// With --engine drake: the arm's model; default: the peer's iiwa
+    /// (runtime/peers/models/kuka_iiwa_primitive.urdf).
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    #[command(flatten)]
+    placement: super::placement::PlacementArgs,
+    /// With --engine drake: a peer already listens on --lcm (else this
+    /// command starts one).
+    #[arg(long)]
+    peer_running: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
@@ -36,7 +59,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         bail!("--count must be at least 1");
     }
     phd::pipeline::files::check_output_folder(&args.out, args.force)?;
-    let written = write_demonstrations(&world, &text, args.count, args.seed, &args.out)?;
+    let written = match args.engine.as_str() {
+        "drake" => taught(args, &world, &text)?,
+        _ => write_demonstrations(&world, &text, args.count, args.seed, &args.out)?,
+    };
     let (mean, min) = (written.mean_mm(), written.shortest_mm());
     println!(
         "wrote {} demonstrations of `{}` (seed {}) to {}: path length mean {mean:.0} mm, shortest {min:.0} mm",
@@ -58,9 +84,54 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn taught(args: &Args, world: &phd_sim::World, text: &str) -> Result<Written> {
+    let url = match &args.lcm {
+        Some(u) => u.clone(),
+        None => std::env::var("LCM_DEFAULT_URL")
+            .map_err(|_| anyhow::anyhow!("--engine drake needs --lcm or LCM_DEFAULT_URL"))?,
+    };
+    let urdf = args
+        .robot
+        .clone()
+        .unwrap_or_else(|| phd::pipeline::drake_peer::PeerArm::Iiwa.model());
+    let request = TeachRequest {
+        world,
+        text,
+        count: args.count,
+        seed: args.seed,
+        out: &args.out,
+        url: &url,
+        urdf: &urdf,
+        placement: args.placement.parse()?,
+        spawn: !args.peer_running,
+    };
+    let taught = teach(&request)?;
+    if let Some(summary) = &taught.peer_summary {
+        eprintln!("drake teacher: {summary}");
+    }
+    Ok(taught.written)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl Args {
+        fn for_test() -> Args {
+            Args {
+                world: String::new(),
+                count: 1,
+                seed: 1,
+                out: PathBuf::new(),
+                force: false,
+                engine: "sim".into(),
+                lcm: None,
+                robot: None,
+                placement: Default::default(),
+                peer_running: false,
+            }
+        }
+    }
 
     #[test]
     fn files_hold_exactly_what_the_simulator_produced_and_plot_reads_them() {
@@ -72,6 +143,7 @@ mod tests {
             seed: 7,
             out: out.clone(),
             force: false,
+            ..Args::for_test()
         };
         assert_eq!(run(&args).expect("runs"), ExitCode::SUCCESS);
         let world = phd_sim::worlds::builtin("lid_on_box").expect("world");
@@ -105,6 +177,7 @@ mod tests {
             seed: 1,
             out: std::env::temp_dir().join("phd-never-written"),
             force: false,
+            ..Args::for_test()
         };
         let err = run(&args).expect_err("unknown world");
         assert!(err.to_string().contains("obstacles2d"), "{err}");

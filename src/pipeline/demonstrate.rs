@@ -36,14 +36,21 @@ pub fn write_demonstrations(
     seed: u64,
     out: &Path,
 ) -> Result<Written> {
+    let sims: Vec<phd_sim::Simulated> = (0..count)
+        .map(|index| phd_sim::simulate(world, seed, index))
+        .collect();
+    write_simulated(&sims, text, out)
+}
+
+/// Writes simulated demonstrations (on any engine) into `out`.
+pub fn write_simulated(sims: &[phd_sim::Simulated], text: &str, out: &Path) -> Result<Written> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     write(&out.join("world.toml"), text)?;
     let mut written = Written {
         lengths_mm: Vec::new(),
         failures: Vec::new(),
     };
-    for index in 0..count {
-        let sim = phd_sim::simulate(world, seed, index);
+    for sim in sims {
         let name = &sim.demonstration.name;
         let csv = phd_demo::write_csv(&sim.demonstration, &phd_sim::csv_metadata(&sim.truth));
         write(&out.join(format!("{name}.csv")), &csv)?;

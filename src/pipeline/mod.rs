@@ -17,4 +17,6 @@ pub mod run;
 pub mod scene;
 pub mod sets;
 pub mod simulated_run;
+pub mod taught;
+pub mod teach;
 pub mod world;

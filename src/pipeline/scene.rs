@@ -58,12 +58,39 @@ pub fn export(request: &SceneRequest) -> Result<SceneFile> {
         .placement
         .over(cell.world.spec.placement_for(Some(model.name())));
     let misalignment = cell.misalignment(request.seed);
-    let scene = phd_sim::export::scene(&cell.world, &misalignment, &cell.placement);
-    let robot = start(request, &model, &scene)?;
+    let robot = ArmModel {
+        urdf: request.urdf,
+        model: &model,
+        base: request.base,
+        tip: request.tip,
+    };
+    scene_at(&cell.world, &misalignment, &cell.placement, &robot)
+}
+
+/// The robot a scene is for, parsed.
+#[derive(Debug, Clone, Copy)]
+pub struct ArmModel<'a> {
+    pub urdf: &'a Path,
+    pub model: &'a RobotModel,
+    pub base: Option<&'a str>,
+    pub tip: Option<&'a str>,
+}
+
+/// The scene of `world` with its workpiece at `misalignment` (a
+/// demonstration's own draw, say), placed by `placement`, for `robot`.
+pub fn scene_at(
+    world: &phd_sim::World,
+    misalignment: &phd_demo::Misalignment,
+    placement: &phd_demo::Placement,
+    robot: &ArmModel,
+) -> Result<SceneFile> {
+    let scene = phd_sim::export::scene(world, misalignment, placement);
+    let robot = start(robot, &scene)?;
     Ok(SceneFile { scene, robot })
 }
 
-fn start(request: &SceneRequest, model: &RobotModel, scene: &SceneExport) -> Result<RobotStart> {
+fn start(request: &ArmModel, scene: &SceneExport) -> Result<RobotStart> {
+    let model = request.model;
     let chain = model
         .chain(request.base, request.tip)
         .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;

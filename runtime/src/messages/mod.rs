@@ -12,6 +12,7 @@ pub mod fingerprint;
 pub mod geometry;
 pub mod robot_state;
 pub mod task_status;
+pub mod teacher;
 
 #[cfg(test)]
 mod tests;
@@ -23,6 +24,7 @@ pub use fingerprint::{base_hash, fingerprint, Dim, Field, FieldType, Schema};
 pub use geometry::{Pose, Wrench};
 pub use robot_state::RobotState;
 pub use task_status::{TaskState, TaskStatus};
+pub use teacher::{Hand, TeacherStatus};
 
 /// Channel names the runtime uses (one type per channel, as LCM expects).
 pub mod channels {
@@ -30,4 +32,8 @@ pub mod channels {
     pub const COMPLIANCE_COMMAND: &str = "PHD_COMPLIANCE_COMMAND";
     pub const TASK_STATUS: &str = "PHD_TASK_STATUS";
     pub const DEMO_SAMPLE: &str = "PHD_DEMO_SAMPLE";
+    /// The simulated teacher's hand (`phd.hand_t`) and its answer
+    /// (`phd.teacher_status_t`), runtime/peers/drake_teacher.py.
+    pub const HAND: &str = "PHD_HAND";
+    pub const TEACHER_STATUS: &str = "PHD_TEACHER_STATUS";
 }

@@ -83,7 +83,7 @@ pub fn peer() -> &'static Peer {
             .filter(|p| p.extension().is_some_and(|x| x == "lcm"))
             .collect();
         lcm_files.sort();
-        assert_eq!(lcm_files.len(), 6, "runtime/lcm/*.lcm: {lcm_files:?}");
+        assert_eq!(lcm_files.len(), 8, "runtime/lcm/*.lcm: {lcm_files:?}");
         lcm_files.push(manifest_dir().join("tests/peer/lcm/phdtest.lcm"));
         let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("tempdir: {e}"));
         let mut generated = Vec::new();

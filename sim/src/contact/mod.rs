@@ -67,6 +67,17 @@ impl Contacts {
     }
 }
 
+/// At most the first three (another engine's contacts, strongest first).
+impl FromIterator<Contact> for Contacts {
+    fn from_iter<I: IntoIterator<Item = Contact>>(iter: I) -> Contacts {
+        let mut contacts = Contacts::default();
+        for c in iter.into_iter().take(3) {
+            contacts.push(c);
+        }
+        contacts
+    }
+}
+
 impl std::ops::Deref for Contacts {
     type Target = [Contact];
     fn deref(&self) -> &[Contact] {
