@@ -60,9 +60,14 @@ pub fn demonstrate(world: &World, count: usize, seed: u64) -> Vec<(Demonstration
 /// contact ([`QuasiStatic`]), or another engine behind the same hand (the
 /// Drake teacher, whose arm and contacts are Drake's).
 pub trait HandPhysics {
-    /// A demonstration begins with the workpiece at `misalignment`.
-    fn begin(&mut self, _world: &World, _misalignment: &Misalignment) -> Result<(), String> {
-        Ok(())
+    /// A demonstration begins with the workpiece at `misalignment`; the
+    /// part starts where this says (world frame), else at the task's start.
+    fn begin(
+        &mut self,
+        _world: &World,
+        _misalignment: &Misalignment,
+    ) -> Result<Option<Vec3>, String> {
+        Ok(None)
     }
 
     /// One sample: the part starts at `x`, the hand reference goes from
@@ -154,7 +159,12 @@ pub fn simulate_with(
         responses: Vec::new(),
     };
     let failure = match begun {
-        Ok(()) => run.perform(),
+        Ok(start) => {
+            if let Some(x) = start {
+                (run.x, run.h) = (x, x);
+            }
+            run.perform()
+        }
         Err(why) => Some(why),
     };
     let goal_error_mm = (run.x - world.goal_world_mm(&misalignment)).norm();

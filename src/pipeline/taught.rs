@@ -98,6 +98,45 @@ pub fn boundaries(
         .collect()
 }
 
+/// The same for a `phd demonstrate` folder of phd-sim's (truth and CSV on
+/// one clock: the label change's own sample).
+pub fn sim_boundaries(dir: &Path, summary: &AnalysisSummary) -> Result<Vec<Boundaries>> {
+    summary
+        .demonstrations
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let csv = dir.join(format!("{name}.csv"));
+            let text = std::fs::read_to_string(&csv)
+                .with_context(|| format!("reading {}", csv.display()))?;
+            let file = phd_demo::read_csv(&text, &csv.display().to_string())?;
+            let samples = &file.demonstration.samples;
+            let t: GroundTruth = GroundTruth::from_json(
+                &std::fs::read_to_string(dir.join(format!("{name}.truth.json")))?,
+                name,
+            )?;
+            let truth_s = t
+                .labels
+                .windows(2)
+                .enumerate()
+                .filter(|(_, w)| w[0] != w[1])
+                .map(|(k, _)| samples[k + 1].t_s)
+                .collect();
+            let found_s = summary
+                .subtasks
+                .iter()
+                .skip(1)
+                .map(|s| samples[s.ranges[i][0]].t_s)
+                .collect();
+            Ok(Boundaries {
+                name: name.clone(),
+                truth_s,
+                found_s,
+            })
+        })
+        .collect()
+}
+
 /// (within `tolerance_s`, total) over all boundaries; a demonstration
 /// segmented into another number of subtasks counts all its truth
 /// boundaries as missed.

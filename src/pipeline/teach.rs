@@ -32,6 +32,11 @@ pub const HAND_DAMPING_N_S_PER_MM: f64 = 0.08;
 /// How long the peer may take to answer a step, and to build a scene.
 const STEP_TIMEOUT: Duration = Duration::from_secs(20);
 const BEGIN_TIMEOUT: Duration = Duration::from_secs(120);
+/// Where the human puts the part down to begin, within ± this of the
+/// task's start per axis, mm: no two demonstrations begin at the same
+/// point (phd-sim's start is exact, its sensor noise tells them apart;
+/// the arm's encoders hardly do).
+pub const START_SPREAD_MM: f64 = 2.0;
 /// A lost message is sent again after this long (lock-step over udpm).
 const RESEND: Duration = Duration::from_millis(500);
 
@@ -77,6 +82,8 @@ pub struct DrakeHand<'a> {
     robot: ArmModel<'a>,
     placement: Placement,
     scene_dir: PathBuf,
+    /// The set's seed (the start offsets' stream).
+    pub seed: u64,
     sequence: i64,
     demonstration: i32,
     scene_file: String,
@@ -107,6 +114,7 @@ impl<'a> DrakeHand<'a> {
             robot,
             placement,
             scene_dir: scene_dir.to_path_buf(),
+            seed: 0,
             sequence: 0,
             demonstration: -1,
             scene_file: String::new(),
@@ -172,16 +180,22 @@ impl<'a> DrakeHand<'a> {
         }
     }
 
-    fn try_begin(&mut self, world: &World, misalignment: &Misalignment) -> Result<()> {
+    fn try_begin(&mut self, world: &World, misalignment: &Misalignment, seed: u64) -> Result<Vec3> {
         self.demonstration += 1;
-        let file = scene_at(world, misalignment, &self.placement, &self.robot)?;
+        // A stream of its own: the human's draws stay phd-sim's.
+        let mut chance =
+            phd_sim::human::Chance::new(seed ^ 0x7EAC_4E25, self.demonstration as usize);
+        let offset = Vec3::from_fn(|_, _| chance.symmetric(START_SPREAD_MM));
+        let start = Vec3::from(world.spec.task.start) + offset;
+        let mut shifted = world.clone();
+        shifted.spec.task.start = start.into();
+        let file = scene_at(&shifted, misalignment, &self.placement, &self.robot)?;
         let path = self
             .scene_dir
             .join(format!("demo_{:02}.scene.json", self.demonstration));
         super::files::write_atomically(&path, &serde_json::to_string(&file)?)
             .with_context(|| format!("cannot write {}", path.display()))?;
         self.scene_file = path.display().to_string();
-        let start = Vec3::from(world.spec.task.start);
         let hand = self.hand(0, start, start, 0.0, false);
         let status = self.exchange(hand, BEGIN_TIMEOUT)?;
         let at = Vec3::from(self.placement.to_world(status.tool_mm));
@@ -198,7 +212,7 @@ impl<'a> DrakeHand<'a> {
             sample_rate_hz: self.rate_hz,
             scene: path,
         });
-        Ok(())
+        Ok(at)
     }
 
     fn try_step(
@@ -265,15 +279,21 @@ impl<'a> DrakeHand<'a> {
 }
 
 impl HandPhysics for DrakeHand<'_> {
-    fn begin(&mut self, world: &World, misalignment: &Misalignment) -> Result<(), String> {
+    fn begin(
+        &mut self,
+        world: &World,
+        misalignment: &Misalignment,
+    ) -> Result<Option<Vec3>, String> {
         if let Some(f) = &self.failure {
             return Err(f.clone());
         }
-        self.try_begin(world, misalignment).map_err(|e| {
-            let why = format!("{e:#}");
-            self.failure = Some(why.clone());
-            why
-        })
+        self.try_begin(world, misalignment, self.seed)
+            .map(Some)
+            .map_err(|e| {
+                let why = format!("{e:#}");
+                self.failure = Some(why.clone());
+                why
+            })
     }
 
     fn step(
@@ -365,6 +385,7 @@ pub fn teach(request: &TeachRequest) -> Result<Taught> {
     };
     let mut peer = request.spawn.then(|| spawn_peer(request.url)).transpose()?;
     let mut hand = DrakeHand::new(request.url, robot, placement, &request.out.join("scenes"))?;
+    hand.seed = request.seed;
     let sims: Vec<phd_sim::Simulated> = (0..request.count)
         .map(|i| phd_sim::simulate_with(world, request.seed, i, &mut hand))
         .collect();
