@@ -6,7 +6,7 @@
 
 use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use phd_demo::{Misalignment, PlacementOverride};
+use phd_demo::PlacementOverride;
 use phd_eval::cell::Cell;
 use phd_kinematics::{IkOptions, IkOutcome, IkTarget, RobotModel};
 use phd_sim::export::SceneExport;
@@ -58,24 +58,39 @@ pub fn export(request: &SceneRequest) -> Result<SceneFile> {
         .placement
         .over(cell.world.spec.placement_for(Some(model.name())));
     let misalignment = cell.misalignment(request.seed);
-    export_in(&cell, &misalignment, &model, request)
+    let robot = ArmModel {
+        urdf: request.urdf,
+        model: &model,
+        base: request.base,
+        tip: request.tip,
+    };
+    scene_at(&cell.world, &misalignment, &cell.placement, &robot)
 }
 
-/// The scene of `cell` on a workpiece with `misalignment`, for the robot
-/// `model` of `request.urdf` (the request's world, seed and placement are
-/// the cell's already).
-pub fn export_in(
-    cell: &Cell,
-    misalignment: &Misalignment,
-    model: &RobotModel,
-    request: &SceneRequest,
+/// The robot a scene is for, parsed.
+#[derive(Debug, Clone, Copy)]
+pub struct ArmModel<'a> {
+    pub urdf: &'a Path,
+    pub model: &'a RobotModel,
+    pub base: Option<&'a str>,
+    pub tip: Option<&'a str>,
+}
+
+/// The scene of `world` with its workpiece at `misalignment` (a
+/// demonstration's own draw, say), placed by `placement`, for `robot`.
+pub fn scene_at(
+    world: &phd_sim::World,
+    misalignment: &phd_demo::Misalignment,
+    placement: &phd_demo::Placement,
+    robot: &ArmModel,
 ) -> Result<SceneFile> {
-    let scene = phd_sim::export::scene(&cell.world, misalignment, &cell.placement);
-    let robot = start(request, model, &scene)?;
+    let scene = phd_sim::export::scene(world, misalignment, placement);
+    let robot = start(robot, &scene)?;
     Ok(SceneFile { scene, robot })
 }
 
-fn start(request: &SceneRequest, model: &RobotModel, scene: &SceneExport) -> Result<RobotStart> {
+fn start(request: &ArmModel, scene: &SceneExport) -> Result<RobotStart> {
+    let model = request.model;
     let chain = model
         .chain(request.base, request.tip)
         .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
