@@ -20,7 +20,7 @@ use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
 /// demonstrated distance.
 const LAST_STATE_BOUND: f64 = 1.5;
 
-/// A type 1 state's travel bound, as a multiple of the farthest any
+/// A type 1 state's `limit distance`, as a multiple of the farthest any
 /// demonstration travelled in it.
 const TRAVEL_BOUND: f64 = 1.5;
 
@@ -32,6 +32,12 @@ pub(super) struct Ending {
     pub description: String,
     /// The largest force the clause waits for, N.
     pub force_floor_n: f64,
+    /// `limit distance`: where the subtask fails if its condition never
+    /// came, mm.
+    pub limit_mm: Option<f64>,
+    /// Per demonstration, the sample where the robot's `until` would first
+    /// hold ([`termination::crossings`]).
+    pub crossings: Vec<usize>,
 }
 
 /// The ending of one subtask: the target region when it ends the task in
@@ -46,12 +52,17 @@ pub(super) fn ending(
     opts: &TaskOptions,
     notes: &mut Vec<String>,
 ) -> Result<Ending, SubtaskError> {
+    let ends = subtask_samples.iter().map(|s| s.range.end).collect();
     if target {
-        return target_region(parts).map_err(SubtaskError::from);
+        return target_region(parts, ends).map_err(SubtaskError::from);
     }
     let mut term_opts = opts.termination;
     term_opts.gravity = opts.gravity;
     let t = learn_termination(subtask_samples, frame, &term_opts)?;
+    let crossings = match last {
+        true => ends,
+        false => termination::crossings(subtask_samples, &t, &term_opts),
+    };
     let t = match t {
         // The last state ends where the demonstrations ended, against
         // whatever stopped them (ch. 5 gives the task's last state no
@@ -90,19 +101,18 @@ pub(super) fn ending(
     };
     notes.push(why(&t));
     let mut until = termination::until_clause(&t)?;
-    if matches!(t, Termination::Condition { .. }) {
-        let bound_mm = travel_bound_mm(parts);
-        notes.push(format!(
-            "`distance >= {bound_mm} mm` bounds the travel (half again the farthest demonstration) should the condition never come."
-        ));
-        until.predicates.push(Predicate {
-            kind: PredicateKind::Distance {
-                comparison: Comparison::Ge,
-                threshold: quantity(bound_mm, Measure::Length)?,
-            },
-            span: Span::DETACHED,
-        });
-    }
+    // A type 1 condition that never comes means the contact is not where
+    // the demonstrations met it (§5.2): a failure, not the state's end.
+    let limit_mm = match t {
+        Termination::Condition { .. } => {
+            let bound_mm = travel_bound_mm(parts);
+            notes.push(format!(
+                "`limit distance {bound_mm} mm` (half again the farthest demonstration) fails the subtask should the condition never come."
+            ));
+            Some(bound_mm)
+        }
+        Termination::Distance { .. } => None,
+    };
     if let Termination::Distance {
         direction_world, ..
     } = &t
@@ -129,6 +139,8 @@ pub(super) fn ending(
         evidence: termination::evidence_entries(&t)?,
         description: describe(&t),
         force_floor_n,
+        limit_mm,
+        crossings,
     })
 }
 
@@ -218,7 +230,7 @@ fn force_guard_n(
 /// The end of a task in free motion: the target region from the spread of
 /// the demonstrated end points (type 2, §5.2): a sphere round their mean
 /// that holds every one of them (its radius rounded up), at least 1 mm.
-fn target_region(parts: &[Demonstration]) -> Result<Ending, BuildError> {
+fn target_region(parts: &[Demonstration], end_samples: Vec<usize>) -> Result<Ending, BuildError> {
     let ends: Vec<Vector3<f64>> = parts
         .iter()
         .filter_map(|p| p.samples.last().map(|s| Vector3::from(s.position_mm)))
@@ -245,5 +257,7 @@ fn target_region(parts: &[Demonstration]) -> Result<Ending, BuildError> {
         evidence: vec![evidence_entry("end_spread", spread, Measure::Length)?],
         description,
         force_floor_n: 0.0,
+        limit_mm: None,
+        crossings: end_samples,
     })
 }

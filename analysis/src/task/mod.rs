@@ -129,21 +129,23 @@ pub fn analyze_task(
     let mut summaries = Vec::new();
     // The robot is not assumed to hold anything at the start.
     let mut gripping = false;
+    // Where the robot would have ended the subtask before, per demonstration.
+    let mut starts: Option<Vec<usize>> = None;
     for index in 0..count {
         let closed = grip_state_at(demos, &segmentation, index, true);
         if closed != gripping {
             guarded.push(item(TaskItem::Grip(grip(closed))));
             gripping = closed;
         }
-        let built = subtask::build(demos, &segmentation, index, count, opts).map_err(|reason| {
-            TaskError::Subtask {
+        let built = subtask::build(demos, &segmentation, index, count, starts.as_deref(), opts)
+            .map_err(|reason| TaskError::Subtask {
                 index,
                 name: subtask::name_of(&segmentation, index, count),
                 reason,
-            }
-        })?;
+            })?;
         // A segment without motion (the gripper closing at the start) is
         // only its grip statement.
+        starts = built.as_ref().map(|b| b.crossings.clone());
         if let Some(built) = built {
             guarded.push(built.item);
             summaries.push(built.summary);

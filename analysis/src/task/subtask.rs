@@ -5,7 +5,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 use phd_compiler::syntax::ast::{
-    Direction, Evidence, EvidenceEntry, Guarded, Item, Move, MoveTarget, SubtaskItem, TaskItem,
+    Direction, Evidence, EvidenceEntry, Guarded, Item, Move, MoveTarget, SubtaskItem, SubtaskLimit,
+    TaskItem,
 };
 use phd_compiler::syntax::build::{
     block, commented, direction, evidence_entry, ident, item, quantity, Measure,
@@ -51,6 +52,9 @@ pub struct SubtaskSummary {
 pub(super) struct Built {
     pub item: Item<TaskItem>,
     pub summary: SubtaskSummary,
+    /// Per demonstration, the sample where the robot would end this
+    /// subtask: where the next one starts.
+    pub crossings: Vec<usize>,
 }
 
 fn is_contact(segmentation: &Segmentation, index: usize) -> bool {
@@ -140,11 +144,14 @@ fn merge(evidence: &mut Vec<EvidenceEntry>, entries: Vec<EvidenceEntry>) {
     }
 }
 
+/// `starts`: where the robot would have left the subtask before, per
+/// demonstration (its `crossings`), when there is one.
 pub(super) fn build(
     demos: &[Demonstration],
     segmentation: &Segmentation,
     index: usize,
     count: usize,
+    starts: Option<&[usize]>,
     opts: &TaskOptions,
 ) -> Result<Option<Built>, SubtaskError> {
     let ranges: Vec<std::ops::Range<usize>> = segmentation
@@ -175,7 +182,8 @@ pub(super) fn build(
     } = if is_contact(segmentation, index) {
         contact_body(&parts, index, opts, &mut notes)?
     } else {
-        free_body(&parts, segmentation, index, count, opts, &mut notes)?
+        let from = robot_starts(demos, &ranges, starts);
+        free_body(&from, segmentation, index, count, opts, &mut notes)?
     };
     body.push(item(SubtaskItem::Speed(quantity(
         speed_mm_s,
@@ -195,6 +203,8 @@ pub(super) fn build(
         evidence: until_evidence,
         description,
         force_floor_n,
+        limit_mm,
+        crossings,
     } = ending(
         &subtask_samples,
         &parts,
@@ -205,6 +215,12 @@ pub(super) fn build(
         &mut notes,
     )?;
     body.push(item(SubtaskItem::Until(until)));
+    if let Some(d) = limit_mm {
+        body.push(item(SubtaskItem::Limit(SubtaskLimit {
+            distance: quantity(d, Measure::Length)?,
+            span: Span::DETACHED,
+        })));
+    }
     merge(&mut evidence, until_evidence);
     let pressed = body
         .iter()
@@ -246,6 +262,7 @@ pub(super) fn build(
             force_floor_n,
             ranges,
         },
+        crossings,
     }))
 }
 
@@ -394,7 +411,7 @@ fn free_body(
     let mut evidence = Vec::new();
     let frame = relative.then_some("start");
     if relative {
-        notes.push("The path is relative to where the subtask starts (`in start`): the demonstrations compared from where they left the previous contact.".into());
+        notes.push("The path is relative to where the subtask starts (`in start`): the demonstrations compared from where the robot would leave the previous contact, where its `until` first holds in each.".into());
     }
     for it in guarded_subtask_in(&plan, "free", frame)?.body.items {
         match it.kind {
@@ -409,6 +426,35 @@ fn free_body(
         kind: SubtaskKind::Free,
         frame: Matrix3::identity(),
     })
+}
+
+/// Each demonstration's free motion from where the robot would start it:
+/// from the sample where the state before would have ended on the robot
+/// (`starts`), which lies before the segment's start when the robot's
+/// condition fires before the demonstrator left the contact (a few mm
+/// short of a top edge, say) and after it when late. A path compared from
+/// the segment starts would begin the robot's motion that far off, and
+/// carry it into the edge it had not yet cleared.
+fn robot_starts(
+    demos: &[Demonstration],
+    ranges: &[std::ops::Range<usize>],
+    starts: Option<&[usize]>,
+) -> Vec<Demonstration> {
+    demos
+        .iter()
+        .zip(ranges)
+        .enumerate()
+        .map(|(i, (d, r))| {
+            let from = starts
+                .and_then(|s| s.get(i).copied())
+                .filter(|&k| k + 1 < r.end)
+                .unwrap_or(r.start);
+            Demonstration {
+                name: d.name.clone(),
+                samples: d.samples[from..r.end].to_vec(),
+            }
+        })
+        .collect()
 }
 
 /// Each demonstration moved so that it starts at the origin.

@@ -345,6 +345,49 @@ pub fn analyze_termination(
     })
 }
 
+/// Where in each demonstration the robot's `until` for `t` would first
+/// hold: the sample (an index into its `samples`) from the subtask's start
+/// where the condition's signal reaches its threshold, or (type 2) the part
+/// is `distance_mm` from where the subtask started, as the runtime measures
+/// both. A demonstration that never gets there gives its subtask's end.
+/// The robot leaves the state there, not where the segmentation ended it,
+/// so what follows is best compared from these points.
+pub fn crossings(
+    subtask: &[SubtaskSamples<'_>],
+    t: &Termination,
+    opts: &TerminationOptions,
+) -> Vec<usize> {
+    subtask
+        .iter()
+        .map(|s| {
+            let sig = Signals::of(s.samples, &opts.gravity, opts.velocity_window_s);
+            let start = sig.position_mm[s.range.start];
+            let holds = |k: usize| match t {
+                Termination::Condition {
+                    signal,
+                    direction_world,
+                    rising,
+                    threshold,
+                    ..
+                } => {
+                    let c = Candidate {
+                        signal: *signal,
+                        direction_world: *direction_world,
+                        rising: *rising,
+                    };
+                    c.value(&sig, k).is_some_and(|v| v >= *threshold)
+                }
+                Termination::Distance { distance_mm, .. } => {
+                    (sig.position_mm[k] - start).norm() >= *distance_mm
+                }
+            };
+            (s.range.start..s.samples.len())
+                .find(|&k| holds(k))
+                .unwrap_or(s.range.end)
+        })
+        .collect()
+}
+
 /// The threshold of a type 1 condition: halfway between the steady
 /// state's maximum and the smallest transition maximum. The thesis takes
 /// min C_tr,max itself (§5.2), the peak of each demonstration's transition,
