@@ -137,3 +137,36 @@ fn corner() {
 fn lid_on_box() {
     insta::assert_snapshot!(analyze_and_check("lid_on_box"));
 }
+
+/// A number of the script's `evidence { … }`: `key 123.4 mm,`.
+fn evidence_mm(text: &str, key: &str) -> f64 {
+    text.lines()
+        .find_map(|l| l.trim().strip_prefix(&format!("{key} ")))
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no `{key}` in the evidence:\n{text}"))
+}
+
+/// The world whose demonstrators vary like people: its script analyses and
+/// checks, and the path through the region is shorter than the shortest
+/// demonstration, by a margin (thesis §2.3: 449 / 507 mm); the
+/// demonstrations spread (mean / shortest well above 1).
+#[test]
+fn obstacles2d_varied() {
+    let text = analyze_and_check("obstacles2d_varied");
+    let path = evidence_mm(&text, "path_length");
+    let shortest = evidence_mm(&text, "shortest_demo");
+    let mean = evidence_mm(&text, "mean_demo");
+    assert!(
+        path <= shortest,
+        "path {path} mm, shortest demonstration {shortest} mm"
+    );
+    assert!(
+        path / shortest < 0.97,
+        "the region leaves no room: path {path} mm, shortest demonstration {shortest} mm"
+    );
+    assert!(
+        mean / shortest > 1.02,
+        "mean {mean} mm, shortest {shortest} mm"
+    );
+}

@@ -127,3 +127,42 @@ fn two_shards_merged_are_the_one_run_and_pool_their_sets() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// `--trials 0` only analyses and checks: every set of the world the CI
+/// suite already analyses counts as checked, none runs a trial.
+#[test]
+fn without_trials_eval_counts_the_sets_that_analyse_and_check() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let json = tmp.path().join("checked.json");
+    let out = phd()
+        .args([
+            "eval",
+            "--world",
+            "obstacles2d",
+            "--sets",
+            "2",
+            "--count",
+            "5",
+            "--trials",
+            "0",
+            "--seed",
+            "1100",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .expect("phd runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("analysed and checked: 2/2"), "{stdout}");
+    let value: serde_json::Value = serde_json::from_str(&read(&json)).expect("json");
+    for s in value["sets"].as_array().expect("sets") {
+        assert_eq!(s["outcome"]["status"], "checked", "{s}");
+    }
+    assert_eq!(value["totals"]["evaluated"].as_u64(), Some(2));
+    assert!(value["totals"]["task"].is_null());
+}

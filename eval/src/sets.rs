@@ -25,6 +25,8 @@ pub enum SetOutcome {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         no_replay: Option<String>,
     },
+    /// Analysed and checked; no trials were asked for (`--trials 0`).
+    Checked,
     /// `phd analyze` refused the set.
     NotAnalysed { why: String },
     /// The script did not parse, was not canonical, or failed `phd check`.
@@ -44,6 +46,14 @@ pub struct SetResult {
 }
 
 impl SetResult {
+    /// Whether the set analysed and its script checked.
+    fn checked(&self) -> bool {
+        matches!(
+            self.outcome,
+            SetOutcome::Evaluated { .. } | SetOutcome::Checked
+        )
+    }
+
     fn task(&self) -> Option<&Summary> {
         match &self.outcome {
             SetOutcome::Evaluated { task, .. } => Some(task),
@@ -111,7 +121,7 @@ impl Totals {
                 _ => Some((i, r)),
             });
         Totals {
-            evaluated: sets.iter().filter(|s| s.task().is_some()).count(),
+            evaluated: sets.iter().filter(|s| s.checked()).count(),
             task: Pooled::of(sets.iter().filter_map(SetResult::task)),
             replay: Pooled::of(sets.iter().filter_map(SetResult::replay)),
             worst_set: worst.map(|w| w.0),
@@ -123,7 +133,7 @@ impl Totals {
                 .count(),
             failed_sets: sets
                 .iter()
-                .filter(|s| s.task().is_none())
+                .filter(|s| !s.checked())
                 .map(|s| s.index)
                 .collect(),
         }
@@ -261,7 +271,7 @@ impl SetsReport {
                     s.seed,
                     diagnostics.join("; ")
                 )),
-                SetOutcome::Evaluated { .. } => {}
+                SetOutcome::Evaluated { .. } | SetOutcome::Checked => {}
             }
         }
         out

@@ -29,6 +29,17 @@ impl std::fmt::Display for TimedOut {
 }
 
 impl Run<'_> {
+    /// The spread of phase `p`'s via points before its last: a free path's
+    /// scaled by the world's variability, a `move`'s as written (contact
+    /// routes are bound by the workpiece).
+    fn route_spread(&self, p: &PhaseSpec) -> [f64; 3] {
+        let v = match p.kind {
+            PhaseKind::Path => self.world.spec.variability,
+            PhaseKind::Move => 1.0,
+        };
+        p.via_spread_mm.map(|s| s * v)
+    }
+
     /// Performs phase `p` after a phase that ended `before`; `next_label`
     /// labels the samples from a new contact that ends it on.
     pub(crate) fn phase(
@@ -38,11 +49,16 @@ impl Run<'_> {
         before: Ending,
     ) -> Result<Ending, TimedOut> {
         let frame = self.frame(p);
-        let spread = p.via_spread_mm;
+        let route = self.route_spread(p);
+        let last = p.via.len().saturating_sub(1);
         let via: Vec<Vec3> = p
             .via
             .iter()
-            .map(|v| {
+            .enumerate()
+            .map(|(k, v)| {
+                // Where the path ends the human aims as before; the route
+                // to it varies with the world's variability.
+                let spread = if k == last { p.via_spread_mm } else { route };
                 let jitter = Vec3::new(
                     self.chance.symmetric(spread[0]),
                     self.chance.symmetric(spread[1]),
@@ -74,7 +90,7 @@ impl Run<'_> {
         let length = line.length_mm();
         let peak = p.speed_mm_per_s * self.character.speed_factor;
         let duration = (1.875 * length / peak).max(self.dt);
-        let wiggle = Wiggle::draw(&mut self.chance, p.wiggle_mm);
+        let wiggle = Wiggle::draw(&mut self.chance, p.wiggle_mm * self.world.spec.variability);
         let pause_at = self
             .chance
             .chance(0.3)

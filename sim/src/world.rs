@@ -28,6 +28,12 @@ pub struct WorldSpec {
     /// Stiffness of the demonstrator's arm holding the gripper, N/mm.
     #[serde(default = "default_hand_stiffness")]
     pub hand_stiffness_n_per_mm: f64,
+    /// How widely the demonstrators' free routes vary: scales every free
+    /// path's via-point spread and wiggle (1 = as the phases say). People
+    /// who are told not to worry about unnecessary motion (thesis §2.3)
+    /// spread far more than the phases' nominal figures.
+    #[serde(default = "default_variability")]
+    pub variability: f64,
     pub noise: NoiseSpec,
     /// Names of the contact states; phases label samples by index.
     pub contact_states: Vec<String>,
@@ -67,6 +73,10 @@ fn default_gravity() -> [f64; 3] {
 }
 
 fn default_hand_stiffness() -> f64 {
+    1.0
+}
+
+fn default_variability() -> f64 {
     1.0
 }
 
@@ -250,6 +260,12 @@ impl World {
             if !(v.is_finite() && v > 0.0) {
                 return Err((name.into(), format!("must be a positive number, not {v}")));
             }
+        }
+        if !(s.variability.is_finite() && s.variability >= 0.0) {
+            return Err((
+                "variability".into(),
+                format!("must be a number ≥ 0, not {}", s.variability),
+            ));
         }
         if !(s.friction >= 0.0) {
             return Err(("friction".into(), "must not be negative".into()));

@@ -1,14 +1,19 @@
 //! The example worlds, embedded so the `phd` binary works from any
-//! directory: `obstacles2d`, `obstacles3d`, `corner`, `lid_on_box`.
+//! directory: `obstacles2d`, `obstacles2d_varied`, `obstacles3d`, `corner`,
+//! `lid_on_box`.
 
 use crate::error::WorldError;
 use crate::world::World;
 
 /// Names and TOML text of the built-in worlds.
-pub const BUILTIN: [(&str, &str); 4] = [
+pub const BUILTIN: [(&str, &str); 5] = [
     (
         "obstacles2d",
         include_str!("../../examples/worlds/obstacles2d.toml"),
+    ),
+    (
+        "obstacles2d_varied",
+        include_str!("../../examples/worlds/obstacles2d_varied.toml"),
     ),
     (
         "obstacles3d",

@@ -18,7 +18,13 @@ fn example_worlds_on_disk_parse_and_match_the_embedded_ones() {
     let names: Vec<&str> = worlds::BUILTIN.iter().map(|(n, _)| *n).collect();
     assert_eq!(
         names,
-        ["obstacles2d", "obstacles3d", "corner", "lid_on_box"]
+        [
+            "obstacles2d",
+            "obstacles2d_varied",
+            "obstacles3d",
+            "corner",
+            "lid_on_box"
+        ]
     );
 }
 

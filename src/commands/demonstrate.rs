@@ -5,14 +5,14 @@
 
 use anyhow::{bail, Result};
 use phd::pipeline::demonstrate::write_demonstrations;
-use phd::pipeline::world::resolve;
+use phd::pipeline::world::{resolve, with_variability};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A world TOML file, or a built-in world: obstacles2d, obstacles3d,
-    /// corner, lid_on_box.
+    /// A world TOML file, or a built-in world: obstacles2d,
+    /// obstacles2d_varied, obstacles3d, corner, lid_on_box.
     #[arg(long)]
     world: String,
     /// Number of demonstrations.
@@ -28,10 +28,18 @@ pub struct Args {
     /// with these).
     #[arg(long)]
     force: bool,
+    /// How widely the demonstrators' free routes vary: scales every free
+    /// path's via-point spread and wiggle (the world's `variability`,
+    /// default 1; written into the copied world.toml).
+    #[arg(long)]
+    variability: Option<f64>,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (world, text) = resolve(&args.world)?;
+    let (mut world, mut text) = resolve(&args.world)?;
+    if let Some(v) = args.variability {
+        (world, text) = with_variability(&text, v)?;
+    }
     if args.count == 0 {
         bail!("--count must be at least 1");
     }
@@ -72,6 +80,7 @@ mod tests {
             seed: 7,
             out: out.clone(),
             force: false,
+            variability: None,
         };
         assert_eq!(run(&args).expect("runs"), ExitCode::SUCCESS);
         let world = phd_sim::worlds::builtin("lid_on_box").expect("world");
@@ -105,6 +114,7 @@ mod tests {
             seed: 1,
             out: std::env::temp_dir().join("phd-never-written"),
             force: false,
+            variability: None,
         };
         let err = run(&args).expect_err("unknown world");
         assert!(err.to_string().contains("obstacles2d"), "{err}");

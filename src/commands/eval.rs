@@ -14,8 +14,8 @@ use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A built-in world (corner, lid_on_box, obstacles2d, obstacles3d) or a
-    /// world file (TOML).
+    /// A built-in world (corner, lid_on_box, obstacles2d, obstacles2d_varied,
+    /// obstacles3d) or a world file (TOML).
     #[arg(long)]
     world: String,
     /// Demonstration sets; set i is simulated from seed S + i.
@@ -24,7 +24,8 @@ pub struct Args {
     /// Demonstrations per set.
     #[arg(long, default_value_t = 10)]
     count: usize,
-    /// Monte Carlo trials per set, of the script and of its replay baseline.
+    /// Monte Carlo trials per set, of the script and of its replay baseline;
+    /// 0 only analyses and checks each set (how many of 200 analyse).
     #[arg(long, default_value_t = 40)]
     trials: usize,
     /// Seed S of set 0.

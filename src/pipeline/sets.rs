@@ -50,8 +50,8 @@ pub fn trial_seed(set_seed: u64) -> u64 {
 
 /// Runs the sets of `opts` (the shard's, or all).
 pub fn run(opts: &SetsOptions, progress: &(dyn Fn(usize, Step) + Sync)) -> Result<SetsReport> {
-    if opts.run.sets == 0 || opts.run.demonstrations == 0 || opts.run.trials == 0 {
-        bail!("sets, demonstrations and trials must each be at least 1");
+    if opts.run.sets == 0 || opts.run.demonstrations == 0 {
+        bail!("sets and demonstrations must each be at least 1");
     }
     let (world, text) = super::world::resolve(&opts.run.world)?;
     let temp = tempfile::tempdir().context("creating a temporary folder")?;
@@ -127,6 +127,10 @@ impl Set<'_> {
         let Some(plan) = checked.plan()? else {
             bail!("{}: checked but does not lower", checked.name);
         };
+        // Without trials the run counts the sets that analyse and check.
+        if self.opts.run.trials == 0 {
+            return Ok(self.result(SetOutcome::Checked));
+        }
         let sim = SimOptions {
             script: checked.name.clone(),
             world: self.opts.run.world.clone(),

@@ -20,3 +20,36 @@ pub fn read(path: &Path) -> Result<phd_sim::World> {
         std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {shown}: {e}"))?;
     Ok(phd_sim::World::from_toml_str(&text, &shown)?)
 }
+
+/// The world of `text` with the demonstrators' route variability set to
+/// `variability`, and the text that says so (copied beside the
+/// demonstrations, so `world.toml` reproduces them): the top-level
+/// `variability` key replaced, or added before the first table.
+pub fn with_variability(text: &str, variability: f64) -> Result<(phd_sim::World, String)> {
+    let mut out = String::with_capacity(text.len() + 32);
+    let mut top_level = true;
+    let mut written = false;
+    let key = format!("variability = {variability:?}\n");
+    for line in text.lines() {
+        let trimmed = line.trim_start();
+        if top_level && trimmed.starts_with('[') {
+            top_level = false;
+            if !written {
+                out.push_str(&key);
+                written = true;
+            }
+        }
+        if top_level && trimmed.starts_with("variability") {
+            out.push_str(&key);
+            written = true;
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    if !written {
+        out.push_str(&key);
+    }
+    let world = phd_sim::World::from_toml_str(&out, "world.toml")?;
+    Ok((world, out))
+}

@@ -144,7 +144,7 @@ fn failures(out: &mut String, report: &SetsReport) {
         .filter_map(|s| match &s.outcome {
             SetOutcome::NotAnalysed { why } => Some((s.index, why.clone())),
             SetOutcome::NotChecked { diagnostics } => Some((s.index, diagnostics.join("; "))),
-            SetOutcome::Evaluated { .. } => None,
+            SetOutcome::Evaluated { .. } | SetOutcome::Checked => None,
         })
         .collect();
     if failed.is_empty() {
