@@ -8,14 +8,14 @@
 use anyhow::{bail, Result};
 use phd::pipeline::demonstrate::{write_demonstrations, Written};
 use phd::pipeline::teach::{teach, TeachRequest};
-use phd::pipeline::world::resolve;
+use phd::pipeline::world::{resolve, with_variability};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// A world TOML file, or a built-in world: obstacles2d, obstacles3d,
-    /// corner, lid_on_box.
+    /// A world TOML file, or a built-in world: obstacles2d,
+    /// obstacles2d_varied, obstacles3d, corner, lid_on_box.
     #[arg(long)]
     world: String,
     /// Number of demonstrations.
@@ -31,6 +31,11 @@ pub struct Args {
     /// with these).
     #[arg(long)]
     force: bool,
+    /// How widely the demonstrators' free routes vary: scales every free
+    /// path's via-point spread and wiggle (the world's `variability`,
+    /// default 1; written into the copied world.toml).
+    #[arg(long)]
+    variability: Option<f64>,
     /// `sim`: phd-sim's quasi-static contact; `drake`: the human guides a
     /// gravity-compensated Drake iiwa at zero stiffness
     /// (runtime/peers/drake_teacher.py), whose IIWA_STATUS and
@@ -54,7 +59,10 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (world, text) = resolve(&args.world)?;
+    let (mut world, mut text) = resolve(&args.world)?;
+    if let Some(v) = args.variability {
+        (world, text) = with_variability(&text, v)?;
+    }
     if args.count == 0 {
         bail!("--count must be at least 1");
     }
@@ -129,6 +137,7 @@ mod tests {
                 robot: None,
                 placement: Default::default(),
                 peer_running: false,
+                variability: None,
             }
         }
     }
