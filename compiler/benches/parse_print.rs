@@ -1,7 +1,7 @@
 //! Parse and print a generated script of 1,000 and 10,000 subtasks (goal:
 //! parse + print of 10,000 under 100 ms, linear in subtasks).
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, BenchmarkId, Criterion};
 use std::fmt::Write;
 
 /// A script of `n` subtasks in the shape `phd analyze` writes.
@@ -52,5 +52,39 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// This thread's CPU time, s (the machine may be shared: wall time would
+/// count the other processes' share).
+fn cpu_s() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+/// Parse + print per CPU time, best of 10, after criterion's figures.
+fn cpu_figures() {
+    for n in [1_000usize, 10_000] {
+        let text = script(n);
+        let best = (0..10)
+            .map(|_| {
+                let start = cpu_s();
+                std::hint::black_box(phd_compiler::printer::print(
+                    &phd_compiler::parse(&text).file,
+                ));
+                cpu_s() - start
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "parse+print {n} subtasks: {:.1} ms CPU (best of 10)",
+            best * 1e3
+        );
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    cpu_figures();
+}

@@ -8,8 +8,9 @@
 //! and zero as `0` whatever its sign (−0 and 0 compare equal, so
 //! `parse(print(ast)) == ast` still holds).
 
+mod words;
+
 use crate::syntax::ast::*;
-use std::fmt::Write;
 
 /// The column limit past which long statements are broken.
 pub const WIDTH: usize = 100;
@@ -36,134 +37,70 @@ struct Printer {
     indent: usize,
 }
 
+/// A piece as its own `String`, for the diff's messages.
+fn piece(write: impl FnOnce(&mut String)) -> String {
+    let mut s = String::new();
+    write(&mut s);
+    s
+}
+
 pub fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    format!("{v}")
+    piece(|s| words::number(s, v))
 }
 
 pub(crate) fn vector(v: &Vector) -> String {
-    let parts: Vec<String> = v.components.iter().map(|&c| number(c)).collect();
-    format!("[{}]", parts.join(", "))
-}
-
-fn with_unit(base: String, unit: &Option<UnitName>) -> String {
-    match unit {
-        Some(u) => format!("{base} {}", u.text),
-        None => base,
-    }
+    piece(|s| words::vector(s, v))
 }
 
 pub(crate) fn quantity(q: &Quantity) -> String {
-    with_unit(number(q.value), &q.unit)
+    piece(|s| words::quantity(s, q))
 }
 
 pub(crate) fn vector_quantity(v: &VectorQuantity) -> String {
-    with_unit(vector(&v.vector), &v.unit)
+    piece(|s| words::vector_quantity(s, v))
 }
 
 pub(crate) fn comparison(c: Comparison) -> &'static str {
-    match c {
-        Comparison::Lt => "<",
-        Comparison::Le => "<=",
-        Comparison::Gt => ">",
-        Comparison::Ge => ">=",
-        Comparison::Eq => "=",
-    }
+    words::comparison(c)
 }
 
 pub(crate) fn direction(d: &Direction) -> String {
-    match d {
-        Direction::Vector(v) => vector(v),
-        Direction::Named(n) => n.name.clone(),
-    }
+    piece(|s| words::direction(s, d))
 }
 
 pub(crate) fn predicate(p: &Predicate) -> String {
-    match &p.kind {
-        PredicateKind::Component {
-            signal,
-            direction: dir,
-            comparison: c,
-            threshold,
-        } => {
-            let signal = match signal {
-                Signal::Force => "force",
-                Signal::Velocity => "velocity",
-            };
-            let along = dir
-                .as_ref()
-                .map(|d| format!(" along {}", direction(d)))
-                .unwrap_or_default();
-            format!("{signal}{along} {} {}", comparison(*c), quantity(threshold))
-        }
-        PredicateKind::Distance {
-            comparison: c,
-            threshold,
-        } => {
-            format!("distance {} {}", comparison(*c), quantity(threshold))
-        }
-        PredicateKind::Time {
-            comparison: c,
-            threshold,
-        } => {
-            format!("time {} {}", comparison(*c), quantity(threshold))
-        }
-        PredicateKind::Within { radius, center } => {
-            format!("within {} of {}", quantity(radius), vector_quantity(center))
-        }
-    }
+    piece(|s| words::predicate(s, p))
 }
 
 pub(crate) fn frame(f: &Frame) -> String {
-    if f.args.is_empty() {
-        return f.kind.name.clone();
-    }
-    let args: Vec<String> = f
-        .args
-        .iter()
-        .map(|a| format!("{} {}", a.name.name, vector(&a.vector)))
-        .collect();
-    format!("{}({})", f.kind.name, args.join(", "))
-}
-
-fn grip(g: &Grip) -> String {
-    match g.action {
-        GripAction::Open => "grip open".to_string(),
-        GripAction::Close => "grip close".to_string(),
-    }
+    piece(|s| words::frame(s, f))
 }
 
 pub(crate) fn retract(r: &Retract) -> String {
-    let target = match &r.target {
-        RetractTarget::Along {
-            distance,
-            reversed,
-            direction: d,
-        } => {
-            let minus = if *reversed { "-" } else { "" };
-            format!("{} along {minus}{}", quantity(distance), direction(d))
-        }
-        RetractTarget::To(point) => format!("to {}", vector_quantity(point)),
-        RetractTarget::Named(name) => format!("to {}", name.name),
-    };
-    format!("retract {target} at {}", quantity(&r.speed))
+    piece(|s| words::retract(s, r))
 }
 
-fn evidence_value(v: &EvidenceValue) -> String {
-    match v {
-        EvidenceValue::Scalar(q) => quantity(q),
-        EvidenceValue::Vector(v) => vector_quantity(v),
-    }
-}
+const UNPARSED: &str = "/* unparsed */";
 
 impl Printer {
-    fn line(&mut self, text: &str) {
+    /// Starts a line at the indentation; returns where its text begins.
+    fn open_line(&mut self) -> usize {
         for _ in 0..self.indent {
             self.out.push_str("  ");
         }
+        self.out.len()
+    }
+
+    fn line(&mut self, text: &str) {
+        self.open_line();
         self.out.push_str(text);
+        self.out.push('\n');
+    }
+
+    /// A line written by `write`.
+    fn line_with(&mut self, write: impl FnOnce(&mut String)) {
+        self.open_line();
+        write(&mut self.out);
         self.out.push('\n');
     }
 
@@ -171,81 +108,93 @@ impl Printer {
         self.out.push('\n');
     }
 
-    fn fits(&self, text: &str) -> bool {
-        self.indent * 2 + text.chars().count() <= WIDTH
+    /// Whether the line whose text began at `start` (not yet ended) fits.
+    fn fits_since(&self, start: usize) -> bool {
+        self.indent * 2 + self.out[start..].chars().count() <= WIDTH
+    }
+
+    /// Drops the line whose text began at `start`, indentation included.
+    fn retract_line(&mut self, start: usize) {
+        self.out.truncate(start - self.indent * 2);
     }
 
     /// Prints `head {`, the items, and `}`.
     fn block<K>(
         &mut self,
-        head: &str,
+        head: impl FnOnce(&mut String),
         block: &Block<K>,
         mut item: impl FnMut(&mut Self, &Item<K>),
     ) {
-        let mut open = format!("{head} {{");
-        for c in &block.opening {
-            let _ = write!(open, " {}", c.text);
-        }
-        self.line(&open);
-        self.indent += 1;
+        self.open_block(head, &block.opening);
         for it in &block.items {
             item(self, it);
         }
-        for c in &block.dangling {
+        self.close_block(&block.dangling);
+    }
+
+    fn open_block(&mut self, head: impl FnOnce(&mut String), opening: &[Comment]) {
+        self.line_with(|out| {
+            head(out);
+            out.push_str(" {");
+            for c in opening {
+                out.push(' ');
+                out.push_str(&c.text);
+            }
+        });
+        self.indent += 1;
+    }
+
+    fn close_block(&mut self, dangling: &[Comment]) {
+        for c in dangling {
             self.line(&c.text);
         }
         self.indent -= 1;
         self.line("}");
     }
 
-    /// Prints a statement's leading comments, its lines, and its trailing
-    /// comments after the last line.
-    fn statement(&mut self, comments: &Trivia, lines: Vec<String>) {
+    /// Prints a statement's leading comments, its lines (`write`), and its
+    /// trailing comments after the last line.
+    fn statement(&mut self, comments: &Trivia, write: impl FnOnce(&mut Self)) {
         for c in &comments.leading {
             self.line(&c.text);
         }
-        let count = lines.len();
-        for (i, mut l) in lines.into_iter().enumerate() {
-            if i + 1 == count {
-                for c in &comments.trailing {
-                    let _ = write!(l, " {}", c.text);
-                }
+        write(self);
+        if !comments.trailing.is_empty() {
+            self.out.pop();
+            for c in &comments.trailing {
+                self.out.push(' ');
+                self.out.push_str(&c.text);
             }
-            self.line(&l);
+            self.out.push('\n');
         }
+    }
+
+    /// A statement of one line.
+    fn simple(&mut self, comments: &Trivia, write: impl FnOnce(&mut String)) {
+        self.statement(comments, |p| p.line_with(write));
     }
 
     /// A statement with a block: comments lead it and trail its `}`.
     fn block_statement<K>(
         &mut self,
         comments: &Trivia,
-        head: &str,
+        head: impl FnOnce(&mut String),
         block: &Block<K>,
         item: impl FnMut(&mut Self, &Item<K>),
     ) {
-        for c in &comments.leading {
-            self.line(&c.text);
-        }
-        self.block(head, block, item);
-        if !comments.trailing.is_empty() {
-            self.out.pop();
-            for c in &comments.trailing {
-                let _ = write!(self.out, " {}", c.text);
-            }
-            self.out.push('\n');
-        }
+        self.statement(comments, |p| p.block(head, block, item));
     }
 
     fn task(&mut self, task: &Task) {
-        let head = format!("task {}", task.name.name);
         let items = &task.body.items;
         let is_header = |k: &TaskItem| matches!(k, TaskItem::Robot(_) | TaskItem::Tool(_));
-        let mut open = format!("{head} {{");
-        for c in &task.body.opening {
-            let _ = write!(open, " {}", c.text);
-        }
-        self.line(&open);
-        self.indent += 1;
+        self.open_block(
+            |out| {
+                out.push_str("task ");
+                out.push_str(&task.name.name);
+            },
+            &task.body.opening,
+        );
         for (i, it) in items.iter().enumerate() {
             if i > 0 && !(is_header(&items[i - 1].kind) && is_header(&it.kind)) {
                 self.blank();
@@ -255,181 +204,228 @@ impl Printer {
         if !items.is_empty() && !task.body.dangling.is_empty() {
             self.blank();
         }
-        for c in &task.body.dangling {
-            self.line(&c.text);
-        }
-        self.indent -= 1;
-        self.line("}");
+        self.close_block(&task.body.dangling);
     }
 
     fn task_item(&mut self, item: &Item<TaskItem>) {
-        let simple = |s: String| vec![s];
+        let comments = &item.comments;
         match &item.kind {
-            TaskItem::Robot(name) => {
-                self.statement(&item.comments, simple(format!("robot {}", name.name)))
-            }
-            TaskItem::Tool(tool) => self.statement(
-                &item.comments,
-                simple(format!(
-                    "tool {} at {}",
-                    tool.name.name,
-                    vector_quantity(&tool.offset)
-                )),
-            ),
-            TaskItem::Grip(g) => self.statement(&item.comments, simple(grip(g))),
-            TaskItem::Recovery(r) => self.recovery(&item.comments, r),
+            TaskItem::Robot(name) => self.simple(comments, |out| {
+                out.push_str("robot ");
+                out.push_str(&name.name);
+            }),
+            TaskItem::Tool(tool) => self.simple(comments, |out| {
+                out.push_str("tool ");
+                out.push_str(&tool.name.name);
+                out.push_str(" at ");
+                words::vector_quantity(out, &tool.offset);
+            }),
+            TaskItem::Grip(g) => self.simple(comments, |out| words::grip(out, g)),
+            TaskItem::Recovery(r) => self.recovery(comments, r),
             TaskItem::Supervise(block) => {
-                self.block_statement(&item.comments, "supervise", block, |p, it| {
-                    let text = match &it.kind {
-                        Limit::Bound {
-                            signal,
-                            comparison: c,
-                            threshold,
-                        } => {
-                            let s = match signal {
-                                Signal::Force => "force",
-                                Signal::Velocity => "speed",
-                            };
-                            format!("{s} {} {}", comparison(*c), quantity(threshold))
-                        }
-                        Limit::Workspace { min, max, unit } => with_unit(
-                            format!("workspace {} to {}", vector(min), vector(max)),
-                            unit,
-                        ),
-                        Limit::Error => "/* unparsed */".to_string(),
-                    };
-                    p.statement(&it.comments, vec![text])
+                let head = |out: &mut String| out.push_str("supervise");
+                self.block_statement(comments, head, block, |p, it| {
+                    p.simple(&it.comments, |out| limit(out, &it.kind))
                 })
             }
             TaskItem::Guarded(g) => {
-                let head = format!("guarded {}", g.name.name);
-                self.block_statement(&item.comments, &head, &g.body, |p, it| p.subtask_item(it))
+                let head = |out: &mut String| {
+                    out.push_str("guarded ");
+                    out.push_str(&g.name.name);
+                };
+                self.block_statement(comments, head, &g.body, |p, it| p.subtask_item(it))
             }
-            TaskItem::Error => self.statement(&item.comments, simple("/* unparsed */".into())),
+            TaskItem::Error => self.simple(comments, |out| out.push_str(UNPARSED)),
         }
     }
 
     fn subtask_item(&mut self, item: &Item<SubtaskItem>) {
-        let lines = match &item.kind {
-            SubtaskItem::Recovery(r) => return self.recovery(&item.comments, r),
+        let comments = &item.comments;
+        match &item.kind {
+            SubtaskItem::Recovery(r) => self.recovery(comments, r),
             SubtaskItem::Comply(c) => {
-                let head = format!("comply in {}", frame(&c.frame));
-                return self
-                    .block_statement(&item.comments, &head, &c.body, |p, it| p.comply_item(it));
-            }
-            SubtaskItem::Path(path) => self.path(path),
-            SubtaskItem::Move(m) => vec![match &m.target {
-                MoveTarget::Along(d) => format!("move along {}", direction(d)),
-                MoveTarget::To { point, frame } => {
-                    let frame = frame
-                        .as_ref()
-                        .map(|f| format!(" in {}", f.name))
-                        .unwrap_or_default();
-                    format!("move to {}{frame}", vector_quantity(point))
-                }
-            }],
-            SubtaskItem::Speed(q) => vec![format!("speed {}", quantity(q))],
-            SubtaskItem::Until(u) => {
-                let preds: Vec<String> = u.predicates.iter().map(predicate).collect();
-                let flat = format!("until {}", preds.join(" or "));
-                if self.fits(&flat) {
-                    vec![flat]
-                } else {
-                    let mut lines = vec![format!("until {}", preds[0])];
-                    lines.extend(preds[1..].iter().map(|p| format!("  or {p}")));
-                    lines
-                }
-            }
-            SubtaskItem::Evidence(ev) => {
-                let entries: Vec<String> = ev
-                    .entries
-                    .iter()
-                    .map(|e| format!("{} {}", e.key.name, evidence_value(&e.value)))
-                    .collect();
-                let flat = if entries.is_empty() {
-                    "evidence {}".to_string()
-                } else {
-                    format!("evidence {{ {} }}", entries.join(", "))
+                let head = |out: &mut String| {
+                    out.push_str("comply in ");
+                    words::frame(out, &c.frame);
                 };
-                if self.fits(&flat) {
-                    vec![flat]
-                } else {
-                    let mut lines = vec!["evidence {".to_string()];
-                    lines.extend(entries.iter().map(|e| format!("  {e},")));
-                    lines.push("}".to_string());
-                    lines
-                }
+                self.block_statement(comments, head, &c.body, |p, it| p.comply_item(it))
             }
-            SubtaskItem::Error => vec!["/* unparsed */".to_string()],
-        };
-        self.statement(&item.comments, lines);
+            SubtaskItem::Path(path) => self.statement(comments, |p| p.path(path)),
+            SubtaskItem::Move(m) => self.simple(comments, |out| move_(out, m)),
+            SubtaskItem::Speed(q) => self.simple(comments, |out| {
+                out.push_str("speed ");
+                words::quantity(out, q);
+            }),
+            SubtaskItem::Until(u) => self.statement(comments, |p| p.until(u)),
+            SubtaskItem::Evidence(ev) => self.statement(comments, |p| p.evidence(ev)),
+            SubtaskItem::Error => self.simple(comments, |out| out.push_str(UNPARSED)),
+        }
     }
 
     fn recovery(&mut self, comments: &Trivia, r: &Recovery) {
-        self.block_statement(comments, "on failure", &r.body, |p, it| {
-            let text = match &it.kind {
-                RecoveryItem::Retract(r) => retract(r),
-                RecoveryItem::Grip(g) => grip(g),
-                RecoveryItem::Wait(q) => format!("wait {}", quantity(q)),
-                RecoveryItem::Stop => "stop".to_string(),
-                RecoveryItem::Error => "/* unparsed */".to_string(),
-            };
-            p.statement(&it.comments, vec![text])
+        let head = |out: &mut String| out.push_str("on failure");
+        self.block_statement(comments, head, &r.body, |p, it| {
+            p.simple(&it.comments, |out| match &it.kind {
+                RecoveryItem::Retract(r) => words::retract(out, r),
+                RecoveryItem::Grip(g) => words::grip(out, g),
+                RecoveryItem::Wait(q) => {
+                    out.push_str("wait ");
+                    words::quantity(out, q);
+                }
+                RecoveryItem::Stop => out.push_str("stop"),
+                RecoveryItem::Error => out.push_str(UNPARSED),
+            })
         })
     }
 
-    fn path(&self, path: &Path) -> Vec<String> {
-        let unit = path
-            .unit
-            .as_ref()
-            .map(|u| format!(" {}", u.text))
-            .unwrap_or_default();
-        let frame = path
-            .frame
-            .as_ref()
-            .map(|f| format!(" in {}", f.name))
-            .unwrap_or_default();
-        let tail = format!("]{unit}{frame} buffer {}", quantity(&path.buffer));
-        let points: Vec<String> = path.points.iter().map(vector).collect();
-        let flat = format!("path [{}{tail}", points.join(", "));
-        if self.fits(&flat) || points.is_empty() {
-            return vec![flat];
+    /// `until a or b`, else one predicate a line.
+    fn until(&mut self, u: &Until) {
+        let start = self.open_line();
+        self.out.push_str("until ");
+        for (i, p) in u.predicates.iter().enumerate() {
+            if i > 0 {
+                self.out.push_str(" or ");
+            }
+            words::predicate(&mut self.out, p);
         }
-        let mut lines = vec!["path [".to_string()];
-        lines.extend(points.iter().map(|p| format!("  {p},")));
-        lines.push(tail);
-        lines
+        if self.fits_since(start) {
+            self.out.push('\n');
+            return;
+        }
+        self.retract_line(start);
+        for (i, p) in u.predicates.iter().enumerate() {
+            self.line_with(|out| {
+                out.push_str(if i == 0 { "until " } else { "  or " });
+                words::predicate(out, p);
+            });
+        }
+    }
+
+    /// `evidence { a, b }`, else one entry a line.
+    fn evidence(&mut self, ev: &Evidence) {
+        let start = self.open_line();
+        if ev.entries.is_empty() {
+            self.out.push_str("evidence {}");
+        } else {
+            self.out.push_str("evidence { ");
+            for (i, e) in ev.entries.iter().enumerate() {
+                if i > 0 {
+                    self.out.push_str(", ");
+                }
+                words::evidence_entry(&mut self.out, e);
+            }
+            self.out.push_str(" }");
+        }
+        if self.fits_since(start) {
+            self.out.push('\n');
+            return;
+        }
+        self.retract_line(start);
+        self.line("evidence {");
+        for e in &ev.entries {
+            self.line_with(|out| {
+                out.push_str("  ");
+                words::evidence_entry(out, e);
+                out.push(',');
+            });
+        }
+        self.line("}");
+    }
+
+    /// `path [a, b] mm buffer q`, else one point a line.
+    fn path(&mut self, path: &Path) {
+        let tail = |out: &mut String| {
+            out.push(']');
+            words::unit(out, &path.unit);
+            if let Some(f) = &path.frame {
+                out.push_str(" in ");
+                out.push_str(&f.name);
+            }
+            out.push_str(" buffer ");
+            words::quantity(out, &path.buffer);
+        };
+        let start = self.open_line();
+        self.out.push_str("path [");
+        for (i, v) in path.points.iter().enumerate() {
+            if i > 0 {
+                self.out.push_str(", ");
+            }
+            words::vector(&mut self.out, v);
+        }
+        tail(&mut self.out);
+        if self.fits_since(start) || path.points.is_empty() {
+            self.out.push('\n');
+            return;
+        }
+        self.retract_line(start);
+        self.line("path [");
+        for v in &path.points {
+            self.line_with(|out| {
+                out.push_str("  ");
+                words::vector(out, v);
+                out.push(',');
+            });
+        }
+        self.line_with(tail);
     }
 
     fn comply_item(&mut self, item: &Item<ComplyItem>) {
-        let text = match &item.kind {
+        self.simple(&item.comments, |out| match &item.kind {
             ComplyItem::Stiffness(bounds) => {
-                let parts: Vec<String> = bounds
-                    .iter()
-                    .map(|b| {
-                        format!(
-                            "{} {} {}",
-                            b.axis.name,
-                            comparison(b.comparison),
-                            quantity(&b.value)
-                        )
-                    })
-                    .collect();
-                format!("stiffness {}", parts.join(", "))
+                out.push_str("stiffness ");
+                for (i, b) in bounds.iter().enumerate() {
+                    if i > 0 {
+                        out.push_str(", ");
+                    }
+                    words::stiffness_bound(out, b);
+                }
             }
-            ComplyItem::Force(f) => {
-                let mode = match f.mode {
-                    ForceMode::Along => "along",
-                    ForceMode::Into => "into",
-                };
-                format!(
-                    "force {} {mode} {}",
-                    quantity(&f.magnitude),
-                    direction(&f.direction)
-                )
+            ComplyItem::Force(f) => words::nominal_force(out, f),
+            ComplyItem::Error => out.push_str(UNPARSED),
+        });
+    }
+}
+
+fn limit(out: &mut String, l: &Limit) {
+    match l {
+        Limit::Bound {
+            signal,
+            comparison: c,
+            threshold,
+        } => {
+            out.push_str(match signal {
+                Signal::Force => "force ",
+                Signal::Velocity => "speed ",
+            });
+            out.push_str(words::comparison(*c));
+            out.push(' ');
+            words::quantity(out, threshold);
+        }
+        Limit::Workspace { min, max, unit } => {
+            out.push_str("workspace ");
+            words::vector(out, min);
+            out.push_str(" to ");
+            words::vector(out, max);
+            words::unit(out, unit);
+        }
+        Limit::Error => out.push_str(UNPARSED),
+    }
+}
+
+fn move_(out: &mut String, m: &Move) {
+    out.push_str("move ");
+    match &m.target {
+        MoveTarget::Along(d) => {
+            out.push_str("along ");
+            words::direction(out, d);
+        }
+        MoveTarget::To { point, frame } => {
+            out.push_str("to ");
+            words::vector_quantity(out, point);
+            if let Some(f) = frame {
+                out.push_str(" in ");
+                out.push_str(&f.name);
             }
-            ComplyItem::Error => "/* unparsed */".to_string(),
-        };
-        self.statement(&item.comments, vec![text]);
+        }
     }
 }

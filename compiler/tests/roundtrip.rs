@@ -1,5 +1,10 @@
 //! parse(print(ast)) == ast over generated trees, and printing is a fixed
-//! point. Spans compare equal by design, so this compares content.
+//! point. Spans compare equal by design, so this compares content. The
+//! printer also matches, byte for byte, the one it replaced
+//! (support/printer_reference.rs) on those trees and on every script here.
+
+#[path = "support/printer_reference.rs"]
+mod reference;
 
 use phd_compiler::printer::print;
 use phd_compiler::syntax::ast::*;
@@ -342,9 +347,54 @@ proptest! {
     #[test]
     fn parse_of_print_is_the_tree(ast in file()) {
         let text = print(&ast);
+        prop_assert_eq!(&text, &reference::print(&ast));
         let parsed = phd_compiler::parse(&text);
         prop_assert!(parsed.diagnostics.is_empty(), "{text}\n{:?}", parsed.diagnostics);
         prop_assert_eq!(&parsed.file, &ast, "{}", text);
         prop_assert_eq!(print(&parsed.file), text);
+    }
+}
+
+fn scripts(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let (p, name) = (e.path(), e.file_name());
+        if p.is_dir() && name != "target" && name != ".git" {
+            scripts(&p, out);
+        } else if p.extension().is_some_and(|x| x == "phd") {
+            out.push(p);
+        }
+    }
+}
+
+/// Every script of the repository, clean or not (error nodes print as
+/// `/* unparsed */`), and one with lines past the width.
+#[test]
+fn printer_matches_the_reference_on_every_script() {
+    let mut paths = Vec::new();
+    scripts(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".."),
+        &mut paths,
+    );
+    assert!(paths.len() >= 50, "found only {} scripts", paths.len());
+    let mut sources: Vec<String> = paths
+        .iter()
+        .map(|p| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+        .collect();
+    let long = (0..30)
+        .map(|i| format!("[{i}.25, 1, 2]"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    sources.push(format!(
+        "task t {{ guarded g {{ path [{long}] mm buffer 1 mm // why\n until force > 1 N or \
+         distance > 2 mm or time > 30 s or within 1 mm of [1, 2, 3] mm or velocity < 1 mm/s\n \
+         evidence {{ demos 10, misalignment 1.5 deg, f_max 12 N, mu 0.66, start [1, 2, 3] mm, x 1 }} }} }}\n"
+    ));
+    for source in &sources {
+        let parsed = phd_compiler::parse(source);
+        assert_eq!(
+            print(&parsed.file),
+            reference::print(&parsed.file),
+            "{source}"
+        );
     }
 }

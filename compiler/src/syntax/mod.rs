@@ -3,6 +3,9 @@
 pub mod ast;
 pub mod build;
 mod comments;
+mod fast;
+#[cfg(test)]
+mod fast_tests;
 mod lexer;
 mod parser;
 mod span;
@@ -24,12 +27,39 @@ pub struct Parsed {
 
 /// Parses a `.phd` source. Never panics, never fails.
 pub fn parse(source: &str) -> Parsed {
+    parse_with(source, true)
+}
+
+/// Parses by the hand-written parser when it takes the file (`fast`), else
+/// by chumsky's with recovery and diagnostics.
+fn parse_with(source: &str, fast: bool) -> Parsed {
     let lexed = lexer::lex(source);
     let mut diagnostics = lexed.diagnostics;
-    let open = unclosed_brace(&lexed.tokens, source);
+    let clean = fast.then(|| fast::parse_clean(&lexed.tokens)).flatten();
+    let task = match clean {
+        Some(task) => Some(task),
+        None => recovering_parse(&lexed.tokens, source, &mut diagnostics),
+    };
+    let mut file = ast::File {
+        leading: Vec::new(),
+        task,
+        trailing: Vec::new(),
+        span: parser::file_span(source.len()),
+    };
+    comments::attach(&mut file, &lexed.comments, source);
+    Parsed { file, diagnostics }
+}
+
+/// chumsky's parse, its errors added to `diagnostics`.
+fn recovering_parse(
+    tokens: &[(lexer::Token<'_>, SimpleSpan)],
+    source: &str,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<ast::Task> {
+    let open = unclosed_brace(tokens, source);
     let eoi = SimpleSpan::from(source.len()..source.len());
     let (task, errors) = parser::file_parser()
-        .parse(lexed.tokens.as_slice().map(eoi, |(t, s)| (t, s)))
+        .parse(tokens.map(eoi, |(t, s)| (t, s)))
         .into_output_errors();
     for mut d in errors.iter().map(syntax_diagnostic) {
         if error_at_end(&d, source) {
@@ -52,14 +82,7 @@ pub fn parse(source: &str) -> Parsed {
             diagnostics.push(d);
         }
     }
-    let mut file = ast::File {
-        leading: Vec::new(),
-        task,
-        trailing: Vec::new(),
-        span: parser::file_span(source.len()),
-    };
-    comments::attach(&mut file, &lexed.comments, source);
-    Parsed { file, diagnostics }
+    task
 }
 
 /// The `{` a missing `}` leaves open: the innermost one whose block holds
