@@ -72,7 +72,12 @@ enum Lexeme {
 
 /// Splits `source` into tokens and comments.
 pub fn lex(source: &str) -> Lexed<'_> {
-    let mut out = Lexed::default();
+    // About a token per four bytes of script: reserved once, not grown
+    // (and copied) a dozen times on a large file.
+    let mut out = Lexed {
+        tokens: Vec::with_capacity(source.len() / 4),
+        ..Lexed::default()
+    };
     let mut lexer = Lexeme::lexer(source);
     // Consecutive bad characters make one report.
     let mut bad: Option<std::ops::Range<usize>> = None;
