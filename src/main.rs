@@ -128,7 +128,12 @@ fn main() -> ExitCode {
             if pipe {
                 return ExitCode::from(141);
             }
-            eprintln!("error: {err:#}");
+            // A coded error says what and where itself; the contexts
+            // around it would only put the code in the middle.
+            match phd::pipeline::coded::coded_text(&err) {
+                Some(text) => eprintln!("{text}"),
+                None => eprintln!("error: {err:#}"),
+            }
             ExitCode::from(2)
         }
     }

@@ -129,7 +129,7 @@ fn explain_knows_the_movemaster_codes_and_the_retired_ones() {
     );
 }
 
-/// phd-demo's file errors and phd-record's recording errors are in the one table: every code it reports
+/// phd-demo's file errors, phd-record's recording errors and the pipeline's D0017 are in the one table: every code it reports
 /// has an entry `phd explain` prints, and the table has no D code it lacks.
 #[test]
 fn explain_knows_every_demonstration_file_code() {
@@ -137,6 +137,8 @@ fn explain_knows_every_demonstration_file_code() {
         .iter()
         .map(|c| c.code())
         .chain(phd_record::RecordCode::ALL.iter().map(|c| c.code()))
+        // The pipeline's own: a missing ground-truth sidecar.
+        .chain(["D0017"])
         .collect();
     let table: Vec<&str> = phd_compiler::diagnostics::CODES
         .iter()

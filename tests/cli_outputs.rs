@@ -165,3 +165,118 @@ fn fmt_skips_read_only_files_formats_through_links_keeps_the_mode_and_reports_ea
         & 0o777;
     assert_eq!(mode, 0o640);
 }
+
+#[test]
+fn fmt_keeps_hard_links_and_the_owner() {
+    use std::os::unix::fs::MetadataExt;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let messy = "task t {\n      guarded a {   move along [0,0,1]\n  until time >= 1 s }\n}\n";
+    let file = tmp.path().join("a.phd");
+    let other_name = tmp.path().join("b.phd");
+    std::fs::write(&file, messy).expect("write");
+    std::fs::hard_link(&file, &other_name).expect("hard link");
+    let owned = tmp.path().join("owned.phd");
+    std::fs::write(&owned, messy).expect("write");
+    // Another owner than the one running phd, where the test may give one
+    // (as root): the rewrite must not take the file over.
+    let chowned = std::os::unix::fs::chown(&owned, Some(4321), Some(4321)).is_ok();
+    let ino = std::fs::metadata(&file).expect("meta").ino();
+    let o = phd(&["fmt", s(&file), s(&owned)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let formatted = std::fs::read_to_string(&file).expect("read");
+    assert_ne!(formatted, messy);
+    // One inode, two names, both formatted.
+    assert_eq!(std::fs::metadata(&file).expect("meta").ino(), ino);
+    assert_eq!(std::fs::metadata(&other_name).expect("meta").ino(), ino);
+    assert_eq!(
+        std::fs::read_to_string(&other_name).expect("read"),
+        formatted
+    );
+    assert_eq!(std::fs::metadata(&file).expect("meta").nlink(), 2);
+    assert_eq!(std::fs::read_to_string(&owned).expect("read"), formatted);
+    if chowned {
+        let m = std::fs::metadata(&owned).expect("meta");
+        assert_eq!((m.uid(), m.gid()), (4321, 4321));
+    }
+}
+
+#[test]
+fn report_refuses_an_existing_page_and_its_input_and_build_an_existing_file_or_link() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let json = tmp.path().join("eval.json");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("eval/results/obstacles2d.json"),
+        &json,
+    )
+    .expect("copy");
+    let page = tmp.path().join("page.html");
+    std::fs::write(&page, "kept").expect("write");
+    let o = phd(&["report", "--eval", s(&json), "--out", s(&page)]);
+    assert!(stderr(&o).starts_with("error[F0001]"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&page).expect("read"), "kept");
+    let before = std::fs::read(&json).expect("read");
+    let o = phd(&["report", "--eval", s(&json), "--out", s(&json), "--force"]);
+    assert!(stderr(&o).starts_with("error[F0002]"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&json).expect("read"), before);
+    let o = phd(&["report", "--eval", s(&json), "--out", s(&page), "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&page)
+        .expect("read")
+        .contains("<html"));
+
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/tasks/obstacles2d.phd");
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("targets/robots/rv_m1.urdf");
+    let out = tmp.path().join("task.mvm");
+    std::fs::write(&out, "kept").expect("write");
+    let build = |out: &Path| {
+        phd(&[
+            "build",
+            s(&script),
+            "--target",
+            "movemaster",
+            "--robot",
+            s(&urdf),
+            "-o",
+            s(out),
+        ])
+    };
+    let o = build(&out);
+    assert!(stderr(&o).starts_with("error[F0001]"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).expect("read"), "kept");
+    let link = tmp.path().join("link.mvm");
+    std::os::unix::fs::symlink(&out, &link).expect("symlink");
+    let o = build(&link);
+    assert!(stderr(&o).starts_with("error[F0003]"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).expect("read"), "kept");
+}
+
+/// The mode of a new output is 0666 less the umask, whatever the umask
+/// (the shell sets it for the one command), and no temporary file stays.
+#[test]
+fn new_outputs_respect_the_umask_and_leave_no_temporary_file() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let d = demos(tmp.path());
+    for (umask, mode) in [("022", 0o644), ("027", 0o640), ("077", 0o600)] {
+        let out = tmp.path().join(format!("task_{umask}.phd"));
+        let line = format!(
+            "umask {umask}; exec '{}' analyze '{}' -o '{}'",
+            env!("CARGO_BIN_EXE_phd"),
+            s(&d),
+            s(&out)
+        );
+        let o = Command::new("sh")
+            .args(["-c", &line])
+            .env("LCM_DEFAULT_URL", "memq://")
+            .output()
+            .expect("sh runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        let got = std::fs::metadata(&out).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(got, mode, "umask {umask}");
+    }
+    let left: Vec<_> = std::fs::read_dir(tmp.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".phd-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

@@ -9,7 +9,11 @@ fn every_code_is_documented_once() {
         .expect("LANGUAGE.md");
     let rows: Vec<&str> = doc
         .lines()
-        .filter(|l| l.starts_with("| E0") || l.starts_with("| M0") || l.starts_with("| D0"))
+        .filter(|l| {
+            ["| E0", "| M0", "| D0", "| A0", "| W0", "| F0"]
+                .iter()
+                .any(|p| l.starts_with(p))
+        })
         .collect();
     for info in CODES {
         let n = rows

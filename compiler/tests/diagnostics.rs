@@ -72,7 +72,7 @@ fn every_code_has_a_bad_script() {
     let covered: Vec<String> = cases().iter().map(|p| code_of(p)).collect();
     for info in CODES
         .iter()
-        .filter(|c| !c.code.is_backend() && !c.code.is_demo_file())
+        .filter(|c| !c.code.is_backend() && !c.code.is_demo_file() && !c.code.is_pipeline())
     {
         assert!(
             covered.iter().any(|c| c == info.id),

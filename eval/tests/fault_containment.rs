@@ -107,7 +107,7 @@ fn rv_m1_reach(tool_offset_mm: Vector3<f64>) -> Reach {
         .expect("rv_m1 chain")
         .with_tool_offset_mm(tool_offset_mm);
     Reach {
-        center_mm: chain.joints()[0].origin.translation.vector,
+        center_mm: chain.reach_centre_mm(),
         radius_mm: chain.reach_mm(),
     }
 }

@@ -95,6 +95,8 @@ pub struct Chain {
     pub(crate) tip_offset: Isometry3<f64>,
     /// Tool point in the tip link frame, mm.
     pub(crate) tool_offset_mm: Vector3<f64>,
+    /// [`Chain::reach_mm`], once computed (for this tool offset).
+    pub(crate) reach_cache: crate::reach::ReachCache,
 }
 
 impl Chain {
@@ -132,11 +134,12 @@ impl Chain {
     /// task script's `tool ... at [x, y, z] mm` gives it.
     pub fn set_tool_offset_mm(&mut self, offset_mm: Vector3<f64>) {
         self.tool_offset_mm = offset_mm;
+        self.reach_cache = Default::default();
     }
 
     /// Builder form of [`Chain::set_tool_offset_mm`].
     pub fn with_tool_offset_mm(mut self, offset_mm: Vector3<f64>) -> Self {
-        self.tool_offset_mm = offset_mm;
+        self.set_tool_offset_mm(offset_mm);
         self
     }
 
@@ -205,28 +208,5 @@ impl Chain {
             })
             .collect();
         (tool, columns)
-    }
-
-    /// An upper bound on the tool point's distance from the first joint
-    /// origin, mm: the sum of every link offset (prismatic strokes included).
-    pub fn reach_mm(&self) -> f64 {
-        let links: f64 = self
-            .joints
-            .iter()
-            .skip(1)
-            .map(|j| j.origin.translation.vector.norm())
-            .sum();
-        let strokes: f64 = self
-            .joints
-            .iter()
-            .filter(|j| j.kind == JointKind::Prismatic)
-            .map(|j| j.lower.abs().max(j.upper.abs()))
-            .sum();
-        links
-            + strokes
-            + (self.tip_offset * Translation3::from(self.tool_offset_mm))
-                .translation
-                .vector
-                .norm()
     }
 }

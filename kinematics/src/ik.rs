@@ -239,7 +239,7 @@ impl Chain {
             position_tolerance_mm: options.position_tolerance_mm,
             orientation_tolerance_rad: options.orientation_tolerance_rad,
             max_iterations: options.max_iterations,
-            orientation_scale_mm: (self.reach_mm() / 4.0).max(10.0),
+            orientation_scale_mm: (self.link_sum_mm() / 4.0).max(10.0),
         };
         let mut rng = SplitMix(options.rng_seed);
         let first = match &options.seed {
@@ -247,11 +247,11 @@ impl Chain {
             _ => self.home(),
         };
 
-        // Farther from the first joint than every link laid end to end: no
-        // restart can help; one descent gives the closest pose.
-        let from_first =
-            (target.position_mm.coords - self.joints[0].origin.translation.vector).norm();
-        if from_first > self.reach_mm() + options.position_tolerance_mm {
+        // Farther from the reach centre than the tool gets within the joint
+        // limits: no restart can help; one descent gives the closest pose.
+        let from_centre = (target.position_mm.coords - self.reach_centre_mm()).norm();
+        // (1 mm of slack: the reach is the farthest the ascent found.)
+        if from_centre > self.reach_mm() + 1.0 + options.position_tolerance_mm {
             let closest = descend(&mut problem, &first);
             return IkOutcome::Unreachable(Unreachable::OutOfWorkspace {
                 position_error_mm: closest.position_error_mm,

@@ -31,6 +31,7 @@ mod error;
 mod ik;
 mod limits;
 mod model;
+mod reach;
 mod segment;
 mod solver;
 mod source_lines;

@@ -342,6 +342,7 @@ impl RobotModel {
             joints,
             tip_offset: fixed,
             tool_offset_mm: Vector3::zeros(),
+            reach_cache: Default::default(),
         })
     }
 

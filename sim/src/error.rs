@@ -7,8 +7,16 @@ use std::fmt;
 /// A world that cannot be used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WorldError {
-    /// The text is not a valid world: a TOML or type error, or a check
-    /// after parsing.
+    /// The text is not TOML, or not of a world's keys and types: where the
+    /// TOML parser says.
+    Syntax {
+        file: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A value a check after parsing refused (out of range, not finite, a
+    /// piece that is no solid).
     Invalid {
         file: String,
         /// 1-based; 0 when the error concerns the file as a whole.
@@ -26,6 +34,17 @@ pub enum WorldError {
 }
 
 impl WorldError {
+    /// A TOML or type error at byte `offset` of `text`.
+    pub(crate) fn syntax(text: &str, file: &str, offset: Option<usize>, message: String) -> Self {
+        let (line, column) = offset.map_or((1, 1), |o| line_column(text, o));
+        WorldError::Syntax {
+            file: file.to_string(),
+            line,
+            column,
+            message,
+        }
+    }
+
     /// An error at byte `offset` of `text` (None: the whole file).
     pub(crate) fn at(text: &str, file: &str, offset: Option<usize>, message: String) -> Self {
         let (line, column) = offset.map_or((0, 0), |o| line_column(text, o));
@@ -60,6 +79,12 @@ impl fmt::Display for WorldError {
                 ..
             } => write!(f, "{file}: {message}"),
             WorldError::Invalid {
+                file,
+                line,
+                column,
+                message,
+            } => write!(f, "{file}:{line}:{column}: {message}"),
+            WorldError::Syntax {
                 file,
                 line,
                 column,

@@ -213,7 +213,7 @@ impl World {
             } else {
                 format!("{message}: `{}`", shown.trim())
             };
-            WorldError::at(text, file, offset, message)
+            WorldError::syntax(text, file, offset, message)
         })?;
         let mut pieces = Vec::new();
         for (list, on_workpiece) in [(&spec.workpiece.pieces, true), (&spec.obstacles, false)] {
@@ -251,11 +251,17 @@ impl World {
                 return Err((name.into(), format!("must be a positive number, not {v}")));
             }
         }
-        if !(s.friction >= 0.0) {
-            return Err(("friction".into(), "must not be negative".into()));
+        if !(s.friction.is_finite() && s.friction >= 0.0) {
+            return Err(("friction".into(), "must be a finite number >= 0".into()));
         }
-        if !(s.tool_mass_kg >= 0.0) {
-            return Err(("tool_mass_kg".into(), "must not be negative".into()));
+        if !(s.tool_mass_kg.is_finite() && s.tool_mass_kg >= 0.0) {
+            return Err((
+                "tool_mass_kg".into(),
+                format!("must be a finite number >= 0, not {}", s.tool_mass_kg),
+            ));
+        }
+        if !s.gravity_m_per_s2.iter().all(|g| g.is_finite()) {
+            return Err(("gravity_m_per_s2".into(), "must be finite numbers".into()));
         }
         let placements = std::iter::once(("placement".to_string(), &s.placement)).chain(
             s.placements

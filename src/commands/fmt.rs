@@ -24,7 +24,7 @@ pub struct Args {
 /// Formats every file of the list: a file that cannot be read, has syntax
 /// errors, is read-only or cannot be written is reported and skipped, and
 /// the exit status says some were (2). A symbolic link is formatted in its
-/// target; the rewrite keeps the file's mode.
+/// target; the rewrite keeps the file's mode, owner and hard links.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let mut status = ExitCode::SUCCESS;
     for path in &args.files {
@@ -79,7 +79,7 @@ fn format_one(path: &Path, args: &Args) -> Result<Formatted> {
     if meta.permissions().readonly() {
         bail!("it is read-only (skipped)");
     }
-    phd::pipeline::files::write_atomically(&target, &formatted)?;
+    phd::pipeline::files::rewrite(&target, &formatted)?;
     eprintln!("formatted {name}");
     Ok(Formatted::Written)
 }

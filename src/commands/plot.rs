@@ -24,12 +24,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let world_path = args.dir.join("world.toml");
     let world = if world_path.is_file() {
-        let text = std::fs::read_to_string(&world_path)
-            .with_context(|| format!("cannot read {}", world_path.display()))?;
-        Some(phd_sim::World::from_toml_str(
-            &text,
-            &world_path.display().to_string(),
-        )?)
+        Some(phd::pipeline::world::read(&world_path)?)
     } else {
         None
     };

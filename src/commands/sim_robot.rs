@@ -53,11 +53,7 @@ fn point(v: &[f64]) -> Result<[f64; 3]> {
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (world, _) = phd_sim::worlds::resolve(&args.world, |p| {
-        std::path::Path::new(p)
-            .is_file()
-            .then(|| std::fs::read_to_string(p))
-    })?;
+    let (world, _) = phd::pipeline::world::resolve(&args.world)?;
     if !(args.rate_hz.is_finite() && args.rate_hz > 0.0 && args.duration_s >= 0.0) {
         return Err(anyhow!(
             "--rate-hz must be positive and --duration-s not negative"

@@ -14,7 +14,9 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 use super::check::{text_problems, LoadedRobot, RobotSpec, Target};
+use super::coded::{unreadable, Coded};
 use super::folder::DemoFolder;
+use phd_compiler::diagnostics::Code;
 
 /// The shipped RV-M1's sphere gripper: its centre 105 mm out along the
 /// flange's z axis.
@@ -161,8 +163,9 @@ impl ScriptRobot {
             target: Some(Target::Lcm),
             ..RobotSpec::default()
         })?;
-        let text = std::fs::read_to_string(urdf)?;
-        let model = RobotModel::parse(&text).map_err(|e| anyhow!("{}: {e}", urdf.display()))?;
+        let text = std::fs::read_to_string(urdf).map_err(|e| unreadable(urdf, &e))?;
+        let model = RobotModel::parse(&text)
+            .map_err(|e| Coded::at(Code::RobotModel, urdf, e.to_string()))?;
         // A script's `robot` is an identifier; the checker compares names
         // with every other character than a letter or digit as `_`.
         let name = model
@@ -194,6 +197,7 @@ fn placement_of(opts: &AnalyzeOptions, folder: &DemoFolder, robot: &str) -> Opti
 /// `progress`.
 pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
     let folder = DemoFolder::read(&opts.dir)?;
+    super::demo_set::check(&opts.dir, &folder.demos)?;
     let robot = ScriptRobot::of(opts.urdf.as_deref())?;
     let placement = placement_of(opts, &folder, &robot.name);
     let demos: Vec<Demonstration> = folder
@@ -209,6 +213,7 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         ),
         None => "demonstration (world) frame".into(),
     };
+    super::demo_set::within_range(&opts.dir, &demos, &frame)?;
     let task = task_options(opts, &folder, &robot, &frame)?;
     let bar = progress_bar(progress);
     let analysis = analyze_task(&demos, &task, &mut |stage| match stage {
@@ -218,7 +223,7 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         }
         Stage::Subtask { index } => bar.set_position(index as u64 + 1),
     })
-    .map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
+    .map_err(|e| Coded::at(e.code(), &opts.dir, e.to_string()))?;
     bar.finish_and_clear();
     // The demonstrations the script was made from (assumption 6 may
     // leave some out), so each subtask's ranges line up with them.
@@ -231,8 +236,14 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         Some(_) => robot.loaded,
         None => LoadedRobot::load(&RobotSpec::default())?,
     };
-    let script =
-        verified_text(&analysis, &loaded).map_err(|e| anyhow!("{}: {e}", opts.dir.display()))?;
+    let script = verified_text(&analysis, &loaded).map_err(|e| match e.downcast::<Coded>() {
+        Ok(c) => Coded {
+            place: opts.dir.display().to_string(),
+            ..c
+        }
+        .into(),
+        Err(e) => e,
+    })?;
     Ok(Analyzed {
         analysis,
         demos,
@@ -250,10 +261,15 @@ pub fn verified_text(analysis: &TaskAnalysis, loaded: &LoadedRobot) -> Result<St
     if problems.is_empty() {
         Ok(text)
     } else {
-        Err(anyhow!(
-            "the script analysed does not pass its own checks, so it is not written:\n  {}",
-            problems.join("\n  ")
-        ))
+        Err(Coded::new(
+            Code::AnalysisOwnCheck,
+            "",
+            format!(
+                "the script analysed does not pass its own checks, so it is not written:\n  {}",
+                problems.join("\n  ")
+            ),
+        )
+        .into())
     }
 }
 

@@ -2,15 +2,17 @@
 //! workpieces of a world, beside the replay baseline on the same N, into
 //! one [`SimReport`]. The success definition is phd-eval's module doc.
 
-use anyhow::{anyhow, bail, Result};
+use anyhow::{bail, Result};
+use phd_compiler::diagnostics::Code;
 use phd_compiler::plan::Plan;
 use phd_eval::replay::{choose, Choice, ReplayConfig};
 use phd_eval::shard::Shard;
 use phd_eval::{
     evaluate, Cell, Evaluation, Method, MisalignmentRange, SimReport, Timing, TrialConfig,
 };
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use super::coded::Coded;
 use super::folder::DemoFolder;
 
 /// What to evaluate.
@@ -96,19 +98,24 @@ fn from_demos(
     let Some(replay) = &opts.replay else {
         return Ok((range, None));
     };
-    let chosen = choose(
-        &folder.with_misalignments(),
-        folder.gravity()?,
-        cell,
-        replay,
-    );
+    let chosen = if simulated_without_truth(&folder) {
+        Err(replay_error(dir, &folder, ""))
+    } else {
+        choose(
+            &folder.with_misalignments(),
+            folder.gravity()?,
+            cell,
+            replay,
+        )
+        .map_err(|e| replay_error(dir, &folder, e))
+    };
     let (choice, unsegmented) = match chosen {
         Ok(c) => c,
         Err(e) if opts.replay_optional => {
             *no_replay = Some(e.to_string());
             return Ok((range, None));
         }
-        Err(e) => return Err(anyhow!("{}: {e}", dir.display())),
+        Err(e) => return Err(e.into()),
     };
     if let Some(e) = unsegmented {
         warnings.push(format!(
@@ -117,6 +124,45 @@ fn from_demos(
         ));
     }
     Ok((range, Some(choice)))
+}
+
+/// Demonstrations the simulator wrote (their metadata has its `seed`), or
+/// beside others that have one, without their ground-truth sidecar: their
+/// misalignment is lost, not absent (a recording of a real arm has none).
+fn simulated_without_truth(folder: &DemoFolder) -> bool {
+    let missing = folder.demos.iter().filter(|d| d.truth.is_none());
+    let some_have = folder.demos.iter().any(|d| d.truth.is_some());
+    missing
+        .clone()
+        .any(|d| some_have || d.file.metadata.seed.is_some())
+}
+
+/// Why the replay baseline could not be chosen: D0017 when demonstrations
+/// lack their ground-truth sidecar (each was then judged against the
+/// nominal workpiece, not the one it was recorded on), else the reason.
+fn replay_error(dir: &Path, folder: &DemoFolder, e: impl std::fmt::Display) -> Coded {
+    let missing: Vec<&str> = folder
+        .demos
+        .iter()
+        .filter(|d| d.truth.is_none())
+        .map(|d| d.name())
+        .collect();
+    if missing.is_empty() {
+        return Coded::at(Code::NoReplay, dir, e.to_string());
+    }
+    Coded::at(
+        Code::DemoNoTruth,
+        dir,
+        format!(
+            "no ground-truth sidecar (NAME.truth.json) for {} of {} demonstrations ({}): the replay baseline would judge each against the nominal workpiece, not the one it was recorded on{}; copy the sidecars `phd demonstrate` wrote beside them",
+            missing.len(),
+            folder.demos.len(),
+            missing.join(", "),
+            Some(e.to_string())
+                .filter(|e| !e.is_empty())
+                .map_or(String::new(), |e| format!(" ({e})"))
+        ),
+    )
 }
 
 /// Runs the evaluation of `plan`; `progress` is called once per trial.

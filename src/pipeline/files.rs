@@ -5,7 +5,9 @@
 //! and with the permissions the umask gives a new file (an existing file
 //! replaced keeps its own).
 
-use anyhow::{bail, Context, Result};
+use super::coded::{fail, Coded};
+use anyhow::Result;
+use phd_compiler::diagnostics::Code;
 use std::io::Write;
 use std::os::unix::fs::{MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
@@ -56,22 +58,28 @@ pub fn check_output(path: &Path, policy: &Overwrite) -> Result<()> {
         return Ok(());
     };
     if meta.file_type().is_symlink() {
-        bail!(
-            "{} is a symbolic link: phd does not write through links (name the file itself)",
-            path.display()
+        return fail(
+            Code::FileIsLink,
+            path.display(),
+            "a symbolic link: phd does not write through links (name the file itself)",
         );
     }
     if meta.is_dir() {
-        bail!("{} is a folder, not a file", path.display());
+        return fail(Code::FileIsFolder, path.display(), "a folder, not a file");
     }
     if policy.inputs.iter().any(|input| same_file(&meta, input)) {
-        bail!(
-            "{} is an input of this command: refusing to write over it",
-            path.display()
+        return fail(
+            Code::FileIsInput,
+            path.display(),
+            "an input of this command: refusing to write over it",
         );
     }
     if !policy.force {
-        bail!("{} exists: pass --force to replace it", path.display());
+        return fail(
+            Code::FileExists,
+            path.display(),
+            "exists: pass --force to replace it",
+        );
     }
     Ok(())
 }
@@ -79,16 +87,18 @@ pub fn check_output(path: &Path, policy: &Overwrite) -> Result<()> {
 /// Refuses a non-empty output folder without `force`.
 pub fn check_output_folder(dir: &Path, force: bool) -> Result<()> {
     if std::fs::symlink_metadata(dir).is_ok_and(|m| m.file_type().is_symlink()) {
-        bail!(
-            "{} is a symbolic link: name the folder itself",
-            dir.display()
+        return fail(
+            Code::FileIsLink,
+            dir.display(),
+            "a symbolic link: name the folder itself",
         );
     }
     let used = std::fs::read_dir(dir).is_ok_and(|mut entries| entries.next().is_some());
     if used && !force {
-        bail!(
-            "{} is not empty: pass --force to write into it",
-            dir.display()
+        return fail(
+            Code::FolderNotEmpty,
+            dir.display(),
+            "not empty: pass --force to write into it",
         );
     }
     Ok(())
@@ -109,19 +119,61 @@ pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
+    // The system's reason alone: the temporary file's random name would
+    // only confuse.
+    let unwritable = |e: std::io::Error| {
+        let reason = match (e.raw_os_error(), e.kind()) {
+            (Some(n), _) => std::io::Error::from_raw_os_error(n).to_string(),
+            (None, std::io::ErrorKind::NotFound) => format!("no folder {}", dir.display()),
+            (None, kind) => kind.to_string(),
+        };
+        Coded::at(
+            Code::FileUnwritable,
+            path,
+            format!("cannot be written: {reason}"),
+        )
+    };
     let mut tmp = tempfile::Builder::new()
         .prefix(".phd-")
         .permissions(std::fs::Permissions::from_mode(0o666))
         .tempfile_in(dir)
-        .with_context(|| format!("creating a file in {}", dir.display()))?;
-    tmp.write_all(contents.as_bytes())?;
-    tmp.as_file().sync_all()?;
+        .map_err(unwritable)?;
+    tmp.write_all(contents.as_bytes()).map_err(unwritable)?;
+    tmp.as_file().sync_all().map_err(unwritable)?;
     if let Ok(meta) = std::fs::metadata(path) {
-        // Keep the original file's permissions.
+        // Keep the original file's permissions and owner (the owner only
+        // where the user may give it: root, or the user's own group).
         let _ = std::fs::set_permissions(tmp.path(), meta.permissions());
+        let _ = std::os::unix::fs::fchown(tmp.as_file(), Some(meta.uid()), Some(meta.gid()));
     }
-    tmp.persist(path)
-        .with_context(|| format!("replacing {}", path.display()))?;
+    tmp.persist(path).map_err(|e| unwritable(e.error))?;
+    Ok(())
+}
+
+/// Rewrites an existing file: atomically ([`write_atomically`], keeping its
+/// mode and owner) unless other names link to it, in place then (the inode
+/// stays, so every hard link sees the new text, and its mode and owner are
+/// its own; a crash mid-write can leave it cut short: the price of the
+/// links).
+pub fn rewrite(path: &Path, contents: &str) -> Result<()> {
+    let linked = std::fs::metadata(path).is_ok_and(|m| m.nlink() > 1);
+    if !linked {
+        return write_atomically(path, contents);
+    }
+    let unwritable = |e: std::io::Error| {
+        Coded::at(
+            Code::FileUnwritable,
+            path,
+            format!("cannot be written: {e}"),
+        )
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .truncate(true)
+        .open(path)
+        .map_err(unwritable)?;
+    file.write_all(contents.as_bytes()).map_err(unwritable)?;
+    file.sync_all().map_err(unwritable)?;
     Ok(())
 }
 
@@ -151,6 +203,7 @@ mod tests {
         // An existing one: refused without --force, replaced with it.
         let e = write_output(&file, "b", &policy).expect_err("exists");
         assert!(e.to_string().contains("--force"), "{e}");
+        assert!(e.to_string().starts_with("error[F0001]"), "{e}");
         assert_eq!(std::fs::read_to_string(&file).expect("read"), "a");
         write_output(&file, "b", &Overwrite::new(true)).expect("forced");
         assert_eq!(std::fs::read_to_string(&file).expect("read"), "b");

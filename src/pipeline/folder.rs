@@ -3,8 +3,10 @@
 //! where there is one, and the world they were recorded in (`world.toml`)
 //! where there is one.
 
-use anyhow::{bail, Context, Result};
+use super::coded::{fail, unreadable};
+use anyhow::Result;
 use phd_analysis::contact::GravityLoad;
+use phd_compiler::diagnostics::Code;
 use phd_demo::{DemoFile, Demonstration, GroundTruth, Misalignment};
 use std::path::{Path, PathBuf};
 
@@ -165,20 +167,24 @@ pub fn read_csvs(dir: &Path) -> Result<Vec<DemoFile>> {
 /// The demonstration CSVs of `dir`, in name order; at least one.
 fn csv_paths(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read directory {}", dir.display()))?
+        .map_err(|e| unreadable(dir, &e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "csv"))
         .collect();
     paths.sort();
     if paths.is_empty() {
-        bail!("no .csv demonstrations in {}", dir.display());
+        return fail(
+            Code::AnalysisTooFew,
+            dir.display(),
+            "no .csv demonstrations in the folder",
+        );
     }
     Ok(paths)
 }
 
 fn read_one(p: &Path) -> Result<DemoFile> {
     let shown = p.display().to_string();
-    let file = std::fs::File::open(p).with_context(|| format!("cannot open {shown}"))?;
+    let file = std::fs::File::open(p).map_err(|e| unreadable(p, &e))?;
     Ok(phd_demo::read_csv_from(file, &shown)?)
 }
 
@@ -187,7 +193,7 @@ fn read_truth(path: &Path) -> Result<Option<GroundTruth>> {
         return Ok(None);
     }
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(path, &e))?;
     Ok(Some(GroundTruth::from_json(&text, &shown)?))
 }
 
@@ -202,10 +208,16 @@ pub fn gravity_of(files: &[DemoFile]) -> Result<GravityLoad> {
         };
         match load {
             None => load = Some(this),
-            Some(l) if l != this => bail!(
-                "{}: tool mass or gravity differs from the other demonstrations",
-                f.demonstration.name
-            ),
+            Some(l) if l != this => {
+                return fail(
+                    Code::AnalysisMetadata,
+                    &f.demonstration.name,
+                    format!(
+                        "tool mass {} kg, gravity {:?} m/s² where the demonstrations before it have {} kg, {:?} m/s²: recorded with another tool",
+                        this.tool_mass_kg, this.gravity_m_per_s2, l.tool_mass_kg, l.gravity_m_per_s2
+                    ),
+                )
+            }
             Some(_) => {}
         }
     }

@@ -5,7 +5,9 @@
 
 pub mod analyze;
 pub mod check;
+pub mod coded;
 pub mod demo;
+pub mod demo_set;
 pub mod demonstrate;
 pub mod drake_peer;
 pub mod evaluate;

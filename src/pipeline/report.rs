@@ -10,9 +10,11 @@ use phd_eval::SimReport;
 use std::path::Path;
 
 use super::analyze::AnalysisSummary;
+use super::coded::Coded;
 use super::files::write_atomically;
 use super::folder::DemoFolder;
 use crate::report::{render, Artefacts};
+use phd_compiler::diagnostics::Code;
 
 /// 1-based line of a byte offset.
 fn line_of(source: &str, offset: u32) -> usize {
@@ -26,30 +28,31 @@ fn line_of(source: &str, offset: u32) -> usize {
 
 fn read_plan(path: &Path) -> Result<phd_compiler::plan::Plan> {
     let shown = path.display();
-    if !path.is_file() {
-        bail!("{shown}: no such file: the report needs the analysed script (run `phd demo` or `phd analyze`)");
-    }
-    let source = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        Coded::at(
+            Code::FileUnreadable,
+            path,
+            format!("{e}: the report needs the analysed script (run `phd demo` or `phd analyze`)"),
+        )
+    })?;
     let parsed = phd_compiler::parse(&source);
+    // The script's first problem, with its own code, file and line.
     let first_problem = |d: &[phd_compiler::Diagnostic]| {
         d.first().map(|d| {
-            format!(
-                "{shown}:{}: {} {}",
-                line_of(&source, d.primary_span().start),
-                d.code.id(),
-                d.message
+            Coded::new(
+                d.code,
+                format!("{shown}:{}", line_of(&source, d.primary_span().start)),
+                format!("{} (run `phd check {shown}`)", d.message),
             )
         })
     };
     if let Some(problem) = first_problem(&parsed.diagnostics) {
-        bail!("{problem} (run `phd check {shown}`)");
+        return Err(problem.into());
     }
     match lower(&parsed.file, &source) {
         Ok(plan) => Ok(plan),
-        Err(LowerError::NotChecked(d)) => bail!(
-            "{} (run `phd check {shown}`)",
-            first_problem(&d).unwrap_or_else(|| format!("{shown}: does not check"))
-        ),
+        Err(LowerError::NotChecked(d)) => Err(first_problem(&d)
+            .map_or_else(|| anyhow::anyhow!("{shown}: does not check"), Into::into)),
         Err(LowerError::NoTask) => bail!("{shown}: the file holds no task"),
     }
 }
@@ -58,10 +61,12 @@ fn read_plan(path: &Path) -> Result<phd_compiler::plan::Plan> {
 pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     let demos_dir = dir.join("demos");
     if !demos_dir.is_dir() {
-        bail!(
-            "{}: no such directory: the report needs the demonstrations",
-            demos_dir.display()
-        );
+        return Err(Coded::at(
+            Code::FileUnreadable,
+            &demos_dir,
+            "no such directory: the report needs the demonstrations",
+        )
+        .into());
     }
     let plan = read_plan(&dir.join("task.phd"))?;
     let folder = DemoFolder::read(&demos_dir)?;

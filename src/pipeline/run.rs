@@ -9,8 +9,8 @@ use phd_runtime::safety::Reach;
 use std::path::Path;
 
 /// The reach sphere of the chain `base`–`tip` of the URDF at `urdf`, with
-/// the task's tool offset: about the first joint's origin, the sum of its
-/// links (`Chain::reach_mm`, an upper bound).
+/// the task's tool offset: about the arm's fixed centre (the shoulder), the
+/// farthest the tool gets within the joint limits (`Chain::reach_mm`).
 pub fn reach_of(
     urdf: &Path,
     base: Option<&str>,
@@ -22,12 +22,14 @@ pub fn reach_of(
     let chain = RobotModel::from_urdf_str(&text, base, tip)
         .map_err(|e| anyhow!("{}: {e}", urdf.display()))?
         .with_tool_offset_mm(tool_offset_mm);
-    let first = chain
-        .joints()
-        .first()
-        .ok_or_else(|| anyhow!("{}: the chain has no movable joint", urdf.display()))?;
+    if chain.joints().is_empty() {
+        return Err(anyhow!(
+            "{}: the chain has no movable joint",
+            urdf.display()
+        ));
+    }
     Ok(Reach {
-        center_mm: first.origin.translation.vector,
+        center_mm: chain.reach_centre_mm(),
         radius_mm: chain.reach_mm(),
     })
 }

@@ -1,7 +1,12 @@
 //! A world named on the command line: a built-in world's name or a world
-//! file (TOML).
+//! file (TOML). Its errors carry their code: W0001 what the TOML parser
+//! rejects (with its line and column), W0002 a value out of range, W0003
+//! no such world, F0006 a file that cannot be read.
 
+use super::coded::{unreadable, Coded};
 use anyhow::Result;
+use phd_compiler::diagnostics::Code;
+use phd_sim::WorldError;
 use std::path::Path;
 
 /// The world `name_or_file` names, and its TOML text (copied beside
@@ -10,13 +15,22 @@ pub fn resolve(name_or_file: &str) -> Result<(phd_sim::World, String)> {
     phd_sim::worlds::resolve(name_or_file, |p| {
         Path::new(p).is_file().then(|| std::fs::read_to_string(p))
     })
-    .map_err(anyhow::Error::from)
+    .map_err(|e| coded(e).into())
 }
 
 /// The world file at `path`.
 pub fn read(path: &Path) -> Result<phd_sim::World> {
-    let shown = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {shown}: {e}"))?;
-    Ok(phd_sim::World::from_toml_str(&text, &shown)?)
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(path, &e))?;
+    phd_sim::World::from_toml_str(&text, &path.display().to_string()).map_err(|e| coded(e).into())
+}
+
+/// The world error with its code, where it was found.
+pub fn coded(e: WorldError) -> Coded {
+    let code = match &e {
+        WorldError::Syntax { .. } => Code::WorldSyntax,
+        WorldError::Invalid { .. } => Code::WorldValue,
+        WorldError::Unreadable { .. } => Code::FileUnreadable,
+        WorldError::UnknownBuiltin { .. } => Code::WorldUnknown,
+    };
+    Coded::new(code, "", e.to_string())
 }

@@ -4,6 +4,7 @@
 
 use std::fmt;
 
+use phd_compiler::diagnostics::Code;
 use phd_compiler::syntax::build::BuildError;
 
 use crate::contact::{ComplyError, ContactError};
@@ -23,6 +24,41 @@ pub enum TaskError {
         name: String,
         reason: SubtaskError,
     },
+}
+
+impl TaskError {
+    /// Its stable code in the compiler's one table (A00xx).
+    pub fn code(&self) -> Code {
+        match self {
+            TaskError::NoDemonstrations => Code::AnalysisTooFew,
+            TaskError::Segmentation(SegmentationError::NoDemonstrations) => Code::AnalysisTooFew,
+            TaskError::Segmentation(SegmentationError::Empty { .. }) => Code::AnalysisStatic,
+            TaskError::Segmentation(SegmentationError::Disagree { .. }) => Code::AnalysisDisagree,
+            TaskError::Number(_) => Code::AnalysisNumber,
+            TaskError::Subtask { reason, .. } => reason.code(),
+        }
+    }
+}
+
+impl SubtaskError {
+    /// Its stable code in the compiler's one table (A00xx).
+    pub fn code(&self) -> Code {
+        match self {
+            SubtaskError::Contact(_) | SubtaskError::Comply(_) | SubtaskError::NotOneSurface => {
+                Code::AnalysisContact
+            }
+            SubtaskError::FreeSpace(FreeSpaceError::TooFewDemonstrations { .. }) => {
+                Code::AnalysisTooFew
+            }
+            SubtaskError::FreeSpace(_) | SubtaskError::NoBufferFits { .. } => {
+                Code::AnalysisFreeSpace
+            }
+            SubtaskError::Termination(TerminationError::Number(_)) | SubtaskError::Number(_) => {
+                Code::AnalysisNumber
+            }
+            SubtaskError::Termination(_) => Code::AnalysisTermination,
+        }
+    }
 }
 
 impl fmt::Display for TaskError {

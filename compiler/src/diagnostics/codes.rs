@@ -3,8 +3,11 @@
 //! syntax, E01xx names, E02xx units, E03xx values and geometry, E04xx the
 //! robot model, E05xx what a target can sense, M00xx what the Movemaster
 //! backend (the RV-M1 controller and its profile) cannot do, D00xx a
-//! demonstration file that cannot be read. The compiler only knows the ids;
-//! the targets crate reports the M00xx codes, phd-demo the D00xx ones. Ids that
+//! demonstration file that cannot be read, A00xx a set of demonstrations
+//! that cannot be analysed, W00xx a world file, F00xx a file a command
+//! reads or writes. The compiler only knows the ids; the targets crate
+//! reports the M00xx codes, phd-demo the D00xx ones, the pipeline the A, W
+//! and F ones. Ids that
 //! were merged into another code are [`RETIRED`]: they stay reserved.
 
 /// A stable diagnostic code.
@@ -69,6 +72,29 @@ pub enum Code {
     RecordBiasDrift,
     RecordBadLog,
     RecordNothing,
+    DemoNoTruth,
+    AnalysisTooFew,
+    AnalysisMixedWorlds,
+    AnalysisRate,
+    AnalysisStatic,
+    AnalysisDisagree,
+    AnalysisContact,
+    AnalysisFreeSpace,
+    AnalysisTermination,
+    AnalysisNumber,
+    AnalysisOwnCheck,
+    AnalysisMetadata,
+    NoReplay,
+    WorldSyntax,
+    WorldValue,
+    WorldUnknown,
+    FileExists,
+    FileIsInput,
+    FileIsLink,
+    FolderNotEmpty,
+    FileIsFolder,
+    FileUnreadable,
+    FileUnwritable,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -276,6 +302,75 @@ pub const CODES: &[CodeInfo] = &[
     info(Code::RecordNothing, "D0016", "recording: nothing to record",
         "No status of the arm, a gripper that never closes, or no sample at rest to measure the bias: no demonstration can be written.",
         "a log of PANDA_STATUS recorded with --arm drake-iiwa"),
+    info(Code::DemoNoTruth, "D0017", "demonstration without its ground-truth sidecar",
+        "The replay baseline and the demonstrated misalignment range read each demonstration's `NAME.truth.json` (what `phd demonstrate` writes beside it): without it the replay would be judged against the nominal workpiece, and a baseline that fails for that reason reads as a baseline that fails.",
+        "demos/demo_03.csv without demos/demo_03.truth.json, with `phd sim --baseline replay`"),
+    info(Code::AnalysisTooFew, "A0001", "analysis: too few demonstrations",
+        "The obstacle-free region lies between demonstrations (thesis §2.2, assumption 5) and the contact analysis compares them (assumption 6): one demonstration bounds nothing, and a folder without any gives nothing to analyse.",
+        "a folder holding only demo_00.csv"),
+    info(Code::AnalysisMixedWorlds, "A0002", "analysis: demonstrations of different tasks in one folder",
+        "Every demonstration of a folder is of one task (assumption 6); the `# world:` metadata names where each was recorded, and demonstrations of two worlds would be averaged into a task that exists in neither.",
+        "7 files with `# world: corner` and 3 with `# world: lid_on_box`"),
+    info(Code::AnalysisRate, "A0003", "analysis: a demonstration recorded at another rate",
+        "The thresholds of segmentation and termination hold from 25 to 60 Hz (faster recordings are averaged down to it); a demonstration far slower than the others, or below 25 Hz, has velocities and transitions the analysis would misread.",
+        "demo_02.csv at 1.3 Hz beside the others at 40 Hz"),
+    info(Code::AnalysisStatic, "A0004", "analysis: a demonstration that does not move",
+        "A demonstration shows the task's motion; one whose tool stays within a millimetre has no path, no contact transition and no speed to learn, and a script made from it would mean nothing.",
+        "every row of demo_00.csv at the same position"),
+    info(Code::AnalysisDisagree, "A0005", "analysis: the demonstrations do not segment alike",
+        "The demonstrations of one task pass the same sequence of contact states (assumption 6); where fewer than --min-demos agree, which sequence is the task's would be a guess.",
+        "demo_00 slides along the floor where demo_01 lifts off"),
+    info(Code::AnalysisContact, "A0006", "analysis: a contact state cannot be analysed",
+        "The contact analysis (thesis ch. 3) fits the configuration, the stiffness bounds and the evidence from the samples of one state in every demonstration; too few samples, a state that mixes free motion and contact, or evidence that gives no stiffness leave no `comply` block to write.",
+        "a contact state of 2 samples in demo_01"),
+    info(Code::AnalysisFreeSpace, "A0007", "analysis: no free-motion path",
+        "The free-motion path lies inside the region the demonstrations enclose, a buffer away from its boundary (thesis §2.2); demonstrations on different sides of an unvisited area, a region in pieces or one narrower than the buffer leave no path the analysis can vouch for.",
+        "two demonstrations passing an obstacle on opposite sides"),
+    info(Code::AnalysisTermination, "A0008", "analysis: no termination condition",
+        "Each subtask ends on a condition learned from the demonstrations (thesis ch. 5); where no signal separates the subtask from the next and the tool does not move, the subtask could not end.",
+        "a threshold and a steady-state maximum that meet at the printed resolution"),
+    info(Code::AnalysisNumber, "A0009", "analysis: a number the script cannot hold",
+        "Every number a script holds is finite and every direction has a length; a NaN or infinite value from the demonstrations or the world (a placement at infinity, an infinite tool mass) would print a script that means nothing.",
+        "a world placed at origin_mm = [inf, 0, 0]"),
+    info(Code::AnalysisOwnCheck, "A0010", "analysis: the script fails its own check",
+        "An analysis never writes a script `phd check` refuses against the robot it is for: a point out of reach, a speed or force over the envelope. The message lists each diagnostic; the demonstrations or the placement are not what the robot can do.",
+        "demonstrations 2 m from an arm of 0.5 m reach"),
+    info(Code::AnalysisMetadata, "A0011", "analysis: demonstrations recorded with different tools",
+        "The tool's weight is removed from every force (thesis §3.2); demonstrations whose metadata give another tool mass or gravity were recorded with another tool or sensor, and one correction would leave an error in the others' forces.",
+        "demo_00 with `# tool_mass_kg: 0.35`, demo_01 with `# tool_mass_kg: 0.5`"),
+    info(Code::NoReplay, "A0012", "no demonstration can be the replay baseline",
+        "The replay baseline plays back the shortest demonstration that ended within the world's goal tolerance of the goal of the workpiece it was recorded on; when none did, there is no baseline to compare the script with, and reading that as a baseline that fails every trial would flatter the script.",
+        "10 demonstrations whose ground truth places the workpiece 50 mm from where they ended"),
+    info(Code::WorldSyntax, "W0001", "world file: not a world (TOML)",
+        "A world file is TOML with the keys LANGUAGE.md and sim/README.md list; the TOML parser's line and column point at the value it rejected.",
+        "sample_rate_hz = = 40"),
+    info(Code::WorldValue, "W0002", "world file: a value out of range",
+        "Rates, radii and stiffnesses are positive, masses and friction finite and not negative, placements finite: a NaN or infinite placement or tool mass would place the workpiece or weigh the tool nowhere, and everything made from it would be wrong without a word.",
+        "[placement] origin_mm = [nan, 0, 0]"),
+    info(Code::WorldUnknown, "W0003", "world: no such world file or built-in world",
+        "A world is named by a built-in name (corner, lid_on_box, obstacles2d, obstacles3d) or a readable world file; a typo must not fall back to another world.",
+        "--world cornr"),
+    info(Code::FileExists, "F0001", "output exists",
+        "Commands never replace an existing file (a hand-edited script, another run's results) without `--force`.",
+        "phd analyze demos -o task.phd   (task.phd exists)"),
+    info(Code::FileIsInput, "F0002", "output is an input of the command",
+        "A command never writes over a file it reads (a demonstration, the world file, the script it builds), with or without `--force`: the output would destroy what it was made from.",
+        "phd analyze demos -o demos/demo_00.csv --force"),
+    info(Code::FileIsLink, "F0003", "output is a symbolic link",
+        "Outputs are not written through symbolic links: a link may point anywhere (another user's file, an input), and replacing the link or its target are both surprises. Name the file itself.",
+        "phd analyze demos -o link.phd   (link.phd -> ../important.phd)"),
+    info(Code::FolderNotEmpty, "F0004", "output folder is not empty",
+        "A folder of demonstrations or artefacts holds one run: writing into a used folder mixes two (7 corner and 3 lid_on_box demonstrations, a world.toml replaced), unless `--force`.",
+        "phd demonstrate --world corner --out demos   (demos holds another set)"),
+    info(Code::FileIsFolder, "F0005", "output is a folder",
+        "An output file's name is a folder: nothing is written rather than a file inside it under a guessed name.",
+        "phd analyze demos -o demos"),
+    info(Code::FileUnreadable, "F0006", "a file or folder cannot be read",
+        "An input that does not exist, is not readable or is not UTF-8 text; the message names it and the system's reason.",
+        "phd analyze no_such_folder"),
+    info(Code::FileUnwritable, "F0007", "a file cannot be written",
+        "An output whose folder does not exist, is read-only or is full; the message names it and the system's reason. Nothing half-written is left behind (outputs are written atomically).",
+        "phd analyze demos -o /no/such/dir/task.phd"),
 ];
 
 /// An id that was merged into another code. It is never given a new
@@ -341,6 +436,13 @@ impl Code {
     pub fn is_demo_file(self) -> bool {
         self.id().starts_with('D')
     }
+
+    /// Reported by the pipeline about a set of demonstrations (A00xx), a
+    /// world file (W00xx) or a file it reads or writes (F00xx), not by the
+    /// compiler.
+    pub fn is_pipeline(self) -> bool {
+        self.id().starts_with(['A', 'W', 'F'])
+    }
 }
 
 /// The retired id `id`, if it is one.
@@ -374,7 +476,7 @@ mod tests {
             "an id is live and retired, or twice"
         );
         assert!(ids.iter().all(|id| id.len() == 5
-            && (id.starts_with('E') || id.starts_with('M') || id.starts_with('D'))
+            && id.starts_with(['E', 'M', 'D', 'A', 'W', 'F'])
             && id[1..].bytes().all(|b| b.is_ascii_digit())));
     }
 

@@ -48,7 +48,7 @@ pub enum InvalidState {
     Orientation {
         norm: f64,
     },
-    /// Farther from the arm's first joint than its links reach.
+    /// Farther from the arm's reach centre (its shoulder) than it reaches.
     OutOfReach {
         distance_mm: f64,
         reach_mm: f64,
@@ -83,7 +83,7 @@ impl fmt::Display for InvalidState {
                 reach_mm,
             } => write!(
                 f,
-                "position {distance_mm:.1} mm from the first joint, beyond the arm's reach of {reach_mm:.1} mm"
+                "position {distance_mm:.1} mm from the arm's shoulder, beyond its reach of {reach_mm:.1} mm"
             ),
             InvalidState::OutsideWorkspace { position_mm: p } => write!(
                 f,
