@@ -329,7 +329,9 @@ fn every_case_gives_its_code_first() {
     }
 }
 
-/// Codes no command-line case reaches yet.
+/// Codes no command-line case reaches: A0008 (no edit of a shipped set was
+/// found that leaves a subtask with neither a separating signal nor motion;
+/// its mapping is pinned in analysis/src/task/error.rs).
 const NO_CASE_YET: &[&str] = &["A0008"];
 
 /// The table's pipeline codes (and D0017) each have a case above.

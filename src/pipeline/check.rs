@@ -35,8 +35,8 @@ pub struct RobotSpec {
 pub fn profile_of(path: Option<&Path>) -> Result<Profile> {
     Ok(match path {
         Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| crate::pipeline::coded::unreadable(p.as_ref(), &e))?;
             Profile::from_toml_str(&text, &p.display().to_string())?
         }
         None => Profile::rv_m1(),
@@ -49,8 +49,8 @@ pub fn target_of(target: Target, path: Option<&Path>) -> Result<phd_targets::Tar
         (Target::Movemaster, _) => phd_targets::Target::Movemaster(profile_of(path)?),
         (Target::Lcm, None) => phd_targets::Target::lcm(),
         (Target::Lcm, Some(p)) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| crate::pipeline::coded::unreadable(p.as_ref(), &e))?;
             phd_targets::Target::Lcm(LcmProfile::from_toml_str(&text, &p.display().to_string())?)
         }
     })
@@ -71,7 +71,8 @@ impl LoadedRobot {
     pub fn load(spec: &RobotSpec) -> Result<LoadedRobot> {
         let urdf = match &spec.urdf {
             Some(p) => Some((
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+                std::fs::read_to_string(p)
+                    .map_err(|e| crate::pipeline::coded::unreadable(p.as_ref(), &e))?,
                 p.display().to_string(),
             )),
             None => None,
@@ -161,7 +162,7 @@ impl Checked {
 }
 
 fn read(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+    std::fs::read_to_string(path).map_err(|e| crate::pipeline::coded::unreadable(path.as_ref(), &e))
 }
 
 /// Reads and checks one script: every check `build` runs for the target.

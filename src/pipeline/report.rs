@@ -73,8 +73,8 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     let sim_path = dir.join("sim.json");
     let sim = if sim_path.is_file() {
         let shown = sim_path.display().to_string();
-        let text =
-            std::fs::read_to_string(&sim_path).with_context(|| format!("cannot read {shown}"))?;
+        let text = std::fs::read_to_string(&sim_path)
+            .map_err(|e| crate::pipeline::coded::unreadable(sim_path.as_ref(), &e))?;
         let report = SimReport::from_json(&text, &shown)?;
         Some((shown, report))
     } else {
@@ -84,7 +84,7 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     let analysis = if analysis_path.is_file() {
         let shown = analysis_path.display().to_string();
         let text = std::fs::read_to_string(&analysis_path)
-            .with_context(|| format!("cannot read {shown}"))?;
+            .map_err(|e| crate::pipeline::coded::unreadable(analysis_path.as_ref(), &e))?;
         Some(AnalysisSummary::from_json(&text, &shown)?)
     } else {
         None
@@ -142,7 +142,8 @@ pub fn write_report(dir: &Path, out: &Path, svg_dir: Option<&Path>) -> Result<St
 /// distribution of success over the sets; returns a one-line summary.
 pub fn write_sets_report(json: &Path, out: &Path) -> Result<String> {
     let shown = json.display().to_string();
-    let text = std::fs::read_to_string(json).with_context(|| format!("cannot read {shown}"))?;
+    let text = std::fs::read_to_string(&json)
+        .map_err(|e| crate::pipeline::coded::unreadable(json.as_ref(), &e))?;
     let report: phd_eval::sets::SetsReport = serde_json::from_str(&text)
         .with_context(|| format!("{shown}: not a `phd eval --json` report"))?;
     write_atomically(out, &crate::report::sets::page(&report, &shown))?;

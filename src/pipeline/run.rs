@@ -17,10 +17,16 @@ pub fn reach_of(
     tip: Option<&str>,
     tool_offset_mm: Vector3<f64>,
 ) -> Result<Reach> {
-    let text =
-        std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
+    let text = std::fs::read_to_string(urdf)
+        .map_err(|e| crate::pipeline::coded::unreadable(urdf.as_ref(), &e))?;
     let chain = RobotModel::from_urdf_str(&text, base, tip)
-        .map_err(|e| anyhow!("{}: {e}", urdf.display()))?
+        .map_err(|e| {
+            crate::pipeline::coded::Coded::at(
+                phd_compiler::diagnostics::Code::RobotModel,
+                urdf,
+                e.to_string(),
+            )
+        })?
         .with_tool_offset_mm(tool_offset_mm);
     if chain.joints().is_empty() {
         return Err(anyhow!(

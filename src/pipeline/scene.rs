@@ -51,8 +51,14 @@ pub struct SceneRequest<'a> {
 pub fn export(request: &SceneRequest) -> Result<SceneFile> {
     let (world, _) = crate::pipeline::world::resolve(request.world)?;
     let text = std::fs::read_to_string(request.urdf)
-        .with_context(|| format!("reading {}", request.urdf.display()))?;
-    let model = RobotModel::parse(&text).map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
+        .map_err(|e| crate::pipeline::coded::unreadable(request.urdf.as_ref(), &e))?;
+    let model = RobotModel::parse(&text).map_err(|e| {
+        crate::pipeline::coded::Coded::at(
+            phd_compiler::diagnostics::Code::RobotModel,
+            request.urdf,
+            e.to_string(),
+        )
+    })?;
     let mut cell = Cell::of(world);
     cell.placement = request
         .placement
@@ -64,9 +70,13 @@ pub fn export(request: &SceneRequest) -> Result<SceneFile> {
 }
 
 fn start(request: &SceneRequest, model: &RobotModel, scene: &SceneExport) -> Result<RobotStart> {
-    let chain = model
-        .chain(request.base, request.tip)
-        .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
+    let chain = model.chain(request.base, request.tip).map_err(|e| {
+        crate::pipeline::coded::Coded::at(
+            phd_compiler::diagnostics::Code::RobotModel,
+            request.urdf,
+            e.to_string(),
+        )
+    })?;
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let pose = Isometry3::from_parts(Translation3::from(Vector3::from(scene.start_mm)), down);
     let q = match chain.inverse_kinematics(&IkTarget::pose_mm(&pose), &IkOptions::default()) {

@@ -4,8 +4,8 @@
 //! conditions assume the demonstrated range).
 
 use nalgebra::Vector3;
-use phd_compiler::syntax::ast::{Block, Comparison, Limit, Signal};
-use phd_compiler::syntax::build::{block, commented, quantity, BuildError, Measure};
+use phd_compiler::syntax::ast::{Block, Comparison, Item, Limit, Signal};
+use phd_compiler::syntax::build::{block, commented, quantity, vector, BuildError, Measure};
 use phd_demo::Demonstration;
 
 use crate::contact::GravityLoad;
@@ -100,6 +100,63 @@ pub fn supervise_block(
     ]))
 }
 
+/// What the workspace adds to the demonstrations' bounding box on every
+/// side besides the longest recovery retract, mm: a guarded move stops
+/// within a cycle of its threshold and the retract leaves from wherever
+/// the failure left the tool, a few millimetres past the demonstrated
+/// contact; 20 mm covers that and the sensors' noise (±2 mm in the shipped
+/// worlds) with room, while still stopping an approach that found no
+/// workpiece 20 mm below where any demonstration went.
+pub const WORKSPACE_SLACK_MM: f64 = 20.0;
+
+/// `workspace [..] to [..] mm`: the box of every demonstrated position
+/// (the script's frame) grown by the longest recovery retract plus
+/// [`WORKSPACE_SLACK_MM`], rounded outwards to 10 mm; the runtime stops a
+/// command that leaves it, so the arm's envelope is the task's.
+pub fn workspace_limit(
+    demos: &[Demonstration],
+    retract_mm: f64,
+) -> Result<Option<Item<Limit>>, BuildError> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for s in demos.iter().flat_map(|d| d.samples.iter()) {
+        for k in 0..3 {
+            lo[k] = lo[k].min(s.position_mm[k]);
+            hi[k] = hi[k].max(s.position_mm[k]);
+        }
+    }
+    if !(0..3).all(|k| lo[k] <= hi[k]) {
+        return Ok(None);
+    }
+    let margin = retract_mm.max(0.0) + WORKSPACE_SLACK_MM;
+    let min: Vec<f64> = lo
+        .iter()
+        .map(|v| ((v - margin) / 10.0).floor() * 10.0)
+        .collect();
+    let max: Vec<f64> = hi
+        .iter()
+        .map(|v| ((v + margin) / 10.0).ceil() * 10.0)
+        .collect();
+    let retract = match retract_mm > 0.0 {
+        true => format!("the longest recovery retract {retract_mm:.0} mm + "),
+        false => "no recovery retracts; ".into(),
+    };
+    let why = format!(
+        "the demonstrations' bounding box [{:.0}, {:.0}, {:.0}] to [{:.0}, {:.0}, {:.0}] mm plus {margin:.0} mm\n\
+         ({retract}{WORKSPACE_SLACK_MM:.0} mm for stopping past a threshold and noise),\n\
+         rounded outwards to 10 mm: the runtime stops any command outside it",
+        lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+    );
+    Ok(Some(commented(
+        Limit::Workspace {
+            min: vector(&min, Measure::Length)?,
+            max: vector(&max, Measure::Length)?,
+            unit: phd_compiler::syntax::build::unit(Measure::Length),
+        },
+        &why,
+    )))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +189,45 @@ mod tests {
         let e = envelope(&[d], &g);
         assert!((e.speed_max_mm_s - 40.0).abs() < 1e-9, "{e:?}");
         assert!(e.force_max_n < 1e-9, "{e:?}");
+    }
+}
+
+#[cfg(test)]
+mod workspace_tests {
+    use super::*;
+    use phd_demo::Sample;
+
+    fn at(points: &[[f64; 3]]) -> Demonstration {
+        Demonstration {
+            name: "d".into(),
+            samples: points
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| Sample {
+                    t_s: i as f64,
+                    position_mm: p,
+                    force_n: [0.0; 3],
+                    grip_closed: true,
+                })
+                .collect(),
+        }
+    }
+
+    /// The box by hand: [1, -7, 3] to [104, 2, 55] mm grown by 12 + 20 mm,
+    /// rounded outwards to 10 mm.
+    #[test]
+    fn the_box_is_the_demonstrations_grown_by_the_margin_and_rounded_out() {
+        let demos = [
+            at(&[[1.0, 2.0, 3.0], [104.0, -7.0, 55.0]]),
+            at(&[[50.0, 0.0, 20.0]]),
+        ];
+        let limit = workspace_limit(&demos, 12.0)
+            .expect("builds")
+            .expect("a box");
+        let Limit::Workspace { min, max, .. } = limit.kind else {
+            panic!("not a workspace");
+        };
+        assert_eq!(min.components, [-40.0, -40.0, -30.0]);
+        assert_eq!(max.components, [140.0, 40.0, 90.0]);
     }
 }

@@ -167,3 +167,45 @@ impl From<TerminationError> for SubtaskError {
         SubtaskError::Termination(e)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn subtask(reason: SubtaskError) -> TaskError {
+        TaskError::Subtask {
+            index: 0,
+            name: "contact_1".into(),
+            reason,
+        }
+    }
+
+    /// Each stage's failure has its code; the command-line cases of
+    /// tests/cli_codes.rs reach all but A0008 (no edit of a shipped set
+    /// leaves a subtask with neither a separating signal nor motion), which
+    /// this case pins.
+    #[test]
+    fn each_stage_has_its_code() {
+        let cases = [
+            (TaskError::NoDemonstrations, "A0001"),
+            (
+                subtask(SubtaskError::Termination(TerminationError::NoMotion)),
+                "A0008",
+            ),
+            (
+                subtask(SubtaskError::FreeSpace(
+                    FreeSpaceError::TooFewDemonstrations { found: 1 },
+                )),
+                "A0001",
+            ),
+            (
+                subtask(SubtaskError::NoBufferFits { smallest_mm: 0.3 }),
+                "A0007",
+            ),
+            (subtask(SubtaskError::NotOneSurface), "A0006"),
+        ];
+        for (error, id) in cases {
+            assert_eq!(error.code().id(), id, "{error}");
+        }
+    }
+}

@@ -160,11 +160,12 @@ pub fn analyze_task(
         .map(|s| s.force_floor_n)
         .fold(0.0, f64::max);
     let floor_speed = summaries.iter().map(|s| s.speed_mm_s).fold(0.0, f64::max);
-    items.push(item(TaskItem::Supervise(envelope::supervise_block(
-        &envelope,
-        floor_force,
-        floor_speed,
-    )?)));
+    let mut supervise = envelope::supervise_block(&envelope, floor_force, floor_speed)?;
+    let retract_mm = summaries.iter().map(|s| s.retract_mm).fold(0.0, f64::max);
+    supervise
+        .items
+        .extend(envelope::workspace_limit(demos, retract_mm)?);
+    items.push(item(TaskItem::Supervise(supervise)));
     items.extend(guarded);
     let file = File {
         leading: comment_lines(&header(opts, demos, &left_out)),

@@ -30,12 +30,13 @@ fn value(evidence: &[EvidenceEntry], key: &str) -> Option<f64> {
 /// off the demonstrated path, plus the depth by which a surface tilted by
 /// the demonstrated misalignment φ (rad) is nearer or farther over the
 /// state's length d (the lateral error of eq. 3.26/3.29). `buffer_mm` is
-/// the analysis' buffer when the evidence has none.
+/// the analysis' buffer when the evidence has none. Also D, mm (the
+/// workspace's margin covers it).
 pub(super) fn default_recovery(
     evidence: &[EvidenceEntry],
     buffer_mm: f64,
     speed_mm_s: f64,
-) -> Result<Item<SubtaskItem>, BuildError> {
+) -> Result<(Item<SubtaskItem>, f64), BuildError> {
     let b = value(evidence, "buffer").unwrap_or(buffer_mm).max(0.0);
     let phi_rad = value(evidence, "misalignment").unwrap_or(0.0).abs();
     let d = value(evidence, "d").unwrap_or(0.0).max(0.0);
@@ -57,11 +58,12 @@ pub(super) fn default_recovery(
         phi_rad.to_degrees()
     );
     let body = block(vec![item(RecoveryItem::Retract(retract))]);
-    Ok(commented(
+    let recovery = commented(
         SubtaskItem::Recovery(Recovery {
             body,
             span: Span::DETACHED,
         }),
         &why,
-    ))
+    );
+    Ok((recovery, distance_mm))
 }

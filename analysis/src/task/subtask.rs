@@ -44,6 +44,8 @@ pub struct SubtaskSummary {
     pub speed_mm_s: f64,
     /// Largest force the subtask commands or waits for, N.
     pub force_floor_n: f64,
+    /// How far its recovery retracts, mm (0 without one).
+    pub retract_mm: f64,
     /// Sample ranges per demonstration.
     pub ranges: Vec<std::ops::Range<usize>>,
 }
@@ -221,7 +223,8 @@ pub(super) fn build(
         entries: evidence,
         span: Span::DETACHED,
     })));
-    body.extend(recovery);
+    let retract_mm = recovery.as_ref().map_or(0.0, |r| r.1);
+    body.extend(recovery.map(|r| r.0));
     let guarded = Guarded {
         name: ident(&name),
         body: block(body),
@@ -244,6 +247,7 @@ pub(super) fn build(
             termination: description,
             speed_mm_s,
             force_floor_n,
+            retract_mm,
             ranges,
         },
     }))

@@ -19,7 +19,8 @@ pub fn ident(name: &str) -> Ident {
     }
 }
 
-fn unit(measure: Measure) -> Option<UnitName> {
+/// The unit a measure is written in (`mm` for a length).
+pub fn unit(measure: Measure) -> Option<UnitName> {
     measure.unit().map(|text| UnitName {
         text: text.to_string(),
         span: D,
