@@ -10,9 +10,11 @@ use phd_eval::SimReport;
 use std::path::Path;
 
 use super::analyze::AnalysisSummary;
+use super::coded::Coded;
 use super::files::write_atomically;
 use super::folder::DemoFolder;
 use crate::report::{render, Artefacts};
+use phd_compiler::diagnostics::Code;
 
 /// 1-based line of a byte offset.
 fn line_of(source: &str, offset: u32) -> usize {
@@ -26,30 +28,31 @@ fn line_of(source: &str, offset: u32) -> usize {
 
 fn read_plan(path: &Path) -> Result<phd_compiler::plan::Plan> {
     let shown = path.display();
-    if !path.is_file() {
-        bail!("{shown}: no such file: the report needs the analysed script (run `phd demo` or `phd analyze`)");
-    }
-    let source = std::fs::read_to_string(path).with_context(|| format!("cannot read {shown}"))?;
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        Coded::at(
+            Code::FileUnreadable,
+            path,
+            format!("{e}: the report needs the analysed script (run `phd demo` or `phd analyze`)"),
+        )
+    })?;
     let parsed = phd_compiler::parse(&source);
+    // The script's first problem, with its own code, file and line.
     let first_problem = |d: &[phd_compiler::Diagnostic]| {
         d.first().map(|d| {
-            format!(
-                "{shown}:{}: {} {}",
-                line_of(&source, d.primary_span().start),
-                d.code.id(),
-                d.message
+            Coded::new(
+                d.code,
+                format!("{shown}:{}", line_of(&source, d.primary_span().start)),
+                format!("{} (run `phd check {shown}`)", d.message),
             )
         })
     };
     if let Some(problem) = first_problem(&parsed.diagnostics) {
-        bail!("{problem} (run `phd check {shown}`)");
+        return Err(problem.into());
     }
     match lower(&parsed.file, &source) {
         Ok(plan) => Ok(plan),
-        Err(LowerError::NotChecked(d)) => bail!(
-            "{} (run `phd check {shown}`)",
-            first_problem(&d).unwrap_or_else(|| format!("{shown}: does not check"))
-        ),
+        Err(LowerError::NotChecked(d)) => Err(first_problem(&d)
+            .map_or_else(|| anyhow::anyhow!("{shown}: does not check"), Into::into)),
         Err(LowerError::NoTask) => bail!("{shown}: the file holds no task"),
     }
 }
@@ -58,18 +61,20 @@ fn read_plan(path: &Path) -> Result<phd_compiler::plan::Plan> {
 pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     let demos_dir = dir.join("demos");
     if !demos_dir.is_dir() {
-        bail!(
-            "{}: no such directory: the report needs the demonstrations",
-            demos_dir.display()
-        );
+        return Err(Coded::at(
+            Code::FileUnreadable,
+            &demos_dir,
+            "no such directory: the report needs the demonstrations",
+        )
+        .into());
     }
     let plan = read_plan(&dir.join("task.phd"))?;
     let folder = DemoFolder::read(&demos_dir)?;
     let sim_path = dir.join("sim.json");
     let sim = if sim_path.is_file() {
         let shown = sim_path.display().to_string();
-        let text =
-            std::fs::read_to_string(&sim_path).with_context(|| format!("cannot read {shown}"))?;
+        let text = std::fs::read_to_string(&sim_path)
+            .map_err(|e| crate::pipeline::coded::unreadable(sim_path.as_ref(), &e))?;
         let report = SimReport::from_json(&text, &shown)?;
         Some((shown, report))
     } else {
@@ -79,7 +84,7 @@ pub fn artefacts(dir: &Path) -> Result<Artefacts> {
     let analysis = if analysis_path.is_file() {
         let shown = analysis_path.display().to_string();
         let text = std::fs::read_to_string(&analysis_path)
-            .with_context(|| format!("cannot read {shown}"))?;
+            .map_err(|e| crate::pipeline::coded::unreadable(analysis_path.as_ref(), &e))?;
         Some(AnalysisSummary::from_json(&text, &shown)?)
     } else {
         None
@@ -137,7 +142,8 @@ pub fn write_report(dir: &Path, out: &Path, svg_dir: Option<&Path>) -> Result<St
 /// distribution of success over the sets; returns a one-line summary.
 pub fn write_sets_report(json: &Path, out: &Path) -> Result<String> {
     let shown = json.display().to_string();
-    let text = std::fs::read_to_string(json).with_context(|| format!("cannot read {shown}"))?;
+    let text = std::fs::read_to_string(&json)
+        .map_err(|e| crate::pipeline::coded::unreadable(json.as_ref(), &e))?;
     let report: phd_eval::sets::SetsReport = serde_json::from_str(&text)
         .with_context(|| format!("{shown}: not a `phd eval --json` report"))?;
     write_atomically(out, &crate::report::sets::page(&report, &shown))?;

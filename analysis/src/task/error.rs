@@ -4,6 +4,7 @@
 
 use std::fmt;
 
+use phd_compiler::diagnostics::Code;
 use phd_compiler::syntax::build::BuildError;
 
 use crate::contact::{ComplyError, ContactError};
@@ -23,6 +24,41 @@ pub enum TaskError {
         name: String,
         reason: SubtaskError,
     },
+}
+
+impl TaskError {
+    /// Its stable code in the compiler's one table (A00xx).
+    pub fn code(&self) -> Code {
+        match self {
+            TaskError::NoDemonstrations => Code::AnalysisTooFew,
+            TaskError::Segmentation(SegmentationError::NoDemonstrations) => Code::AnalysisTooFew,
+            TaskError::Segmentation(SegmentationError::Empty { .. }) => Code::AnalysisStatic,
+            TaskError::Segmentation(SegmentationError::Disagree { .. }) => Code::AnalysisDisagree,
+            TaskError::Number(_) => Code::AnalysisNumber,
+            TaskError::Subtask { reason, .. } => reason.code(),
+        }
+    }
+}
+
+impl SubtaskError {
+    /// Its stable code in the compiler's one table (A00xx).
+    pub fn code(&self) -> Code {
+        match self {
+            SubtaskError::Contact(_) | SubtaskError::Comply(_) | SubtaskError::NotOneSurface => {
+                Code::AnalysisContact
+            }
+            SubtaskError::FreeSpace(FreeSpaceError::TooFewDemonstrations { .. }) => {
+                Code::AnalysisTooFew
+            }
+            SubtaskError::FreeSpace(_) | SubtaskError::NoBufferFits { .. } => {
+                Code::AnalysisFreeSpace
+            }
+            SubtaskError::Termination(TerminationError::Number(_)) | SubtaskError::Number(_) => {
+                Code::AnalysisNumber
+            }
+            SubtaskError::Termination(_) => Code::AnalysisTermination,
+        }
+    }
 }
 
 impl fmt::Display for TaskError {
@@ -129,5 +165,47 @@ impl From<ComplyError> for SubtaskError {
 impl From<TerminationError> for SubtaskError {
     fn from(e: TerminationError) -> Self {
         SubtaskError::Termination(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn subtask(reason: SubtaskError) -> TaskError {
+        TaskError::Subtask {
+            index: 0,
+            name: "contact_1".into(),
+            reason,
+        }
+    }
+
+    /// Each stage's failure has its code; the command-line cases of
+    /// tests/cli_codes.rs reach all but A0008 (no edit of a shipped set
+    /// leaves a subtask with neither a separating signal nor motion), which
+    /// this case pins.
+    #[test]
+    fn each_stage_has_its_code() {
+        let cases = [
+            (TaskError::NoDemonstrations, "A0001"),
+            (
+                subtask(SubtaskError::Termination(TerminationError::NoMotion)),
+                "A0008",
+            ),
+            (
+                subtask(SubtaskError::FreeSpace(
+                    FreeSpaceError::TooFewDemonstrations { found: 1 },
+                )),
+                "A0001",
+            ),
+            (
+                subtask(SubtaskError::NoBufferFits { smallest_mm: 0.3 }),
+                "A0007",
+            ),
+            (subtask(SubtaskError::NotOneSurface), "A0006"),
+        ];
+        for (error, id) in cases {
+            assert_eq!(error.code().id(), id, "{error}");
+        }
     }
 }
