@@ -1,22 +1,30 @@
-//! A fuzz harness past the parser: scripts mutated token by token (numbers
-//! to extremes, words to other keywords, units, names; lines deleted,
-//! duplicated, swapped; subtasks repeated) go through everything a user's
-//! file meets: the checks against the RV-M1 model and both targets, the
-//! Movemaster build, `phd diff` against the original and `phd fmt`.
+//! A fuzz harness past the parser, in three families of inputs a user's
+//! files meet: scripts ([`scripts`]: through check, build, the emulator,
+//! diff and fmt), robot models ([`urdf`]: mutated URDFs through `check
+//! --robot` and `build`) and demonstration sets ([`csv`]: mutated CSVs,
+//! sidecars and worlds through `analyze`, whose script must then pass its
+//! own checks).
 //!
-//! A case fails when any stage panics, or when an invariant breaks: a
-//! cleanly parsed script formats to a fixed point that checks the same;
-//! `check --target movemaster` passes exactly when `build` builds; a built
-//! file loads in the controller emulator. Each case is timed (the slowest
-//! is reported, a hang shows there) and the process's peak memory is read
-//! at the end. `cargo test --test fuzz_pipeline` runs a few hundred cases;
-//! `cargo run --release --example fuzz_pipeline -- 1000000` the long run.
+//! A case is its seed: [`Family::input`] draws the files from it and
+//! [`Family::exercise`] runs the stages on them, so a failure is replayed
+//! from the campaign seed and case number alone. [`run`] times each case,
+//! turns a panic into a failure, and ends the process from a watchdog when
+//! one case runs past the hang limit (no case can be interrupted in
+//! place); the memory limit is the caller's (`ulimit -v`, see
+//! [`address_space_limit_bytes`]). `cargo test --test fuzz_pipeline` runs
+//! a few hundred cases; `examples/fuzz_pipeline.rs` the long run.
 
-use phd_compiler::check::Against;
-use phd_compiler::diagnostics::{has_errors, Diagnostic};
-use phd_targets::{Profile, Robot, Script, Target};
+pub mod csv;
+pub mod scripts;
+pub mod urdf;
+
+pub use scripts::Harness;
+
+use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 /// A deterministic generator (splitmix64): a case is its seed.
 #[derive(Debug, Clone)]
@@ -25,6 +33,11 @@ pub struct Rng(u64);
 impl Rng {
     pub fn new(seed: u64) -> Rng {
         Rng(seed)
+    }
+
+    /// The generator of case `case` of campaign `seed`.
+    pub fn for_case(seed: u64, case: u64) -> Rng {
+        Rng::new(seed ^ case.wrapping_mul(0xa076_1d64_78bd_642f))
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -40,13 +53,19 @@ impl Rng {
         (self.next_u64() % n.max(1) as u64) as usize
     }
 
-    fn pick<'a>(&mut self, items: &[&'a str]) -> &'a str {
+    /// True once in `n`.
+    pub fn one_in(&mut self, n: usize) -> bool {
+        self.below(n) == 0
+    }
+
+    pub fn pick<'a, T: ?Sized>(&mut self, items: &[&'a T]) -> &'a T {
         items[self.below(items.len())]
     }
 }
 
-/// Numbers that reach the edges of every range check.
-const EXTREMES: &[&str] = &[
+/// Numbers that reach the edges of every range check (and, in a URDF, a
+/// CSV or TOML, the spellings of NaN and infinity their readers accept).
+pub const EXTREMES: &[&str] = &[
     "0",
     "-0",
     "1",
@@ -68,205 +87,58 @@ const EXTREMES: &[&str] = &[
     "360",
 ];
 
-/// Words a script is made of besides the keywords (the parser's list,
-/// picked by `word`), and a few it should not contain.
-const WORDS: &[&str] = &[
-    "open",
-    "close",
-    "time",
-    "world",
-    "surface",
-    "edge",
-    "normal",
-    "direction",
-    "across",
-    "x",
-    "y",
-    "z",
-    "mm",
-    "m",
-    "N",
-    "N/mm",
-    "N/m",
-    "deg",
-    "rad",
-    "s",
-    "mm/s",
-    "m/s",
-    "demos",
-    "misalignment",
-    "theta_b",
-    "d",
-    "f_max",
-    "mu",
-    "steady_max",
-    "transition_min",
-    "approach",
-    "rv_m1",
-    "ur5",
-    "panda",
-];
+/// Non-finite spellings: URDF's and CSV's readers (Rust's f64 parser) take
+/// these; TOML takes `nan` and `inf`.
+pub const NON_FINITE: &[&str] = &["NaN", "nan", "inf", "-inf", "+inf", "infinity", "1e999"];
 
-/// A keyword or another word, as a script is made of.
-fn word(rng: &mut Rng) -> &'static str {
-    if rng.below(2) == 0 {
-        rng.pick(phd_compiler::syntax::KEYWORDS)
+/// A number at an edge: finite mostly, non-finite one time in three.
+pub fn extreme(rng: &mut Rng) -> &'static str {
+    if rng.one_in(3) {
+        rng.pick(NON_FINITE)
     } else {
-        rng.pick(WORDS)
+        rng.pick(EXTREMES)
     }
 }
 
-const PUNCT: &[&str] = &[
-    "{", "}", "[", "]", "(", ")", ",", "<", "<=", ">", ">=", "=", "/", "//", "/*", "\n",
-];
+/// The files of one case, by name (a script, a URDF and its script, a
+/// folder of demonstrations).
+pub type Input = Vec<(String, String)>;
 
-/// A token of the seed text: its byte range and kind.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Kind {
-    Number,
-    Word,
-    Other,
+/// The stages a case reached, by name.
+pub type Reached = Vec<&'static str>;
+
+/// A kind of input and the stages it goes through.
+pub trait Family: Sync {
+    /// The family's name (`scripts`, `urdf`, `csv`).
+    fn name(&self) -> &'static str;
+    /// The files of one case, drawn from `rng`.
+    fn input(&self, rng: &mut Rng) -> Input;
+    /// Every stage on `input`, with the invariants between them: `Err`
+    /// names what broke.
+    fn exercise(&self, input: &Input) -> Result<Reached, String>;
 }
 
-fn tokens(text: &str) -> Vec<(usize, usize, Kind)> {
-    let bytes = text.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < bytes.len() {
-        let c = bytes[i];
-        let start = i;
-        let kind = if c.is_ascii_digit()
-            || (c == b'-' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit))
-        {
-            i += 1;
-            while i < bytes.len()
-                && (bytes[i].is_ascii_alphanumeric() || matches!(bytes[i], b'.' | b'-' | b'+'))
-            {
-                i += 1;
-            }
-            Kind::Number
-        } else if c.is_ascii_alphabetic() || c == b'_' {
-            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
-                i += 1;
-            }
-            Kind::Word
-        } else {
-            i += 1;
-            while i < bytes.len() && !text.is_char_boundary(i) {
-                i += 1;
-            }
-            Kind::Other
-        };
-        if !c.is_ascii_whitespace() {
-            out.push((start, i, kind));
-        }
-    }
-    out
-}
-
-/// Scripts grow by duplication; past this they are cut back.
-const MAX_TEXT_BYTES: usize = 64 << 10;
-
-/// One random edit of `text`.
-fn mutate_once(text: &str, rng: &mut Rng) -> String {
-    let toks = tokens(text);
-    if toks.is_empty() {
-        return format!("{text}{}", word(rng));
-    }
-    let (a, b, kind) = toks[rng.below(toks.len())];
-    let replace = |with: &str| format!("{}{with}{}", &text[..a], &text[b..]);
-    match rng.below(10) {
-        0..=2 if kind == Kind::Number => replace(rng.pick(EXTREMES)),
-        0..=2 => replace(word(rng)),
-        3 => replace(rng.pick(PUNCT)),
-        4 => replace(""),
-        5 => format!("{} {}{}", &text[..a], word(rng), &text[a..]),
-        6 => lines(text, rng, |lines, i, _| {
-            lines.remove(i);
-        }),
-        7 => lines(text, rng, |lines, i, _| {
-            let l = lines[i].clone();
-            lines.insert(i, l);
-        }),
-        8 => lines(text, rng, |lines, i, j| lines.swap(i, j)),
-        _ => repeat_block(text, a, rng),
-    }
-}
-
-fn lines(text: &str, rng: &mut Rng, f: impl FnOnce(&mut Vec<String>, usize, usize)) -> String {
-    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    if lines.is_empty() {
-        return text.to_string();
-    }
-    let (i, j) = (rng.below(lines.len()), rng.below(lines.len()));
-    f(&mut lines, i, j);
-    lines.join("\n") + "\n"
-}
-
-/// The `{ … }` block that holds byte `at`, repeated 1–8 times after itself.
-fn repeat_block(text: &str, at: usize, rng: &mut Rng) -> String {
-    let Some(open) = text[..at].rfind('{') else {
-        return text.to_string();
-    };
-    let mut depth = 0;
-    for (i, c) in text[open..].char_indices() {
-        match c {
-            '{' => depth += 1,
-            '}' => depth -= 1,
-            _ => {}
-        }
-        if depth == 0 {
-            let end = open + i + 1;
-            let start = text[..open].rfind('\n').map_or(0, |n| n + 1);
-            let block = &text[start..end];
-            let copies = block.repeat(1 + rng.below(8));
-            return format!("{}\n{copies}{}", &text[..end], &text[end..]);
-        }
-    }
-    text.to_string()
-}
-
-/// 1–4 edits of `seed` (one in most cases, so that many reach the stages
-/// past the checker), cut to [`MAX_TEXT_BYTES`].
-pub fn mutate(seed: &str, rng: &mut Rng) -> String {
-    let mut text = seed.to_string();
-    let edits = [1, 1, 1, 1, 1, 2, 2, 3, 4][rng.below(9)];
-    for _ in 0..edits {
-        text = mutate_once(&text, rng);
-    }
-    if text.len() > MAX_TEXT_BYTES {
-        let mut cut = MAX_TEXT_BYTES;
-        while !text.is_char_boundary(cut) {
-            cut -= 1;
-        }
-        text.truncate(cut);
-    }
-    text
-}
-
-/// What the stages reached, summed over cases.
-#[derive(Debug, Clone, Default)]
-pub struct Reached {
-    pub parsed_clean: u64,
-    pub checked_clean: u64,
-    pub built: u64,
-}
-
-/// A case that broke: its number, what broke, and the script.
+/// A case that broke: its number, what broke, and its files.
 #[derive(Debug, Clone)]
 pub struct Failure {
     pub case: u64,
     pub what: String,
-    pub text: String,
+    pub input: Input,
 }
 
+/// What a run of one family did.
 #[derive(Debug, Clone, Default)]
 pub struct Report {
+    pub family: &'static str,
     pub cases: u64,
     pub elapsed_s: f64,
+    /// The longest case in wall time, and which it was.
     pub slowest_case_s: f64,
     pub slowest_case: u64,
-    pub reached: Reached,
+    /// The most processor time a case took (10 ms resolution).
+    pub slowest_cpu_s: f64,
+    /// How many cases reached each stage.
+    pub reached: BTreeMap<&'static str, u64>,
     pub failures: Vec<Failure>,
 }
 
@@ -274,203 +146,188 @@ impl Report {
     pub fn cases_per_s(&self) -> f64 {
         self.cases as f64 / self.elapsed_s.max(1e-9)
     }
+
+    pub fn reached(&self, stage: &str) -> u64 {
+        self.reached.get(stage).copied().unwrap_or(0)
+    }
 }
 
-/// The model and targets every case is checked against.
-#[derive(Debug)]
-pub struct Harness {
-    urdf: String,
-    movemaster: Profile,
-    seeds: Vec<String>,
-    /// The seeds that build for the Movemaster.
-    clean: Vec<String>,
+/// Runs one case: its files, and what it reached or what broke (a panic
+/// is a failure).
+pub fn case(family: &dyn Family, seed: u64, case: u64) -> (Input, Result<Reached, String>) {
+    let input = family.input(&mut Rng::for_case(seed, case));
+    let result = exercise(family, &input);
+    (input, result)
 }
 
-fn codes(d: &[Diagnostic]) -> Vec<(String, bool)> {
-    let mut c: Vec<(String, bool)> = d
-        .iter()
-        .map(|d| {
-            (
-                d.code.id().to_string(),
-                d.severity == phd_compiler::diagnostics::Severity::Error,
-            )
-        })
-        .collect();
-    c.sort();
-    c
-}
-
-impl Harness {
-    /// Mutations of `seeds`, against the RV-M1 model `urdf`.
-    pub fn new(urdf: &str, seeds: Vec<String>) -> Harness {
-        let mut h = Harness {
-            urdf: urdf.to_string(),
-            movemaster: Profile::rv_m1(),
-            seeds,
-            clean: Vec::new(),
-        };
-        h.clean = h
-            .seeds
-            .iter()
-            .filter(|s| h.exercise(s, s).is_ok_and(|r| r.built == 1))
+fn exercise(family: &dyn Family, input: &Input) -> Result<Reached, String> {
+    catch_unwind(AssertUnwindSafe(|| family.exercise(input))).unwrap_or_else(|p| {
+        let msg = p
+            .downcast_ref::<String>()
             .cloned()
-            .collect();
-        h
-    }
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default();
+        Err(format!("panic: {msg}"))
+    })
+}
 
-    /// How many seeds build for the Movemaster as they are.
-    pub fn clean_seeds(&self) -> usize {
-        self.clean.len()
-    }
+/// How a run is bounded and watched.
+pub struct Limits<'a> {
+    /// A case using more processor time than this (or six times as much
+    /// wall time, for one that waits) is a hang: `on_hang` gets it, then
+    /// the process exits with status 3. Processor time, so that a loaded
+    /// machine does not turn a slow case into a hang.
+    pub hang: Duration,
+    pub on_hang: &'a (dyn Fn(u64, &Input) + Sync),
+    /// Called every `progress_every` cases.
+    pub progress_every: u64,
+}
 
-    fn robot(&self) -> Robot<'_> {
-        Robot {
-            urdf: &self.urdf,
-            origin: "rv_m1.urdf",
-            base: None,
-            tip: None,
-        }
-    }
+/// The case in progress, for the watchdog.
+struct Current {
+    case: AtomicU64,
+    /// Milliseconds since the run began when the case started.
+    started_ms: AtomicU64,
+    /// The running thread's processor time then, ms.
+    started_cpu_ms: AtomicU64,
+    input: Mutex<Option<Arc<Input>>>,
+    done: AtomicBool,
+}
 
-    /// Runs case `case` of the campaign `seed`: `Err` names what broke.
-    pub fn case(&self, seed: u64, case: u64) -> (String, Result<Reached, String>) {
-        let mut rng = Rng::new(seed ^ case.wrapping_mul(0xa076_1d64_78bd_642f));
-        // Half the cases start from a script that checks clean.
-        let pool = if rng.below(2) == 0 && !self.clean.is_empty() {
-            &self.clean
-        } else {
-            &self.seeds
-        };
-        let original = &pool[rng.below(pool.len())];
-        let text = mutate(original, &mut rng);
-        let result = catch_unwind(AssertUnwindSafe(|| self.exercise(original, &text)))
-            .unwrap_or_else(|p| {
-                let msg = p
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
-                Err(format!("panic: {msg}"))
-            });
-        (text, result)
-    }
+/// The processor time (user and system) of thread `tid` of this process,
+/// ms; 0 where /proc cannot say.
+fn thread_cpu_ms(tid: &str) -> u64 {
+    let stat = std::fs::read_to_string(format!("/proc/self/task/{tid}/stat")).unwrap_or_default();
+    // Fields after the command name (in parentheses): utime and stime are
+    // the 12th and 13th, in clock ticks of 10 ms.
+    let after = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    let ticks: u64 = after
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|v| v.parse::<u64>().ok())
+        .sum();
+    ticks * 10
+}
 
-    /// Every stage on `text`, with the invariants between them.
-    pub fn exercise(&self, original: &str, text: &str) -> Result<Reached, String> {
-        let mut reached = Reached::default();
-        let parsed = phd_compiler::parse(text);
-        let against = Against {
-            urdf: Some((&self.urdf, "rv_m1.urdf", None, None)),
-            target: None,
-        };
-        let checked = phd_compiler::check::check_all(text, &against);
-        let _ = phd_compiler::diagnostics::render_all(&checked, "fuzz.phd", text, false);
-        if parsed.diagnostics.is_empty() {
-            reached.parsed_clean = 1;
-            self.formats(text, &parsed.file, &checked)?;
-        }
-        let script = Script {
-            name: "fuzz.phd",
-            source: text,
-        };
-        let lcm = phd_targets::check(script, Some(self.robot()), Some(&Target::lcm()));
-        reached.checked_clean = u64::from(!has_errors(&lcm));
-        let target = Target::Movemaster(self.movemaster.clone());
-        let mvm = phd_targets::check(script, Some(self.robot()), Some(&target));
-        match phd_targets::build(script, self.robot(), &self.movemaster) {
-            Ok(built) => {
-                if has_errors(&mvm) {
-                    return Err("built although check --target movemaster fails".into());
-                }
-                let loaded =
-                    phd_targets::movemaster::emulator::load(&built.file, &self.movemaster, None);
-                if let Err(r) = loaded {
-                    return Err(format!("the emulator rejects the built file: {r:?}"));
-                }
-                reached.built = 1;
+/// The calling thread's id (Linux; empty elsewhere).
+fn this_thread_id() -> String {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+    stat.split_whitespace()
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+fn watchdog(current: &Current, tid: &str, begun: Instant, limits: &Limits<'_>) {
+    let hang_ms = limits.hang.as_millis() as u64;
+    while !current.done.load(Ordering::Acquire) {
+        std::thread::sleep(Duration::from_millis(100));
+        let wall_ms = (begun.elapsed().as_millis() as u64)
+            .saturating_sub(current.started_ms.load(Ordering::Acquire));
+        let cpu_ms =
+            thread_cpu_ms(tid).saturating_sub(current.started_cpu_ms.load(Ordering::Acquire));
+        if cpu_ms > hang_ms || wall_ms > 6 * hang_ms {
+            let case = current.case.load(Ordering::Acquire);
+            let input = current.input.lock().ok().and_then(|i| i.clone());
+            if let Some(input) = input {
+                (limits.on_hang)(case, &input);
             }
-            Err(_) if !has_errors(&mvm) => {
-                return Err("check --target movemaster passes but build fails".into())
-            }
-            Err(_) => {}
+            std::process::exit(3);
         }
-        let _ = phd_compiler::diff::diff_against(original, text, &against);
-        Ok(reached)
     }
+}
 
-    /// `phd fmt`: a fixed point that parses cleanly and checks the same.
-    fn formats(
-        &self,
-        text: &str,
-        file: &phd_compiler::syntax::ast::File,
-        checked: &[Diagnostic],
-    ) -> Result<(), String> {
-        let once = phd_compiler::printer::print(file);
-        let again = phd_compiler::parse(&once);
-        if !again.diagnostics.is_empty() {
-            return Err(format!(
-                "formatted text does not parse: {:?}",
-                again.diagnostics
-            ));
-        }
-        if phd_compiler::printer::print(&again.file) != once {
-            return Err("formatting is not a fixed point".into());
-        }
-        let against = Against {
-            urdf: Some((&self.urdf, "rv_m1.urdf", None, None)),
-            target: None,
-        };
-        let after = phd_compiler::check::check_all(&once, &against);
-        if codes(&after) != codes(checked) {
-            return Err(format!(
-                "formatting changes the diagnostics: {:?} → {:?} (text {} bytes)",
-                codes(checked),
-                codes(&after),
-                text.len()
-            ));
-        }
-        Ok(())
-    }
-
-    /// `cases` cases of campaign `seed`, timed.
-    pub fn run(&self, seed: u64, cases: u64, mut progress: impl FnMut(&Report)) -> Report {
-        let mut report = Report::default();
-        let start = Instant::now();
-        for case in 0..cases {
+/// Cases `first..first + cases` of campaign `seed`, timed and watched.
+pub fn run(
+    family: &dyn Family,
+    seed: u64,
+    cases: std::ops::Range<u64>,
+    limits: &Limits<'_>,
+    mut progress: impl FnMut(&Report),
+) -> Report {
+    let mut report = Report {
+        family: family.name(),
+        ..Report::default()
+    };
+    let begun = Instant::now();
+    let tid = this_thread_id();
+    let current = Current {
+        case: AtomicU64::new(cases.start),
+        started_ms: AtomicU64::new(u64::MAX / 2),
+        started_cpu_ms: AtomicU64::new(u64::MAX / 2),
+        input: Mutex::new(None),
+        done: AtomicBool::new(false),
+    };
+    std::thread::scope(|s| {
+        s.spawn(|| watchdog(&current, &tid, begun, limits));
+        for case in cases.clone() {
             let t = Instant::now();
-            let (text, result) = self.case(seed, case);
+            current.case.store(case, Ordering::Release);
+            current
+                .started_cpu_ms
+                .store(thread_cpu_ms(&tid), Ordering::Release);
+            current
+                .started_ms
+                .store(begun.elapsed().as_millis() as u64, Ordering::Release);
+            let input = Arc::new(family.input(&mut Rng::for_case(seed, case)));
+            if let Ok(mut slot) = current.input.lock() {
+                *slot = Some(input.clone());
+            }
+            let result = exercise(family, &input);
             let took = t.elapsed().as_secs_f64();
             if took > report.slowest_case_s {
                 report.slowest_case_s = took;
                 report.slowest_case = case;
             }
+            let cpu_ms =
+                thread_cpu_ms(&tid).saturating_sub(current.started_cpu_ms.load(Ordering::Acquire));
+            report.slowest_cpu_s = report.slowest_cpu_s.max(cpu_ms as f64 / 1e3);
             match result {
-                Ok(r) => {
-                    report.reached.parsed_clean += r.parsed_clean;
-                    report.reached.checked_clean += r.checked_clean;
-                    report.reached.built += r.built;
+                Ok(stages) => {
+                    for stage in stages {
+                        *report.reached.entry(stage).or_default() += 1;
+                    }
                 }
-                Err(what) => report.failures.push(Failure { case, what, text }),
+                Err(what) => report.failures.push(Failure {
+                    case,
+                    what,
+                    input: Arc::unwrap_or_clone(input),
+                }),
             }
-            report.cases = case + 1;
-            if case % 10_000 == 9_999 {
-                report.elapsed_s = start.elapsed().as_secs_f64();
+            report.cases += 1;
+            if report.cases % limits.progress_every.max(1) == 0 {
+                report.elapsed_s = begun.elapsed().as_secs_f64();
                 progress(&report);
             }
         }
-        report.elapsed_s = start.elapsed().as_secs_f64();
-        report
-    }
+        current.done.store(true, Ordering::Release);
+    });
+    report.elapsed_s = begun.elapsed().as_secs_f64();
+    report
 }
 
 /// The process's peak resident memory, bytes (Linux; 0 elsewhere).
 pub fn peak_memory_bytes() -> u64 {
+    proc_status_kb("VmHWM:").map_or(0, |kb| kb * 1024)
+}
+
+fn proc_status_kb(key: &str) -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     status
         .lines()
-        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .find_map(|l| l.strip_prefix(key))
         .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
-        .map_or(0, |kb| kb * 1024)
+}
+
+/// The process's address-space limit (`ulimit -v`), bytes; None when
+/// unlimited (or not Linux).
+pub fn address_space_limit_bytes() -> Option<u64> {
+    let limits = std::fs::read_to_string("/proc/self/limits").unwrap_or_default();
+    let line = limits
+        .lines()
+        .find(|l| l.starts_with("Max address space"))?;
+    line.split_whitespace().nth(3)?.parse().ok()
 }
 
 /// The scripts mutations start from: the examples, the arm scripts and
@@ -478,15 +335,20 @@ pub fn peak_memory_bytes() -> u64 {
 pub fn seed_scripts(root: &std::path::Path) -> std::io::Result<Vec<String>> {
     let mut files = Vec::new();
     for dir in ["examples/tasks", "tests/arm", "compiler/tests/cases/check"] {
-        let mut found = Vec::new();
-        for entry in std::fs::read_dir(root.join(dir))? {
-            let path = entry?.path();
-            if path.extension().is_some_and(|e| e == "phd") {
-                found.push(path);
-            }
-        }
-        found.sort();
-        files.extend(found);
+        files.extend(files_in(&root.join(dir), "phd")?);
     }
     files.iter().map(std::fs::read_to_string).collect()
+}
+
+/// The files of `dir` ending in `.ext`, in name order.
+pub fn files_in(dir: &std::path::Path, ext: &str) -> std::io::Result<Vec<std::path::PathBuf>> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|e| e == ext) {
+            found.push(path);
+        }
+    }
+    found.sort();
+    Ok(found)
 }

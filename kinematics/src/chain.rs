@@ -147,7 +147,8 @@ impl Chain {
             .iter()
             .map(|j| {
                 if j.lower.is_finite() && j.upper.is_finite() {
-                    0.5 * (j.lower + j.upper)
+                    // Halves first: the sum of two limits near f64::MAX overflows.
+                    0.5 * j.lower + 0.5 * j.upper
                 } else {
                     0.0_f64.clamp(j.lower, j.upper)
                 }

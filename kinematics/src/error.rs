@@ -47,6 +47,8 @@ pub enum ModelError {
     /// Elements nest deeper than [`crate::MAX_URDF_DEPTH`] (the XML reader
     /// recurses per level: deeper input would overflow its stack).
     TooDeep { line: usize },
+    /// The chain has more than [`crate::MAX_CHAIN_JOINTS`] movable joints.
+    TooManyJoints { joints: usize, tip: String },
     /// A joint's velocity limit is NaN or negative.
     InvalidVelocity {
         joint: String,
@@ -99,15 +101,18 @@ pub enum ModelError {
         kind: String,
         line: Option<usize>,
     },
-    /// A joint's lower limit is above its upper limit, or not a number.
+    /// A joint's lower limit is above its upper limit, or one is not a
+    /// finite number (a continuous joint has none).
     InvalidLimit {
         joint: String,
         lower: f64,
         upper: f64,
         line: Option<usize>,
     },
-    /// A movable joint's axis is the zero vector.
+    /// A movable joint's axis is the zero vector or not finite.
     ZeroAxis { joint: String, line: Option<usize> },
+    /// A joint on the chain has an `<origin>` that is not finite.
+    InvalidOrigin { joint: String, line: Option<usize> },
 }
 
 impl fmt::Display for ModelError {
@@ -130,6 +135,11 @@ impl fmt::Display for ModelError {
                 f,
                 "line {line}: elements nest deeper than {} levels",
                 crate::MAX_URDF_DEPTH
+            ),
+            ModelError::TooManyJoints { joints, tip } => write!(
+                f,
+                "the chain to `{tip}` has {joints} movable joints, more than the {} a robot model may have",
+                crate::MAX_CHAIN_JOINTS
             ),
             ModelError::InvalidVelocity {
                 joint,
@@ -203,12 +213,17 @@ impl fmt::Display for ModelError {
                 line,
             } => write!(
                 f,
-                "joint `{joint}`{} has limits lower {lower} > upper {upper}",
+                "joint `{joint}`{} has limits lower {lower}, upper {upper}: they must be finite numbers, lower <= upper",
                 at(line)
             ),
             ModelError::ZeroAxis { joint, line } => {
-                write!(f, "joint `{joint}`{} has a zero axis", at(line))
+                write!(f, "joint `{joint}`{} has a zero or non-finite axis", at(line))
             }
+            ModelError::InvalidOrigin { joint, line } => write!(
+                f,
+                "joint `{joint}`{} has an origin that is not finite (xyz and rpy must be numbers)",
+                at(line)
+            ),
         }
     }
 }

@@ -41,6 +41,10 @@ mod speed;
 pub const MAX_URDF_BYTES: usize = 16 << 20;
 /// The deepest element nesting read (a URDF nests 4 or 5 levels).
 pub const MAX_URDF_DEPTH: usize = 64;
+/// The most movable joints a chain may have: arms have 5 to 7, a whole
+/// humanoid about 60; the inverse kinematics' cost grows with the square
+/// of the count (a 20 000-joint chain took minutes to check).
+pub const MAX_CHAIN_JOINTS: usize = 64;
 
 pub use chain::{Chain, ChainJoint, JointKind};
 pub use error::{ChainCandidate, LinkRole, ModelError};

@@ -155,18 +155,33 @@ impl RobotModel {
         &self.links
     }
 
+    /// Every link leads up to a root. One walk per link, stopping at a
+    /// link already known to lead to a root: linear in the links (a walk
+    /// from every link to the root was quadratic, minutes for a
+    /// 20 000-link chain).
     fn check_acyclic(&self) -> Result<(), ModelError> {
+        const UNSEEN: u8 = 0;
+        const ON_WALK: u8 = 1;
+        const ROOTED: u8 = 2;
+        let mut state = vec![UNSEEN; self.links.len()];
+        let mut walk = Vec::new();
         for start in 0..self.links.len() {
             let mut link = start;
-            let mut steps = 0;
-            while let Some(j) = self.parent_joint[link] {
-                link = self.joints[j].parent;
-                steps += 1;
-                if steps > self.links.len() {
-                    return Err(ModelError::Cycle {
-                        link: self.links[start].clone(),
-                    });
+            while state[link] == UNSEEN {
+                state[link] = ON_WALK;
+                walk.push(link);
+                match self.parent_joint[link] {
+                    Some(j) => link = self.joints[j].parent,
+                    None => break,
                 }
+            }
+            if state[link] == ON_WALK && self.parent_joint[link].is_some() {
+                return Err(ModelError::Cycle {
+                    link: self.links[start].clone(),
+                });
+            }
+            for l in walk.drain(..) {
+                state[l] = ROOTED;
             }
         }
         Ok(())
@@ -306,10 +321,26 @@ impl RobotModel {
     }
 
     fn build(&self, path: &[usize], base: &str, tip: &str) -> Result<Chain, ModelError> {
+        let movable = path
+            .iter()
+            .filter(|&&j| self.joints[j].kind != JointType::Fixed)
+            .count();
+        if movable > crate::MAX_CHAIN_JOINTS {
+            return Err(ModelError::TooManyJoints {
+                joints: movable,
+                tip: tip.to_string(),
+            });
+        }
         let mut joints = Vec::new();
         let mut fixed = Isometry3::identity();
         for &j in path {
             let record = &self.joints[j];
+            if !finite(&record.origin) {
+                return Err(ModelError::InvalidOrigin {
+                    joint: record.name.clone(),
+                    line: record.line,
+                });
+            }
             let kind = match record.kind {
                 JointType::Fixed => {
                     fixed *= record.origin;
@@ -351,7 +382,9 @@ impl RobotModel {
         kind: JointKind,
         origin: Isometry3<f64>,
     ) -> Result<ChainJoint, ModelError> {
-        let axis = Unit::try_new(record.axis, 1e-12).ok_or_else(|| ModelError::ZeroAxis {
+        let finite_axis = record.axis.iter().all(|v| v.is_finite());
+        let axis = Unit::try_new(record.axis, 1e-12).filter(|_| finite_axis);
+        let axis = axis.ok_or_else(|| ModelError::ZeroAxis {
             joint: record.name.clone(),
             line: record.line,
         })?;
@@ -364,7 +397,11 @@ impl RobotModel {
             JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
             _ => (record.lower * scale, record.upper * scale),
         };
-        if lower.is_nan() || upper.is_nan() || lower > upper {
+        // Infinite limits on a bounded joint (a revolute at 1e308 rad, a
+        // prismatic 1e308 m long) give an infinite home and reach.
+        let bounded = kind != JointKind::Continuous;
+        let infinite = bounded && !(lower.is_finite() && upper.is_finite());
+        if infinite || lower.is_nan() || upper.is_nan() || lower > upper {
             return Err(ModelError::InvalidLimit {
                 joint: record.name.clone(),
                 lower: record.lower,
@@ -398,4 +435,9 @@ impl RobotModel {
             line: record.line,
         })
     }
+}
+
+/// Every entry of the transform is a finite number.
+fn finite(pose: &Isometry3<f64>) -> bool {
+    pose.to_homogeneous().iter().all(|v| v.is_finite())
 }

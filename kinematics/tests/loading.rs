@@ -331,3 +331,100 @@ fn nan_or_negative_velocity_limits_and_deep_or_huge_files_are_errors() {
         ModelError::TooLarge { .. }
     ));
 }
+
+/// A chain of `n` joints of `kind` below the RV-M1's flange.
+fn longer_rv_m1(n: usize, kind: &str) -> String {
+    let mut added = String::new();
+    let mut parent = "flange".to_string();
+    for i in 0..n {
+        let child = format!("extra_{i}");
+        added.push_str(&format!(
+            "<link name=\"{child}\"/><joint name=\"j_{i}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"
+        ));
+        parent = child;
+    }
+    robot_text("rv_m1.urdf").replacen("</robot>", &format!("{added}</robot>"), 1)
+}
+
+#[test]
+fn a_chain_of_more_movable_joints_than_any_robot_is_an_error() {
+    // The fuzz harness's 20 000-joint chain took 90 s to check; 5 + 59
+    // joints are the limit, 5 + 60 one over it, fixed joints do not count.
+    let at_limit = RobotModel::from_urdf_str(&longer_rv_m1(59, "revolute"), None, None);
+    assert_eq!(at_limit.expect("64 joints").dof(), 64);
+    match error_of(&longer_rv_m1(60, "revolute"), None, None) {
+        ModelError::TooManyJoints {
+            joints: 65,
+            ref tip,
+        } if tip == "extra_59" => {}
+        e => panic!("{e:?}"),
+    }
+    let fixed = RobotModel::from_urdf_str(&longer_rv_m1(20_000, "fixed"), None, None);
+    assert_eq!(fixed.expect("fixed joints").dof(), 5);
+}
+
+#[test]
+fn joints_in_a_cycle_are_an_error() {
+    let joint = |name: &str, parent: &str, child: &str| {
+        format!("<joint name=\"{name}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>")
+    };
+    let text = format!(
+        "<robot name=\"r\"><link name=\"base\"/><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>{}{}{}{}</robot>",
+        joint("j0", "base", "tip_of_nothing").replace("tip_of_nothing", "a").replace("j0", "jx").replace("base", "c"),
+        joint("j1", "a", "b"),
+        joint("j2", "b", "c"),
+        ""
+    );
+    // a → b → c → a, each link with one parent; `base` alone is a root.
+    match RobotModel::parse(&text) {
+        Err(ModelError::Cycle { link }) => assert!(["a", "b", "c"].contains(&link.as_str())),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn non_finite_origins_axes_and_limits_are_errors() {
+    // Each once loaded (the fuzz harness's finds) and gave NaN poses or an
+    // infinite home and reach.
+    let text = robot_text("rv_m1.urdf");
+    let cases = [
+        ("<origin xyz=\"0 0 0.300\"", "<origin xyz=\"0 0 NaN\""),
+        (
+            "<origin xyz=\"0 0 0.300\" rpy=\"0 0 0\"",
+            "<origin xyz=\"0 0 0.300\" rpy=\"inf 0 0\"",
+        ),
+        ("<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 NaN 0\"/>"),
+        ("lower=\"-0.5235988\"", "lower=\"-inf\""),
+        ("upper=\"1.7453293\"", "upper=\"1e400\""),
+    ];
+    for (from, to) in cases {
+        let broken = text.replacen(from, to, 1);
+        assert_ne!(broken, text, "{from}");
+        match error_of(&broken, None, None) {
+            ModelError::InvalidOrigin {
+                ref joint,
+                line: Some(60),
+            }
+            | ModelError::ZeroAxis {
+                ref joint,
+                line: Some(60),
+            }
+            | ModelError::InvalidLimit {
+                ref joint,
+                line: Some(60),
+                ..
+            } if joint == "shoulder" => {}
+            e => panic!("{to}: {e:?}"),
+        }
+    }
+    // Limits near f64::MAX are finite, and so is the home between them.
+    let huge = text
+        .replacen("upper=\"1.7453293\"", "upper=\"1e308\"", 1)
+        .replacen("lower=\"-0.5235988\"", "lower=\"1e308\"", 1);
+    let chain = RobotModel::from_urdf_str(&huge, None, None).expect("finite limits");
+    assert!(
+        chain.home().iter().all(|q| q.is_finite()),
+        "{:?}",
+        chain.home()
+    );
+}
