@@ -1,7 +1,7 @@
 //! The thesis's segmentation and termination figures on sets taught in
 //! Drake (examples/teach_sweep.sh) beside phd-sim's sets of the same seeds:
-//! per set, the boundaries within 50 ms of the human model's state changes
-//! and their mean error, and the termination `phd analyze` chose for each
+//! per set, the boundaries within 50 ms of the contact changes of the human
+//! model's state changes (and of its label changes) and their mean error, and the termination `phd analyze` chose for each
 //! subtask.
 //!
 //!   cargo run --release --example taught_figures -- OUT_DIR
@@ -12,7 +12,9 @@
 
 use std::path::Path;
 
-use phd::pipeline::taught::{boundaries, read_summary, share_within, sim_boundaries, Boundaries};
+use phd::pipeline::taught::{
+    boundaries, read_summary, share_within, share_within_labels, sim_boundaries, Boundaries,
+};
 
 fn line(
     engine: &str,
@@ -27,10 +29,19 @@ fn line(
             let errors: Vec<f64> = all.iter().filter_map(|b| b.errors_s()).flatten().collect();
             let mean_ms = 1e3 * errors.iter().sum::<f64>() / errors.len().max(1) as f64;
             let other = all.iter().filter(|b| b.errors_s().is_none()).count();
+            let (by_label, _) = share_within_labels(&all, 0.05);
             println!(
-                "{set} {engine}: {within}/{total} boundaries within 50 ms, mean |e| {mean_ms:.1} ms, {other} demos with other subtasks; endings: {}",
+                "{set} {engine}: {within}/{total} boundaries within 50 ms of the contact change ({by_label} of the label change), mean |e| {mean_ms:.1} ms, {other} demos with other subtasks; endings: {}",
                 endings.join(" | ")
             );
+            if std::env::var("TAUGHT_VERBOSE").is_ok() {
+                for b in &all {
+                    println!(
+                        "  {}: contact {:.3?} label {:.3?} found {:.3?}",
+                        b.name, b.truth_s, b.label_s, b.found_s
+                    );
+                }
+            }
             let _ = dir;
         }
     }

@@ -435,3 +435,15 @@ fn a_placement_turns_the_samples_into_the_world_frame() {
         assert!(distance(w.position_mm, p) < 2e-4 && distance(w.force_n, f) < 2e-4);
     }
 }
+
+/// `--world` copies the world beside the recording, byte for byte, so that
+/// `phd analyze` places the script by the placement the samples used.
+#[test]
+fn the_world_taught_in_is_written_beside_the_recording() {
+    let dir = tempfile::tempdir().expect("temp");
+    let out = dir.path().join("demos");
+    ok(&record(&root().join(LOG), &out, &["--world", "lid_on_box"]));
+    let got = std::fs::read(out.join("world.toml")).expect("world.toml written");
+    let want = std::fs::read(root().join("examples/worlds/lid_on_box.toml")).expect("world");
+    assert!(got == want, "world.toml is not lid_on_box.toml");
+}

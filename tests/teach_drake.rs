@@ -2,13 +2,16 @@
 //! simulated human (phd-sim's model) guides a gravity-compensated iiwa at
 //! zero stiffness in Drake (`phd demonstrate --engine drake`, which starts
 //! runtime/peers/drake_teacher.py) while `phd record --lcm` records the
-//! arm's IIWA_STATUS and SCHUNK_WSG_STATUS; three processes over udpm in a
+//! arm's IIWA_STATUS and SCHUNK_WSG_STATUS (four demonstrations: the fewest of which
+//! phd-sim's lid_on_box sets also analyse for the iiwa); three processes over udpm in a
 //! network namespace the test creates and deletes. The recording must
 //! analyse (`phd analyze --robot` the iiwa's URDF) into a script that
 //! `phd check` passes against the same URDF, with lid_on_box's four
 //! contact states in every demonstration and ≥ 95 % of its subtask
-//! boundaries within 50 ms of the human model's own state changes (its
-//! `.truth.json` labels, tied to the recording by the arm's clock). The
+//! boundaries within 50 ms of the human model's own state changes: where
+//! the contact of each change of its `.truth.json` labels began or ended
+//! (its per-sample contact count, Drake's contacts as the hand felt them;
+//! phd::pipeline::taught), tied to the recording by the arm's clock. The
 //! truth is logged by the human's side, the recording made from the arm's
 //! torques by forward kinematics and (Jᵀ)⁺: independent paths.
 //!
@@ -24,7 +27,7 @@ use std::process::Stdio;
 use phd::pipeline::taught::{boundaries, read_summary, share_within};
 
 const URL: &str = "udpm://239.255.76.73:7673?ttl=0";
-const COUNT: &str = "3";
+const COUNT: &str = "4";
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

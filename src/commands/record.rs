@@ -39,7 +39,8 @@ pub struct Args {
     tip: Option<String>,
     /// The world taught in (a built-in name or a TOML file): samples are
     /// written in its frame, placed for the URDF's robot
-    /// (`[placements.ROBOT]`, else `[placement]`); default: the base frame.
+    /// (`[placements.ROBOT]`, else `[placement]`), and it is copied as
+    /// `world.toml` beside them; default: the base frame.
     #[arg(long)]
     world: Option<String>,
     #[command(flatten)]
@@ -124,6 +125,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         robot_file: record::file_name(&args.robot),
     };
     record::write(&args.out, &recording, &reader, &config, &source)?;
+    if let Some(world) = &args.world {
+        record::write_world(&args.out, world)?;
+    }
     summary(&recording, args);
     Ok(ExitCode::SUCCESS)
 }

@@ -81,3 +81,14 @@ pub fn write(
     }
     Ok(())
 }
+
+/// Copies the world taught in as `DIR/world.toml`, as `phd demonstrate`
+/// does: `phd analyze` then places the script in the robot's base frame by
+/// the same `[placements.ROBOT]` the samples were written with (placement
+/// flags given to `phd record` must be given to `phd analyze` too).
+pub fn write_world(out: &Path, world: &str) -> Result<()> {
+    let (_, text) = super::world::resolve(world)?;
+    let path = out.join("world.toml");
+    super::files::write_atomically(&path, &text)
+        .with_context(|| format!("cannot write {}", path.display()))
+}

@@ -3,21 +3,28 @@
 //! record` → `phd analyze --json`) beside the human model's contact-state
 //! changes (its `.truth.json` labels), both on the arm's clock through
 //! `teach.json` and each recording's `start_utime` (thesis §4.4's
-//! criterion: a boundary within 50 ms of the true change).
+//! criterion: a boundary within 50 ms of the true change). The true change
+//! is physical: where the contact the label change is about began or
+//! ended (the truth's per-sample contact count, Drake's contacts as the
+//! hand felt them). A label changes at a touch but only two samples after
+//! a release (the human notices the release then: phd-sim's `release`
+//! ending), so the labels themselves are kept beside it.
 
 use anyhow::{anyhow, bail, Context, Result};
 use phd_demo::GroundTruth;
 use std::path::Path;
 
 use super::analyze::AnalysisSummary;
-use super::teach::{TaughtDemo, TeachLog};
+use super::teach::TeachLog;
 
 /// One demonstration's boundaries, s from the recording's first sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Boundaries {
     pub name: String,
-    /// Where the human's contact state changed.
+    /// Where the contact of each change of the human's state began or ended.
     pub truth_s: Vec<f64>,
+    /// Where the human's labels changed.
+    pub label_s: Vec<f64>,
     /// Where the analysis starts each subtask but the first.
     pub found_s: Vec<f64>,
 }
@@ -35,15 +42,30 @@ impl Boundaries {
     }
 }
 
-/// The times where the truth's label changes, on the arm's clock, µs.
-pub fn truth_changes_utime(truth: &GroundTruth, taught: &TaughtDemo) -> Vec<i64> {
+/// The samples where the truth's label changes.
+pub fn label_changes(truth: &GroundTruth) -> Vec<usize> {
     truth
         .labels
         .windows(2)
         .enumerate()
         .filter(|(_, w)| w[0] != w[1])
-        .map(|(k, _)| taught.sample_utime(k + 1))
+        .map(|(k, _)| k + 1)
         .collect()
+}
+
+/// For a label change at `at`: the nearest sample where contact begins
+/// (into a state with contact) or ends (into one without); `at` itself
+/// when the truth has no contact counts.
+pub fn physical_change(truth: &GroundTruth, at: usize) -> usize {
+    let c = &truth.contact_count;
+    if c.len() <= at {
+        return at;
+    }
+    let into = c[at] > 0;
+    (1..c.len())
+        .filter(|&k| (c[k] > 0) == into && (c[k - 1] > 0) != into)
+        .min_by_key(|&k| k.abs_diff(at))
+        .unwrap_or(at)
 }
 
 /// Every recorded demonstration's boundaries: `recorded` is `phd record`'s
@@ -85,13 +107,12 @@ pub fn boundaries(
                 &std::fs::read_to_string(truth.join(format!("{name}.truth.json")))?,
                 name,
             )?;
-            let truth_s = truth_changes_utime(&t, taught)
-                .iter()
-                .map(|u| (u - start) as f64 * 1e-6)
-                .collect();
+            let at = |k: usize| (taught.sample_utime(k) - start) as f64 * 1e-6;
+            let labels = label_changes(&t);
             Ok(Boundaries {
                 name: name.clone(),
-                truth_s,
+                truth_s: labels.iter().map(|&k| at(physical_change(&t, k))).collect(),
+                label_s: labels.iter().map(|&k| at(k)).collect(),
                 found_s,
             })
         })
@@ -115,13 +136,12 @@ pub fn sim_boundaries(dir: &Path, summary: &AnalysisSummary) -> Result<Vec<Bound
                 &std::fs::read_to_string(dir.join(format!("{name}.truth.json")))?,
                 name,
             )?;
-            let truth_s = t
-                .labels
-                .windows(2)
-                .enumerate()
-                .filter(|(_, w)| w[0] != w[1])
-                .map(|(k, _)| samples[k + 1].t_s)
+            let labels = label_changes(&t);
+            let truth_s = labels
+                .iter()
+                .map(|&k| samples[physical_change(&t, k)].t_s)
                 .collect();
+            let label_s = labels.iter().map(|&k| samples[k].t_s).collect();
             let found_s = summary
                 .subtasks
                 .iter()
@@ -131,6 +151,7 @@ pub fn sim_boundaries(dir: &Path, summary: &AnalysisSummary) -> Result<Vec<Bound
             Ok(Boundaries {
                 name: name.clone(),
                 truth_s,
+                label_s,
                 found_s,
             })
         })
@@ -150,6 +171,18 @@ pub fn share_within(all: &[Boundaries], tolerance_s: f64) -> (usize, usize) {
         }
     }
     (within, total)
+}
+
+/// The same against the label changes.
+pub fn share_within_labels(all: &[Boundaries], tolerance_s: f64) -> (usize, usize) {
+    let relabelled: Vec<Boundaries> = all
+        .iter()
+        .map(|b| Boundaries {
+            truth_s: b.label_s.clone(),
+            ..b.clone()
+        })
+        .collect();
+    share_within(&relabelled, tolerance_s)
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
