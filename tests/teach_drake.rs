@@ -119,15 +119,15 @@ fn a_drake_teaching_run_recorded_live_analyses_with_boundaries_near_the_teachers
     let summary = read_summary(&summary).expect("summary");
     assert_eq!(
         summary.demonstrations.len(),
-        3,
+        4,
         "{:?}",
         summary.demonstrations
     );
     let all = boundaries(&recorded, &summary, &truth).expect("boundaries");
     for b in &all {
         eprintln!(
-            "{}: truth {:?} s, found {:?} s",
-            b.name, b.truth_s, b.found_s
+            "{}: contact changes {:.3?} s (labels {:.3?}), found {:.3?} s",
+            b.name, b.truth_s, b.label_s, b.found_s
         );
         assert_eq!(b.truth_s.len(), 3, "{}: lid_on_box has four states", b.name);
     }
