@@ -91,7 +91,7 @@ pub fn boundaries(
                 .get("start_utime")
                 .and_then(|v| v.parse().ok())
                 .ok_or_else(|| anyhow!("{}: no start_utime", csv.display()))?;
-            let demo = phd_analysis::rate::to_analysis_rate(&file.demonstration);
+            let demo = phd_analysis::rate::to_analysis_rate(file.demonstration);
             let found_s = summary
                 .subtasks
                 .iter()
