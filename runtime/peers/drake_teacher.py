@@ -37,7 +37,13 @@ The message types are runtime/lcm/hand_t.lcm and teacher_status_t.lcm,
 generated for Python with lcm-gen at start-up.
 """
 
-import argparse
+import os
+
+# One BLAS thread, as drake_iiwa.py: numpy's pool only spins on a loaded
+# machine (set before numpy loads).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
 import json
 import pathlib
 import re
@@ -54,7 +60,7 @@ from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialF
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake import lcmt_schunk_wsg_status
+from drake import lcmt_iiwa_command, lcmt_schunk_wsg_status
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import drake_iiwa as peer  # noqa: E402  (the iiwa peer's scene and wiring)
@@ -131,15 +137,16 @@ class Demonstration:
         plant.Finalize()
         ctrl = peer.controller_plant("iiwa", text)
         ctrl.mutable_gravity_field().set_gravity_vector(gravity)
-        # No command ever reaches the driver: zero commanded torque.
-        self.silent = DrakeLcm("memq://")
-        _, self.pub = peer.wire_iiwa(builder, plant, instance, ctrl, self.silent, lcm)
+        # No command ever reaches the driver: its command port holds the
+        # empty message (zero commanded torque), and no subscriber updates.
+        _, self.pub = peer.wire_iiwa(builder, plant, instance, ctrl, None, lcm)
         self.hand_port = builder.ExportInput(plant.get_applied_spatial_force_input_port(), "hand")
         self.diagram = builder.Build()
         self.ctrl = ctrl  # the driver keeps a pointer to it
         self.plant = plant
         self.simulator = Simulator(self.diagram)
         context = self.simulator.get_mutable_context()
+        self.command = peer.CommandPort(self.diagram, context, lcmt_iiwa_command)
         context.SetTime(clock_ms * 1e-3)
         self.plant_context = plant.GetMyMutableContextFromRoot(context)
         plant.SetPositions(self.plant_context, instance, np.array(scene["robot"]["start_joint_positions_rad"]))
