@@ -90,6 +90,11 @@ fn taught(args: &Args, world: &phd_sim::World, text: &str) -> Result<Written> {
         None => std::env::var("LCM_DEFAULT_URL")
             .map_err(|_| anyhow::anyhow!("--engine drake needs --lcm or LCM_DEFAULT_URL"))?,
     };
+    if url.starts_with("memq") {
+        anyhow::bail!(
+            "--engine drake: the peer is another process, which {url} cannot reach; use udpm (inside a network namespace)"
+        );
+    }
     let urdf = args
         .robot
         .clone()

@@ -199,3 +199,51 @@ pub fn read_summary(path: &Path) -> Result<AnalysisSummary> {
     }
     Ok(summary)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn truth(labels: &[u8], contacts: &[u8]) -> GroundTruth {
+        GroundTruth {
+            world: "w".into(),
+            seed: 0,
+            index: 0,
+            sample_rate_hz: 37.0,
+            tool_mass_kg: 0.0,
+            gravity_m_per_s2: [0.0, 0.0, -9.81],
+            sphere_radius_mm: 10.0,
+            misalignment: Default::default(),
+            contact_states: vec![],
+            labels: labels.to_vec(),
+            contact_count: contacts.to_vec(),
+            true_position_mm: vec![],
+        }
+    }
+
+    #[test]
+    fn a_touch_is_its_label_change_and_a_release_the_last_contact_before_it() {
+        // Touch at 2 (label and contact together); contact ends at 5, the
+        // label two samples later (the human notices then).
+        let t = truth(&[0, 0, 1, 1, 1, 1, 1, 2, 2], &[0, 0, 1, 1, 1, 0, 0, 0, 0]);
+        let changes = label_changes(&t);
+        assert_eq!(changes, vec![2, 7]);
+        assert_eq!(physical_change(&t, 2), 2);
+        assert_eq!(physical_change(&t, 7), 5);
+    }
+
+    #[test]
+    fn another_number_of_subtasks_misses_every_boundary() {
+        let b = |truth: Vec<f64>, found: Vec<f64>| Boundaries {
+            name: "d".into(),
+            label_s: truth.clone(),
+            truth_s: truth,
+            found_s: found,
+        };
+        let all = [
+            b(vec![1.0, 2.0], vec![1.04, 2.06]),
+            b(vec![1.0, 2.0], vec![1.0]),
+        ];
+        assert_eq!(share_within(&all, 0.05), (1, 4));
+    }
+}
