@@ -22,7 +22,8 @@ What a recorder sees (`phd record --lcm`): IIWA_STATUS every 5 ms of
 simulated time (kIiwaLcmStatusPeriod), its joint_torque_external the
 filtered generalized contact forces (the hand's force is no contact, so
 the external torques are the environment's alone, as a teaching handle
-with its own sensor separates them), and SCHUNK_WSG_STATUS beside it (the
+with its own sensor separates them) plus the torque sensors' white noise
+(--torque-noise-nm, 0.1 N m a joint), and SCHUNK_WSG_STATUS beside it (the
 fingers press with 40 N while the hand's gripper holds the part).
 
 One peer serves a whole set: a hand_t with a new `demonstration` index
@@ -60,7 +61,7 @@ from pydrake.multibody.plant import AddMultibodyPlant, ExternallyAppliedSpatialF
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake import lcmt_iiwa_command, lcmt_schunk_wsg_status
+from drake import lcmt_iiwa_command, lcmt_iiwa_status, lcmt_schunk_wsg_status
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import drake_iiwa as peer  # noqa: E402  (the iiwa peer's scene and wiring)
@@ -69,6 +70,11 @@ LCM_DIR = pathlib.Path(__file__).resolve().parents[1] / "lcm"
 STATUS_PERIOD_MS = 5  # kIiwaLcmStatusPeriod
 GRIP_FORCE_N = 40.0
 GRIP_WIDTH_MM = (22.0, 110.0)  # closed on the part, open
+# The iiwa's joint torque sensors are not exact: white noise on each
+# joint's external torque, N m (about 0.1-0.2 N at the tool, the order of
+# phd-sim's force noise; exact torques let the analysis pick thresholds a
+# real sensor's noise would hide).
+TORQUE_NOISE_NM = 0.1
 
 
 def message_types(tmp):
@@ -120,7 +126,7 @@ class Demonstration:
     """One demonstration's diagram: the iiwa peer's plant, scene and
     driver, plus the hand's force input on the tool."""
 
-    def __init__(self, scene_path, lcm, clock_ms, tmp):
+    def __init__(self, scene_path, lcm, clock_ms, tmp, index, torque_noise_nm):
         scene = json.loads(pathlib.Path(scene_path).read_text())
         if scene.get("format") != "phd-scene 1":
             sys.exit(f"drake teacher: {scene_path} is not a phd-scene 1 file")
@@ -139,7 +145,19 @@ class Demonstration:
         ctrl.mutable_gravity_field().set_gravity_vector(gravity)
         # No command ever reaches the driver: its command port holds the
         # empty message (zero commanded torque), and no subscriber updates.
-        _, self.pub = peer.wire_iiwa(builder, plant, instance, ctrl, None, lcm)
+        # Statuses go out through a tap that adds the torque sensors' noise
+        # (its own stream per demonstration: deterministic).
+        self.tap = DrakeLcm("memq://")
+        rng = np.random.default_rng(7919 + index)
+
+        def noisy(data):
+            status = lcmt_iiwa_status.decode(data)
+            tau = np.array(status.joint_torque_external)
+            status.joint_torque_external = (tau + torque_noise_nm * rng.standard_normal(len(tau))).tolist()
+            lcm.Publish("IIWA_STATUS", status.encode())
+
+        self.tap.Subscribe("IIWA_STATUS", noisy)
+        _, self.pub = peer.wire_iiwa(builder, plant, instance, ctrl, None, self.tap)
         self.hand_port = builder.ExportInput(plant.get_applied_spatial_force_input_port(), "hand")
         self.diagram = builder.Build()
         self.ctrl = ctrl  # the driver keeps a pointer to it
@@ -155,6 +173,11 @@ class Demonstration:
         self.pub_context = self.pub.GetMyContextFromRoot(context)
         self.pieces = piece_indices(plant, self.plant_context)
         self.count = len(scene["pieces"])
+
+    def publish(self):
+        """IIWA_STATUS, through the noise tap."""
+        self.pub.ForcedPublish(self.pub_context)
+        self.tap.HandleSubscriptions(0)
 
     def set_hand(self, force_n):
         f = ExternallyAppliedSpatialForce()
@@ -173,8 +196,9 @@ class Demonstration:
 
 
 class Teacher:
-    def __init__(self, lcm, types, tmp):
+    def __init__(self, lcm, types, tmp, torque_noise_nm=TORQUE_NOISE_NM):
         self.lcm, self.tmp = lcm, tmp
+        self.torque_noise_nm = torque_noise_nm
         self.hand_t, self.status_t = types
         self.demo, self.index = None, None
         self.clock_ms = 0
@@ -187,7 +211,7 @@ class Teacher:
 
     def publish_arm(self):
         """IIWA_STATUS (the driver's sender) and the gripper's status."""
-        self.demo.pub.ForcedPublish(self.demo.pub_context)
+        self.demo.publish()
         wsg = lcmt_schunk_wsg_status()
         wsg.utime = self.clock_ms * 1000
         wsg.actual_position_mm = GRIP_WIDTH_MM[0] if self.grip else GRIP_WIDTH_MM[1]
@@ -214,7 +238,8 @@ class Teacher:
         if self.demo is not None:
             # The next status period: one stream, no repeated utime.
             self.clock_ms = (self.clock_ms // STATUS_PERIOD_MS + 1) * STATUS_PERIOD_MS
-        self.demo = Demonstration(msg.scene, self.lcm, self.clock_ms, self.tmp)
+        self.demo = Demonstration(msg.scene, self.lcm, self.clock_ms, self.tmp,
+                                  msg.demonstration, self.torque_noise_nm)
         self.index = msg.demonstration
         self.grip = msg.grip_closed
         self.hand_force = np.zeros(3)
@@ -257,7 +282,7 @@ def run(args):
     lcm = DrakeLcm(args.lcm) if args.lcm else DrakeLcm()
     started = time.monotonic()
     with tempfile.TemporaryDirectory() as tmp:
-        teacher = Teacher(lcm, message_types(tmp), tmp)
+        teacher = Teacher(lcm, message_types(tmp), tmp, args.torque_noise_nm)
         last = time.monotonic()
         going = True
         while going:
@@ -277,6 +302,8 @@ def run(args):
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--lcm", help="LCM URL (default: LCM_DEFAULT_URL)")
+    p.add_argument("--torque-noise-nm", type=float, default=TORQUE_NOISE_NM,
+                   help="white noise on each joint's external torque, N m (0: exact)")
     p.add_argument("--idle-s", type=float, default=30.0,
                    help="stop after this long without a hand message")
     run(p.parse_args())
