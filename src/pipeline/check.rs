@@ -4,7 +4,7 @@
 //! Check and build are one path (phd_targets::check / build), so a script
 //! checks for a target exactly when it builds for it.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use phd_compiler::check::robot::Capabilities;
 use phd_compiler::check::Against;
 use phd_compiler::diagnostics::{has_errors, Diagnostic};

@@ -2,7 +2,7 @@
 //! (for the workspace envelope the executor enforces) and an executor id
 //! for the control handshake.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use nalgebra::Vector3;
 use phd_kinematics::RobotModel;
 use phd_runtime::safety::Reach;

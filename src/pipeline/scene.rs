@@ -4,7 +4,7 @@
 //! values that put the tool at the task's start, pointing down, by this
 //! project's inverse kinematics of the URDF the peer simulates.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use phd_demo::PlacementOverride;
 use phd_eval::cell::Cell;
