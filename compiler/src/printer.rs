@@ -256,6 +256,10 @@ impl Printer {
                 out.push_str("speed ");
                 words::quantity(out, q);
             }),
+            SubtaskItem::Limit(l) => self.simple(comments, |out| {
+                out.push_str("limit distance ");
+                words::quantity(out, &l.distance);
+            }),
             SubtaskItem::Until(u) => self.statement(comments, |p| p.until(u)),
             SubtaskItem::Evidence(ev) => self.statement(comments, |p| p.evidence(ev)),
             SubtaskItem::Error => self.simple(comments, |out| out.push_str(UNPARSED)),

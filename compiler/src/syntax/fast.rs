@@ -504,6 +504,16 @@ impl Fast<'_, '_> {
                 }))
             }
             "evidence" => self.evidence().map(SubtaskItem::Evidence),
+            "limit" => {
+                let start = self.pos;
+                self.pos += 1;
+                self.kw("distance")?;
+                let distance = self.quantity()?;
+                Some(SubtaskItem::Limit(SubtaskLimit {
+                    distance,
+                    span: self.span(start),
+                }))
+            }
             "on" => self.recovery().map(SubtaskItem::Recovery),
             _ => None,
         }
