@@ -47,7 +47,7 @@ fn generated(n: usize) -> String {
              origin [1, 2, 3]) {{ stiffness x >= 0.8 N/mm, along = 1.2 N/mm\n force 6 N along normal \
              force 2 N into [0, 0, -1] }}\n comply in tool {{ }}\n path [[{i}.5, 0, 300], [182.5, 40, 214],] \
              mm in world buffer 2.5 mm\n path [] buffer 0\n move to [1, 2, 3] mm in part move along x\n \
-             move along [1, 0, 0]\n speed 20 mm/s\n until force along [1, 0, 0] > 3.1 N or distance >= 41 mm \
+             move along [1, 0, 0]\n speed 20 mm/s\n limit distance 120 mm\n until force along [1, 0, 0] > 3.1 N or distance >= 41 mm \
              or time < 2 s or within 1 mm of [1, 2, 3] mm or velocity <= 3 mm/s\n \
              evidence {{ demos 10, misalignment 1.5 deg, start [1, 2] mm, }}\n on failure {{ retract 10 mm \
              along -normal at 20 mm/s retract to start at 5 mm/s retract to [1, 2, 3] mm at 1 mm/s \
