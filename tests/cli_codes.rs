@@ -326,6 +326,15 @@ fn every_case_gives_its_code_first() {
         );
         assert!(!tmp.path().join("task.phd").is_file() || *code == "F0001" || *code == "F0003");
         insta::assert_snapshot!(format!("{code}_{name}"), err);
+        let explained = Command::new(env!("CARGO_BIN_EXE_phd"))
+            .args(["explain", code])
+            .output()
+            .expect("phd runs");
+        let text = String::from_utf8_lossy(&explained.stdout);
+        assert!(
+            text.starts_with(&format!("{code}: ")),
+            "phd explain {code}: {text}"
+        );
     }
 }
 
