@@ -108,9 +108,17 @@ fn main() {
         let limits = Limits {
             hang: Duration::from_secs(10),
             on_hang: &hang,
-            progress_every: if fam == "csv" { 100 } else { 10_000 },
+            progress_every: if fam == "csv" { 20 } else { 1_000 },
         };
+        // Failures are printed and saved as they come, so a run cut short
+        // keeps them.
+        let mut shown = 0;
         let report = run(&*f, seed, a.first..a.first + a.cases, &limits, |r| {
+            for f in &r.failures[shown..] {
+                eprintln!("{fam} case {}: {}", f.case, f.what);
+                save(fam, seed, f.case, &f.input);
+            }
+            shown = r.failures.len();
             eprintln!(
                 "{fam}: {} cases, {:.1}/s, {} failures, slowest {:.3} s (case {})",
                 r.cases,
