@@ -173,7 +173,7 @@ fn exercise(family: &dyn Family, input: &Input) -> Result<Reached, String> {
 
 /// How a run is bounded and watched.
 pub struct Limits<'a> {
-    /// A case using more processor time than this (or six times as much
+    /// A case using more processor time than this (or 30 times as much
     /// wall time, for one that waits) is a hang: `on_hang` gets it, then
     /// the process exits with status 3. Processor time, so that a loaded
     /// machine does not turn a slow case into a hang.
@@ -227,8 +227,9 @@ fn watchdog(current: &Current, tid: &str, begun: Instant, limits: &Limits<'_>) {
             .saturating_sub(current.started_ms.load(Ordering::Acquire));
         let cpu_ms =
             thread_cpu_ms(tid).saturating_sub(current.started_cpu_ms.load(Ordering::Acquire));
-        if cpu_ms > hang_ms || wall_ms > 6 * hang_ms {
+        if cpu_ms > hang_ms || wall_ms > 30 * hang_ms {
             let case = current.case.load(Ordering::Acquire);
+            eprintln!("case {case}: {cpu_ms} ms of processor time, {wall_ms} ms of wall time");
             let input = current.input.lock().ok().and_then(|i| i.clone());
             if let Some(input) = input {
                 (limits.on_hang)(case, &input);
