@@ -208,7 +208,7 @@ pub fn run(
         .map(|f| f as &phd_eval::TrialFn<'_, anyhow::Error>);
     let (mut report, timing) = evaluate_with(&evaluation, &task, replay_fn, progress)?;
     report.engine = Some(format!(
-        "drake {} (runtime/peers/drake_iiwa.py, lock-step over a pipe; driver model {})",
+        "drake {} (runtime/peers/drake_iiwa.py, lock-step over a pipe, one peer per trial; driver model {}); the forces judged are the driver's wrench estimate from joint_torque_external at the world's sensor rate, Drake's ContactResults on the tool (every 1 ms step) are each trial's `engine`",
         drake.arm.name(),
         setup.model.name()
     ));

@@ -1,13 +1,18 @@
 //! Drake's arm messages (package `drake`, runtime/lcm/drake/*.lcm): the
 //! status and command of drake-iiwa-driver and drake-franka-driver, whose
-//! field lists are those of the pinned wheel `drake==1.51.1`. Like the
-//! `phd` types, each codec is written by hand beside a [`Schema`] from which
-//! the fingerprint is computed; tests/drake_types.rs checks both against
-//! the wheel's Python modules.
+//! field lists are those of the pinned wheel `drake==1.51.1`. Each type is
+//! its [`Schema`] (from which the fingerprint is computed) and one
+//! schema-driven codec writes and reads every one of them ([`encode`],
+//! [`Members`]): a message only lists its members in the schema's order.
+//! tests/drake_types.rs checks the bytes both ways against the wheel's
+//! Python modules.
 //!
-//! The joint arrays of one message share one length (`num_joints`):
-//! encoding a message whose arrays differ in length is a programming error
+//! A count member (`num_joints`) is not held in the message: it is the
+//! length of the arrays it sizes, which must agree: encoding a message
+//! whose arrays sized by one count differ in length is a programming error
 //! and panics.
+
+use std::borrow::Cow;
 
 use crate::messages::{DecodeError, Dim, Field, FieldType, Message, Reader, Schema, Writer};
 
@@ -30,18 +35,143 @@ const fn array(name: &'static str, count: &'static [Dim]) -> Field {
 
 const NUM_JOINTS: &[Dim] = &[Dim::Var("num_joints")];
 
-/// The shared length of a message's joint arrays.
-fn count_of(type_name: &str, arrays: &[&[f64]]) -> i32 {
-    let n = arrays.first().map_or(0, |a| a.len());
-    assert!(
-        arrays.iter().all(|a| a.len() == n),
-        "{type_name}: joint arrays of different lengths"
-    );
-    i32::try_from(n).expect("fewer than 2^31 joints")
+/// One member's value, as the codec writes and reads it.
+#[derive(Debug, Clone, PartialEq)]
+enum Value<'a> {
+    I8(i8),
+    I64(i64),
+    F64(f64),
+    F64s(Cow<'a, [f64]>),
 }
 
-fn len_i32(values: &[f64]) -> i32 {
-    i32::try_from(values.len()).expect("fewer than 2^31 joints")
+fn doubles(values: &[f64]) -> Value<'_> {
+    Value::F64s(Cow::Borrowed(values))
+}
+
+/// The count an array of `field` is sized by, if it is one.
+fn sized_by(field: &Field) -> Option<&'static str> {
+    match field.dims {
+        [Dim::Var(count)] => Some(count),
+        _ => None,
+    }
+}
+
+/// A member that only counts a later array's elements.
+fn is_count(schema: &Schema, field: &Field) -> bool {
+    schema
+        .fields
+        .iter()
+        .any(|f| sized_by(f) == Some(field.name))
+}
+
+/// The shared length of the arrays `count` sizes, among `values` (the
+/// schema's members less its counts, in order).
+fn count_of(schema: &Schema, count: &str, values: &[Value<'_>]) -> i32 {
+    let members = schema.fields.iter().filter(|f| !is_count(schema, f));
+    let lengths: Vec<usize> = members
+        .zip(values)
+        .filter(|(f, _)| sized_by(f) == Some(count))
+        .map(|(_, v)| match v {
+            Value::F64s(a) => a.len(),
+            other => panic!("{}: {count} sizes {other:?}", schema.type_name),
+        })
+        .collect();
+    let n = lengths.first().copied().unwrap_or(0);
+    assert!(
+        lengths.iter().all(|&l| l == n),
+        "{}: arrays sized by {count} of different lengths",
+        schema.type_name
+    );
+    i32::try_from(n).expect("fewer than 2^31 elements")
+}
+
+/// Writes `values` (the schema's members less its counts, in the schema's
+/// order) as `schema` lays them out, each count from its arrays.
+fn encode(schema: &Schema, values: &[Value<'_>], w: &mut Writer) {
+    let mut next = values.iter();
+    for field in schema.fields {
+        if is_count(schema, field) {
+            w.i32(count_of(schema, field.name, values));
+            continue;
+        }
+        match (field.ty, next.next()) {
+            (FieldType::Primitive("int8_t"), Some(Value::I8(v))) => w.i8(*v),
+            (FieldType::Primitive("int64_t"), Some(Value::I64(v))) => w.i64(*v),
+            (FieldType::Primitive("double"), Some(Value::F64(v))) => w.f64(*v),
+            (FieldType::Primitive("double"), Some(Value::F64s(a))) => w.f64s(a),
+            (ty, v) => panic!("{}.{}: {ty:?} given {v:?}", schema.type_name, field.name),
+        }
+    }
+}
+
+/// A decoded message's members (less its counts) in the schema's order,
+/// taken one by one into the message's fields.
+struct Members {
+    type_name: &'static str,
+    values: std::vec::IntoIter<Value<'static>>,
+}
+
+impl Members {
+    /// Reads every member `schema` lays out.
+    fn decode(schema: &'static Schema, r: &mut Reader<'_>) -> Result<Members, DecodeError> {
+        let mut counts: Vec<(&str, i32)> = Vec::new();
+        let mut values = Vec::new();
+        for field in schema.fields {
+            if is_count(schema, field) {
+                counts.push((field.name, r.i32()?));
+                continue;
+            }
+            values.push(match (field.ty, sized_by(field)) {
+                (FieldType::Primitive("int8_t"), None) => Value::I8(r.i8()?),
+                (FieldType::Primitive("int64_t"), None) => Value::I64(r.i64()?),
+                (FieldType::Primitive("double"), None) => Value::F64(r.f64()?),
+                (FieldType::Primitive("double"), Some(count)) => {
+                    let n = counts.iter().find(|(c, _)| *c == count).map_or(0, |c| c.1);
+                    Value::F64s(Cow::Owned(r.f64_array(count, n)?))
+                }
+                (ty, _) => panic!("{}.{}: no codec for {ty:?}", schema.type_name, field.name),
+            });
+        }
+        Ok(Members {
+            type_name: schema.type_name,
+            values: values.into_iter(),
+        })
+    }
+
+    fn next(&mut self) -> Value<'static> {
+        let type_name = self.type_name;
+        self.values
+            .next()
+            .unwrap_or_else(|| panic!("{type_name}: fewer members than fields"))
+    }
+
+    fn i8(&mut self) -> i8 {
+        match self.next() {
+            Value::I8(v) => v,
+            other => panic!("{}: expected an int8_t, not {other:?}", self.type_name),
+        }
+    }
+
+    fn i64(&mut self) -> i64 {
+        match self.next() {
+            Value::I64(v) => v,
+            other => panic!("{}: expected an int64_t, not {other:?}", self.type_name),
+        }
+    }
+
+    fn f64(&mut self) -> f64 {
+        match self.next() {
+            Value::F64(v) => v,
+            other => panic!("{}: expected a double, not {other:?}", self.type_name),
+        }
+    }
+
+    fn f64s(&mut self) -> Vec<f64> {
+        match self.next() {
+            Value::F64s(v) => v.into_owned(),
+            other => panic!("{}: expected a double array, not {other:?}", self.type_name),
+        }
+    }
 }
 
 /// `drake.lcmt_iiwa_status`, on `IIWA_STATUS`.
@@ -93,26 +223,22 @@ impl Message for IiwaStatus {
     const SCHEMA: &'static Schema = &IIWA_STATUS_SCHEMA;
 
     fn encode_members(&self, w: &mut Writer) {
-        let arrays = self.arrays();
-        w.i64(self.utime);
-        w.i32(count_of(Self::SCHEMA.type_name, &arrays));
-        for a in arrays {
-            w.f64s(a);
-        }
+        let mut values = vec![Value::I64(self.utime)];
+        values.extend(self.arrays().map(doubles));
+        encode(Self::SCHEMA, &values, w);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
-        let utime = r.i64()?;
-        let n = r.i32()?;
+        let mut m = Members::decode(Self::SCHEMA, r)?;
         Ok(IiwaStatus {
-            utime,
-            joint_position_measured: r.f64_array("num_joints", n)?,
-            joint_velocity_estimated: r.f64_array("num_joints", n)?,
-            joint_position_commanded: r.f64_array("num_joints", n)?,
-            joint_position_ipo: r.f64_array("num_joints", n)?,
-            joint_torque_measured: r.f64_array("num_joints", n)?,
-            joint_torque_commanded: r.f64_array("num_joints", n)?,
-            joint_torque_external: r.f64_array("num_joints", n)?,
+            utime: m.i64(),
+            joint_position_measured: m.f64s(),
+            joint_velocity_estimated: m.f64s(),
+            joint_position_commanded: m.f64s(),
+            joint_position_ipo: m.f64s(),
+            joint_torque_measured: m.f64s(),
+            joint_torque_commanded: m.f64s(),
+            joint_torque_external: m.f64s(),
         })
     }
 }
@@ -154,22 +280,20 @@ impl Message for IiwaCommand {
     const SCHEMA: &'static Schema = &IIWA_COMMAND_SCHEMA;
 
     fn encode_members(&self, w: &mut Writer) {
-        w.i64(self.utime);
-        w.i32(len_i32(&self.joint_position));
-        w.f64s(&self.joint_position);
-        w.i32(len_i32(&self.joint_torque));
-        w.f64s(&self.joint_torque);
+        let values = [
+            Value::I64(self.utime),
+            doubles(&self.joint_position),
+            doubles(&self.joint_torque),
+        ];
+        encode(Self::SCHEMA, &values, w);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
-        let utime = r.i64()?;
-        let n = r.i32()?;
-        let joint_position = r.f64_array("num_joints", n)?;
-        let m = r.i32()?;
+        let mut m = Members::decode(Self::SCHEMA, r)?;
         Ok(IiwaCommand {
-            utime,
-            joint_position,
-            joint_torque: r.f64_array("num_torques", m)?,
+            utime: m.i64(),
+            joint_position: m.f64s(),
+            joint_torque: m.f64s(),
         })
     }
 }
@@ -237,35 +361,33 @@ impl Message for PandaStatus {
     const SCHEMA: &'static Schema = &PANDA_STATUS_SCHEMA;
 
     fn encode_members(&self, w: &mut Writer) {
-        let arrays = self.arrays();
-        w.i64(self.utime);
-        w.i32(count_of(Self::SCHEMA.type_name, &arrays));
-        for a in arrays {
-            w.f64s(a);
-        }
-        w.f64(self.control_command_success_rate);
-        w.i8(self.robot_mode);
-        w.i64(self.robot_utime);
-        w.i8(self.control_mode);
+        let mut values = vec![Value::I64(self.utime)];
+        values.extend(self.arrays().map(doubles));
+        values.extend([
+            Value::F64(self.control_command_success_rate),
+            Value::I8(self.robot_mode),
+            Value::I64(self.robot_utime),
+            Value::I8(self.control_mode),
+        ]);
+        encode(Self::SCHEMA, &values, w);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
-        let utime = r.i64()?;
-        let n = r.i32()?;
+        let mut m = Members::decode(Self::SCHEMA, r)?;
         Ok(PandaStatus {
-            utime,
-            joint_position: r.f64_array("num_joints", n)?,
-            joint_position_desired: r.f64_array("num_joints", n)?,
-            joint_velocity: r.f64_array("num_joints", n)?,
-            joint_velocity_desired: r.f64_array("num_joints", n)?,
-            joint_acceleration_desired: r.f64_array("num_joints", n)?,
-            joint_torque: r.f64_array("num_joints", n)?,
-            joint_torque_desired: r.f64_array("num_joints", n)?,
-            joint_torque_external: r.f64_array("num_joints", n)?,
-            control_command_success_rate: r.f64()?,
-            robot_mode: r.i8()?,
-            robot_utime: r.i64()?,
-            control_mode: r.i8()?,
+            utime: m.i64(),
+            joint_position: m.f64s(),
+            joint_position_desired: m.f64s(),
+            joint_velocity: m.f64s(),
+            joint_velocity_desired: m.f64s(),
+            joint_acceleration_desired: m.f64s(),
+            joint_torque: m.f64s(),
+            joint_torque_desired: m.f64s(),
+            joint_torque_external: m.f64s(),
+            control_command_success_rate: m.f64(),
+            robot_mode: m.i8(),
+            robot_utime: m.i64(),
+            control_mode: m.i8(),
         })
     }
 }
@@ -315,32 +437,24 @@ impl Message for PandaCommand {
     const SCHEMA: &'static Schema = &PANDA_COMMAND_SCHEMA;
 
     fn encode_members(&self, w: &mut Writer) {
-        w.i64(self.utime);
-        for a in [
-            &self.joint_position,
-            &self.joint_velocity,
-            &self.joint_torque,
-        ] {
-            w.i32(len_i32(a));
-            w.f64s(a);
-        }
-        w.i8(self.control_mode_expected);
+        let values = [
+            Value::I64(self.utime),
+            doubles(&self.joint_position),
+            doubles(&self.joint_velocity),
+            doubles(&self.joint_torque),
+            Value::I8(self.control_mode_expected),
+        ];
+        encode(Self::SCHEMA, &values, w);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
-        let utime = r.i64()?;
-        let n = r.i32()?;
-        let joint_position = r.f64_array("num_joint_position", n)?;
-        let n = r.i32()?;
-        let joint_velocity = r.f64_array("num_joint_velocity", n)?;
-        let n = r.i32()?;
-        let joint_torque = r.f64_array("num_joint_torque", n)?;
+        let mut m = Members::decode(Self::SCHEMA, r)?;
         Ok(PandaCommand {
-            utime,
-            joint_position,
-            joint_velocity,
-            joint_torque,
-            control_mode_expected: r.i8()?,
+            utime: m.i64(),
+            joint_position: m.f64s(),
+            joint_velocity: m.f64s(),
+            joint_torque: m.f64s(),
+            control_mode_expected: m.i8(),
         })
     }
 }
@@ -372,18 +486,22 @@ impl Message for SchunkWsgStatus {
     const SCHEMA: &'static Schema = &SCHUNK_WSG_STATUS_SCHEMA;
 
     fn encode_members(&self, w: &mut Writer) {
-        w.i64(self.utime);
-        w.f64(self.actual_position_mm);
-        w.f64(self.actual_force);
-        w.f64(self.actual_speed_mm_per_s);
+        let values = [
+            Value::I64(self.utime),
+            Value::F64(self.actual_position_mm),
+            Value::F64(self.actual_force),
+            Value::F64(self.actual_speed_mm_per_s),
+        ];
+        encode(Self::SCHEMA, &values, w);
     }
 
     fn decode_members(r: &mut Reader<'_>) -> Result<Self, DecodeError> {
+        let mut m = Members::decode(Self::SCHEMA, r)?;
         Ok(SchunkWsgStatus {
-            utime: r.i64()?,
-            actual_position_mm: r.f64()?,
-            actual_force: r.f64()?,
-            actual_speed_mm_per_s: r.f64()?,
+            utime: m.i64(),
+            actual_position_mm: m.f64(),
+            actual_force: m.f64(),
+            actual_speed_mm_per_s: m.f64(),
         })
     }
 }
@@ -407,6 +525,35 @@ mod tests {
         ] {
             assert_eq!(base_hash(schema), base, "{}", schema.type_name);
         }
+    }
+
+    #[test]
+    #[should_panic(expected = "arrays sized by num_joints of different lengths")]
+    fn joint_arrays_of_different_lengths_are_a_programming_error() {
+        let status = IiwaStatus {
+            joint_position_measured: vec![0.0; 7],
+            ..IiwaStatus::default()
+        };
+        status.encode();
+    }
+
+    /// Every count is written from the arrays it sizes, in its place.
+    #[test]
+    fn counts_come_from_the_arrays_they_size() {
+        let command = PandaCommand {
+            utime: 1,
+            joint_position: vec![0.5; 2],
+            joint_velocity: Vec::new(),
+            joint_torque: vec![0.25; 3],
+            control_mode_expected: 4,
+        };
+        let bytes = command.encode();
+        let at = |offset: usize| i32::from_be_bytes(bytes[offset..offset + 4].try_into().unwrap());
+        // fingerprint 8, utime 8, then num_joint_position, 2 doubles,
+        // num_joint_velocity, num_joint_torque, 3 doubles, the mode.
+        assert_eq!((at(16), at(36), at(40)), (2, 0, 3));
+        assert_eq!(bytes.len(), 16 + 4 + 16 + 4 + 4 + 24 + 1);
+        assert_eq!(PandaCommand::decode(&bytes).unwrap(), command);
     }
 
     #[test]
