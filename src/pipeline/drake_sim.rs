@@ -1,7 +1,7 @@
 //! `phd sim --engine drake`: the Monte Carlo of [`super::evaluate`] on the
 //! Drake peer instead of phd-sim. Each trial draws its workpiece as `phd
 //! sim` draws it (the same cell, range and seeds), exports that scene
-//! ([`super::scene::export_in`]), starts a peer on it in lock-step over a
+//! ([`super::scene::scene_at`]), starts a peer on it in lock-step over a
 //! pipe ([`PipePeer`]) and runs the runtime's arm driver and the executor
 //! against it ([`phd_eval::arm_trial`]); the replay baseline is replayed on
 //! the same arm through the same driver. Success is phd-eval's definition,
@@ -24,7 +24,7 @@ use std::process::Stdio;
 
 use super::drake_peer::{PeerArm, PeerRun, PipePeer};
 use super::evaluate::{prepare, Evaluated, SimOptions};
-use super::scene::{export_in, SceneRequest};
+use super::scene::{scene_at, ArmModel};
 
 /// The arm and how to reach its peer.
 #[derive(Debug, Clone)]
@@ -80,17 +80,16 @@ impl TrialSetup<'_> {
         misalignment: &Misalignment,
         trial: impl FnOnce(&mut ArmDriver, &mut PipePeer) -> Result<TrialRecord, ArmLinkError>,
     ) -> Result<TrialRecord> {
-        let request = SceneRequest {
-            world: &cell.world.spec.name,
-            seed: 0,
-            placement: phd_demo::PlacementOverride::default(),
-            urdf: &self.drake.arm.model(),
+        let urdf = self.drake.arm.model();
+        let peer_model = RobotModel::parse(&std::fs::read_to_string(&urdf)?)
+            .map_err(|e| anyhow!("{}: {e}", urdf.display()))?;
+        let robot = ArmModel {
+            urdf: &urdf,
+            model: &peer_model,
             base: None,
             tip: None,
         };
-        let peer_model = RobotModel::parse(&std::fs::read_to_string(request.urdf)?)
-            .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
-        let scene = export_in(cell, misalignment, &peer_model, &request)?;
+        let scene = scene_at(&cell.world, misalignment, &cell.placement, &robot)?;
         let scene_path = self.scratch.join(format!("{tag}-{index}.scene.json"));
         std::fs::write(&scene_path, serde_json::to_string(&scene)?)?;
         let err_path = self.scratch.join(format!("{tag}-{index}.peer.err"));

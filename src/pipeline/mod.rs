@@ -5,7 +5,9 @@
 
 pub mod analyze;
 pub mod check;
+pub mod coded;
 pub mod demo;
+pub mod demo_set;
 pub mod demonstrate;
 pub mod drake_peer;
 pub mod drake_sim;
@@ -18,4 +20,6 @@ pub mod run;
 pub mod scene;
 pub mod sets;
 pub mod simulated_run;
+pub mod taught;
+pub mod teach;
 pub mod world;
