@@ -53,19 +53,21 @@ pub fn label_changes(truth: &GroundTruth) -> Vec<usize> {
         .collect()
 }
 
-/// For a label change at `at`: the nearest sample where contact begins
-/// (into a state with contact) or ends (into one without); `at` itself
-/// when the truth has no contact counts.
+/// For a label change at `at`: where its contact physically changed. A
+/// change into a state with contact is the touch itself (the label changes
+/// there, contact to contact too); one into free motion is where the
+/// contact ended, which the label follows by the samples the human takes
+/// to notice.
 pub fn physical_change(truth: &GroundTruth, at: usize) -> usize {
     let c = &truth.contact_count;
-    if c.len() <= at {
+    if c.len() <= at || c[at] > 0 {
         return at;
     }
-    let into = c[at] > 0;
-    (1..c.len())
-        .filter(|&k| (c[k] > 0) == into && (c[k - 1] > 0) != into)
-        .min_by_key(|&k| k.abs_diff(at))
-        .unwrap_or(at)
+    let mut k = at;
+    while k > 0 && c[k - 1] == 0 {
+        k -= 1;
+    }
+    k
 }
 
 /// Every recorded demonstration's boundaries: `recorded` is `phd record`'s
@@ -230,6 +232,9 @@ mod tests {
         assert_eq!(changes, vec![2, 7]);
         assert_eq!(physical_change(&t, 2), 2);
         assert_eq!(physical_change(&t, 7), 5);
+        // From one contact to another: the label change is the touch.
+        let t = truth(&[1, 1, 2, 2], &[1, 1, 2, 2]);
+        assert_eq!(physical_change(&t, 2), 2);
     }
 
     #[test]
