@@ -28,6 +28,12 @@ pub struct WorldSpec {
     /// Stiffness of the demonstrator's arm holding the gripper, N/mm.
     #[serde(default = "default_hand_stiffness")]
     pub hand_stiffness_n_per_mm: f64,
+    /// How widely the demonstrators' free routes vary: scales every free
+    /// path's via-point spread and wiggle (1 = as the phases say). People
+    /// who are told not to worry about unnecessary motion (thesis §2.3)
+    /// spread far more than the phases' nominal figures.
+    #[serde(default = "default_variability")]
+    pub variability: f64,
     pub noise: NoiseSpec,
     /// Names of the contact states; phases label samples by index.
     pub contact_states: Vec<String>,
@@ -67,6 +73,10 @@ fn default_gravity() -> [f64; 3] {
 }
 
 fn default_hand_stiffness() -> f64 {
+    1.0
+}
+
+fn default_variability() -> f64 {
     1.0
 }
 
@@ -213,7 +223,7 @@ impl World {
             } else {
                 format!("{message}: `{}`", shown.trim())
             };
-            WorldError::at(text, file, offset, message)
+            WorldError::syntax(text, file, offset, message)
         })?;
         let mut pieces = Vec::new();
         for (list, on_workpiece) in [(&spec.workpiece.pieces, true), (&spec.obstacles, false)] {
@@ -251,11 +261,23 @@ impl World {
                 return Err((name.into(), format!("must be a positive number, not {v}")));
             }
         }
-        if !(s.friction >= 0.0) {
-            return Err(("friction".into(), "must not be negative".into()));
+        if !(s.variability.is_finite() && s.variability >= 0.0) {
+            return Err((
+                "variability".into(),
+                format!("must be a number ≥ 0, not {}", s.variability),
+            ));
         }
-        if !(s.tool_mass_kg >= 0.0) {
-            return Err(("tool_mass_kg".into(), "must not be negative".into()));
+        if !(s.friction.is_finite() && s.friction >= 0.0) {
+            return Err(("friction".into(), "must be a finite number >= 0".into()));
+        }
+        if !(s.tool_mass_kg.is_finite() && s.tool_mass_kg >= 0.0) {
+            return Err((
+                "tool_mass_kg".into(),
+                format!("must be a finite number >= 0, not {}", s.tool_mass_kg),
+            ));
+        }
+        if !s.gravity_m_per_s2.iter().all(|g| g.is_finite()) {
+            return Err(("gravity_m_per_s2".into(), "must be finite numbers".into()));
         }
         let placements = std::iter::once(("placement".to_string(), &s.placement)).chain(
             s.placements
