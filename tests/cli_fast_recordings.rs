@@ -112,7 +112,10 @@ fn a_fast_recording_analyses_to_the_script_of_the_slow_one() {
         assert!(rows > 25 * rate_hz as usize, "{rows} rows");
         let fast = analyze(&dir, &tmp.path().join(format!("fast_{rate_hz}.phd")));
         let (fast_words, fast_numbers) = split(&fast);
-        assert_eq!(fast_words, slow_words, "at {rate_hz} Hz:\n{fast}\nvs 37 Hz:\n{slow}");
+        assert_eq!(
+            fast_words, slow_words,
+            "at {rate_hz} Hz:\n{fast}\nvs 37 Hz:\n{slow}"
+        );
         let worst = fast_numbers
             .iter()
             .zip(&slow_numbers)
@@ -125,6 +128,9 @@ fn a_fast_recording_analyses_to_the_script_of_the_slow_one() {
             .filter(|(f, s)| (*f - *s).abs() > (0.02 * s.abs()).max(2.0))
             .map(|(f, s)| format!("{f} vs {s}"))
             .collect();
-        assert!(off.is_empty(), "at {rate_hz} Hz: {off:?}\n{fast}\nvs\n{slow}");
+        assert!(
+            off.is_empty(),
+            "at {rate_hz} Hz: {off:?}\n{fast}\nvs\n{slow}"
+        );
     }
 }
