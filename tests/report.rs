@@ -308,7 +308,7 @@ fn bad_inputs_name_the_file_and_line() {
     assert_eq!(run.status.code(), Some(2));
     let err = String::from_utf8_lossy(&run.stderr);
     let task = dir.join("task.phd").display().to_string();
-    assert!(err.contains(&format!("{task}:3: E0201")), "{err}");
+    assert!(err.contains(&format!("error[E0201]: {task}:3:")), "{err}");
     // A valid script, but sim.json cut short.
     std::fs::write(
         dir.join("task.phd"),
