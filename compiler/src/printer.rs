@@ -18,7 +18,12 @@ pub const WIDTH: usize = 100;
 /// Prints a file. A tree with error nodes prints them as `/* unparsed */`;
 /// callers format only trees that parsed cleanly.
 pub fn print(file: &File) -> String {
-    let mut p = Printer::default();
+    // The canonical text runs about as long as the source it was parsed
+    // from: reserved once, a large file's output is not grown and copied.
+    let mut p = Printer {
+        out: String::with_capacity(file.span.end as usize * 9 / 8),
+        indent: 0,
+    };
     for c in &file.leading {
         p.line(&c.text);
     }

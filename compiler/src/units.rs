@@ -67,6 +67,28 @@ impl Unit {
         UNITS.iter().find(|u| u.1 == text).map(|u| u.0)
     }
 
+    /// The unit written `num` or `num/den`, without joining the two.
+    pub fn parse_parts(num: &str, den: Option<&str>) -> Option<Unit> {
+        let Some(den) = den else {
+            return Unit::parse(num);
+        };
+        let spelled = |s: &str| {
+            s.strip_prefix(num)
+                .and_then(|rest| rest.strip_prefix('/'))
+                .is_some_and(|rest| rest == den)
+        };
+        UNITS.iter().find(|u| spelled(u.1)).map(|u| u.0)
+    }
+
+    /// A unit's text as the AST keeps it: a known unit's static symbol.
+    pub fn text(num: &str, den: Option<&str>) -> std::borrow::Cow<'static, str> {
+        match (Unit::parse_parts(num, den), den) {
+            (Some(unit), _) => unit.symbol().into(),
+            (None, Some(den)) => [num, "/", den].concat().into(),
+            (None, None) => num.to_string().into(),
+        }
+    }
+
     fn row(self) -> &'static (Unit, &'static str, Dimension, f64) {
         &UNITS[self as usize]
     }

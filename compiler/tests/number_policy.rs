@@ -125,7 +125,7 @@ proptest! {
             Rounding::Up => prop_assert!(back >= v - slack && back - v <= s + slack, "{v} -> {back}"),
             Rounding::Down => prop_assert!(back <= v + slack && v - back <= s + slack, "{v} -> {back}"),
         }
-        prop_assert_eq!(q.unit.map(|u| u.text), m.unit().map(str::to_string));
+        prop_assert_eq!(q.unit.map(|u| u.text.into_owned()), m.unit().map(str::to_string));
     }
 
     #[test]

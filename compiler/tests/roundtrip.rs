@@ -45,12 +45,15 @@ fn number() -> impl Strategy<Value = f64> {
 }
 
 fn unit() -> impl Strategy<Value = Option<UnitName>> {
-    option::of((name(), option::of(name())).prop_map(|(a, b)| UnitName {
-        text: match b {
-            Some(b) => format!("{a}/{b}"),
-            None => a,
-        },
-        span: S,
+    option::of((name(), option::of(name())).prop_map(|(a, b)| {
+        UnitName {
+            text: match b {
+                Some(b) => format!("{a}/{b}"),
+                None => a,
+            }
+            .into(),
+            span: S,
+        }
     }))
 }
 

@@ -132,7 +132,7 @@ mod tests {
         Quantity {
             value,
             unit: Some(UnitName {
-                text: unit.into(),
+                text: unit.to_string().into(),
                 span: Span::DETACHED,
             }),
             span: Span::DETACHED,

@@ -10,9 +10,31 @@ use std::fmt::Write;
 pub fn number(out: &mut String, v: f64) {
     if v == 0.0 {
         out.push('0');
+    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+        integer(out, v as i64);
     } else {
         let _ = write!(out, "{v}");
     }
+}
+
+/// A whole number's digits, as `{}` writes the `f64` (most numbers in a
+/// script are whole: the shortest-decimal search is not needed for them).
+fn integer(out: &mut String, n: i64) {
+    if n < 0 {
+        out.push('-');
+    }
+    let mut digits = [0u8; 20];
+    let mut rest = n.unsigned_abs();
+    let mut i = digits.len();
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    digits[i..].iter().for_each(|&d| out.push(char::from(d)));
 }
 
 pub fn vector(out: &mut String, v: &Vector) {
@@ -174,4 +196,45 @@ pub fn nominal_force(out: &mut String, f: &NominalForce) {
         ForceMode::Into => " into ",
     });
     direction(out, &f.direction);
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    fn printed(v: f64) -> String {
+        let mut s = String::new();
+        super::number(&mut s, v);
+        s
+    }
+
+    proptest! {
+        /// The digit loop against Rust's own shortest-decimal `{}`.
+        #[test]
+        fn whole_numbers_print_as_rust_prints_them(n in -999_999_999_999_999i64..=999_999_999_999_999) {
+            let v = n as f64;
+            let want = if v == 0.0 { "0".to_string() } else { format!("{v}") };
+            prop_assert_eq!(printed(v), want);
+        }
+    }
+
+    #[test]
+    fn the_edges_of_the_whole_number_path() {
+        for v in [
+            1.0,
+            -1.0,
+            9.0,
+            10.0,
+            -10.0,
+            999_999_999_999_999.0,
+            1e15,
+            -1e15,
+            1e16,
+            0.5,
+            -2.25,
+        ] {
+            assert_eq!(printed(v), format!("{v}"), "{v}");
+        }
+        assert_eq!(printed(-0.0), "0");
+    }
 }

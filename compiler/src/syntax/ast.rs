@@ -7,6 +7,7 @@
 //! checker, not the parser, decides whether it is the right one.
 
 use super::span::Span;
+use std::borrow::Cow;
 
 /// A name, as written.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,9 +17,10 @@ pub struct Ident {
 }
 
 /// A unit as written after a number (`mm`, `N/mm`); resolved by the checker.
+/// A known unit's text is its static symbol: no allocation per quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UnitName {
-    pub text: String,
+    pub text: Cow<'static, str>,
     pub span: Span,
 }
 

@@ -22,7 +22,7 @@ pub fn ident(name: &str) -> Ident {
 /// The unit a measure is written in (`mm` for a length).
 pub fn unit(measure: Measure) -> Option<UnitName> {
     measure.unit().map(|text| UnitName {
-        text: text.to_string(),
+        text: text.into(),
         span: D,
     })
 }

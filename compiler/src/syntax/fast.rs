@@ -14,26 +14,51 @@
 //! end of its last.
 
 use super::ast::*;
-use super::lexer::Token;
+use super::lexer::{RawComment, Token, Tokens};
 use super::parser::is_keyword;
 use super::span::Span;
+use crate::diagnostics::Diagnostic;
 use chumsky::span::SimpleSpan;
 
-/// The task of a file that parses without errors, else `None`.
-pub(super) fn parse_clean(tokens: &[(Token<'_>, SimpleSpan)]) -> Option<Task> {
-    let mut p = Fast { tokens, pos: 0 };
+/// What the lexer gave besides tokens: comments and diagnostics.
+pub(super) type Aside<'s> = (Vec<RawComment<'s>>, Vec<Diagnostic>);
+
+/// The task of a file that parses without errors, with its comments and
+/// lexer diagnostics, else `None`.
+pub(super) fn parse_clean(source: &str) -> Option<(Task, Aside<'_>)> {
+    let mut p = Fast {
+        tokens: Tokens::new(source),
+        taken: Vec::with_capacity(256),
+        base: 0,
+        pos: 0,
+    };
     let task = p.task()?;
-    (p.pos == tokens.len()).then_some(task)
+    p.peek().is_none().then_some(())?;
+    Some((task, (p.tokens.comments, p.tokens.diagnostics)))
 }
 
-struct Fast<'a, 's> {
-    tokens: &'a [(Token<'s>, SimpleSpan)],
+/// Recursive descent over the tokens as the lexer gives them. Token `i`
+/// (counted from the file's start) is `taken[i - base]`: between the
+/// task's items the tokens before the last one are forgotten, so a large
+/// file is never held as tokens all at once.
+struct Fast<'s> {
+    tokens: Tokens<'s>,
+    taken: Vec<(Token<'s>, SimpleSpan)>,
+    base: usize,
     pos: usize,
 }
 
-impl<'s> Fast<'_, 's> {
-    fn peek(&self) -> Option<Token<'s>> {
-        self.tokens.get(self.pos).map(|t| t.0)
+impl<'s> Fast<'s> {
+    fn at(&self, i: usize) -> &(Token<'s>, SimpleSpan) {
+        &self.taken[i - self.base]
+    }
+
+    fn peek(&mut self) -> Option<Token<'s>> {
+        while self.pos - self.base >= self.taken.len() {
+            let next = self.tokens.next()?;
+            self.taken.push(next);
+        }
+        Some(self.at(self.pos).0)
     }
 
     fn bump(&mut self) -> Option<Token<'s>> {
@@ -44,8 +69,27 @@ impl<'s> Fast<'_, 's> {
 
     /// The span from the token at `start` to the last one taken.
     fn span(&self, start: usize) -> Span {
-        let end = self.tokens[self.pos.max(start + 1) - 1].1.end;
-        Span::new(self.tokens[start].1.start..end)
+        let end = self.at(self.pos.max(start + 1) - 1).1.end;
+        Span::new(self.at(start).1.start..end)
+    }
+
+    /// The span from byte `offset` to the end of the last token taken.
+    fn span_from(&self, offset: usize) -> Span {
+        Span::new(offset..self.at(self.pos - 1).1.end)
+    }
+
+    /// Where the next token starts, bytes.
+    fn offset(&mut self) -> Option<usize> {
+        self.peek()?;
+        Some(self.at(self.pos).1.start)
+    }
+
+    /// Forgets the tokens before the last one taken: no node still being
+    /// parsed starts there (its start is kept as an offset).
+    fn forget_taken(&mut self) {
+        let keep_from = self.pos.saturating_sub(1).max(self.base);
+        self.taken.drain(..keep_from - self.base);
+        self.base = keep_from;
     }
 
     /// Takes `token` if it is next.
@@ -66,13 +110,23 @@ impl<'s> Fast<'_, 's> {
     /// A word taken as a name: `any` lets keywords through.
     fn name(&mut self, any: bool) -> Option<Ident> {
         let start = self.pos;
+        let word = match self.peek()? {
+            Token::Word(w) if any || !is_keyword(w) => w,
+            _ => return None,
+        };
+        self.pos += 1;
+        Some(Ident {
+            name: word.to_string(),
+            span: self.span(start),
+        })
+    }
+
+    /// A word that is not a keyword, as written (a unit's part).
+    fn word(&mut self) -> Option<&'s str> {
         match self.peek()? {
-            Token::Word(w) if any || !is_keyword(w) => {
+            Token::Word(w) if !is_keyword(w) => {
                 self.pos += 1;
-                Some(Ident {
-                    name: w.to_string(),
-                    span: self.span(start),
-                })
+                Some(w)
             }
             _ => None,
         }
@@ -136,15 +190,12 @@ impl<'s> Fast<'_, 's> {
 
     fn unit(&mut self) -> Option<UnitName> {
         let start = self.pos;
-        let num = self.ident()?;
+        let num = self.word()?;
         let den = self.optional(|p| {
             p.expect(Token::Ctrl('/'))?;
-            p.ident()
+            p.word()
         });
-        let text = match den {
-            Some(d) => format!("{}/{}", num.name, d.name),
-            None => num.name,
-        };
+        let text = crate::units::Unit::text(num, den);
         Some(UnitName {
             text,
             span: self.span(start),
@@ -217,15 +268,30 @@ impl<'s> Fast<'_, 's> {
     }
 
     fn task(&mut self) -> Option<Task> {
-        let start = self.pos;
+        let start = self.offset()?;
         self.kw("task")?;
         let name = self.ident()?;
-        let body = self.block(Self::task_item)?;
+        let body = self.task_body()?;
         Some(Task {
             name,
             body,
-            span: self.span(start),
+            span: self.span_from(start),
         })
+    }
+
+    /// The task's `{ item* }` as [`Self::block`] parses it, the tokens of
+    /// each item forgotten once it is parsed.
+    fn task_body(&mut self) -> Option<Block<TaskItem>> {
+        let open = self.offset()?;
+        self.expect(Token::Ctrl('{'))?;
+        let mut items = Vec::new();
+        while !self.eat(Token::Ctrl('}')) {
+            self.forget_taken();
+            let at = self.pos;
+            let kind = self.task_item()?;
+            items.push(Item::new(kind, self.span(at)));
+        }
+        Some(Block::new(items, self.span_from(open)))
     }
 
     fn task_item(&mut self) -> Option<TaskItem> {
@@ -257,7 +323,7 @@ impl<'s> Fast<'_, 's> {
 }
 
 /// Statements inside the blocks, in the order of `parser.rs`.
-impl Fast<'_, '_> {
+impl Fast<'_> {
     fn limit(&mut self) -> Option<Limit> {
         let signal = match self.bump()? {
             Token::Word("force") => Signal::Force,

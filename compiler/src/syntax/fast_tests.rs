@@ -62,7 +62,7 @@ fn generated(n: usize) -> String {
 fn agree(source: &str) -> bool {
     let fast = parse_with(source, true);
     let reference = parse_with(source, false);
-    let took = super::fast::parse_clean(&lexer::lex(source).tokens).is_some();
+    let took = super::fast::parse_clean(source).is_some();
     assert_eq!(
         format!("{:?}", fast.file),
         format!("{:?}", reference.file),

@@ -72,77 +72,124 @@ enum Lexeme {
 
 /// Splits `source` into tokens and comments.
 pub fn lex(source: &str) -> Lexed<'_> {
-    // About a token per four bytes of script: reserved once, not grown
-    // (and copied) a dozen times on a large file.
-    let mut out = Lexed {
-        tokens: Vec::with_capacity(source.len() / 4),
-        ..Lexed::default()
-    };
-    let mut lexer = Lexeme::lexer(source);
-    // Consecutive bad characters make one report.
-    let mut bad: Option<std::ops::Range<usize>> = None;
-    while let Some(lexeme) = lexer.next() {
-        let range = lexer.span();
-        let Ok(lexeme) = lexeme else {
-            bad = Some(match bad.take() {
-                Some(b) if b.end == range.start => b.start..range.end,
-                Some(b) => {
-                    out.diagnostics.push(invalid(source, b));
-                    range
-                }
-                None => range,
-            });
-            continue;
-        };
-        if let Some(b) = bad.take() {
-            out.diagnostics.push(invalid(source, b));
+    // Scripts run about 3.5 bytes per token: reserved once, a large file's
+    // tokens are not grown (and copied) a dozen times.
+    let mut tokens = Tokens::new(source);
+    let mut all = Vec::with_capacity(source.len() / 3 + 16);
+    all.extend(tokens.by_ref());
+    Lexed {
+        tokens: all,
+        comments: tokens.comments,
+        diagnostics: tokens.diagnostics,
+    }
+}
+
+/// The tokens of `source` as they are lexed, comments and diagnostics
+/// kept aside: the hand-written parser takes a clean file's tokens from
+/// here one at a time instead of from a vector of the whole file's.
+pub struct Tokens<'src> {
+    lexer: logos::Lexer<'src, Lexeme>,
+    /// Consecutive bad characters make one report.
+    bad: Option<std::ops::Range<usize>>,
+    done: bool,
+    pub comments: Vec<RawComment<'src>>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl<'src> Tokens<'src> {
+    pub fn new(source: &'src str) -> Self {
+        Tokens {
+            lexer: Lexeme::lexer(source),
+            bad: None,
+            done: false,
+            comments: Vec::new(),
+            diagnostics: Vec::new(),
         }
-        let text = &source[range.clone()];
+    }
+
+    fn flush_bad(&mut self) {
+        if let Some(b) = self.bad.take() {
+            self.diagnostics.push(invalid(self.lexer.source(), b));
+        }
+    }
+
+    /// A lexeme that is a token as a token, else kept aside (`None`).
+    fn token(&mut self, lexeme: Lexeme) -> Option<(Token<'src>, SimpleSpan)> {
+        let range = self.lexer.span();
+        let text = self.lexer.slice();
         let span = SimpleSpan::from(range.clone());
-        match lexeme {
-            Lexeme::Word => out.tokens.push((Token::Word(text), span)),
-            Lexeme::Op => out.tokens.push((Token::Op(text), span)),
-            Lexeme::Ctrl => out
-                .tokens
-                .push((Token::Ctrl(text.chars().next().unwrap_or('?')), span)),
+        let token = match lexeme {
+            Lexeme::Word => Token::Word(text),
+            Lexeme::Op => Token::Op(text),
+            Lexeme::Ctrl => Token::Ctrl(text.chars().next().unwrap_or('?')),
             Lexeme::Number => match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => out.tokens.push((Token::Number(v), span)),
+                Ok(v) if v.is_finite() => Token::Number(v),
                 _ => {
-                    out.diagnostics.push(
-                        Diagnostic::error(
-                            Code::InvalidNumber,
-                            format!("number `{text}` is out of range"),
-                        )
-                        .with_label(span.into(), "not a finite 64-bit number")
-                        .with_help("write a number between about -1.8e308 and 1.8e308"),
-                    );
-                    out.tokens.push((Token::Number(0.0), span));
+                    self.diagnostics.push(out_of_range(text, span));
+                    Token::Number(0.0)
                 }
             },
-            Lexeme::LineComment => out.comments.push(RawComment {
-                kind: CommentKind::Line,
-                text: text.trim_end(),
-                span: span.into(),
-            }),
-            Lexeme::BlockComment => out.comments.push(RawComment {
-                kind: CommentKind::Block,
-                text,
-                span: span.into(),
-            }),
+            Lexeme::LineComment | Lexeme::BlockComment => {
+                let (kind, text) = match lexeme {
+                    Lexeme::LineComment => (CommentKind::Line, text.trim_end()),
+                    _ => (CommentKind::Block, text),
+                };
+                let span = span.into();
+                self.comments.push(RawComment { kind, text, span });
+                return None;
+            }
             Lexeme::UnterminatedComment => {
-                out.diagnostics.push(
+                self.diagnostics.push(
                     Diagnostic::error(Code::UnterminatedComment, "block comment is never closed")
                         .with_label(Span::new(range.start..range.start + 2), "opened here")
                         .with_help("close it with `*/`; block comments do not nest"),
                 );
-                return out;
+                self.done = true;
+                return None;
+            }
+        };
+        Some((token, span))
+    }
+}
+
+impl<'src> Iterator for Tokens<'src> {
+    type Item = (Token<'src>, SimpleSpan);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.done {
+            let Some(lexeme) = self.lexer.next() else {
+                self.done = true;
+                break;
+            };
+            let range = self.lexer.span();
+            let Ok(lexeme) = lexeme else {
+                self.bad = Some(match self.bad.take() {
+                    Some(b) if b.end == range.start => b.start..range.end,
+                    Some(b) => {
+                        self.diagnostics.push(invalid(self.lexer.source(), b));
+                        range
+                    }
+                    None => range,
+                });
+                continue;
+            };
+            self.flush_bad();
+            if let Some(token) = self.token(lexeme) {
+                return Some(token);
             }
         }
+        self.flush_bad();
+        None
     }
-    if let Some(b) = bad {
-        out.diagnostics.push(invalid(source, b));
-    }
-    out
+}
+
+fn out_of_range(text: &str, span: SimpleSpan) -> Diagnostic {
+    Diagnostic::error(
+        Code::InvalidNumber,
+        format!("number `{text}` is out of range"),
+    )
+    .with_label(span.into(), "not a finite 64-bit number")
+    .with_help("write a number between about -1.8e308 and 1.8e308")
 }
 
 fn invalid(source: &str, range: std::ops::Range<usize>) -> Diagnostic {

@@ -33,12 +33,16 @@ pub fn parse(source: &str) -> Parsed {
 /// Parses by the hand-written parser when it takes the file (`fast`), else
 /// by chumsky's with recovery and diagnostics.
 fn parse_with(source: &str, fast: bool) -> Parsed {
-    let lexed = lexer::lex(source);
-    let mut diagnostics = lexed.diagnostics;
-    let clean = fast.then(|| fast::parse_clean(&lexed.tokens)).flatten();
-    let task = match clean {
-        Some(task) => Some(task),
-        None => recovering_parse(&lexed.tokens, source, &mut diagnostics),
+    let clean = fast.then(|| fast::parse_clean(source)).flatten();
+    let (task, (comments, diagnostics)) = match clean {
+        Some((task, aside)) => (Some(task), aside),
+        None => {
+            // Lexed again, as a whole: chumsky's parser wants a slice.
+            let lexed = lexer::lex(source);
+            let mut diagnostics = lexed.diagnostics;
+            let task = recovering_parse(&lexed.tokens, source, &mut diagnostics);
+            (task, (lexed.comments, diagnostics))
+        }
     };
     let mut file = ast::File {
         leading: Vec::new(),
@@ -46,7 +50,7 @@ fn parse_with(source: &str, fast: bool) -> Parsed {
         trailing: Vec::new(),
         span: parser::file_span(source.len()),
     };
-    comments::attach(&mut file, &lexed.comments, source);
+    comments::attach(&mut file, &comments, source);
     Parsed { file, diagnostics }
 }
 

@@ -127,10 +127,7 @@ where
     ident()
         .then(ctrl('/').ignore_then(ident()).or_not())
         .map_with(|(num, den), e| UnitName {
-            text: match den {
-                Some(d) => format!("{}/{}", num.name, d.name),
-                None => num.name,
-            },
+            text: crate::units::Unit::text(&num.name, den.as_ref().map(|d| d.name.as_str())),
             span: sp(e.span()),
         })
         .labelled("unit")
