@@ -13,7 +13,7 @@ use phd_compiler::plan::{Plan, Supervision};
 use phd_demo::Misalignment;
 use phd_runtime::arm::run::arm_cycle;
 use phd_runtime::arm::ArmDriver;
-use phd_runtime::messages::{channels, ComplianceCommand, ComplianceFrame, Message, Pose};
+use phd_runtime::messages::{channels, Message};
 use phd_runtime::robot::Robot;
 use phd_runtime::safety::check_envelope;
 
@@ -152,16 +152,7 @@ pub fn arm_replay_trial(
         cycles += 1;
         let time_us = next_cycle(driver, arm)?;
         let t_s = cycles as f64 * dt_s;
-        let (reference_world, grip) = replay.at(t_s);
-        let command = ComplianceCommand {
-            time_us,
-            sequence: cycles as i64,
-            reference: Pose::at(cell.placement.to_base(reference_world.into())),
-            frame: ComplianceFrame::Base,
-            stiffness_n_per_mm: [replay_config.stiffness_n_per_mm; 3],
-            gripper_closed: grip,
-            ..ComplianceCommand::default()
-        };
+        let command = replay.command(replay_config, cell, cycles, time_us, t_s);
         driver.receive(channels::COMPLIANCE_COMMAND, &command.encode());
         let state = driver.step(time_us, dt_s);
         let mut sent = false;

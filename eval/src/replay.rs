@@ -103,6 +103,29 @@ impl Replay {
         self.state_starts_s.partition_point(|&s| s <= t_s)
     }
 
+    /// The command of control cycle `cycle` (at `t_s` after the start,
+    /// stamped `time_us`): the reference then, in the base frame of `cell`,
+    /// held by the replay's stiffness on every axis.
+    pub fn command(
+        &self,
+        replay_config: &ReplayConfig,
+        cell: &Cell,
+        cycle: u64,
+        time_us: i64,
+        t_s: f64,
+    ) -> ComplianceCommand {
+        let (reference_world, grip) = self.at(t_s);
+        ComplianceCommand {
+            time_us,
+            sequence: cycle as i64,
+            reference: Pose::at(cell.placement.to_base(reference_world.into())),
+            frame: ComplianceFrame::Base,
+            stiffness_n_per_mm: [replay_config.stiffness_n_per_mm; 3],
+            gripper_closed: grip,
+            ..ComplianceCommand::default()
+        }
+    }
+
     /// The world-frame reference and gripper at time `t_s` after the start
     /// (linear between samples, the last one held after the end).
     pub fn at(&self, t_s: f64) -> (Vector3<f64>, bool) {
@@ -270,21 +293,12 @@ pub fn replay_trial(
     while cycles < max_cycles {
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
-        let (reference_world, grip) = replay.at(cycles as f64 * dt_s);
-        let command = ComplianceCommand {
-            time_us,
-            sequence: cycles as i64,
-            reference: Pose::at(cell.placement.to_base(reference_world.into())),
-            frame: ComplianceFrame::Base,
-            stiffness_n_per_mm: [replay_config.stiffness_n_per_mm; 3],
-            gripper_closed: grip,
-            ..ComplianceCommand::default()
-        };
+        let t_s = cycles as f64 * dt_s;
+        let command = replay.command(replay_config, cell, cycles, time_us, t_s);
         robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
         let state = robot.step(time_us, dt_s);
         let force_n = Vector3::from(state.wrench.force_n).norm();
         peaks.observe(&state, dt_s);
-        let t_s = cycles as f64 * dt_s;
         states.observe(replay.state_at(t_s), t_s, &state);
         release.observe(&state);
         if let Some(reason) = check_envelope(&force_only, force_n, 0.0) {
