@@ -238,7 +238,7 @@ pub const CODES: &[CodeInfo] = &[
         "The target profile says what the robot can sense. A predicate on a quantity it cannot sense never fires. On the Movemaster a force (a predicate or a nominal force) needs a contact input along it, a velocity lowers only as the loss of the pressed contact, and otherwise only distance, a target region the motion ends in and (holding still) time end a subtask.",
         "until velocity along x < 5 mm/s on the Movemaster"),
     info(Code::ToolOffset, "M0002", "tool offset the controller cannot hold",
-        "`TL` takes a whole tool length in mm along the tool axis; an offset across the axis or a fraction would move the tool point somewhere else.",
+        "`TL` takes a whole tool length of 0 to 300 mm along the tool axis; an offset across the axis, a fraction or a length outside that range would move the tool point somewhere else or be rejected.",
         "tool gripper at [5, 0, 110.5] mm"),
     info(Code::StiffnessOutsideBounds, "M0003", "passive wrist stiffness outside the comply bounds",
         "A position-controlled robot cannot change its stiffness: the passive wrist must already satisfy the bounds the thesis derives (eq. 3.26, 3.29, 3.33), or the task can jam or lose contact.",

@@ -24,6 +24,9 @@ impl Hand {
 /// A pose in the controller's units: x, y, z mm, pitch, roll degrees.
 pub type Pose = [f64; 5];
 
+/// The tool lengths `TL` takes, mm (MOVEMASTER.md: `TL mm`, 0 to 300).
+pub const TOOL_LENGTH_MM: std::ops::RangeInclusive<i32> = 0..=300;
+
 /// One command. Mnemonics in comments; (U) marks commands that no real
 /// client was seen to send (MOVEMASTER.md §2).
 #[derive(Debug, Clone, PartialEq)]
@@ -44,7 +47,7 @@ pub enum Command {
     Where,
     /// `SP n`: speed level 0..9.
     Speed(u8),
-    /// `TL mm`: tool length (integer mm).
+    /// `TL mm`: tool length (integer mm, within [`TOOL_LENGTH_MM`]).
     ToolLength(i32),
     /// `GP s, r, t`: grip start force, retained force, start time.
     GripForce(u8, u8, u8),

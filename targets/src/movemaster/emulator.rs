@@ -5,7 +5,7 @@
 //! jump or move to something undefined, an unreachable position).
 //! [`super::execute`] runs what it accepts.
 
-use super::command::{parse_command, Command, SyntaxError, MNEMONICS};
+use super::command::{parse_command, Command, SyntaxError, MNEMONICS, TOOL_LENGTH_MM};
 use super::file::COMMENT;
 use super::reach::Arm;
 use crate::profile::Profile;
@@ -115,7 +115,10 @@ impl Checker<'_> {
         let max_line = p.memory.max_line_number;
         match c {
             Command::Speed(n) => self.range("speed level", *n, 0, 9),
-            Command::ToolLength(mm) => self.range("tool length (mm)", *mm, 0, 300),
+            Command::ToolLength(mm) => {
+                let (lo, hi) = TOOL_LENGTH_MM.into_inner();
+                self.range("tool length (mm)", *mm, lo, hi)
+            }
             Command::GripForce(s, r, t) => {
                 self.range("grip start force", *s, 0, 15);
                 self.range("grip retained force", *r, 0, 15);

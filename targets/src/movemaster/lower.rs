@@ -5,7 +5,7 @@
 //! passive wrist pressed to its nominal force. What the robot cannot do is
 //! a diagnostic, never dropped.
 
-use super::command::{Command, Hand, Pose};
+use super::command::{Command, Hand, Pose, TOOL_LENGTH_MM};
 use super::reach::Arm;
 use super::recovery::{returns_to_start, Pending};
 use crate::profile::{Profile, StepLowering};
@@ -525,6 +525,20 @@ pub fn lower(
                 ),
             )
             .with_help("`TL` takes whole millimetres along the flange z axis: use [0, 0, L] mm"),
+        ));
+    } else if !TOOL_LENGTH_MM.contains(&tool_length_mm) {
+        l.diagnostics.push(at_first(
+            Diagnostic::error(
+                Code::ToolOffset,
+                format!(
+                    "the tool length {tool_length_mm} mm is outside the controller's `TL` range"
+                ),
+            )
+            .with_help(format!(
+                "`TL` takes {} to {} mm along the flange z axis",
+                TOOL_LENGTH_MM.start(),
+                TOOL_LENGTH_MM.end()
+            )),
         ));
     }
     let g = &profile.grip;
