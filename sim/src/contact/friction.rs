@@ -131,8 +131,10 @@ fn slide_on_face(values: &Vector2<f64>, vectors: &Matrix2<f64>, g: &Vec3, c: f64
         let u = values * s + Vector2::repeat(c);
         let psi = w[0] / (u[0] * u[0]) + w[1] / (u[1] * u[1]);
         let dpsi = -2.0 * (w[0] * values[0] / u[0].powi(3) + w[1] * values[1] / u[1].powi(3));
-        let f = psi.powf(-0.5) - 1.0;
-        let df = -0.5 * psi.powf(-1.5) * dpsi;
+        // ψ^(-1/2) and ψ^(-3/2) by one square root (powf was 7 % of a step).
+        let r = psi.sqrt().recip();
+        let f = r - 1.0;
+        let df = -0.5 * r * r * r * dpsi;
         let next = s - f / df;
         if next <= s || next.is_nan() {
             break; // converged from below (concave, increasing)
