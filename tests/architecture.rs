@@ -5,7 +5,7 @@
 //! or the evaluation.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 use serde_json::Value;
 
@@ -18,6 +18,9 @@ fn normal_dependency_graph() -> BTreeMap<String, BTreeSet<String>> {
         .args(["metadata", "--format-version", "1", "--offline"])
         .args(["--filter-platform", &host_triple()])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
+        // cargo may run `rustc -` for target information, which reads
+        // stdin: the test's own stdin (a terminal, a pipe) is not its input.
+        .stdin(Stdio::null())
         .output()
         .expect("cargo metadata runs");
     assert!(
@@ -62,6 +65,7 @@ fn normal_dependency_graph() -> BTreeMap<String, BTreeSet<String>> {
 fn host_triple() -> String {
     let out = Command::new("rustc")
         .arg("-vV")
+        .stdin(Stdio::null())
         .output()
         .expect("rustc -vV runs");
     let text = String::from_utf8(out.stdout).expect("rustc -vV is UTF-8");
