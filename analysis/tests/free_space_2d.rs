@@ -11,7 +11,9 @@ use phd_analysis::free_space::{
     analyse_planar, FreeMotionConfig, FreeSpaceError, NoiseModel, PlanarAnalysis,
 };
 
-type P2 = [f64; 2];
+use support::plane::{d, length, seg_point, P2};
+
+mod support;
 
 fn config(buffer_mm: f64) -> FreeMotionConfig {
     FreeMotionConfig {
@@ -27,16 +29,8 @@ fn analysis(buffer_mm: f64) -> (fixtures::Fixture, PlanarAnalysis) {
     (f, a)
 }
 
-fn d(a: P2, b: P2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
 fn cross(o: P2, a: P2, b: P2) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-}
-
-fn len2(p: &[P2]) -> f64 {
-    p.windows(2).map(|w| d(w[0], w[1])).sum()
 }
 
 /// Segments cross at a point interior to both (strictly).
@@ -48,17 +42,6 @@ fn proper_cross(a: P2, b: P2, c: P2, e: P2) -> bool {
     let eps = 1e-12 * (1.0 + d(a, b) * d(c, e));
     ((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps))
         && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps))
-}
-
-fn seg_point(p: P2, a: P2, b: P2) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let l2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    d(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
 }
 
 fn inside_or_on(p: P2, poly: &[P2]) -> bool {
@@ -157,7 +140,7 @@ fn path_matches_brute_force_visibility_graph() {
         let f = fixture_2d(10, 600, seed, &[2, 5], &[]);
         let a = analyse_planar(&f.demos, &config(buffer)).expect("the fixture is consistent");
         let reference = reference_length(&a.buffered.polygon, a.region.start, a.region.target);
-        let got = len2(&a.path);
+        let got = length(&a.path);
         assert!(
             ((got - reference) / reference).abs() <= 1e-6,
             "seed {seed}, buffer {buffer}: funnel {got} mm, visibility graph {reference} mm"
@@ -177,9 +160,9 @@ fn path_is_shorter_than_every_demonstration() {
             length3(truth)
         );
         assert!(
-            path < len2(fitted),
+            path < length(fitted),
             "path {path} vs fitted demo {}",
-            len2(fitted)
+            length(fitted)
         );
     }
     assert!(path < a.plan.evidence.shortest_demo_mm);

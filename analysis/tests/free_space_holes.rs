@@ -14,27 +14,9 @@ use phd_analysis::free_space::{analyse_planar, FreeMotionConfig};
 use phd_analysis::segmentation::{segment, SegmentationOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use support::plane::{d, length, seg_point, P2};
 
-type P2 = [f64; 2];
-
-fn d(a: P2, b: P2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
-fn length(p: &[P2]) -> f64 {
-    p.windows(2).map(|w| d(w[0], w[1])).sum()
-}
-
-fn seg_point(p: P2, a: P2, b: P2) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let l2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if l2 > 0.0 {
-        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    d(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
-}
+mod support;
 
 fn ring_distance(p: P2, ring: &[P2]) -> f64 {
     (0..ring.len())

@@ -36,7 +36,6 @@ pub fn print(file: &File) -> String {
     p.out
 }
 
-#[derive(Default)]
 struct Printer {
     out: String,
     indent: usize,

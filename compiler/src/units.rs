@@ -68,7 +68,7 @@ impl Unit {
     }
 
     /// The unit written `num` or `num/den`, without joining the two.
-    pub fn parse_parts(num: &str, den: Option<&str>) -> Option<Unit> {
+    fn parse_parts(num: &str, den: Option<&str>) -> Option<Unit> {
         let Some(den) = den else {
             return Unit::parse(num);
         };

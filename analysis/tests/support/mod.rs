@@ -2,6 +2,8 @@
 //! `mod support;` and uses only some of it).
 #![allow(dead_code)]
 
+pub mod plane;
+
 use nalgebra::Vector3;
 use phd_demo::{Demonstration, GroundTruth, Sample};
 
