@@ -3,13 +3,15 @@
 //! never through a symbolic link, never over a file the command read,
 //! never over an existing file or into a used folder without `--force`,
 //! and with the permissions the umask gives a new file (an existing file
-//! replaced keeps its own).
+//! replaced keeps its own). A character device or a named pipe
+//! (`/dev/null`, a FIFO) is written into, never replaced: a rename over
+//! it would put a regular file where the device was.
 
 use super::coded::{fail, Coded};
 use anyhow::Result;
 use phd_compiler::diagnostics::Code;
 use std::io::Write;
-use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
 /// What an output may replace.
@@ -67,6 +69,16 @@ pub fn check_output(path: &Path, policy: &Overwrite) -> Result<()> {
     if meta.is_dir() {
         return fail(Code::FileIsFolder, path.display(), "a folder, not a file");
     }
+    if is_stream(&meta) {
+        return Ok(());
+    }
+    if !meta.is_file() {
+        return fail(
+            Code::FileUnwritable,
+            path.display(),
+            "neither a regular file, a character device nor a named pipe",
+        );
+    }
     if policy.inputs.iter().any(|input| same_file(&meta, input)) {
         return fail(
             Code::FileIsInput,
@@ -115,6 +127,9 @@ pub fn write_output(path: &Path, contents: &str, policy: &Overwrite) -> Result<(
 /// less the umask (the temporary file is opened with it); a replaced one
 /// keeps its permissions.
 pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
+    if std::fs::metadata(path).is_ok_and(|m| is_stream(&m)) {
+        return write_into_stream(path, contents);
+    }
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -147,6 +162,30 @@ pub fn write_atomically(path: &Path, contents: &str) -> Result<()> {
         let _ = std::os::unix::fs::fchown(tmp.as_file(), Some(meta.uid()), Some(meta.gid()));
     }
     tmp.persist(path).map_err(|e| unwritable(e.error))?;
+    Ok(())
+}
+
+/// A character device or a named pipe: what is written goes through it,
+/// nothing is stored in its place.
+fn is_stream(meta: &std::fs::Metadata) -> bool {
+    let kind = meta.file_type();
+    kind.is_char_device() || kind.is_fifo()
+}
+
+/// Writes into a device or pipe as it is (no temporary file, no rename).
+fn write_into_stream(path: &Path, contents: &str) -> Result<()> {
+    let unwritable = |e: std::io::Error| {
+        Coded::at(
+            Code::FileUnwritable,
+            path,
+            format!("cannot be written: {e}"),
+        )
+    };
+    let mut stream = std::fs::OpenOptions::new()
+        .write(true)
+        .open(path)
+        .map_err(unwritable)?;
+    stream.write_all(contents.as_bytes()).map_err(unwritable)?;
     Ok(())
 }
 
@@ -224,6 +263,28 @@ mod tests {
         assert!(check_output_folder(dir.path(), false).is_err());
         check_output_folder(dir.path(), true).expect("forced");
         check_output_folder(&dir.path().join("new"), false).expect("a new folder");
+    }
+
+    #[test]
+    fn a_named_pipe_is_written_into_and_stays_a_pipe() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .expect("mkfifo runs");
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).expect("read the pipe"))
+        };
+        // No --force: a pipe is not a file that could be lost.
+        write_output(&fifo, "through", &Overwrite::new(false)).expect("write into the pipe");
+        // The kind first: had a file been renamed over the pipe, the reader
+        // would wait for a writer forever.
+        let kind = std::fs::symlink_metadata(&fifo).expect("meta").file_type();
+        assert!(kind.is_fifo(), "the pipe was replaced by {kind:?}");
+        assert_eq!(reader.join().expect("reader"), "through");
     }
 
     #[test]
