@@ -68,6 +68,7 @@ fn lowers_units_frames_and_directions() {
             direction: Some(d),
             comparison: Comparison::Above,
             threshold_n,
+            after_mm: None,
         } => {
             assert!((d - Vector3::x()).norm() < 1e-12);
             assert_eq!(*threshold_n, 3.1);

@@ -154,16 +154,22 @@ fn block<K: std::fmt::Debug + Clone>(
 fn predicate() -> impl Strategy<Value = Predicate> {
     let signal = prop_oneof![Just(Signal::Force), Just(Signal::Velocity)];
     let kind = prop_oneof![
-        (signal, option::of(direction()), comparison(), quantity()).prop_map(
-            |(signal, direction, comparison, threshold)| {
+        (
+            signal,
+            option::of(direction()),
+            comparison(),
+            quantity(),
+            option::of(quantity())
+        )
+            .prop_map(|(signal, direction, comparison, threshold, after)| {
                 PredicateKind::Component {
                     signal,
                     direction,
                     comparison,
                     threshold,
+                    after,
                 }
-            }
-        ),
+            }),
         (comparison(), quantity()).prop_map(|(comparison, threshold)| PredicateKind::Distance {
             comparison,
             threshold

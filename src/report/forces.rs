@@ -41,6 +41,7 @@ fn force_predicates(s: &Subtask) -> Vec<(Option<[f64; 3]>, &'static str, f64)> {
                 direction,
                 comparison,
                 threshold_n,
+                ..
             } => Some((
                 direction.map(|d| [d.x, d.y, d.z]),
                 comparison_symbol(*comparison),

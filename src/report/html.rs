@@ -21,12 +21,26 @@ fn vector(v: &impl std::ops::Index<usize, Output = f64>) -> String {
 /// A termination as written, and its type (thesis §5.2: type 1 ends on a
 /// sensed event, type 2 on position).
 fn termination(t: &Termination) -> (String, &'static str) {
+    let (text, kind) = termination_text(t);
+    match t {
+        Termination::Force {
+            after_mm: Some(a), ..
+        }
+        | Termination::Velocity {
+            after_mm: Some(a), ..
+        } => (format!("{text} after {a} mm"), kind),
+        _ => (text, kind),
+    }
+}
+
+fn termination_text(t: &Termination) -> (String, &'static str) {
     let sym = forces::comparison_symbol;
     match t {
         Termination::Force {
             direction: Some(d),
             comparison,
             threshold_n,
+            ..
         } => (
             format!(
                 "force along {} {} {threshold_n} N",
@@ -39,6 +53,7 @@ fn termination(t: &Termination) -> (String, &'static str) {
             direction: None,
             comparison,
             threshold_n,
+            ..
         } => (
             format!("|force| {} {threshold_n} N", sym(*comparison)),
             "type 1 (force)",
@@ -47,6 +62,7 @@ fn termination(t: &Termination) -> (String, &'static str) {
             direction,
             comparison,
             threshold_mm_s,
+            ..
         } => (
             match direction {
                 Some(d) => format!(

@@ -20,6 +20,10 @@ use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
 /// demonstrated distance.
 const LAST_STATE_BOUND: f64 = 1.5;
 
+/// A departure's force condition counts after this fraction of the least
+/// distance from the robot's start at which a demonstration met it.
+const ARM_FRACTION: f64 = 0.5;
+
 /// A type 1 state's `limit distance`, as a multiple of the farthest any
 /// demonstration travelled in it.
 const TRAVEL_BOUND: f64 = 1.5;
@@ -129,6 +133,7 @@ pub(super) fn ending(
                 direction: Some(Direction::Vector(direction(direction_world.as_slice())?)),
                 comparison: Comparison::Gt,
                 threshold: quantity(guard, Measure::Force)?,
+                after: None,
             },
             span: Span::DETACHED,
         });
@@ -260,4 +265,50 @@ fn target_region(parts: &[Demonstration], end_samples: Vec<usize>) -> Result<End
         limit_mm: None,
         crossings: end_samples,
     })
+}
+
+/// Per demonstration, the straight-line distance (as the runtime measures
+/// `distance` and `after`) from where the robot would start the state
+/// (`from`) to where its `until` first holds (`crossings`).
+pub(super) fn travels_to_crossing(
+    demos: &[Demonstration],
+    from: &[usize],
+    crossings: &[usize],
+) -> Vec<f64> {
+    demos
+        .iter()
+        .zip(from.iter().zip(crossings))
+        .filter_map(|(d, (&a, &b))| {
+            let at = |k: usize| d.samples.get(k).map(|s| Vector3::from(s.position_mm));
+            Some((at(b)? - at(a)?).norm())
+        })
+        .collect()
+}
+
+/// Free motion that leaves a contact starts pressed on the edge it leaves
+/// (the previous `until` fires while the tool still touches it), and a
+/// path a millimetre lower than the demonstrations' knocks that edge with
+/// the force the landing condition waits for. No demonstration met the
+/// condition within `travels` of its start: it counts only after half the
+/// least of them (`after`), nearer being the departure, not the landing.
+pub(super) fn arm_after_departure(
+    until: &mut Until,
+    travels: &[f64],
+) -> Result<Option<String>, BuildError> {
+    let least_mm = travels.iter().copied().fold(f64::INFINITY, f64::min);
+    let after_mm = (ARM_FRACTION * least_mm).floor();
+    let Some(Predicate {
+        kind: PredicateKind::Component { after, .. },
+        ..
+    }) = until.predicates.first_mut()
+    else {
+        return Ok(None);
+    };
+    if !after_mm.is_finite() || after_mm < 1.0 {
+        return Ok(None);
+    }
+    *after = Some(quantity(after_mm, Measure::Length)?);
+    Ok(Some(format!(
+        "The condition counts `after {after_mm} mm`: no demonstration met it within {least_mm:.0} mm of where the robot leaves the previous contact, and nearer, a force is the tool still pressing on the edge it leaves."
+    )))
 }

@@ -216,6 +216,14 @@ pub(super) fn build(
         opts,
         &mut notes,
     )?;
+    let mut until = until;
+    if kind == SubtaskKind::Free && index > 0 {
+        let from: Vec<usize> = (0..demos.len())
+            .map(|i| robot_start(starts, i, &ranges[i]))
+            .collect();
+        let travels = super::ending::travels_to_crossing(demos, &from, &crossings);
+        notes.extend(super::ending::arm_after_departure(&mut until, &travels)?);
+    }
     body.push(item(SubtaskItem::Until(until)));
     if let Some(d) = limit_mm {
         body.push(item(SubtaskItem::Limit(SubtaskLimit {
@@ -449,16 +457,22 @@ fn robot_starts(
         .zip(ranges)
         .enumerate()
         .map(|(i, (d, r))| {
-            let from = starts
-                .and_then(|s| s.get(i).copied())
-                .filter(|&k| k + 1 < r.end)
-                .unwrap_or(r.start);
+            let from = robot_start(starts, i, r);
             Demonstration {
                 name: d.name.clone(),
                 samples: d.samples[from..r.end].to_vec(),
             }
         })
         .collect()
+}
+
+/// Where demonstration `i`'s state would begin on the robot: where the
+/// previous state's `until` first held (`starts`), else the segment start.
+fn robot_start(starts: Option<&[usize]>, i: usize, r: &std::ops::Range<usize>) -> usize {
+    starts
+        .and_then(|s| s.get(i).copied())
+        .filter(|&k| k + 1 < r.end)
+        .unwrap_or(r.start)
 }
 
 /// Each demonstration moved so that it starts at the origin.

@@ -79,6 +79,7 @@ pub fn until_clause(t: &Termination) -> Result<Until, TerminationError> {
             direction: Some(Direction::Vector(direction((-direction_world).as_slice())?)),
             comparison: Comparison::Le,
             threshold: bound(-*threshold, Measure::Force, Rounding::Up)?,
+            after: None,
         },
         Termination::Condition {
             signal,
@@ -90,6 +91,7 @@ pub fn until_clause(t: &Termination) -> Result<Until, TerminationError> {
             direction: Some(Direction::Vector(direction(direction_world.as_slice())?)),
             comparison: Comparison::Ge,
             threshold: bound(*threshold, measure_of(*signal), Rounding::Down)?,
+            after: None,
         },
         Termination::Distance { distance_mm, .. } => PredicateKind::Distance {
             comparison: Comparison::Ge,

@@ -419,6 +419,7 @@ impl Checker {
                 signal,
                 direction,
                 threshold,
+                after,
                 ..
             } => {
                 if let Some(d) = direction {
@@ -429,6 +430,9 @@ impl Checker {
                     Signal::Velocity => ("a velocity threshold", VELOCITY),
                 };
                 self.quantity(threshold, what, expect);
+                if let Some(after) = after {
+                    self.positive(after, "the distance after which it counts", LENGTH, true);
+                }
             }
             PredicateKind::Distance { threshold, .. } => {
                 self.positive(threshold, "the distance", LENGTH, true);

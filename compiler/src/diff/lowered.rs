@@ -150,11 +150,13 @@ fn termination_eq(a: &Termination, b: &Termination) -> bool {
                 direction: da,
                 comparison: ca,
                 threshold_n: ta,
+                after_mm: aa,
             },
             Force {
                 direction: db,
                 comparison: cb,
                 threshold_n: tb,
+                after_mm: ab,
             },
         )
         | (
@@ -162,13 +164,24 @@ fn termination_eq(a: &Termination, b: &Termination) -> bool {
                 direction: da,
                 comparison: ca,
                 threshold_mm_s: ta,
+                after_mm: aa,
             },
             Velocity {
                 direction: db,
                 comparison: cb,
                 threshold_mm_s: tb,
+                after_mm: ab,
             },
-        ) => option_vec_eq(da, db) && ca == cb && close(*ta, *tb),
+        ) => {
+            option_vec_eq(da, db)
+                && ca == cb
+                && close(*ta, *tb)
+                && match (aa, ab) {
+                    (Some(x), Some(y)) => close(*x, *y),
+                    (None, None) => true,
+                    _ => false,
+                }
+        }
         (
             Distance {
                 comparison: ca,

@@ -17,14 +17,26 @@ fn predicate_eq(a: &Predicate, b: &Predicate) -> bool {
                 direction: da,
                 comparison: ca,
                 threshold: ta,
+                after: aa,
             },
             Component {
                 signal: sb,
                 direction: db,
                 comparison: cb,
                 threshold: tb,
+                after: ab,
             },
-        ) => sa == sb && same_direction(da, db) && ca == cb && quantity_eq(ta, tb),
+        ) => {
+            sa == sb
+                && same_direction(da, db)
+                && ca == cb
+                && quantity_eq(ta, tb)
+                && match (aa, ab) {
+                    (Some(a), Some(b)) => quantity_eq(a, b),
+                    (None, None) => true,
+                    _ => false,
+                }
+        }
         (
             Distance {
                 comparison: ca,

@@ -391,18 +391,22 @@ fn termination(p: &ast::Predicate, scope: &Scope) -> Termination {
             direction,
             comparison: c,
             threshold,
+            after,
         } => {
             let direction = direction.as_ref().map(|d| scope.direction(d));
+            let after_mm = after.as_ref().map(q);
             match signal {
                 ast::Signal::Force => Termination::Force {
                     direction,
                     comparison: comparison(*c),
                     threshold_n: q(threshold),
+                    after_mm,
                 },
                 ast::Signal::Velocity => Termination::Velocity {
                     direction,
                     comparison: comparison(*c),
                     threshold_mm_s: q(threshold),
+                    after_mm,
                 },
             }
         }

@@ -240,17 +240,20 @@ impl Comparison {
 /// A termination predicate (thesis §5.2).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum Termination {
-    /// The force component along a world direction, or the magnitude.
+    /// The force component along a world direction, or the magnitude;
+    /// with `after_mm`, only once the robot is that far from the start.
     Force {
         direction: Option<Vector3<f64>>,
         comparison: Comparison,
         threshold_n: f64,
+        after_mm: Option<f64>,
     },
     /// The velocity component along a world direction, or the speed.
     Velocity {
         direction: Option<Vector3<f64>>,
         comparison: Comparison,
         threshold_mm_s: f64,
+        after_mm: Option<f64>,
     },
     /// Distance travelled since the subtask started.
     Distance {

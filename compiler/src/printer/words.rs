@@ -98,6 +98,7 @@ pub fn predicate(out: &mut String, p: &Predicate) {
             direction: dir,
             comparison: c,
             threshold,
+            after,
         } => {
             out.push_str(match signal {
                 Signal::Force => "force",
@@ -108,6 +109,10 @@ pub fn predicate(out: &mut String, p: &Predicate) {
                 direction(out, d);
             }
             compared(out, "", *c, threshold);
+            if let Some(a) = after {
+                out.push_str(" after ");
+                quantity(out, a);
+            }
         }
         PredicateKind::Distance {
             comparison: c,

@@ -329,6 +329,9 @@ pub enum PredicateKind {
         direction: Option<Direction>,
         comparison: Comparison,
         threshold: Quantity,
+        /// `after 32 mm`: counts only once the robot is this far from where
+        /// the subtask started (a departure's knock is not the landing).
+        after: Option<Quantity>,
     },
     Distance {
         comparison: Comparison,

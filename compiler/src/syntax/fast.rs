@@ -443,11 +443,16 @@ impl Fast<'_> {
                 });
                 let comparison = self.comparison()?;
                 let threshold = self.quantity()?;
+                let after = self.optional(|p| {
+                    p.kw("after")?;
+                    p.quantity()
+                });
                 PredicateKind::Component {
                     signal,
                     direction,
                     comparison,
                     threshold,
+                    after,
                 }
             }
             Token::Word("distance") => PredicateKind::Distance {

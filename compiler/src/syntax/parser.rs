@@ -379,12 +379,14 @@ where
         .then(kw("along").ignore_then(direction()).or_not())
         .then(comparison())
         .then(quantity())
+        .then(kw("after").ignore_then(quantity()).or_not())
         .map(
-            |(((signal, direction), comparison), threshold)| PredicateKind::Component {
+            |((((signal, direction), comparison), threshold), after)| PredicateKind::Component {
                 signal,
                 direction,
                 comparison,
                 threshold,
+                after,
             },
         );
     let distance = kw("distance")

@@ -82,6 +82,7 @@ pub(crate) fn predicate(p: &Predicate) -> String {
             direction: dir,
             comparison: c,
             threshold,
+            after,
         } => {
             let signal = match signal {
                 Signal::Force => "force",
@@ -91,7 +92,15 @@ pub(crate) fn predicate(p: &Predicate) -> String {
                 .as_ref()
                 .map(|d| format!(" along {}", direction(d)))
                 .unwrap_or_default();
-            format!("{signal}{along} {} {}", comparison(*c), quantity(threshold))
+            let after = after
+                .as_ref()
+                .map(|a| format!(" after {}", quantity(a)))
+                .unwrap_or_default();
+            format!(
+                "{signal}{along} {} {}{after}",
+                comparison(*c),
+                quantity(threshold)
+            )
         }
         PredicateKind::Distance {
             comparison: c,

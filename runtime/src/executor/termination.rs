@@ -34,10 +34,18 @@ pub fn value_of(termination: &Termination, m: &Measured) -> f64 {
     }
 }
 
-/// Whether the predicate holds.
+/// Whether the predicate holds: a force or velocity with `after_mm` only
+/// once the robot is that far from the subtask's start.
 pub fn holds(termination: &Termination, m: &Measured) -> bool {
+    let travelled_mm = (m.position_mm - m.start_mm).norm();
     let v = value_of(termination, m);
     match termination {
+        Termination::Force {
+            after_mm: Some(a), ..
+        }
+        | Termination::Velocity {
+            after_mm: Some(a), ..
+        } if travelled_mm < *a => false,
         Termination::Force {
             comparison,
             threshold_n,
@@ -167,6 +175,7 @@ mod tests {
             direction: Some(Vector3::new(0.0, -0.6, -0.8)),
             comparison: Comparison::Above,
             threshold_n: 2.4,
+            after_mm: None,
         };
         assert!((value_of(&f, &m) - 2.5).abs() < 1e-12 && holds(&f, &m));
         // Magnitude: |(0, -1.5, -2)| = 2.5.
@@ -174,14 +183,24 @@ mod tests {
             direction: None,
             comparison: Comparison::Above,
             threshold_n: 2.6,
+            after_mm: None,
         };
         assert!(!holds(&f, &m));
         let v = Termination::Velocity {
             direction: Some(Vector3::new(-1.0, 0.0, 0.0)),
             comparison: Comparison::Above,
             threshold_mm_s: 6.0,
+            after_mm: None,
         };
         assert!(holds(&v, &m));
+        // `after`: the 2.5 N counts only once 10 mm from the start.
+        let gated = |after_mm| Termination::Force {
+            direction: Some(Vector3::new(0.0, -0.6, -0.8)),
+            comparison: Comparison::Above,
+            threshold_n: 2.4,
+            after_mm: Some(after_mm),
+        };
+        assert!(holds(&gated(10.0), &m) && !holds(&gated(10.01), &m));
         // Distance from (4, 8, 0) to (10, 0, 0) is 10 mm.
         let d = |threshold_mm| Termination::Distance {
             comparison: Comparison::AtLeast,
@@ -212,6 +231,7 @@ mod tests {
             direction: Some(Vector3::new(0.0, 0.0, -1.0)),
             comparison: Comparison::AtLeast,
             threshold_n,
+            after_mm: None,
         };
         let at = |fz_n: f64, x_mm: f64| Measured {
             position_mm: Vector3::new(x_mm, 0.0, 0.0),

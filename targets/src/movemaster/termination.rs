@@ -165,6 +165,22 @@ fn unsupported(s: &Subtask, message: impl Into<String>, help: &str) -> Diagnosti
         .with_help(help.to_string())
 }
 
+/// `after` on a contact input: the controller tests the bit on every step
+/// from the move's start, so the subtask may end on the departure's knock.
+fn tested_from_start(s: &Subtask, after_mm: f64) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        Code::TargetCannotSense,
+        format!("the contact input is tested from the move's start, not only after {after_mm} mm"),
+    )
+    .with_label(span(s.source), "this subtask's `until`")
+    .with_note("the command file tests the bit on every step of the move")
+    .with_help(
+        "split the path into a subtask that ends by distance and one that waits for the contact",
+    );
+    d.severity = phd_compiler::diagnostics::Severity::Warning;
+    d
+}
+
 const END_OTHERWISE: &str =
     "end it by a distance, a target region it moves into, or a force along a contact input";
 
@@ -189,7 +205,11 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
                 direction: Some(d),
                 comparison,
                 threshold_n,
+                after_mm,
             } => {
+                if let Some(a) = after_mm {
+                    l.diagnostics.push(tested_from_start(s, *a));
+                }
                 let candidates = l.profile.contact_inputs_along(d, MATCH_DEG.to_radians());
                 if candidates.is_empty() {
                     l.diagnostics.push(no_input(s, d, "this force predicate"));
