@@ -177,7 +177,7 @@ fn keywords_are_exactly_the_ebnf_keyword_rule() {
     let keywords = ebnf_keywords();
     assert_eq!(
         keywords.len(),
-        32,
+        33,
         "the EBNF keyword rule changed: {keywords:?}"
     );
     assert_eq!(highlighted, keywords);

@@ -269,12 +269,25 @@ fn limit_before_end(out: &mut Vec<Diagnostic>, g: &Guarded, s: &crate::plan::Sub
         } => vec![point_mm.norm()],
         _ => Vec::new(),
     };
-    let (what, at_mm) = match ends.fold(f64::NAN, f64::max) {
-        d if d >= limit_mm => ("its `until distance`", d),
-        _ => match relative.into_iter().fold(f64::NAN, f64::max) {
-            d if d >= limit_mm => ("a point of its relative motion", d),
-            _ => return,
-        },
+    let gates = s.until.iter().filter_map(|t| match t {
+        Termination::Force {
+            after_mm: Some(a), ..
+        }
+        | Termination::Velocity {
+            after_mm: Some(a), ..
+        } => Some(*a),
+        _ => None,
+    });
+    let candidates = [
+        ("its `until distance`", ends.fold(f64::NAN, f64::max)),
+        ("the `after` of its `until`", gates.fold(f64::NAN, f64::max)),
+        (
+            "a point of its relative motion",
+            relative.into_iter().fold(f64::NAN, f64::max),
+        ),
+    ];
+    let Some((what, at_mm)) = candidates.into_iter().find(|(_, d)| *d >= limit_mm) else {
+        return;
     };
     let span = g.body.items.iter().find_map(|i| match &i.kind {
         SubtaskItem::Limit(l) => Some(l.span),

@@ -35,6 +35,7 @@ pub const KEYWORDS: &[&str] = &[
     "distance",
     "within",
     "of",
+    "after",
     "evidence",
     "grip",
     "workspace",
