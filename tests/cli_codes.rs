@@ -305,6 +305,13 @@ const CASES: &[(&str, &str, Setup)] = &[
         a[3] = s(&t.join("no/such/dir/task.phd"));
         a
     }),
+    ("U0001", "no_demonstrations_asked_for", |t| {
+        ["demonstrate", "--world", "corner", "--count", "0", "--out"]
+            .iter()
+            .map(|a| a.to_string())
+            .chain([s(&t.join("demos"))])
+            .collect()
+    }),
 ];
 
 #[test]

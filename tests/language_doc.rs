@@ -10,7 +10,7 @@ fn every_code_is_documented_once() {
     let rows: Vec<&str> = doc
         .lines()
         .filter(|l| {
-            ["| E0", "| M0", "| D0", "| A0", "| W0", "| F0"]
+            ["| E0", "| M0", "| D0", "| A0", "| W0", "| F0", "| U0"]
                 .iter()
                 .any(|p| l.starts_with(p))
         })

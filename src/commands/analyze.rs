@@ -1,8 +1,9 @@
 //! `phd analyze DIR -o task.phd`: demonstrations to a complete task script
 //! (phd::pipeline::analyze).
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use phd::pipeline::analyze::{analyze, kind_name, AnalysisSummary, AnalyzeOptions, RV_M1_TOOL_MM};
+use phd::pipeline::coded::bad_argument;
 use phd::pipeline::files::{check_output, write_output, Overwrite};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,7 +54,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let tool_mm = match (&args.tool_mm, &args.robot) {
         (Some(v), _) => <[f64; 3]>::try_from(v.as_slice())
-            .map_err(|_| anyhow!("--tool-mm needs 3 numbers, not {v:?}"))?,
+            .map_err(|_| bad_argument("--tool-mm", format!("needs 3 numbers, not {v:?}")))?,
         (None, None) => RV_M1_TOOL_MM,
         (None, Some(_)) => [0.0; 3],
     };

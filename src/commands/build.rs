@@ -5,8 +5,9 @@
 
 use super::check::{refuse, RobotArgs};
 use super::output::{emit, Format};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use phd::pipeline::check::{build_movemaster, Built, RobotSpec, Target};
+use phd::pipeline::coded::bad_argument;
 use phd::pipeline::files::{check_output, write_output, Overwrite};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,10 +35,16 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     if args.robot.target != Some(Target::Movemaster) {
-        bail!("`phd build` needs `--target movemaster` (the only backend that writes a program)");
+        return Err(bad_argument(
+            "--target",
+            "`phd build` needs `--target movemaster` (the only backend that writes a program)",
+        ));
     }
     if args.robot.robot.is_none() {
-        bail!("`phd build` needs `--robot URDF` to check that every position is reachable");
+        return Err(bad_argument(
+            "--robot",
+            "`phd build` needs `--robot URDF` to check that every position is reachable",
+        ));
     }
     let name = args.file.display().to_string();
     let out = args

@@ -5,7 +5,8 @@
 //! human teaches a Drake iiwa (phd::pipeline::teach) while the arm's stream
 //! goes out on `--lcm` for `phd record`.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
+use phd::pipeline::coded::bad_argument;
 use phd::pipeline::demonstrate::{write_demonstrations, Written};
 use phd::pipeline::teach::{teach, TeachRequest};
 use phd::pipeline::world::{resolve, with_variability};
@@ -64,7 +65,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         (world, text) = with_variability(&text, v)?;
     }
     if args.count == 0 {
-        bail!("--count must be at least 1");
+        return Err(bad_argument("--count", "must be at least 1"));
     }
     phd::pipeline::files::check_output_folder(&args.out, args.force)?;
     let written = match args.engine.as_str() {
@@ -96,12 +97,13 @@ fn taught(args: &Args, world: &phd_sim::World, text: &str) -> Result<Written> {
     let url = match &args.lcm {
         Some(u) => u.clone(),
         None => std::env::var("LCM_DEFAULT_URL")
-            .map_err(|_| anyhow::anyhow!("--engine drake needs --lcm or LCM_DEFAULT_URL"))?,
+            .map_err(|_| bad_argument("--engine drake", "needs --lcm or LCM_DEFAULT_URL"))?,
     };
     if url.starts_with("memq") {
-        anyhow::bail!(
-            "--engine drake: the peer is another process, which {url} cannot reach; use udpm (inside a network namespace)"
-        );
+        return Err(bad_argument(
+            "--engine drake",
+            format!("the peer is another process, which {url} cannot reach; use udpm (inside a network namespace)"),
+        ));
     }
     let urdf = args
         .robot

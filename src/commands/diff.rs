@@ -9,8 +9,9 @@
 
 use super::check::RobotArgs;
 use super::output::{display_name, out, read_source};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use phd::pipeline::check::LoadedRobot;
+use phd::pipeline::coded::bad_argument;
 use phd_compiler::diagnostics::{render_all, render_short};
 use phd_compiler::diff::{diff_against, render_markdown, render_text, DiffError, Side};
 use std::io::IsTerminal;
@@ -78,7 +79,10 @@ fn sides(files: &[PathBuf]) -> Result<Sides> {
                 git: true,
             })
         }
-        _ => bail!("give two scripts, or the seven arguments of a git external diff driver"),
+        _ => Err(bad_argument(
+            "FILES",
+            "give two scripts, or the seven arguments of a git external diff driver",
+        )),
     }
 }
 

@@ -2,7 +2,8 @@
 //! from the one table (the compiler's codes E… and the Movemaster
 //! backend's M…); a retired id names the code that replaced it.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
+use phd::pipeline::coded::bad_argument;
 use phd_compiler::diagnostics::{retired, Code, CODES, RETIRED};
 use std::process::ExitCode;
 
@@ -33,7 +34,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         return explain(r.now);
     }
     let Some(code) = Code::from_id(id) else {
-        bail!("no diagnostic code `{id}`; `phd explain` lists them");
+        return Err(bad_argument(
+            "CODE",
+            format!("no diagnostic code `{id}`; `phd explain` lists them"),
+        ));
     };
     explain(code)
 }

@@ -3,7 +3,8 @@
 //! flag given replaces that part of the world's placement for the robot
 //! (`phd_sim::WorldSpec::placement_for`), the other part stays the world's.
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
+use phd::pipeline::coded::bad_argument;
 use phd_demo::PlacementOverride;
 
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -28,13 +29,16 @@ impl PlacementArgs {
                     .ok()
                     .filter(|p| p.iter().all(|x| x.is_finite()))
                     .ok_or_else(|| {
-                        anyhow!("--world-origin-mm needs 3 finite coordinates, not {v:?}")
+                        bad_argument(
+                            "--world-origin-mm",
+                            format!("needs 3 finite coordinates, not {v:?}"),
+                        )
                     })?,
             ),
             None => None,
         };
         if self.world_yaw_deg.is_some_and(|y| !y.is_finite()) {
-            return Err(anyhow!("--world-yaw-deg must be a finite number"));
+            return Err(bad_argument("--world-yaw-deg", "must be a finite number"));
         }
         Ok(PlacementOverride {
             origin_mm,

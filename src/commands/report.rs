@@ -9,6 +9,7 @@
 //! success spreads over its demonstration sets.
 
 use anyhow::Result;
+use phd::pipeline::coded::bad_argument;
 use phd::pipeline::report::{write_report, write_sets_report};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,7 +39,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let overwrite = phd::pipeline::files::Overwrite::new(args.force);
     let (Some(dir), None) = (&args.dir, &args.eval) else {
         let Some(json) = &args.eval else {
-            anyhow::bail!("give the artefact folder or --eval FILE");
+            return Err(bad_argument(
+                "DIR",
+                "give the artefact folder or --eval FILE",
+            ));
         };
         phd::pipeline::files::check_output(&args.out, &overwrite.reading(json))?;
         println!("{}", write_sets_report(json, &args.out)?);

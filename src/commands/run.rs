@@ -7,8 +7,9 @@
 //! writes the run as an LCM event log.
 
 use super::check::refuse;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use phd::pipeline::check::{check_file, RobotSpec, Target};
+use phd::pipeline::coded::bad_argument;
 use phd::pipeline::run::{executor_id, reach_of};
 use phd_runtime::arm::run::{run_on_arm, Pace};
 use phd_runtime::arm::{ArmConfig, ArmDriver, ArmKind};
@@ -79,8 +80,9 @@ pub struct Args {
 fn bounds(v: &[f64]) -> Result<Bounds> {
     let ok = v.len() == 6 && v.iter().all(|c| c.is_finite()) && (0..3).all(|i| v[i] < v[i + 3]);
     if !ok {
-        return Err(anyhow!(
-            "--workspace-mm needs xmin,ymin,zmin,xmax,ymax,zmax (finite, min < max), not {v:?}"
+        return Err(bad_argument(
+            "--workspace-mm",
+            format!("needs xmin,ymin,zmin,xmax,ymax,zmax (finite, min < max), not {v:?}"),
         ));
     }
     Ok(Bounds {
@@ -195,7 +197,8 @@ fn arm_driver(
     name: &str,
     tool_offset_mm: nalgebra::Vector3<f64>,
 ) -> Result<ArmDriver> {
-    let arm = ArmKind::from_name(name).ok_or_else(|| anyhow!("unknown arm `{name}`"))?;
+    let arm = ArmKind::from_name(name)
+        .ok_or_else(|| bad_argument("--arm", format!("unknown arm `{name}`")))?;
     let urdf = std::fs::read_to_string(&args.robot)
         .with_context(|| format!("reading {}", args.robot.display()))?;
     let config = ArmConfig {

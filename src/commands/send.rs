@@ -8,8 +8,9 @@
 //! another version of the script.
 
 use super::output::out;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use phd::pipeline::check::profile_of;
+use phd::pipeline::coded::bad_argument;
 use phd_targets::movemaster::{emulator, fnv::fnv1a_64, serial, upload};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -83,7 +84,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let Some(port) = &args.port else {
-        bail!("`--port DEVICE` is needed unless `--dry-run`");
+        return Err(bad_argument(
+            "--port",
+            "`--port DEVICE` is needed unless `--dry-run`",
+        ));
     };
     let mut link = serial::open(port, &profile, Duration::from_millis(args.timeout_ms))
         .map_err(anyhow::Error::msg)?;

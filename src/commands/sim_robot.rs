@@ -4,7 +4,8 @@
 //! until Ctrl-C, `--duration-s`, or (with `--until-task-ends`) the end of
 //! the executor's task.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
+use phd::pipeline::coded::bad_argument;
 use phd_eval::sim_robot::{SimRobot, SimRobotConfig};
 use phd_runtime::bus::Bus;
 use phd_runtime::node::{run_robot, stop_on_ctrl_c};
@@ -49,14 +50,16 @@ pub struct Args {
 }
 
 fn point(v: &[f64]) -> Result<[f64; 3]> {
-    <[f64; 3]>::try_from(v).map_err(|_| anyhow!("a point needs 3 coordinates, not {v:?}"))
+    <[f64; 3]>::try_from(v)
+        .map_err(|_| bad_argument("POINT", format!("a point needs 3 coordinates, not {v:?}")))
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
     let (world, _) = phd::pipeline::world::resolve(&args.world)?;
     if !(args.rate_hz.is_finite() && args.rate_hz > 0.0 && args.duration_s >= 0.0) {
-        return Err(anyhow!(
-            "--rate-hz must be positive and --duration-s not negative"
+        return Err(bad_argument(
+            "--rate-hz/--duration-s",
+            "--rate-hz must be positive and --duration-s not negative",
         ));
     }
     let config = SimRobotConfig {

@@ -1,6 +1,7 @@
 //! Errors of the pipeline with a stable code of the compiler's one table:
 //! A00xx a set of demonstrations the analysis refuses, W00xx a world file,
-//! F00xx a file a command reads or writes, D0017 a missing sidecar. Each
+//! F00xx a file a command reads or writes, U0001 a command-line argument,
+//! D0017 a missing sidecar. Each
 //! names where: the file and line, or the folder and the demonstration (and
 //! its time) in the message. `main` prints one as it is, without the chain
 //! of contexts around it, so the code comes first.
@@ -53,6 +54,12 @@ pub fn fail<T>(
     message: impl Into<String>,
 ) -> anyhow::Result<T> {
     Err(Coded::new(code, place, message).into())
+}
+
+/// U0001 for an option's value or a combination of options the command
+/// cannot use; `option` names it (`--count`).
+pub fn bad_argument(option: &str, message: impl Into<String>) -> anyhow::Error {
+    Coded::new(Code::BadArgument, option, message).into()
 }
 
 /// F0006 for a file or folder that cannot be read.

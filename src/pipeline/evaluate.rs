@@ -2,7 +2,8 @@
 //! workpieces of a world, beside the replay baseline on the same N, into
 //! one [`SimReport`]. The success definition is phd-eval's module doc.
 
-use anyhow::{bail, Result};
+use super::coded::bad_argument;
+use anyhow::Result;
 use phd_compiler::diagnostics::Code;
 use phd_compiler::plan::Plan;
 use phd_eval::replay::{choose, Choice, ReplayConfig};
@@ -52,21 +53,27 @@ pub struct Evaluated {
 
 fn validate(opts: &SimOptions) -> Result<()> {
     if !(opts.config.rate_hz.is_finite() && opts.config.rate_hz > 0.0) {
-        bail!(
-            "the control rate must be a positive number, not {}",
-            opts.config.rate_hz
-        );
+        return Err(bad_argument(
+            "--rate-hz",
+            format!("must be a positive number, not {}", opts.config.rate_hz),
+        ));
     }
     if let Some(r) = &opts.replay {
         if !(r.stiffness_n_per_mm.is_finite() && r.stiffness_n_per_mm > 0.0) {
-            bail!("the replay stiffness must be a positive number");
+            return Err(bad_argument(
+                "--replay-stiffness-n-per-mm",
+                "must be a positive number",
+            ));
         }
         if opts.demos.is_none() {
-            bail!("the replay baseline needs the demonstrations");
+            return Err(bad_argument(
+                "--baseline replay",
+                "needs the demonstrations (--demos DIR)",
+            ));
         }
     }
     if opts.trials == 0 {
-        bail!("at least one trial is needed");
+        return Err(bad_argument("--trials", "at least one trial is needed"));
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! demonstration with its metadata lines. The recording itself is
 //! phd-record's; this reads the log and the URDF and writes the files.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use phd_record::{csv_metadata, Recording, Source, SplitConfig, StreamConfig, StreamReader};
 use phd_runtime::arm::ArmKind;
 use std::path::Path;
@@ -16,7 +16,8 @@ pub fn reader(
     tip: Option<&str>,
     grip_force_n: f64,
 ) -> Result<StreamReader> {
-    let arm = ArmKind::from_name(arm).ok_or_else(|| anyhow!("unknown arm `{arm}`"))?;
+    let arm = ArmKind::from_name(arm)
+        .ok_or_else(|| super::coded::bad_argument("--arm", format!("unknown arm `{arm}`")))?;
     let text =
         std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
     let chain = phd_kinematics::RobotModel::from_urdf_str(&text, base, tip)

@@ -51,7 +51,10 @@ pub fn trial_seed(set_seed: u64) -> u64 {
 /// Runs the sets of `opts` (the shard's, or all).
 pub fn run(opts: &SetsOptions, progress: &(dyn Fn(usize, Step) + Sync)) -> Result<SetsReport> {
     if opts.run.sets == 0 || opts.run.demonstrations == 0 {
-        bail!("sets and demonstrations must each be at least 1");
+        return Err(super::coded::bad_argument(
+            "--sets/--count",
+            "sets and demonstrations must each be at least 1",
+        ));
     }
     let (world, text) = super::world::resolve(&opts.run.world)?;
     let temp = tempfile::tempdir().context("creating a temporary folder")?;

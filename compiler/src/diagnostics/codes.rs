@@ -96,6 +96,7 @@ pub enum Code {
     FileIsFolder,
     FileUnreadable,
     FileUnwritable,
+    BadArgument,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -375,6 +376,9 @@ pub const CODES: &[CodeInfo] = &[
     info(Code::FileUnwritable, "F0007", "a file cannot be written",
         "An output whose folder does not exist, is read-only or is full; the message names it and the system's reason. Nothing half-written is left behind (outputs are written atomically).",
         "phd analyze demos -o /no/such/dir/task.phd"),
+    info(Code::BadArgument, "U0001", "a command-line argument is invalid",
+        "An option's value that the command cannot use (a count of zero, a point without three coordinates, a rate that is not a positive number) or options that do not go together (`phd build` without `--target movemaster`); the message names the option. Nothing is done rather than a guess.",
+        "phd demonstrate --world corner --count 0 --out demos"),
 ];
 
 /// An id that was merged into another code. It is never given a new
@@ -445,7 +449,7 @@ impl Code {
     /// world file (W00xx) or a file it reads or writes (F00xx), not by the
     /// compiler.
     pub fn is_pipeline(self) -> bool {
-        self.id().starts_with(['A', 'W', 'F'])
+        self.id().starts_with(['A', 'W', 'F', 'U'])
     }
 }
 
@@ -480,7 +484,7 @@ mod tests {
             "an id is live and retired, or twice"
         );
         assert!(ids.iter().all(|id| id.len() == 5
-            && id.starts_with(['E', 'M', 'D', 'A', 'W', 'F'])
+            && id.starts_with(['E', 'M', 'D', 'A', 'W', 'F', 'U'])
             && id[1..].bytes().all(|b| b.is_ascii_digit())));
     }
 
