@@ -11,13 +11,25 @@
 use nalgebra::Vector3;
 use phd_compiler::plan::{Motion, Subtask};
 
+/// Where the direction's measurement starts, and where the detected
+/// direction replaces the nominal one, as fractions of d_start: the
+/// thesis needs only "a measurable distance (less than d_start)", and the
+/// force drifts by k·d·sin φ until the switch, so the sooner the better
+/// once the settling into the contact is past.
+const MEASURE_FROM: f64 = 0.25;
+const SWITCH_AT: f64 = 0.5;
+
 /// Where the first stage of one subtask is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoStage {
     d_start_mm: f64,
-    /// Where the robot was at d_start/2: the direction is measured from
-    /// there, past the settling into the contact at the start.
-    halfway_mm: Option<Vector3<f64>>,
+    /// The script's direction of motion (world): progress is measured
+    /// along it, so a descent onto the surface at the start (free motion
+    /// ended above it) is neither travel nor part of the direction.
+    nominal: Vector3<f64>,
+    /// Where the robot was at MEASURE_FROM·d_start: the direction is
+    /// measured from there, past the settling into the contact.
+    from_mm: Option<Vector3<f64>>,
     done: bool,
 }
 
@@ -27,10 +39,13 @@ impl TwoStage {
     /// surface moved along one direction); None otherwise.
     pub fn of(subtask: &Subtask) -> Option<TwoStage> {
         let d_start_mm = *subtask.evidence.get("d_start")?;
-        let straight = matches!(subtask.motion, Motion::Along { .. });
-        (straight && subtask.compliance.is_some() && d_start_mm > 0.0).then_some(TwoStage {
+        let Motion::Along { direction } = subtask.motion else {
+            return None;
+        };
+        (subtask.compliance.is_some() && d_start_mm > 0.0).then_some(TwoStage {
             d_start_mm,
-            halfway_mm: None,
+            nominal: direction,
+            from_mm: None,
             done: false,
         })
     }
@@ -45,16 +60,16 @@ impl TwoStage {
         if self.done {
             return None;
         }
-        let travelled = (position_mm - start_mm).norm();
-        if self.halfway_mm.is_none() && travelled >= 0.5 * self.d_start_mm {
-            self.halfway_mm = Some(position_mm);
+        let travelled = (position_mm - start_mm).dot(&self.nominal);
+        if self.from_mm.is_none() && travelled >= MEASURE_FROM * self.d_start_mm {
+            self.from_mm = Some(position_mm);
         }
-        let halfway = self.halfway_mm?;
-        if travelled < self.d_start_mm {
+        let from = self.from_mm?;
+        if travelled < SWITCH_AT * self.d_start_mm {
             return None;
         }
         self.done = true;
-        (position_mm - halfway).try_normalize(1e-9)
+        (position_mm - from).try_normalize(1e-9)
     }
 }
 
@@ -63,10 +78,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_direction_is_measured_over_the_second_half_of_the_first_stage() {
+    fn the_direction_is_measured_between_a_quarter_and_half_of_d_start() {
         let mut s = TwoStage {
             d_start_mm: 10.0,
-            halfway_mm: None,
+            nominal: Vector3::x(),
+            from_mm: None,
             done: false,
         };
         let start = Vector3::zeros();
@@ -84,6 +100,30 @@ mod tests {
         }
         let d = detected.expect("detected");
         let expected = Vector3::new(tilt.cos(), 0.0, tilt.sin());
+        assert!(d.angle(&expected) < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn a_descent_onto_the_surface_is_not_part_of_the_direction() {
+        let mut s = TwoStage {
+            d_start_mm: 10.0,
+            nominal: Vector3::x(),
+            from_mm: None,
+            done: false,
+        };
+        let start = Vector3::zeros();
+        // Lands 12 mm below the start (the free motion before ended above
+        // the surface), then slides along x tilted 1° towards −z.
+        let tilt = 1f64.to_radians();
+        let path = (0..120)
+            .map(|k| Vector3::new(0.0, 0.0, -0.1 * k as f64))
+            .chain((0..200).map(|k| {
+                let s_mm = 0.1 * k as f64;
+                Vector3::new(s_mm * tilt.cos(), 0.0, -12.0 - s_mm * tilt.sin())
+            }));
+        let detected = path.filter_map(|p| s.observe(start, p)).next();
+        let expected = Vector3::new(tilt.cos(), 0.0, -tilt.sin());
+        let d = detected.expect("detected");
         assert!(d.angle(&expected) < 1e-9, "{d}");
     }
 }
