@@ -14,7 +14,7 @@ use phd_compiler::Span;
 use phd_demo::Demonstration;
 
 use super::{SubtaskError, TaskOptions};
-use crate::termination::{self, learn_termination, SubtaskSamples, Termination};
+use crate::termination::{self, learn_termination_reaching, SubtaskSamples, Termination};
 
 /// The last state's distance bound, as a multiple of the longest
 /// demonstrated distance.
@@ -53,6 +53,7 @@ pub(super) fn ending(
     frame: &Matrix3<f64>,
     target: bool,
     last: bool,
+    robot_mm_s: &dyn Fn(&Vector3<f64>) -> f64,
     opts: &TaskOptions,
     notes: &mut Vec<String>,
 ) -> Result<Ending, SubtaskError> {
@@ -62,7 +63,7 @@ pub(super) fn ending(
     }
     let mut term_opts = opts.termination;
     term_opts.gravity = opts.gravity;
-    let t = learn_termination(subtask_samples, frame, &term_opts)?;
+    let t = learn_termination_reaching(subtask_samples, frame, &term_opts, robot_mm_s)?;
     let crossings = match last {
         true => ends,
         false => termination::crossings(subtask_samples, &t, &term_opts),
@@ -311,4 +312,22 @@ pub(super) fn arm_after_departure(
     Ok(Some(format!(
         "The condition counts `after {after_mm} mm`: no demonstration met it within {least_mm:.0} mm of where the robot leaves the previous contact, and nearer, a force is the tool still pressing on the edge it leaves."
     )))
+}
+
+/// The fastest the robot moves along a unit direction on the polyline
+/// `points_mm` (from its first point) at `speed_mm_s`: the velocity a
+/// condition on this subtask can wait for. Without points, unbounded.
+pub(super) fn path_velocity_mm_s(
+    points_mm: &[Vector3<f64>],
+    speed_mm_s: f64,
+    d: &Vector3<f64>,
+) -> f64 {
+    if points_mm.len() < 2 {
+        return f64::INFINITY;
+    }
+    points_mm
+        .windows(2)
+        .filter_map(|w| (w[1] - w[0]).try_normalize(1e-9))
+        .map(|u| speed_mm_s * u.dot(d))
+        .fold(0.0, f64::max)
 }

@@ -129,6 +129,9 @@ fn speed_of(parts: &[Demonstration]) -> f64 {
 /// The body of a subtask before its `speed`, `until` and `evidence`.
 struct Body {
     items: Vec<Item<SubtaskItem>>,
+    /// A free motion's path from where the robot starts it (empty for a
+    /// contact state): how fast it can move along each direction.
+    path_mm: Vec<Vector3<f64>>,
     evidence: Vec<EvidenceEntry>,
     name: String,
     kind: SubtaskKind,
@@ -177,6 +180,7 @@ pub(super) fn build(
     let mut notes: Vec<String> = Vec::new();
     let Body {
         items: mut body,
+        path_mm,
         mut evidence,
         name,
         kind,
@@ -213,6 +217,7 @@ pub(super) fn build(
         &frame,
         last && kind == SubtaskKind::Free,
         last,
+        &|d| super::ending::path_velocity_mm_s(&path_mm, speed_mm_s, d),
         opts,
         &mut notes,
     )?;
@@ -340,6 +345,7 @@ fn contact_body(
     merge(&mut evidence, crate::contact::evidence_entries(&analysis)?);
     Ok(Body {
         items,
+        path_mm: Vec::new(),
         evidence,
         name: contact_name(configuration, index),
         kind: SubtaskKind::Contact(configuration),
@@ -433,6 +439,10 @@ fn free_body(
     }
     Ok(Body {
         items,
+        path_mm: std::iter::once(Vector3::zeros())
+            .filter(|_| relative)
+            .chain(plan.path_mm.iter().map(|p| Vector3::from(*p)))
+            .collect(),
         evidence,
         name: name_of(segmentation, index, count),
         kind: SubtaskKind::Free,

@@ -229,11 +229,45 @@ pub fn learn_termination(
     analyze_termination(subtask, frame, opts).map(|a| a.termination)
 }
 
+/// [`learn_termination`] for a robot whose planned motion reaches at most
+/// `robot_mm_s(d)` along the unit direction `d`: a velocity condition it
+/// cannot reach is passed over for the next candidate.
+pub fn learn_termination_reaching(
+    subtask: &[SubtaskSamples<'_>],
+    frame: &Matrix3<f64>,
+    opts: &TerminationOptions,
+    robot_mm_s: &dyn Fn(&Vector3<f64>) -> f64,
+) -> Result<Termination, TerminationError> {
+    analyze_termination_reaching(subtask, frame, opts, robot_mm_s).map(|a| a.termination)
+}
+
 /// [`learn_termination`] with the measurements behind it.
 pub fn analyze_termination(
     subtask: &[SubtaskSamples<'_>],
     frame: &Matrix3<f64>,
     opts: &TerminationOptions,
+) -> Result<TerminationAnalysis, TerminationError> {
+    analyze_termination_reaching(subtask, frame, opts, &|_| f64::INFINITY)
+}
+
+/// The robot must be able to exceed a velocity threshold by this factor:
+/// a compliant arm lags its reference, and the estimate is filtered.
+const VELOCITY_REACH: f64 = 1.25;
+
+/// Whether the robot's motion can make candidate `c` reach `threshold`.
+fn reaches(c: &Candidate, threshold: f64, robot_mm_s: &dyn Fn(&Vector3<f64>) -> f64) -> bool {
+    c.signal != Signal::Velocity
+        || threshold <= 0.0
+        || robot_mm_s(&c.direction_world) >= VELOCITY_REACH * threshold
+}
+
+/// [`analyze_termination`] for a robot bounded as in
+/// [`learn_termination_reaching`].
+pub fn analyze_termination_reaching(
+    subtask: &[SubtaskSamples<'_>],
+    frame: &Matrix3<f64>,
+    opts: &TerminationOptions,
+    robot_mm_s: &dyn Fn(&Vector3<f64>) -> f64,
 ) -> Result<TerminationAnalysis, TerminationError> {
     if subtask.is_empty() {
         return Err(TerminationError::NoDemonstrations);
@@ -310,9 +344,12 @@ pub fn analyze_termination(
             })
             .collect();
     candidates.sort_by(|a, b| b.1.value.total_cmp(&a.1.value));
-    // Only the most detectable candidate is tried: the less detectable
-    // after it come closer to their steady state still.
-    let termination = match candidates.first() {
+    // Only the most detectable candidate the robot can reach is tried: the
+    // less detectable after it come closer to their steady state still.
+    let termination = match candidates
+        .iter()
+        .find(|(c, d)| reaches(c, reachable_threshold(d), robot_mm_s))
+    {
         Some((c, d)) if crossed(c.signal, d, opts) => Termination::Condition {
             signal: c.signal,
             direction_world: c.direction_world,
