@@ -174,6 +174,12 @@ fn is_stream(meta: &std::fs::Metadata) -> bool {
 
 /// Writes into a device or pipe as it is (no temporary file, no rename).
 fn write_into_stream(path: &Path, contents: &str) -> Result<()> {
+    write_in_place(path, contents, false)
+}
+
+/// Opens `path` for writing and writes `contents`; a `file` is cut to
+/// them first and synced after (a device or pipe is neither).
+fn write_in_place(path: &Path, contents: &str, file: bool) -> Result<()> {
     let unwritable = |e: std::io::Error| {
         Coded::at(
             Code::FileUnwritable,
@@ -181,11 +187,15 @@ fn write_into_stream(path: &Path, contents: &str) -> Result<()> {
             format!("cannot be written: {e}"),
         )
     };
-    let mut stream = std::fs::OpenOptions::new()
+    let mut out = std::fs::OpenOptions::new()
         .write(true)
+        .truncate(file)
         .open(path)
         .map_err(unwritable)?;
-    stream.write_all(contents.as_bytes()).map_err(unwritable)?;
+    out.write_all(contents.as_bytes()).map_err(unwritable)?;
+    if file {
+        out.sync_all().map_err(unwritable)?;
+    }
     Ok(())
 }
 
@@ -199,21 +209,7 @@ pub fn rewrite(path: &Path, contents: &str) -> Result<()> {
     if !linked {
         return write_atomically(path, contents);
     }
-    let unwritable = |e: std::io::Error| {
-        Coded::at(
-            Code::FileUnwritable,
-            path,
-            format!("cannot be written: {e}"),
-        )
-    };
-    let mut file = std::fs::OpenOptions::new()
-        .write(true)
-        .truncate(true)
-        .open(path)
-        .map_err(unwritable)?;
-    file.write_all(contents.as_bytes()).map_err(unwritable)?;
-    file.sync_all().map_err(unwritable)?;
-    Ok(())
+    write_in_place(path, contents, true)
 }
 
 /// Writes `contents` to `path`, or to standard output for `-`.

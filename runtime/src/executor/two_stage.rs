@@ -77,14 +77,18 @@ impl TwoStage {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_direction_is_measured_between_a_quarter_and_half_of_d_start() {
-        let mut s = TwoStage {
+    fn first_stage_of_10_mm_along_x() -> TwoStage {
+        TwoStage {
             d_start_mm: 10.0,
             nominal: Vector3::x(),
             from_mm: None,
             done: false,
-        };
+        }
+    }
+
+    #[test]
+    fn the_direction_is_measured_between_a_quarter_and_half_of_d_start() {
+        let mut s = first_stage_of_10_mm_along_x();
         let start = Vector3::zeros();
         // Settles 1 mm into the contact (−y), then slides along x tilted
         // by 2° towards +z: the settling must not enter the direction.
@@ -105,12 +109,7 @@ mod tests {
 
     #[test]
     fn a_descent_onto_the_surface_is_not_part_of_the_direction() {
-        let mut s = TwoStage {
-            d_start_mm: 10.0,
-            nominal: Vector3::x(),
-            from_mm: None,
-            done: false,
-        };
+        let mut s = first_stage_of_10_mm_along_x();
         let start = Vector3::zeros();
         // Lands 12 mm below the start (the free motion before ended above
         // the surface), then slides along x tilted 1° towards −z.
