@@ -271,3 +271,42 @@ pub enum Termination {
         radius_mm: f64,
     },
 }
+
+/// How far back from a path's end the direction it goes on along is taken
+/// from, mm: a last segment of a micrometre (a vertex printed twice to the
+/// micrometre) has a direction that is only rounding.
+pub const EXTENSION_BASIS_MM: f64 = 1.0;
+
+/// The direction a guarded path goes on along past its last point: from
+/// the last vertex at least [`EXTENSION_BASIS_MM`] before the end (the
+/// first vertex if none is that far) to the end. None for a path of one
+/// point or of points that all coincide.
+pub fn extension_direction(points_mm: &[Vector3<f64>]) -> Option<Vector3<f64>> {
+    let end = *points_mm.last()?;
+    let from = points_mm
+        .iter()
+        .rev()
+        .find(|p| (end - **p).norm() >= EXTENSION_BASIS_MM)
+        .or(points_mm.first())?;
+    (end - from).try_normalize(1e-12)
+}
+
+#[cfg(test)]
+mod extension_tests {
+    use super::*;
+
+    #[test]
+    fn a_micrometre_last_segment_does_not_turn_the_extension() {
+        // Along +y to the end, then 1 µm along −x (the corner script's
+        // on_surface_5: it went on along −x, away from the back wall).
+        let path = [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(-61.685, 162.332, 0.0),
+            Vector3::new(-61.686, 162.332, 0.0),
+        ];
+        let d = extension_direction(&path).expect("a direction");
+        let expected = (path[1] - path[0]).normalize();
+        assert!(d.angle(&expected) < 1e-4, "{d}");
+        assert_eq!(extension_direction(&path[..1]), None);
+    }
+}

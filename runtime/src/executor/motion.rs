@@ -108,8 +108,8 @@ impl Trajectory {
             if !self.extend {
                 return (end, true);
             }
-            let n = self.points.len();
-            let dir = (self.points[n - 1] - self.points[n - 2]).normalize();
+            let dir = phd_compiler::plan::extension_direction(&self.points)
+                .unwrap_or_else(Vector3::zeros);
             return (end + dir * (s_mm - total), true);
         }
         let s = s_mm.max(0.0);

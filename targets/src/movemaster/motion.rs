@@ -128,10 +128,14 @@ impl Lowering<'_> {
                 } else {
                     free_step
                 };
+                let beyond = phd_compiler::plan::extension_direction(
+                    &[&[Vector3::zeros()], &pts[..]].concat(),
+                )
+                .map(|d| rot * d);
                 for (i, p) in pts.iter().enumerate() {
                     let mut seg = rot * (p - prev);
-                    if i + 1 == pts.len() && guarded && seg.norm() > 1e-9 {
-                        seg += seg.normalize() * past_end;
+                    if let (true, true, Some(d)) = (i + 1 == pts.len(), guarded, beyond) {
+                        seg += d * past_end;
                     }
                     if seg.norm() > 1e-9 {
                         self.steps(seg, st, &tests.bits, exit, bound);
