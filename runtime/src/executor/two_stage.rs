@@ -14,10 +14,12 @@ use phd_compiler::plan::{Motion, Subtask};
 /// Where the direction's measurement starts, and where the detected
 /// direction replaces the nominal one, as fractions of d_start: the
 /// thesis needs only "a measurable distance (less than d_start)", and the
-/// force drifts by k·d·sin φ until the switch, so the sooner the better
-/// once the settling into the contact is past.
-const MEASURE_FROM: f64 = 0.25;
-const SWITCH_AT: f64 = 0.5;
+/// force drifts by k·d·sin φ until the switch, so the sooner the better;
+/// but the settling into the contact after it is first touched must be
+/// over, and a baseline of d_start/4 from d_start/4 was not (the example
+/// lid_on_box task missed its goal at the range's corners by 0.5 mm).
+const MEASURE_FROM: f64 = 0.375;
+const SWITCH_AT: f64 = 0.75;
 
 /// Where the first stage of one subtask is.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,7 +89,7 @@ mod tests {
     }
 
     #[test]
-    fn the_direction_is_measured_between_a_quarter_and_half_of_d_start() {
+    fn the_direction_is_measured_from_three_eighths_to_three_quarters_of_d_start() {
         let mut s = first_stage_of_10_mm_along_x();
         let start = Vector3::zeros();
         // Settles 1 mm into the contact (−y), then slides along x tilted
