@@ -226,7 +226,7 @@ pub fn learn_termination(
     frame: &Matrix3<f64>,
     opts: &TerminationOptions,
 ) -> Result<Termination, TerminationError> {
-    analyze_termination(subtask, frame, opts).map(|a| a.termination)
+    learn_termination_reaching(subtask, frame, opts, &|_| f64::INFINITY)
 }
 
 /// [`learn_termination`] for a robot whose planned motion reaches at most

@@ -17,6 +17,15 @@ pub struct Measured {
     pub elapsed_s: f64,
 }
 
+impl Measured {
+    /// Straight-line distance from the start, what `distance` and `after`
+    /// measure: robust to sensor noise, and equal to the travelled length
+    /// on the straight moves they end.
+    pub fn travelled_mm(&self) -> f64 {
+        (self.position_mm - self.start_mm).norm()
+    }
+}
+
 /// The value a predicate compares, in its unit.
 pub fn value_of(termination: &Termination, m: &Measured) -> f64 {
     let along = |v: &Vector3<f64>, d: &Option<Vector3<f64>>| match d {
@@ -26,9 +35,7 @@ pub fn value_of(termination: &Termination, m: &Measured) -> f64 {
     match termination {
         Termination::Force { direction, .. } => along(&m.force_n, direction),
         Termination::Velocity { direction, .. } => along(&m.velocity_mm_s, direction),
-        // Straight-line distance from the start: robust to sensor noise,
-        // and equal to the travelled length on the straight moves it ends.
-        Termination::Distance { .. } => (m.position_mm - m.start_mm).norm(),
+        Termination::Distance { .. } => m.travelled_mm(),
         Termination::Time { .. } => m.elapsed_s,
         Termination::Within { center_mm, .. } => (m.position_mm - center_mm).norm(),
     }
@@ -37,7 +44,6 @@ pub fn value_of(termination: &Termination, m: &Measured) -> f64 {
 /// Whether the predicate holds: a force or velocity with `after_mm` only
 /// once the robot is that far from the subtask's start.
 pub fn holds(termination: &Termination, m: &Measured) -> bool {
-    let travelled_mm = (m.position_mm - m.start_mm).norm();
     let v = value_of(termination, m);
     match termination {
         Termination::Force {
@@ -45,7 +51,7 @@ pub fn holds(termination: &Termination, m: &Measured) -> bool {
         }
         | Termination::Velocity {
             after_mm: Some(a), ..
-        } if travelled_mm < *a => false,
+        } if m.travelled_mm() < *a => false,
         Termination::Force {
             comparison,
             threshold_n,
