@@ -90,7 +90,8 @@ fn our_step_rate(world: &World) -> (f64, usize) {
     (best, contacts)
 }
 
-/// Control cycles per CPU second of whole corner trials (seeds 1000–1002).
+/// Control cycles per CPU second of whole corner trials (seeds 1000–1002),
+/// best of three rounds, as the other figures are best of three windows.
 fn our_trial_rate(world: &World) -> (f64, u64) {
     let parsed = phd_compiler::parse(CORNER);
     let Ok(plan) = phd_compiler::plan::lower(&parsed.file, CORNER) else {
@@ -100,13 +101,18 @@ fn our_trial_rate(world: &World) -> (f64, u64) {
     let criteria = Criteria::of(&plan, &cell);
     let config = TrialConfig::default();
     let wall = Instant::now();
-    let (start, mut cycles, mut successes) = (cpu_s(&wall), 0, 0);
-    for (i, seed) in (1000..1003).enumerate() {
-        let r = task_trial(&plan, &cell, &criteria, &config, i, cell.misalignment(seed));
-        cycles += r.cycles;
-        successes += u64::from(r.success);
+    let (mut best, mut successes): (f64, u64) = (0.0, 0);
+    for _ in 0..3 {
+        let (start, mut cycles) = (cpu_s(&wall), 0);
+        successes = 0;
+        for (i, seed) in (1000..1003).enumerate() {
+            let r = task_trial(&plan, &cell, &criteria, &config, i, cell.misalignment(seed));
+            cycles += r.cycles;
+            successes += u64::from(r.success);
+        }
+        best = best.max(cycles as f64 / (cpu_s(&wall) - start));
     }
-    (cycles as f64 / (cpu_s(&wall) - start), successes)
+    (best, successes)
 }
 
 fn mujoco_python() -> Option<PathBuf> {
@@ -174,28 +180,63 @@ fn main() {
         println!("versus_mujoco: figures with `cargo bench`");
         return;
     }
-    let (step, contacts) = our_step_rate(&world);
-    let (trial, successes) = our_trial_rate(&world);
-    println!("ours, robot step in the corner ({contacts} contacts): {step:.0} steps/s");
-    println!("ours, corner trials with the executor ({successes}/3 succeeded): {trial:.0} steps/s");
-    let Some(python) = mujoco_python() else {
+    let python = mujoco_python();
+    if python.is_none() {
         println!("MuJoCo: skipped, no target/mujoco-venv (run scripts/setup_mujoco.sh)");
-        return;
-    };
-    match mujoco_rates(&world, &python) {
-        Ok(mj) => {
-            let native = mj["native_steps_per_s"].as_f64().unwrap_or(f64::NAN);
-            let python_law = mj["python_law_steps_per_s"].as_f64().unwrap_or(f64::NAN);
-            println!(
-                "MuJoCo {} ({} contacts): {native:.0} steps/s (law in C), {python_law:.0} steps/s (law in Python)",
-                mj["mujoco"], mj["contacts"]
-            );
-            println!(
-                "ratio ours / MuJoCo (law in C): robot step {:.2}, with the executor {:.2}",
-                step / native,
-                trial / native
-            );
+    }
+    // Rounds alternate the engines, so that a machine whose speed drifts
+    // over seconds (a shared VM) slows both within a round; the median
+    // ratio is the figure.
+    let mut ratios = (Vec::new(), Vec::new());
+    for round in 1..=ROUNDS {
+        let (step, contacts) = our_step_rate(&world);
+        let (trial, successes) = our_trial_rate(&world);
+        println!("round {round}: ours, robot step in the corner ({contacts} contacts): {step:.0} steps/s");
+        println!("round {round}: ours, corner trials with the executor ({successes}/3 succeeded): {trial:.0} steps/s");
+        let Some(python) = &python else { continue };
+        match mujoco_rates(&world, python) {
+            Ok(mj) => {
+                let native = mj["native_steps_per_s"].as_f64().unwrap_or(f64::NAN);
+                let python_law = mj["python_law_steps_per_s"].as_f64().unwrap_or(f64::NAN);
+                println!(
+                    "round {round}: MuJoCo {} ({} contacts): {native:.0} steps/s (law in C), {python_law:.0} steps/s (law in Python)",
+                    mj["mujoco"], mj["contacts"]
+                );
+                println!(
+                    "round {round}: ratio ours / MuJoCo (law in C): robot step {:.2}, with the executor {:.2}",
+                    step / native,
+                    trial / native
+                );
+                ratios.0.push(step / native);
+                ratios.1.push(trial / native);
+            }
+            Err(e) => println!("MuJoCo: failed: {e}"),
         }
-        Err(e) => println!("MuJoCo: failed: {e}"),
+    }
+    if !ratios.0.is_empty() {
+        println!(
+            "median of {} rounds, ours / MuJoCo (law in C): robot step {:.2} (range {:.2}-{:.2}), with the executor {:.2} (range {:.2}-{:.2})",
+            ratios.0.len(),
+            median(&mut ratios.0),
+            ratios.0[0],
+            ratios.0[ratios.0.len() - 1],
+            median(&mut ratios.1),
+            ratios.1[0],
+            ratios.1[ratios.1.len() - 1],
+        );
+    }
+}
+
+/// Rounds of the comparison.
+const ROUNDS: usize = 5;
+
+/// The median of `v`, which is left sorted.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }

@@ -304,16 +304,19 @@ pub fn task_trial(
     let dt_s = 1.0 / config.rate_hz;
     let mut measures = Measures::new(cell);
     let mut cycles = 0;
+    let mut wire = Vec::new();
     while cycles < max_cycles {
         cycles += 1;
         let time_us = (cycles as f64 * dt_s * 1e6).round() as i64;
         let state = robot.step(time_us, dt_s);
         // The subtask running: one contact state each.
         measures.observe(executor.ended.len(), cycles as f64 * dt_s, &state, dt_s);
-        executor.receive(channels::ROBOT_STATE, &state.encode());
+        state.encode_into(&mut wire);
+        executor.receive(channels::ROBOT_STATE, &wire);
         let out = executor.cycle(time_us);
         if let Some(command) = &out.command {
-            robot.receive(channels::COMPLIANCE_COMMAND, &command.encode());
+            command.encode_into(&mut wire);
+            robot.receive(channels::COMPLIANCE_COMMAND, &wire);
         }
         if out.outcome.is_some() {
             break;

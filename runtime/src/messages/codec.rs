@@ -90,6 +90,10 @@ impl fmt::Display for DecodeError {
 
 impl std::error::Error for DecodeError {}
 
+/// What `encode` reserves: the per-cycle messages fit (a compliance
+/// command, the largest, is 243 bytes), so they are written without growing.
+const ENCODE_CAPACITY: usize = 512;
+
 /// Appends LCM-encoded members to a buffer.
 #[derive(Debug, Default)]
 pub struct Writer {
@@ -282,10 +286,21 @@ pub trait Message: Sized {
 
     /// A complete message: fingerprint, then members.
     fn encode(&self) -> Vec<u8> {
-        let mut w = Writer::default();
+        let mut bytes = Vec::with_capacity(ENCODE_CAPACITY);
+        self.encode_into(&mut bytes);
+        bytes
+    }
+
+    /// `encode` into `bytes` (cleared first), so that a loop that sends a
+    /// message every cycle reuses one buffer instead of allocating.
+    fn encode_into(&self, bytes: &mut Vec<u8>) {
+        bytes.clear();
+        let mut w = Writer {
+            bytes: std::mem::take(bytes),
+        };
         w.bytes.extend_from_slice(&Self::FINGERPRINT.to_be_bytes());
         self.encode_members(&mut w);
-        w.into_bytes()
+        *bytes = w.into_bytes();
     }
 
     /// Decodes a complete message, checking fingerprint and length.
@@ -314,4 +329,35 @@ pub trait Message: Sized {
 pub fn fingerprint_of(bytes: &[u8]) -> Option<u64> {
     let head: [u8; 8] = bytes.get(..8)?.try_into().ok()?;
     Some(u64::from_be_bytes(head))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::messages::{ComplianceCommand, RobotState};
+
+    #[test]
+    fn per_cycle_messages_fit_what_encode_reserves() {
+        // Encoded sizes by the LCM rules: 8 fingerprint + members.
+        let state = RobotState::default().encode();
+        assert_eq!(state.len(), 8 + 8 + 8 + 7 * 8 + 6 * 8 + 8 + 1 + 8);
+        let command = ComplianceCommand::default().encode();
+        assert_eq!(
+            command.len(),
+            8 + 8 + 8 + 7 * 8 + 1 + 7 * 8 + 4 * 3 * 8 + 1 + 8 + 1
+        );
+        assert!(state.len().max(command.len()) <= ENCODE_CAPACITY);
+    }
+
+    #[test]
+    fn encode_into_replaces_what_the_buffer_held() {
+        let state = RobotState {
+            sequence: 7,
+            ..RobotState::default()
+        };
+        let mut wire = vec![0xAB; 1000];
+        state.encode_into(&mut wire);
+        assert_eq!(wire, state.encode());
+        assert_eq!(RobotState::decode(&wire), Ok(state));
+    }
 }
