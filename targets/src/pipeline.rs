@@ -107,7 +107,10 @@ fn run(
         .chain
         .map(|chain| Arm::new(chain, plan.tool_offset_mm.z.round()));
     match movemaster::program(&plan, profile, arm.as_ref(), script.name) {
-        Ok(program) => (diagnostics, Some((plan, program))),
+        Ok(program) => {
+            diagnostics.extend_from_slice(program.warnings());
+            (diagnostics, Some((plan, program)))
+        }
         Err(backend) => {
             diagnostics.extend(backend);
             (diagnostics, None)

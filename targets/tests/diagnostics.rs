@@ -80,3 +80,36 @@ fn each_bad_script_gets_its_code() {
         insta::assert_snapshot!(stem(&path), format!("{text}\n---\n{rendered}"));
     }
 }
+
+/// A warning is not a reason to refuse: `after` on a contact input is
+/// E0501 as a warning (the bit is tested from the move's start), and the
+/// file is built, with the warning, as `phd check` reports it. (The fuzz
+/// run found build refusing this with no error: the lowering counted the
+/// warning as a failed subtask.)
+#[test]
+fn a_warning_alone_does_not_stop_the_build() {
+    let text = "task gated {\n  supervise {\n    force < 14 N\n    speed < 120 mm/s\n  }\n\n  \
+                guarded land {\n    path [[0, 0, 0], [0, 0, 10], [30, 0, 10]] mm in start buffer 1 mm\n    \
+                speed 20 mm/s\n    until force along [0, 0, -1] >= 2.5 N after 40 mm\n  }\n}\n";
+    let built = common::built_text("gated.phd", text, &common::profile()).unwrap_or_else(|ds| {
+        panic!(
+            "refused: {:?}",
+            ds.iter().map(|d| d.code.id()).collect::<Vec<_>>()
+        )
+    });
+    let warnings: Vec<_> = built
+        .warnings
+        .iter()
+        .map(|d| (d.code, d.severity))
+        .collect();
+    assert_eq!(
+        warnings,
+        [(
+            Code::TargetCannotSense,
+            phd_compiler::diagnostics::Severity::Warning
+        )]
+    );
+    // The guarded move's bit test is in the file.
+    let tests_bit = |l: &str| l.split_whitespace().nth(1) == Some("TB");
+    assert!(built.file.lines().any(tests_bit), "{}", built.file);
+}

@@ -82,6 +82,13 @@ pub struct Program {
     traces: Traces,
 }
 
+impl Program {
+    /// What the backend warns of in a program it could build.
+    pub fn warnings(&self) -> &[Diagnostic] {
+        &self.lowered.warnings
+    }
+}
+
 /// Lowers and numbers a plan, or says what the robot cannot do: every
 /// check of the backend, short of writing the file. `script_name` names
 /// the script in the subtask comments.

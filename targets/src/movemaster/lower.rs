@@ -11,6 +11,7 @@ use super::recovery::{returns_to_start, Pending};
 use crate::profile::{Profile, StepLowering};
 use nalgebra::Vector3;
 use phd_compiler::check::robot::same_robot;
+use phd_compiler::diagnostics::has_errors;
 use phd_compiler::plan::{Plan, Recovery, Source, Step};
 use phd_compiler::{Code, Diagnostic, Span};
 
@@ -92,6 +93,8 @@ pub struct Lowered {
     /// Where each position's point is in the script, in `positions` order.
     pub position_origins: Vec<Origin>,
     pub ops: Vec<Op>,
+    /// The backend's warnings (E0501 for `after` on a contact input).
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// Unrolled steps may run this far past the controller's memory before
@@ -586,14 +589,15 @@ pub fn lower(
         l.cmd(Command::End);
     }
     l.recovery_blocks(script_name);
-    if l.diagnostics.is_empty() {
+    if has_errors(&l.diagnostics) {
+        Err(l.diagnostics)
+    } else {
         Ok(Lowered {
             tool_length_mm,
             positions: l.positions,
             position_origins: l.position_origins,
             ops: l.ops,
+            warnings: l.diagnostics,
         })
-    } else {
-        Err(l.diagnostics)
     }
 }

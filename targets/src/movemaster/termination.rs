@@ -8,6 +8,7 @@
 use super::lower::{span, BitTest, Lowering, Op, Origin};
 use crate::profile::ContactInput;
 use nalgebra::Vector3;
+use phd_compiler::diagnostics::Severity;
 use phd_compiler::plan::{Comparison, Motion, Subtask, Termination};
 use phd_compiler::{Code, Diagnostic};
 
@@ -177,7 +178,7 @@ fn tested_from_start(s: &Subtask, after_mm: f64) -> Diagnostic {
     .with_help(
         "split the path into a subtask that ends by distance and one that waits for the contact",
     );
-    d.severity = phd_compiler::diagnostics::Severity::Warning;
+    d.severity = Severity::Warning;
     d
 }
 
@@ -188,7 +189,14 @@ const END_OTHERWISE: &str =
 /// when a diagnostic was recorded.
 pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
     let press = comply(l, s).ok()?;
-    let before = l.diagnostics.len();
+    // Errors only: a warning (`after` tested from the start) still lowers.
+    let errors = |l: &Lowering<'_>| {
+        l.diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count()
+    };
+    let before = errors(l);
     let mut tests = Tests::default();
     let last_point = match &s.motion {
         Motion::To { point_mm, .. } => Some(*point_mm),
@@ -345,7 +353,7 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             "end it with `until time >= ..`",
         ));
     }
-    if l.diagnostics.len() == before
+    if errors(l) == before
         && matches!(s.motion, Motion::Along { .. })
         && tests.bits.is_empty()
         && tests.distance_mm.is_none()
@@ -356,7 +364,7 @@ pub(super) fn tests_for(l: &mut Lowering<'_>, s: &Subtask) -> Option<Tests> {
             "add `distance >= ..` or a force along a contact input to its `until`",
         ));
     }
-    if l.diagnostics.len() > before {
+    if errors(l) > before {
         return None;
     }
     Some(tests)
