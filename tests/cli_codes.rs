@@ -1,5 +1,5 @@
 //! One case per pipeline code (A00xx analysis, W00xx world file, F00xx
-//! files, D0017 sidecar): each builds the bad input from the shipped
+//! files, U0001 arguments, P00xx peers, D0017 sidecar): each builds the bad input from the shipped
 //! demonstrations, runs the command a user would, and must get exit 2 and
 //! `error[CODE]` first, naming the file (and line) or the demonstration;
 //! the message is snapshotted (the temporary folder shown as `$TMP`).
@@ -345,6 +345,37 @@ fn every_case_gives_its_code_first() {
     }
 }
 
+/// The peer codes, with the Python the Drake peer runs replaced
+/// (`PHD_DRAKE_PYTHON`): one that does not exist, one that exits at once.
+const PEER_CASES: &[(&str, &str, &str)] = &[
+    ("P0001", "drake_not_installed", "/no/such/python"),
+    ("P0002", "drake_exits", "/bin/false"),
+];
+
+#[test]
+fn peer_cases_give_their_code_first() {
+    let script = s(&root().join("tests/arm/press_iiwa.phd"));
+    for (code, name, python) in PEER_CASES {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let args = ["sim", &script, "--world", "lid_on_box", "--engine", "drake"];
+        let out = Command::new(env!("CARGO_BIN_EXE_phd"))
+            .args(args)
+            .args(["--trials", "1"])
+            .current_dir(tmp.path())
+            .env("LCM_DEFAULT_URL", "memq://")
+            .env("PHD_DRAKE_PYTHON", python)
+            .output()
+            .expect("phd runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{code} {name}: {err}");
+        assert!(
+            err.starts_with(&format!("error[{code}]: ")),
+            "{code} {name}: {err}"
+        );
+        insta::assert_snapshot!(format!("{code}_{name}"), err);
+    }
+}
+
 /// Codes no command-line case reaches: A0008 (no edit of a shipped set was
 /// found that leaves a subtask with neither a separating signal nor motion;
 /// its mapping is pinned in analysis/src/task/error.rs).
@@ -356,7 +387,8 @@ fn every_pipeline_code_has_a_case() {
     for info in phd_compiler::diagnostics::CODES {
         if (info.code.is_pipeline() || info.id == "D0017") && !NO_CASE_YET.contains(&info.id) {
             assert!(
-                CASES.iter().any(|(c, _, _)| *c == info.id),
+                CASES.iter().any(|(c, _, _)| *c == info.id)
+                    || PEER_CASES.iter().any(|(c, _, _)| *c == info.id),
                 "no case for {} ({})",
                 info.id,
                 info.title

@@ -10,9 +10,13 @@ fn every_code_is_documented_once() {
     let rows: Vec<&str> = doc
         .lines()
         .filter(|l| {
-            ["| E0", "| M0", "| D0", "| A0", "| W0", "| F0", "| U0"]
-                .iter()
-                .any(|p| l.starts_with(p))
+            // A row whose first cell is an id: a capital and four digits.
+            let cell = l.strip_prefix("| ").and_then(|r| r.split(' ').next());
+            cell.is_some_and(|c| {
+                c.len() == 5
+                    && c.starts_with(|ch: char| ch.is_ascii_uppercase())
+                    && c[1..].chars().all(|ch| ch.is_ascii_digit())
+            })
         })
         .collect();
     for info in CODES {

@@ -129,7 +129,7 @@ fn drake_options(args: &Args) -> Result<Option<DrakeOptions>> {
     if args.engine != Engine::Drake {
         return Ok(None);
     }
-    let python = drake_peer::python().ok_or_else(|| anyhow!("{}", drake_peer::INSTALL_HINT))?;
+    let python = drake_peer::require_python(drake_peer::INSTALL_HINT)?;
     Ok(Some(DrakeOptions {
         arm: args.arm.peer(),
         python,

@@ -1,7 +1,8 @@
 //! Errors of the pipeline with a stable code of the compiler's one table:
 //! A00xx a set of demonstrations the analysis refuses, W00xx a world file,
 //! F00xx a file a command reads or writes, U0001 a command-line argument,
-//! D0017 a missing sidecar. Each
+//! P00xx a peer simulator (Drake) missing or failed, D0017 a missing
+//! sidecar. Each
 //! names where: the file and line, or the folder and the demonstration (and
 //! its time) in the message. `main` prints one as it is, without the chain
 //! of contexts around it, so the code comes first.

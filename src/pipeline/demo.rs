@@ -10,7 +10,7 @@
 //! RV-M1's), and the run and the Monte Carlo are on the Drake peer
 //! ([`super::drake_sim`]).
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd_eval::replay::ReplayConfig;
 use phd_eval::{SimReport, TrialConfig, EVALUATION_RATE_HZ};
@@ -185,7 +185,7 @@ pub fn run(opts: &DemoOptions) -> Result<DemoSummary> {
     let drake = match opts.arm {
         Some(arm) => Some(DrakeOptions {
             arm,
-            python: super::drake_peer::python().ok_or_else(|| anyhow!(drake_missing(arm)))?,
+            python: super::drake_peer::require_python(&drake_missing(arm))?,
             urdf: None,
         }),
         None => None,

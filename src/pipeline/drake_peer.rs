@@ -3,7 +3,9 @@
 //! [`super::scene`], and the summary it prints when it ends (what a trial
 //! on it is judged by).
 
-use anyhow::{bail, Context, Result};
+use super::coded::Coded;
+use anyhow::{Context, Result};
+use phd_compiler::diagnostics::Code;
 use phd_eval::arm_trial::{ArmLinkError, LockStepArm};
 use serde::{Deserialize, Serialize};
 use std::io::{BufReader, BufWriter, Read, Write};
@@ -41,15 +43,41 @@ fn repository() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The venv's Python, if runtime/peers/setup_drake.sh has made it.
+/// Names a Python with Drake to use instead of the checkout's venv.
+pub const PYTHON_VARIABLE: &str = "PHD_DRAKE_PYTHON";
+
+/// The Python that runs the peer: `PHD_DRAKE_PYTHON`, else the venv
+/// runtime/peers/setup_drake.sh makes; `None` if it does not exist.
 pub fn python() -> Option<PathBuf> {
-    let python = repository().join("target/drake-venv/bin/python");
+    let python = std::env::var_os(PYTHON_VARIABLE)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repository().join("target/drake-venv/bin/python"));
     python.exists().then_some(python)
 }
 
 /// What to tell a user without the venv.
 pub const INSTALL_HINT: &str =
     "the Drake peer needs its venv: run runtime/peers/setup_drake.sh (scripts/bootstrap does)";
+
+/// [`python`], or P0001 with `hint` (what needs the peer, how to get it).
+pub fn require_python(hint: &str) -> Result<PathBuf> {
+    python().ok_or_else(|| {
+        let named = std::env::var_os(PYTHON_VARIABLE)
+            .map(|p| {
+                format!(
+                    " ({PYTHON_VARIABLE}={} does not exist)",
+                    Path::new(&p).display()
+                )
+            })
+            .unwrap_or_default();
+        Coded::new(Code::PeerMissing, "", format!("{hint}{named}")).into()
+    })
+}
+
+/// P0002: the peer failed; `message` says how, its error output after.
+pub fn failed(message: impl std::fmt::Display) -> anyhow::Error {
+    Coded::new(Code::PeerFailed, "", message.to_string()).into()
+}
 
 /// One run of the peer.
 #[derive(Debug, Clone)]
@@ -134,11 +162,14 @@ impl PipePeer {
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(stderr);
-        let mut child = cmd
-            .spawn()
-            .with_context(|| format!("starting the Drake peer with {}", python.display()))?;
+        let mut child = cmd.spawn().map_err(|e| {
+            failed(format!(
+                "starting the Drake peer with {}: {e}",
+                python.display()
+            ))
+        })?;
         let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
-            bail!("the Drake peer's pipes did not open");
+            return Err(failed("the Drake peer's pipes did not open"));
         };
         Ok(PipePeer {
             child,
@@ -168,26 +199,39 @@ impl PipePeer {
     pub fn finish(mut self) -> Result<PeerSummary> {
         drop(self.stdin.take());
         loop {
-            let (channel, data) = self
-                .read_frame()
-                .context("the Drake peer ended without its summary")?;
+            let (channel, data) = self.read_frame().map_err(|e| {
+                failed(format!(
+                    "the Drake peer ended without its summary: {}",
+                    ended(&e)
+                ))
+            })?;
             if channel == SUMMARY_CHANNEL {
                 let status = self.child.wait().context("waiting for the Drake peer")?;
                 if !status.success() {
-                    bail!("the Drake peer exited with {status}");
+                    return Err(failed(format!("the Drake peer exited with {status}")));
                 }
-                return serde_json::from_slice(&data).context("the Drake peer's summary");
+                return serde_json::from_slice(&data)
+                    .map_err(|e| failed(format!("the Drake peer's summary: {e}")));
             }
         }
+    }
+}
+
+/// A read error in words: a pipe that ends is the peer's exit.
+fn ended(e: &std::io::Error) -> String {
+    if e.kind() == std::io::ErrorKind::UnexpectedEof {
+        "its output ended (the process exited)".to_string()
+    } else {
+        e.to_string()
     }
 }
 
 impl LockStepArm for PipePeer {
     fn next_status(&mut self) -> Result<Vec<u8>, ArmLinkError> {
         loop {
-            let (channel, data) = self
-                .read_frame()
-                .map_err(|e| ArmLinkError(format!("reading the Drake peer's status: {e}")))?;
+            let (channel, data) = self.read_frame().map_err(|e| {
+                ArmLinkError(format!("reading the Drake peer's status: {}", ended(&e)))
+            })?;
             if channel == self.status_channel {
                 return Ok(data);
             }

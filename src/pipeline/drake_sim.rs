@@ -22,7 +22,8 @@ use phd_runtime::arm::{ArmConfig, ArmDriver, ArmKind};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 
-use super::drake_peer::{PeerArm, PeerRun, PipePeer};
+use super::coded::Coded;
+use super::drake_peer::{failed, PeerArm, PeerRun, PipePeer};
 use super::evaluate::{prepare, Evaluated, SimOptions};
 use super::scene::{scene_at, ArmModel};
 
@@ -108,11 +109,16 @@ impl TrialSetup<'_> {
         )?;
         let mut driver = self.driver()?;
         let peer_stderr = || std::fs::read_to_string(&err_path).unwrap_or_default();
+        // The link to the peer broke, or it ended badly: P0002 with its
+        // error output.
         let mut record = trial(&mut driver, &mut peer)
-            .map_err(|e| anyhow!("{tag} trial {index}: {e}\n{}", peer_stderr()))?;
-        let summary = peer
-            .finish()
-            .map_err(|e| anyhow!("{tag} trial {index}: {e:#}\n{}", peer_stderr()))?;
+            .map_err(|e| failed(format!("{tag} trial {index}: {e}\n{}", peer_stderr())))?;
+        let summary = peer.finish().map_err(|e| {
+            let why = e
+                .downcast_ref::<Coded>()
+                .map_or_else(|| format!("{e:#}"), |c| c.message.clone());
+            failed(format!("{tag} trial {index}: {why}\n{}", peer_stderr()))
+        })?;
         record.engine = Some(EngineRecord {
             peak_contact_force_n: summary.peak_contact_force_n,
             peak_constraint_force_n: summary.peak_constraint_force_n,

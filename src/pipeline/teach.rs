@@ -326,8 +326,7 @@ impl HandPhysics for DrakeHand<'_> {
 
 /// The teacher peer as a process on `url` (its stdout, the summary, piped).
 pub fn spawn_peer(url: &str) -> Result<Child> {
-    let python =
-        super::drake_peer::python().ok_or_else(|| anyhow!(super::drake_peer::INSTALL_HINT))?;
+    let python = super::drake_peer::require_python(super::drake_peer::INSTALL_HINT)?;
     Command::new(python)
         .arg(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("runtime/peers/drake_teacher.py"))
         .args(["--lcm", url])
@@ -395,7 +394,9 @@ pub fn teach(request: &TeachRequest) -> Result<Taught> {
         None => None,
     };
     if let Some(f) = &hand.failure {
-        bail!("teaching on the Drake arm failed: {f}");
+        return Err(super::drake_peer::failed(format!(
+            "teaching on the Drake arm failed: {f}"
+        )));
     }
     let written = super::demonstrate::write_simulated(&sims, request.text, request.out)?;
     let log = TeachLog {
@@ -418,7 +419,10 @@ fn peer_output(child: Child) -> Result<String> {
     let out = child.wait_with_output().context("the Drake teacher")?;
     let text = String::from_utf8_lossy(&out.stdout).trim().to_string();
     if !out.status.success() {
-        bail!("the Drake teacher failed ({}): {text}", out.status);
+        return Err(super::drake_peer::failed(format!(
+            "the Drake teacher failed ({}): {text}",
+            out.status
+        )));
     }
     Ok(text)
 }

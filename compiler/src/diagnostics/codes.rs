@@ -97,6 +97,8 @@ pub enum Code {
     FileUnreadable,
     FileUnwritable,
     BadArgument,
+    PeerMissing,
+    PeerFailed,
 }
 
 /// What a code is, why it matters and an example that triggers it.
@@ -379,6 +381,12 @@ pub const CODES: &[CodeInfo] = &[
     info(Code::BadArgument, "U0001", "a command-line argument is invalid",
         "An option's value that the command cannot use (a count of zero, a point without three coordinates, a rate that is not a positive number) or options that do not go together (`phd build` without `--target movemaster`); the message names the option. Nothing is done rather than a guess.",
         "phd demonstrate --world corner --count 0 --out demos"),
+    info(Code::PeerMissing, "P0001", "a peer simulator is not installed",
+        "`--engine drake`, `phd demo --arm` and the Drake teacher run Drake (PyPI drake 1.51.1) in a Python venv that runtime/peers/setup_drake.sh makes in the checkout phd was built from (scripts/bootstrap runs it); PHD_DRAKE_PYTHON names another Python that has it. Without it nothing is simulated rather than falling back to phd-sim.",
+        "PHD_DRAKE_PYTHON=/no/such/python phd sim task.phd --world corner --engine drake"),
+    info(Code::PeerFailed, "P0002", "a peer simulator failed",
+        "The Drake peer exited with an error, closed its pipe, or ended without the summary a trial is judged by; its own error output follows the message. A trial it did not finish is not counted as a success or a failure.",
+        "PHD_DRAKE_PYTHON=/bin/false phd sim task.phd --world corner --engine drake"),
 ];
 
 /// An id that was merged into another code. It is never given a new
@@ -449,7 +457,7 @@ impl Code {
     /// world file (W00xx) or a file it reads or writes (F00xx), not by the
     /// compiler.
     pub fn is_pipeline(self) -> bool {
-        self.id().starts_with(['A', 'W', 'F', 'U'])
+        self.id().starts_with(['A', 'W', 'F', 'U', 'P'])
     }
 }
 
