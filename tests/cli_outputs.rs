@@ -280,3 +280,48 @@ fn new_outputs_respect_the_umask_and_leave_no_temporary_file() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn scene_refuses_an_existing_file_and_never_writes_over_the_urdf_or_world() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let urdf = tmp.path().join("iiwa.urdf");
+    let shipped =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("runtime/peers/models/kuka_iiwa_primitive.urdf");
+    std::fs::copy(&shipped, &urdf).expect("copy");
+    let world = tmp.path().join("world.toml");
+    let shipped_world =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/worlds/lid_on_box.toml");
+    std::fs::copy(&shipped_world, &world).expect("copy world");
+    let out = tmp.path().join("scene.json");
+    std::fs::write(&out, "{}\n").expect("write");
+    let scene = |out: &Path, force: bool| {
+        let mut a = vec![
+            "scene",
+            "--world",
+            s(&world),
+            "--robot",
+            s(&urdf),
+            "--out",
+            s(out),
+        ];
+        if force {
+            a.push("--force");
+        }
+        phd(&a)
+    };
+    let o = scene(&out, false);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).starts_with("error[F0001]"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).expect("read"), "{}\n");
+    for input in [&urdf, &world] {
+        let before = std::fs::read(input).expect("read");
+        let o = scene(input, true);
+        assert!(stderr(&o).starts_with("error[F0002]"), "{}", stderr(&o));
+        assert_eq!(std::fs::read(input).expect("read"), before);
+    }
+    let o = scene(&out, true);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("read")).expect("JSON");
+    assert_eq!(json["pieces"].as_array().map(Vec::len), Some(2), "{json}");
+}

@@ -1,8 +1,9 @@
 //! `phd scene`: a world's scene for the Drake peer (runtime/peers/), JSON.
 
-use anyhow::{anyhow, Result};
+use anyhow::Result;
+use phd::pipeline::files::{check_output, write_output, Overwrite};
 use phd::pipeline::scene::{export, SceneRequest};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -28,9 +29,17 @@ pub struct Args {
     /// Where to write the scene (JSON).
     #[arg(long)]
     out: PathBuf,
+    /// Replace an existing output file.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: &Args) -> Result<ExitCode> {
+    // The URDF and a world file are inputs: never written over.
+    let policy = Overwrite::new(args.force)
+        .reading(&args.robot)
+        .reading(Path::new(&args.world));
+    check_output(&args.out, &policy)?;
     let file = export(&SceneRequest {
         world: &args.world,
         seed: args.seed,
@@ -39,8 +48,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
     })?;
-    std::fs::write(&args.out, serde_json::to_string_pretty(&file)? + "\n")
-        .map_err(|e| anyhow!("writing {}: {e}", args.out.display()))?;
+    write_output(
+        &args.out,
+        &(serde_json::to_string_pretty(&file)? + "\n"),
+        &policy,
+    )?;
     let m = &file.scene.misalignment;
     eprintln!(
         "scene `{}` seed {} for {} (world at {:?} mm, yaw {} deg): {} pieces, misalignment {:?} mm, {:?} deg -> {}",

@@ -242,8 +242,9 @@ pub fn build_movemaster(script: &Path, spec: &RobotSpec) -> Result<Built> {
     let (Some(robot), Some(phd_targets::Target::Movemaster(profile))) =
         (loaded.robot(), loaded.target())
     else {
-        return Err(anyhow!(
-            "building needs a robot model (URDF) to check that every position is reachable"
+        return Err(super::coded::bad_argument(
+            "--robot",
+            "building needs a robot model (URDF) to check that every position is reachable",
         ));
     };
     let source = read(script)?;

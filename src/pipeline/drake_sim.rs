@@ -12,7 +12,7 @@
 //! state. Drake's own ContactResults peaks (every 1 ms step) are recorded
 //! beside it in each trial's `engine`.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{Context, Result};
 use phd_compiler::plan::Plan;
 use phd_demo::Misalignment;
 use phd_eval::arm_trial::{arm_replay_trial, arm_task_trial, ArmLinkError};
@@ -22,10 +22,11 @@ use phd_runtime::arm::{ArmConfig, ArmDriver, ArmKind};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 
-use super::coded::Coded;
+use super::coded::{bad_argument, fail, Coded};
 use super::drake_peer::{failed, PeerArm, PeerRun, PipePeer};
 use super::evaluate::{prepare, Evaluated, SimOptions};
 use super::scene::{scene_at, ArmModel};
+use phd_compiler::diagnostics::Code;
 
 /// The arm and how to reach its peer.
 #[derive(Debug, Clone)]
@@ -83,7 +84,7 @@ impl TrialSetup<'_> {
     ) -> Result<TrialRecord> {
         let urdf = self.drake.arm.model();
         let peer_model = RobotModel::parse(&std::fs::read_to_string(&urdf)?)
-            .map_err(|e| anyhow!("{}: {e}", urdf.display()))?;
+            .map_err(|e| Coded::at(Code::RobotModel, &urdf, e.to_string()))?;
         let robot = ArmModel {
             urdf: &urdf,
             model: &peer_model,
@@ -131,16 +132,23 @@ impl TrialSetup<'_> {
 
 fn validate(opts: &SimOptions, model: &RobotModel, plan: &Plan) -> Result<()> {
     if opts.config.rate_hz != PEER_RATE_HZ {
-        bail!(
-            "the Drake peer steps 1 ms per command: run it at {PEER_RATE_HZ} Hz, not {}",
-            opts.config.rate_hz
-        );
+        return Err(bad_argument(
+            "--rate-hz",
+            format!(
+                "the Drake peer steps 1 ms per command: run it at {PEER_RATE_HZ} Hz, not {}",
+                opts.config.rate_hz
+            ),
+        ));
     }
     if let Some(robot) = &plan.robot {
         if robot != model.name() {
-            bail!(
-                "the script is for robot `{robot}`, the Drake arm's model is `{}`",
-                model.name()
+            return fail(
+                Code::RobotMismatch,
+                "",
+                format!(
+                    "the script is for robot `{robot}`, the Drake arm's model is `{}`",
+                    model.name()
+                ),
             );
         }
     }
@@ -158,7 +166,8 @@ pub fn run(
     let urdf = drake.urdf.clone().unwrap_or_else(|| drake.arm.model());
     let urdf_text =
         std::fs::read_to_string(&urdf).with_context(|| format!("reading {}", urdf.display()))?;
-    let model = RobotModel::parse(&urdf_text).map_err(|e| anyhow!("{}: {e}", urdf.display()))?;
+    let model = RobotModel::parse(&urdf_text)
+        .map_err(|e| Coded::at(Code::RobotModel, &urdf, e.to_string()))?;
     validate(opts, &model, plan)?;
     let prepared = prepare(opts, plan)?;
     let scratch = tempfile::tempdir().context("a scratch directory for the scenes")?;

@@ -2,8 +2,10 @@
 //! (for the workspace envelope the executor enforces) and an executor id
 //! for the control handshake.
 
-use anyhow::{anyhow, Result};
+use super::coded::fail;
+use anyhow::Result;
 use nalgebra::Vector3;
+use phd_compiler::diagnostics::Code;
 use phd_kinematics::RobotModel;
 use phd_runtime::safety::Reach;
 use std::path::Path;
@@ -29,10 +31,11 @@ pub fn reach_of(
         })?
         .with_tool_offset_mm(tool_offset_mm);
     if chain.joints().is_empty() {
-        return Err(anyhow!(
-            "{}: the chain has no movable joint",
-            urdf.display()
-        ));
+        return fail(
+            Code::RobotModel,
+            urdf.display(),
+            "the chain has no movable joint",
+        );
     }
     Ok(Reach {
         center_mm: chain.reach_centre_mm(),

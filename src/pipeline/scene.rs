@@ -4,8 +4,10 @@
 //! values that put the tool at the task's start, pointing down, by this
 //! project's inverse kinematics of the URDF the peer simulates.
 
-use anyhow::{anyhow, Result};
+use super::coded::fail;
+use anyhow::Result;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use phd_compiler::diagnostics::Code;
 use phd_demo::PlacementOverride;
 use phd_eval::cell::Cell;
 use phd_kinematics::{IkOptions, IkOutcome, IkTarget, RobotModel};
@@ -109,11 +111,14 @@ fn start(request: &ArmModel, scene: &SceneExport) -> Result<RobotStart> {
     let q = match chain.inverse_kinematics(&IkTarget::pose_mm(&pose), &IkOptions::default()) {
         IkOutcome::Reachable(s) => s.joints,
         IkOutcome::Unreachable(why) => {
-            return Err(anyhow!(
-                "{}: the task's start {:?} mm with the tool down is not reachable: {why}",
+            return fail(
+                Code::Unreachable,
                 request.urdf.display(),
-                scene.start_mm
-            ))
+                format!(
+                    "the task's start {:?} mm with the tool down is not reachable: {why}",
+                    scene.start_mm
+                ),
+            )
         }
     };
     Ok(RobotStart {

@@ -10,7 +10,7 @@
 //! on every run. Meanwhile the peer streams IIWA_STATUS and the gripper's
 //! status, which `phd record --lcm` turns into demonstrations.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use nalgebra::Matrix3;
 use phd_demo::{Misalignment, Placement};
 use phd_runtime::bus::Bus;
@@ -22,7 +22,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use super::coded::Coded;
 use super::scene::{scene_at, ArmModel};
+use phd_compiler::diagnostics::Code;
 
 /// The hand's damping, N s/mm: with the nominal 1 N/mm and the few kg the
 /// iiwa's tool point moves like, a damping ratio near 0.7 (a human arm's
@@ -371,7 +373,7 @@ pub fn teach(request: &TeachRequest) -> Result<Taught> {
     let text = std::fs::read_to_string(request.urdf)
         .with_context(|| format!("reading {}", request.urdf.display()))?;
     let model = phd_kinematics::RobotModel::parse(&text)
-        .map_err(|e| anyhow!("{}: {e}", request.urdf.display()))?;
+        .map_err(|e| Coded::at(Code::RobotModel, request.urdf, e.to_string()))?;
     let world = request.world;
     let placement = request
         .placement
