@@ -26,6 +26,10 @@ pub struct Metadata {
     /// Gravity, world frame, m/s².
     pub gravity_m_per_s2: Option<[f64; 3]>,
     pub sphere_radius_mm: Option<f64>,
+    /// The force sensor's bias at rest before and after the demonstration
+    /// (world frame, N), as `phd record` measures them.
+    pub bias_n: Option<[f64; 3]>,
+    pub bias_after_n: Option<[f64; 3]>,
 }
 
 impl Metadata {
@@ -44,6 +48,13 @@ impl Metadata {
     /// does not say.
     pub fn gravity_or_standard_m_per_s2(&self) -> [f64; 3] {
         self.gravity_m_per_s2.unwrap_or(STANDARD_GRAVITY_M_PER_S2)
+    }
+
+    /// How far the bias at rest moved over the demonstration, N (`None`
+    /// unless both rests were measured).
+    pub fn bias_drift_n(&self) -> Option<f64> {
+        let (a, b) = (self.bias_n?, self.bias_after_n?);
+        Some(((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt())
     }
 
     /// Adds one `key: value` line; the error is the message for D0009.
@@ -77,13 +88,17 @@ impl Metadata {
                 let mm = number(value).filter(|&x| x > 0.0);
                 self.sphere_radius_mm = Some(mm.ok_or_else(|| bad("a positive number"))?);
             }
-            "gravity_m_per_s2" => {
+            "gravity_m_per_s2" | "bias_n" | "bias_after_n" => {
                 let v: Option<Vec<f64>> = value.split(',').map(number).collect();
-                let g = match v.as_deref() {
+                let xyz = match v.as_deref() {
                     Some(&[x, y, z]) => [x, y, z],
                     _ => return Err(bad("three numbers `x,y,z`")),
                 };
-                self.gravity_m_per_s2 = Some(g);
+                *match key {
+                    "bias_n" => &mut self.bias_n,
+                    "bias_after_n" => &mut self.bias_after_n,
+                    _ => &mut self.gravity_m_per_s2,
+                } = Some(xyz);
             }
             _ => {}
         }

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 use super::check::{text_problems, LoadedRobot, RobotSpec, Target};
 use super::coded::{unreadable, Coded};
-use super::folder::DemoFolder;
+use super::folder::{Demo, DemoFolder};
 use phd_compiler::diagnostics::Code;
 
 /// The shipped RV-M1's sphere gripper: its centre 105 mm out along the
@@ -244,6 +244,17 @@ pub fn analyze(opts: &AnalyzeOptions, progress: bool) -> Result<Analyzed> {
         .into(),
         Err(e) => e,
     })?;
+    // The thresholds are learnt now: does any recording's bias drift past one?
+    let parsed = phd_compiler::parse(&script);
+    if let Ok(plan) = phd_compiler::plan::lower(&parsed.file, &script) {
+        let used: Vec<Demo> = folder
+            .demos
+            .iter()
+            .filter(|d| analysis.used.iter().any(|u| u == d.name()))
+            .cloned()
+            .collect();
+        super::demo_set::bias_within_margins(&opts.dir, &used, &plan)?;
+    }
     Ok(Analyzed {
         analysis,
         demos,

@@ -6,6 +6,7 @@ use super::coded::{fail, Coded};
 use super::folder::Demo;
 use anyhow::Result;
 use phd_compiler::diagnostics::Code;
+use phd_compiler::plan::{Plan, Step, Termination};
 use phd_demo::Demonstration;
 use std::path::Path;
 
@@ -175,4 +176,59 @@ fn static_error(dir: &Path, d: &Demonstration, still: usize, of: usize) -> Resul
         ),
     )
     .into())
+}
+
+/// A force threshold's margin, N: how far the learned threshold is from
+/// the steady-state maximum before it and from the smallest transition
+/// value (thesis §5.2, the detectability's numerator halves). A sensor
+/// bias that moves by more over a demonstration could fire the threshold
+/// in the steady state or never reach it.
+fn threshold_margins_n(plan: &Plan) -> Vec<(String, f64)> {
+    let mut margins = Vec::new();
+    let subtasks = plan.steps.iter().filter_map(|step| match step {
+        Step::Subtask(s) => Some(s),
+        Step::Grip { .. } => None,
+    });
+    for s in subtasks {
+        let (Some(steady), Some(transition)) = (
+            s.evidence.get("steady_max"),
+            s.evidence.get("transition_min"),
+        ) else {
+            continue;
+        };
+        for t in &s.until {
+            if let Termination::Force { threshold_n, .. } = t {
+                let margin = (threshold_n - steady).min(transition - threshold_n);
+                margins.push((s.name.clone(), margin));
+            }
+        }
+    }
+    margins
+}
+
+/// D0014: a recorded demonstration whose force bias at rest moved, between
+/// the rests before and after it, by more than the smallest margin of a
+/// force threshold learnt from the set.
+pub fn bias_within_margins(dir: &Path, demos: &[Demo], plan: &Plan) -> Result<()> {
+    let margins = threshold_margins_n(plan);
+    let Some((subtask, margin)) = margins.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else {
+        return Ok(());
+    };
+    for d in demos {
+        let Some(drift) = d.file.metadata.bias_drift_n() else {
+            continue;
+        };
+        if drift > *margin {
+            let end_s = d.file.demonstration.samples.last().map_or(0.0, |s| s.t_s);
+            return fail(
+                Code::RecordBiasDrift,
+                dir.display(),
+                format!(
+                    "{} (ends at {end_s:.2} s): the force bias at rest moved {drift:.2} N over the demonstration, more than the {margin:.2} N between subtask `{subtask}`'s threshold and its steady state or transition: re-record it, or record with a sensor that holds its bias",
+                    d.name()
+                ),
+            );
+        }
+    }
+    Ok(())
 }

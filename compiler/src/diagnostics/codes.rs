@@ -301,7 +301,7 @@ pub const CODES: &[CodeInfo] = &[
         "The demonstrations of one task share their contact states (assumption 6); one that never touches was taught wrong or recorded without its forces.",
         "demo_02 at most 0.4 N while demo_00 and demo_01 press 6 N"),
     info(Code::RecordBiasDrift, "D0014", "recording: the force bias drifts",
-        "The bias measured at rest before the demonstration is removed from every sample; if the rest after differs by more than --max-bias-drift-n, the removal leaves an error of that size in the contact forces and the thresholds learnt from them.",
+        "The bias measured at rest before the demonstration is removed from every sample; if the rest after differs by more than --max-bias-drift-n (`phd record`), or than the smallest margin of a force threshold the analysis learns from the set (min(threshold − steady_max, transition_min − threshold), `phd analyze`), the removal leaves an error of that size in the contact forces: the threshold could fire in the steady state or never.",
         "bias 0.5 N before the grip, 2.1 N after it opens"),
     info(Code::RecordBadLog, "D0015", "recording: the event log or a message cannot be read",
         "A torn or unsynchronised event, a message that does not decode as its channel's type, or an arm clock that does not advance: a recording with holes is not read past them.",
