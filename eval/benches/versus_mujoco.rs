@@ -10,7 +10,8 @@
 //! in C (position actuators) and with the reference set from Python every
 //! step (sim/mujoco/bench_mujoco.py), in the same run. Prints the steps per
 //! CPU second of each (the thread's CPU time: the machine may be shared)
-//! and the ratios ours / MuJoCo.
+//! and the ratios ours / MuJoCo, over five rounds that alternate the
+//! engines, and the median ratio.
 //!
 //! `cargo bench -p phd-eval --bench versus_mujoco` (criterion's own
 //! figures first, then the comparison).
