@@ -36,11 +36,16 @@ fn bus_error(e: phd_runtime::bus::BusError) -> RecordError {
     RecordError::new(RecordCode::BadLog, e.to_string())
 }
 
-/// Subscribes `bus` to what a recording of `arm` reads (before anything
-/// is published: liblcm delivers only to existing subscriptions).
-pub fn subscribe(bus: &mut Bus, arm: phd_runtime::arm::ArmKind) -> Result<(), RecordError> {
-    bus.subscribe(arm.status_channel()).map_err(bus_error)?;
+/// Subscribes `bus` to what `reader` reads: its arm's status, the
+/// gripper, its wrench channel (before anything is published: liblcm
+/// delivers only to existing subscriptions).
+pub fn subscribe(bus: &mut Bus, reader: &StreamReader) -> Result<(), RecordError> {
+    bus.subscribe(reader.arm().status_channel())
+        .map_err(bus_error)?;
     bus.subscribe(GRIPPER_CHANNEL).map_err(bus_error)?;
+    if let Some(channel) = reader.wrench_channel() {
+        bus.subscribe(channel).map_err(bus_error)?;
+    }
     Ok(())
 }
 

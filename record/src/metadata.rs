@@ -33,8 +33,19 @@ pub fn csv_metadata(
         ("recorded_from", source.what.clone()),
         ("index", index.to_string()),
         ("arm", reader.arm().to_string()),
-        ("robot", format!("{} ({})", chain.robot_name, source.robot_file)),
-        ("chain", format!("{} -> {}, {} joints", chain.base_link, chain.tip_link, chain.dof())),
+        (
+            "robot",
+            format!("{} ({})", chain.robot_name, source.robot_file),
+        ),
+        (
+            "chain",
+            format!(
+                "{} -> {}, {} joints",
+                chain.base_link,
+                chain.tip_link,
+                chain.dof()
+            ),
+        ),
         ("sample_rate_hz", recording.sample_rate_hz.to_string()),
         // The arm's model holds the tool, so τ_ext has its weight removed.
         ("tool_mass_kg", "0".into()),
@@ -46,9 +57,14 @@ pub fn csv_metadata(
         ("resolution", format!("{RESOLUTION} mm, {RESOLUTION} N")),
         ("placement_origin_mm", triple(p.origin_mm)),
         ("placement_yaw_deg", p.yaw_deg.to_string()),
-        (
-            "force",
-            "world frame, the tool's force on the workpiece, from the external joint torques: f = sign (J^T)^+ tau_ext, less bias_n when bias_removed".into(),
-        ),
+        ("force", force_note(reader)),
     ]
+}
+
+/// Where the force column comes from.
+fn force_note(reader: &StreamReader) -> String {
+    match reader.wrench_channel() {
+        None => "world frame, the tool's force on the workpiece, from the external joint torques: f = sign (J^T)^+ tau_ext, less bias_n when bias_removed".into(),
+        Some(channel) => format!("world frame, the tool's force on the workpiece, from the wrench channel {channel} (the newest message before each status), less bias_n when bias_removed"),
+    }
 }

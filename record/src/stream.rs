@@ -1,7 +1,9 @@
 //! The arm's LCM streams, one message at a time, into tool samples: the
 //! pose by forward kinematics of the URDF chain, the wrench from the
 //! external joint torques (F = sign · (Jᵀ)⁺ τ_ext, runtime's arm module),
-//! the gripper state from the newest `lcmt_schunk_wsg_status`. Time is the
+//! the gripper state from the newest `lcmt_schunk_wsg_status`; or the
+//! force from a wrench channel (a force/torque sensor's `phd.wrench_t`, or
+//! `phd.demo_sample_t`), the newest message before each status. Time is the
 //! arm's own clock (the status `utime`), never the receive time, so a log
 //! and a live stream of the same arm give the same samples.
 
@@ -10,7 +12,7 @@ use phd_runtime::arm::kinematics::ToolKinematics;
 use phd_runtime::arm::lcmt::SchunkWsgStatus;
 use phd_runtime::arm::wrench::tool_wrench;
 use phd_runtime::arm::ArmKind;
-use phd_runtime::messages::Message;
+use phd_runtime::messages::{fingerprint_of, DemoSample, Message, Wrench};
 
 use crate::error::{RecordCode, RecordError};
 
@@ -36,7 +38,14 @@ pub struct StreamConfig {
     /// The gripper reads closed when its fingers press with at least this
     /// force, N: a held part, whatever its width.
     pub grip_force_n: f64,
+    /// Take the force from this channel's newest message (base frame, N)
+    /// instead of estimating it from the joint torques.
+    pub wrench_channel: Option<String>,
 }
+
+/// A status whose newest wrench message is older than this (by the arm's
+/// clock, from the status it followed) is a gap in the wrench stream, µs.
+pub const MAX_WRENCH_AGE_US: i64 = 50_000;
 
 /// Turns the arm's messages into samples as they arrive.
 #[derive(Debug)]
@@ -46,6 +55,10 @@ pub struct StreamReader {
     grip_closed: bool,
     saw_gripper: bool,
     first_utime: Option<i64>,
+    /// The newest wrench message's force, and the arm's clock of the last
+    /// status before it arrived (`i64::MIN` before any status).
+    wrench: Option<([f64; 3], i64)>,
+    last_status_utime: i64,
     samples: Vec<ArmSample>,
 }
 
@@ -57,6 +70,8 @@ impl StreamReader {
             grip_closed: false,
             saw_gripper: false,
             first_utime: None,
+            wrench: None,
+            last_status_utime: i64::MIN,
             samples: Vec::new(),
         }
     }
@@ -71,6 +86,11 @@ impl StreamReader {
 
     pub fn samples(&self) -> &[ArmSample] {
         &self.samples
+    }
+
+    /// The channel the force is taken from, if not the joint torques.
+    pub fn wrench_channel(&self) -> Option<&str> {
+        self.config.wrench_channel.as_deref()
     }
 
     pub fn saw_gripper(&self) -> bool {
@@ -92,6 +112,11 @@ impl StreamReader {
             let wsg = SchunkWsgStatus::decode(data).map_err(|e| self.bad(channel, e))?;
             self.saw_gripper = true;
             self.grip_closed = wsg.actual_force.abs() >= self.config.grip_force_n;
+            return Ok(None);
+        }
+        if self.config.wrench_channel.as_deref() == Some(channel) {
+            let force_n = wrench_force(channel, data).map_err(|e| self.bad(channel, e))?;
+            self.wrench = Some((force_n, self.last_status_utime));
             return Ok(None);
         }
         if channel != self.config.arm.status_channel() {
@@ -117,13 +142,21 @@ impl StreamReader {
             )
             .at(None, t_s));
         }
+        self.last_status_utime = status.utime;
         let kin = ToolKinematics::at(&self.chain, &status.position_rad);
-        let wrench = tool_wrench(self.config.arm, &kin, &status.external_torque_nm);
+        let force_n = match &self.config.wrench_channel {
+            None => tool_wrench(self.config.arm, &kin, &status.external_torque_nm).force_n,
+            Some(channel) => match self.measured_force(channel, status.utime, t_s)? {
+                Some(f) => f,
+                // Statuses before the sensor's first message make no sample.
+                None => return Ok(None),
+            },
+        };
         let p = kin.pose_m.translation.vector * 1e3;
         let sample = ArmSample {
             utime: status.utime,
             position_mm: [p.x, p.y, p.z],
-            force_n: wrench.force_n,
+            force_n,
             grip_closed: self.grip_closed,
         };
         if let Some(last) = self.samples.last() {
@@ -142,6 +175,36 @@ impl StreamReader {
         Ok(Some(sample))
     }
 
+    /// The wrench channel's newest force for the status at `utime`; D0010
+    /// when it is older than [`MAX_WRENCH_AGE_US`].
+    fn measured_force(
+        &self,
+        channel: &str,
+        utime: i64,
+        t_s: f64,
+    ) -> Result<Option<[f64; 3]>, RecordError> {
+        let Some((force_n, after_utime)) = self.wrench else {
+            return Ok(None);
+        };
+        // One that came before any status counts from the first status.
+        let since = match after_utime {
+            i64::MIN => self.first_utime.unwrap_or(utime),
+            t => t,
+        };
+        if utime - since > MAX_WRENCH_AGE_US {
+            return Err(RecordError::new(
+                RecordCode::StreamGap,
+                format!(
+                    "no message on {channel} for {:.0} ms (at most {} ms)",
+                    (utime - since) as f64 * 1e-3,
+                    MAX_WRENCH_AGE_US / 1000
+                ),
+            )
+            .at(None, t_s));
+        }
+        Ok(Some(force_n))
+    }
+
     /// Seconds since the first status (the first one sets the origin).
     fn seconds(&mut self, utime: i64) -> f64 {
         let first = *self.first_utime.get_or_insert(utime);
@@ -158,5 +221,21 @@ impl StreamReader {
             format!("a message on {channel} does not decode: {e}"),
         )
         .at(None, t_s)
+    }
+}
+
+/// The force of a wrench channel's message: `phd.wrench_t` or
+/// `phd.demo_sample_t`, told apart by their fingerprints.
+fn wrench_force(channel: &str, data: &[u8]) -> Result<[f64; 3], String> {
+    match fingerprint_of(data) {
+        Some(f) if f == Wrench::FINGERPRINT => Wrench::decode(data)
+            .map(|w| w.force_n)
+            .map_err(|e| e.to_string()),
+        Some(f) if f == DemoSample::FINGERPRINT => DemoSample::decode(data)
+            .map(|d| d.force_n)
+            .map_err(|e| e.to_string()),
+        _ => Err(format!(
+            "{channel} carries neither phd.wrench_t nor phd.demo_sample_t"
+        )),
     }
 }

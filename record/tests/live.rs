@@ -22,6 +22,7 @@ fn reader() -> StreamReader {
     let config = StreamConfig {
         arm: ArmKind::Iiwa,
         grip_force_n: 5.0,
+        wrench_channel: None,
     };
     StreamReader::new(config, chain)
 }
@@ -34,7 +35,7 @@ fn a_live_stream_records_what_its_log_records() {
     let from_log = record_log_with(&bytes, &mut reader(), &config).expect("records");
 
     let mut bus = Bus::new("memq://").expect("memq");
-    subscribe(&mut bus, ArmKind::Iiwa).expect("subscribe");
+    subscribe(&mut bus, &reader()).expect("subscribe");
     let events = phd_runtime::eventlog::read_events(&bytes).expect("events");
     for e in &events {
         bus.publish_bytes(&e.channel, &e.data).expect("publish");
@@ -59,7 +60,7 @@ fn a_live_stream_records_what_its_log_records() {
 #[test]
 fn a_silent_bus_is_nothing_recorded() {
     let mut bus = Bus::new("memq://").expect("memq");
-    subscribe(&mut bus, ArmKind::Iiwa).expect("subscribe");
+    subscribe(&mut bus, &reader()).expect("subscribe");
     let limits = LiveLimits {
         demonstrations: None,
         silence: Duration::from_millis(50),

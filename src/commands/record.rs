@@ -51,6 +51,11 @@ pub struct Args {
     /// Write into a folder that is not empty.
     #[arg(long)]
     force: bool,
+    /// Take the force from this channel (a force/torque sensor's
+    /// `phd.wrench_t` or `phd.demo_sample_t`, base frame, N; its newest
+    /// message before each status) instead of the joint-torque estimate.
+    #[arg(long)]
+    wrench_channel: Option<String>,
     /// The gripper is closed while its fingers press with this force, N.
     #[arg(long, default_value_t = 5.0, value_parser = super::positive_number)]
     grip_force_n: f64,
@@ -103,6 +108,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.base.as_deref(),
         args.tip.as_deref(),
         args.grip_force_n,
+        args.wrench_channel.as_deref(),
     )?;
     let config = args.split_config(&reader.chain().robot_name)?;
     let result = match (&args.log, &args.lcm) {
@@ -144,7 +150,7 @@ fn live(
 ) -> Result<(Recording, StreamReader)> {
     let stop = phd_runtime::node::stop_on_ctrl_c()?;
     let mut bus = phd_runtime::bus::Bus::new(url)?;
-    phd_record::live::subscribe(&mut bus, reader.arm())?;
+    phd_record::live::subscribe(&mut bus, &reader)?;
     let limits = LiveLimits {
         demonstrations: args.demos,
         silence: Duration::from_secs_f64(args.silence_s),

@@ -15,6 +15,7 @@ pub fn reader(
     base: Option<&str>,
     tip: Option<&str>,
     grip_force_n: f64,
+    wrench_channel: Option<&str>,
 ) -> Result<StreamReader> {
     let arm = ArmKind::from_name(arm)
         .ok_or_else(|| super::coded::bad_argument("--arm", format!("unknown arm `{arm}`")))?;
@@ -22,7 +23,12 @@ pub fn reader(
         std::fs::read_to_string(urdf).with_context(|| format!("reading {}", urdf.display()))?;
     let chain = phd_kinematics::RobotModel::from_urdf_str(&text, base, tip)
         .with_context(|| format!("the chain of {}", urdf.display()))?;
-    Ok(StreamReader::new(StreamConfig { arm, grip_force_n }, chain))
+    let config = StreamConfig {
+        arm,
+        grip_force_n,
+        wrench_channel: wrench_channel.map(str::to_string),
+    };
+    Ok(StreamReader::new(config, chain))
 }
 
 /// Where the samples are written: `world`'s placement for `robot_name`
