@@ -119,10 +119,11 @@ fn a_silent_wrench_channel_is_a_gap() {
     let (log, expected) = with_wrenches(statuses / 2..statuses / 2 + 12);
     let err = record_log_with(&log, &mut reader(), &SplitConfig::default()).expect_err("a gap");
     assert_eq!(err.code, RecordCode::StreamGap, "{err}");
-    // 12 statuses at 200 Hz without a message: the 11th after the last one
-    // is 55 ms past it, the first over 50 ms.
+    // The last message came before status s/2 - 1, so after status s/2 - 2
+    // (its age counts from there); at 200 Hz status s/2 + 9 is the first
+    // more than 50 ms later: 55 ms.
     let first = expected[0].0;
-    let at = expected[statuses / 2 + 10].0;
+    let at = expected[statuses / 2 + 9].0;
     let text = err.to_string();
     assert!(text.contains("no message on FT_SENSOR for 55 ms"), "{text}");
     assert!(
