@@ -43,7 +43,10 @@ pub fn subscribe(bus: &mut Bus, reader: &StreamReader) -> Result<(), RecordError
     bus.subscribe(reader.arm().status_channel())
         .map_err(bus_error)?;
     bus.subscribe(GRIPPER_CHANNEL).map_err(bus_error)?;
-    if let Some(channel) = reader.wrench_channel() {
+    for channel in [reader.wrench_channel(), reader.marker_channel()]
+        .into_iter()
+        .flatten()
+    {
         bus.subscribe(channel).map_err(bus_error)?;
     }
     Ok(())

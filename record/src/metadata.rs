@@ -29,7 +29,7 @@ pub fn csv_metadata(
 ) -> Vec<(&'static str, String)> {
     let chain = reader.chain();
     let p = config.placement;
-    vec![
+    let mut lines = vec![
         ("recorded_from", source.what.clone()),
         ("index", index.to_string()),
         ("arm", reader.arm().to_string()),
@@ -58,7 +58,14 @@ pub fn csv_metadata(
         ("placement_origin_mm", triple(p.origin_mm)),
         ("placement_yaw_deg", p.yaw_deg.to_string()),
         ("force", force_note(reader)),
-    ]
+    ];
+    if let Some(channel) = reader.marker_channel() {
+        lines.push((
+            "split",
+            format!("by the start and stop messages on {channel}"),
+        ));
+    }
+    lines
 }
 
 /// Where the force column comes from.

@@ -92,7 +92,7 @@ pub fn split(
     if spans.is_empty() {
         return Err(RecordError::new(
             RecordCode::NothingRecorded,
-            "the gripper never closed: no demonstration",
+            "the gripper never closed (nor a marker message started one): no demonstration",
         ));
     }
     let mut demos = Vec::with_capacity(spans.len());
@@ -135,12 +135,12 @@ fn median_period_us(samples: &[ArmSample]) -> i64 {
     d[d.len() / 2].max(1)
 }
 
-/// Index ranges where the gripper reads closed.
+/// Index ranges within a demonstration (the gripper closed, or marked).
 fn closed_runs(samples: &[ArmSample]) -> Vec<(usize, usize)> {
     let mut runs = Vec::new();
     let mut start = None;
     for (i, s) in samples.iter().enumerate() {
-        match (s.grip_closed, start) {
+        match (s.teaching, start) {
             (true, None) => start = Some(i),
             (false, Some(c)) => {
                 runs.push((c, i));

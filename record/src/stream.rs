@@ -29,6 +29,9 @@ pub struct ArmSample {
     /// The force the tool exerts on its surroundings, base frame, N.
     pub force_n: [f64; 3],
     pub grip_closed: bool,
+    /// Within a demonstration: the gripper closed, or, with a marker
+    /// channel, between a start and a stop message.
+    pub teaching: bool,
 }
 
 /// What the stream reader needs to know.
@@ -41,6 +44,9 @@ pub struct StreamConfig {
     /// Take the force from this channel's newest message (base frame, N)
     /// instead of estimating it from the joint torques.
     pub wrench_channel: Option<String>,
+    /// Each message on this channel (any type) starts a demonstration or,
+    /// the next, stops it, instead of the gripper's closing and opening.
+    pub marker_channel: Option<String>,
 }
 
 /// A status whose newest wrench message is older than this (by the arm's
@@ -54,6 +60,8 @@ pub struct StreamReader {
     chain: Chain,
     grip_closed: bool,
     saw_gripper: bool,
+    /// Between a start and a stop message of the marker channel.
+    marked: bool,
     first_utime: Option<i64>,
     /// The newest wrench message's force, and the arm's clock of the last
     /// status before it arrived (`i64::MIN` before any status).
@@ -69,6 +77,7 @@ impl StreamReader {
             chain,
             grip_closed: false,
             saw_gripper: false,
+            marked: false,
             first_utime: None,
             wrench: None,
             last_status_utime: i64::MIN,
@@ -93,8 +102,15 @@ impl StreamReader {
         self.config.wrench_channel.as_deref()
     }
 
+    /// Whether the recording holds events that split it (a gripper's
+    /// status, or a marker channel); without, it is one demonstration.
     pub fn saw_gripper(&self) -> bool {
-        self.saw_gripper
+        self.saw_gripper || self.config.marker_channel.is_some()
+    }
+
+    /// The marker channel, if demonstrations are marked by messages.
+    pub fn marker_channel(&self) -> Option<&str> {
+        self.config.marker_channel.as_deref()
     }
 
     pub fn into_samples(self) -> Vec<ArmSample> {
@@ -112,6 +128,10 @@ impl StreamReader {
             let wsg = SchunkWsgStatus::decode(data).map_err(|e| self.bad(channel, e))?;
             self.saw_gripper = true;
             self.grip_closed = wsg.actual_force.abs() >= self.config.grip_force_n;
+            return Ok(None);
+        }
+        if self.config.marker_channel.as_deref() == Some(channel) {
+            self.marked = !self.marked;
             return Ok(None);
         }
         if self.config.wrench_channel.as_deref() == Some(channel) {
@@ -158,6 +178,10 @@ impl StreamReader {
             position_mm: [p.x, p.y, p.z],
             force_n,
             grip_closed: self.grip_closed,
+            teaching: match self.config.marker_channel {
+                Some(_) => self.marked,
+                None => self.grip_closed,
+            },
         };
         if let Some(last) = self.samples.last() {
             if sample.utime <= last.utime {

@@ -23,6 +23,7 @@ fn reader() -> StreamReader {
         arm: ArmKind::Iiwa,
         grip_force_n: 5.0,
         wrench_channel: None,
+        marker_channel: None,
     };
     StreamReader::new(config, chain)
 }

@@ -26,6 +26,7 @@ fn reader() -> StreamReader {
             arm: ArmKind::Iiwa,
             grip_force_n: 5.0,
             wrench_channel: Some(CHANNEL.into()),
+            marker_channel: None,
         },
         chain,
     )

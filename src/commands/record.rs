@@ -56,6 +56,10 @@ pub struct Args {
     /// message before each status) instead of the joint-torque estimate.
     #[arg(long)]
     wrench_channel: Option<String>,
+    /// Each message on this channel (of any type) starts a demonstration,
+    /// the next stops it, instead of the gripper's closing and opening.
+    #[arg(long)]
+    marker_channel: Option<String>,
     /// The gripper is closed while its fingers press with this force, N.
     #[arg(long, default_value_t = 5.0, value_parser = super::positive_number)]
     grip_force_n: f64,
@@ -108,7 +112,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         args.base.as_deref(),
         args.tip.as_deref(),
         args.grip_force_n,
-        args.wrench_channel.as_deref(),
+        record::Channels {
+            wrench: args.wrench_channel.as_deref(),
+            marker: args.marker_channel.as_deref(),
+        },
     )?;
     let config = args.split_config(&reader.chain().robot_name)?;
     let result = match (&args.log, &args.lcm) {

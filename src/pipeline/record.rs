@@ -8,6 +8,16 @@ use phd_record::{csv_metadata, Recording, Source, SplitConfig, StreamConfig, Str
 use phd_runtime::arm::ArmKind;
 use std::path::Path;
 
+/// The optional channels a recording reads besides the arm's and the
+/// gripper's.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Channels<'a> {
+    /// The force from a force/torque sensor's messages.
+    pub wrench: Option<&'a str>,
+    /// Start and stop messages that mark each demonstration.
+    pub marker: Option<&'a str>,
+}
+
 /// The stream reader of `arm` on the URDF's chain (`base`/`tip`).
 pub fn reader(
     arm: &str,
@@ -15,7 +25,7 @@ pub fn reader(
     base: Option<&str>,
     tip: Option<&str>,
     grip_force_n: f64,
-    wrench_channel: Option<&str>,
+    channels: Channels<'_>,
 ) -> Result<StreamReader> {
     let arm = ArmKind::from_name(arm)
         .ok_or_else(|| super::coded::bad_argument("--arm", format!("unknown arm `{arm}`")))?;
@@ -26,7 +36,8 @@ pub fn reader(
     let config = StreamConfig {
         arm,
         grip_force_n,
-        wrench_channel: wrench_channel.map(str::to_string),
+        wrench_channel: channels.wrench.map(str::to_string),
+        marker_channel: channels.marker.map(str::to_string),
     };
     Ok(StreamReader::new(config, chain))
 }
