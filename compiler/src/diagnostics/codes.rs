@@ -492,7 +492,7 @@ mod tests {
             "an id is live and retired, or twice"
         );
         assert!(ids.iter().all(|id| id.len() == 5
-            && id.starts_with(['E', 'M', 'D', 'A', 'W', 'F', 'U'])
+            && id.starts_with(['E', 'M', 'D', 'A', 'W', 'F', 'U', 'P'])
             && id[1..].bytes().all(|b| b.is_ascii_digit())));
     }
 
