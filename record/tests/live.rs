@@ -6,32 +6,19 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use phd_record::live::{record_live, subscribe, LiveLimits};
-use phd_record::{record_log_with, SplitConfig, StreamConfig, StreamReader};
-use phd_runtime::arm::ArmKind;
+use phd_record::{record_log_with, SplitConfig, StreamReader};
 use phd_runtime::bus::Bus;
 
-fn root() -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
+mod support;
 
 fn reader() -> StreamReader {
-    let urdf =
-        std::fs::read_to_string(root().join("runtime/peers/models/kuka_iiwa_primitive.urdf"))
-            .expect("urdf");
-    let chain = phd_kinematics::RobotModel::from_urdf_str(&urdf, None, None).expect("chain");
-    let config = StreamConfig {
-        arm: ArmKind::Iiwa,
-        grip_force_n: 5.0,
-        wrench_channel: None,
-        marker_channel: None,
-    };
-    StreamReader::new(config, chain)
+    support::iiwa_reader(None, None)
 }
 
 #[test]
 fn a_live_stream_records_what_its_log_records() {
     std::env::set_var("LCM_DEFAULT_URL", "memq://");
-    let bytes = std::fs::read(root().join("tests/record/iiwa.lcmlog")).expect("log");
+    let bytes = support::committed_log();
     let config = SplitConfig::default();
     let from_log = record_log_with(&bytes, &mut reader(), &config).expect("records");
 

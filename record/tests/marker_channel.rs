@@ -5,39 +5,24 @@
 //! the truth) records the same demonstrations as the gripper does, except
 //! the CSV's gripper column, which then has no gripper to report.
 
-use phd_record::{record_log_with, RecordCode, SplitConfig, StreamConfig, StreamReader};
+use phd_record::{record_log_with, RecordCode, SplitConfig, StreamReader};
 use phd_runtime::arm::lcmt::SchunkWsgStatus;
-use phd_runtime::arm::ArmKind;
 use phd_runtime::bus::LogEvent;
 use phd_runtime::eventlog::{encode_event, read_events};
 use phd_runtime::messages::Message;
 
 const MARKER: &str = "TEACH_MARK";
-const GRIP_FORCE_N: f64 = 5.0;
-
-fn root() -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
+mod support;
 
 fn reader(marker: Option<&str>) -> StreamReader {
-    let urdf =
-        std::fs::read_to_string(root().join("runtime/peers/models/kuka_iiwa_primitive.urdf"))
-            .expect("urdf");
-    let chain = phd_kinematics::RobotModel::from_urdf_str(&urdf, None, None).expect("chain");
-    let config = StreamConfig {
-        arm: ArmKind::Iiwa,
-        grip_force_n: GRIP_FORCE_N,
-        wrench_channel: None,
-        marker_channel: marker.map(str::to_string),
-    };
-    StreamReader::new(config, chain)
+    support::iiwa_reader(None, marker)
 }
 
 /// The log with each gripper transition replaced by a marker message and
 /// every other gripper message dropped; `drop_last` leaves out the last
 /// marker (a stop that never came).
 fn marked_log(drop_last: bool) -> Vec<u8> {
-    let bytes = std::fs::read(root().join("tests/record/iiwa.lcmlog")).expect("log");
+    let bytes = support::committed_log();
     let mut events = Vec::new();
     let mut closed = false;
     for e in read_events(&bytes).expect("events") {
@@ -46,7 +31,7 @@ fn marked_log(drop_last: bool) -> Vec<u8> {
             continue;
         }
         let wsg = SchunkWsgStatus::decode(&e.data).expect("wsg");
-        let now = wsg.actual_force.abs() >= GRIP_FORCE_N;
+        let now = wsg.actual_force.abs() >= support::GRIP_FORCE_N;
         if now != closed {
             closed = now;
             events.push(LogEvent {
@@ -77,7 +62,7 @@ fn marked_log(drop_last: bool) -> Vec<u8> {
 
 #[test]
 fn marker_messages_cut_the_demonstrations_the_gripper_cuts() {
-    let log = std::fs::read(root().join("tests/record/iiwa.lcmlog")).expect("log");
+    let log = support::committed_log();
     let config = SplitConfig::default();
     let by_gripper = record_log_with(&log, &mut reader(None), &config).expect("records");
     let by_marker =
@@ -114,7 +99,7 @@ fn a_start_without_a_stop_is_refused_naming_the_demonstration() {
 
 #[test]
 fn no_marker_message_is_nothing_recorded() {
-    let log = std::fs::read(root().join("tests/record/iiwa.lcmlog")).expect("log");
+    let log = support::committed_log();
     let err = record_log_with(&log, &mut reader(Some(MARKER)), &SplitConfig::default())
         .expect_err("no demonstration");
     assert_eq!(err.code, RecordCode::NothingRecorded, "{err}");

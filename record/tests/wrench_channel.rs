@@ -4,7 +4,7 @@
 //! D0010 at the time it does. The committed teaching log's statuses, each
 //! preceded by a wrench message this test makes (its force is the truth).
 
-use phd_record::{record_log_with, RecordCode, SplitConfig, StreamConfig, StreamReader};
+use phd_record::{record_log_with, RecordCode, SplitConfig, StreamReader};
 use phd_runtime::arm::ArmKind;
 use phd_runtime::bus::LogEvent;
 use phd_runtime::eventlog::{encode_event, read_events};
@@ -12,24 +12,10 @@ use phd_runtime::messages::{DemoSample, Message, Wrench};
 
 const CHANNEL: &str = "FT_SENSOR";
 
-fn root() -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-}
+mod support;
 
 fn reader() -> StreamReader {
-    let urdf =
-        std::fs::read_to_string(root().join("runtime/peers/models/kuka_iiwa_primitive.urdf"))
-            .expect("urdf");
-    let chain = phd_kinematics::RobotModel::from_urdf_str(&urdf, None, None).expect("chain");
-    StreamReader::new(
-        StreamConfig {
-            arm: ArmKind::Iiwa,
-            grip_force_n: 5.0,
-            wrench_channel: Some(CHANNEL.into()),
-            marker_channel: None,
-        },
-        chain,
-    )
+    support::iiwa_reader(Some(CHANNEL), None)
 }
 
 /// The sensor's force before status `k`: never what the arm's torques say.
@@ -44,7 +30,7 @@ fn truth(k: usize) -> [f64; 3] {
 
 /// The log with a wrench message before each status, except `skip`.
 fn with_wrenches(skip: std::ops::Range<usize>) -> (Vec<u8>, Vec<(i64, [f64; 3])>) {
-    let bytes = std::fs::read(root().join("tests/record/iiwa.lcmlog")).expect("log");
+    let bytes = support::committed_log();
     let mut out = Vec::new();
     let mut expected = Vec::new();
     let (mut k, mut n) = (0, 0);
