@@ -31,6 +31,5 @@ pub fn record_log_with(
     for e in &events {
         reader.message(&e.channel, &e.data)?;
     }
-    let gripper = reader.saw_gripper();
-    split(reader.samples(), gripper, split_config)
+    split(reader.samples(), reader.splits_on_events(), split_config)
 }

@@ -99,7 +99,7 @@ pub fn record_live(
             ),
         ));
     }
-    let recording = split(reader.samples(), reader.saw_gripper(), split_config)?;
+    let recording = split(reader.samples(), reader.splits_on_events(), split_config)?;
     Ok((recording, reader))
 }
 

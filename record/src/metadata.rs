@@ -70,8 +70,11 @@ pub fn csv_metadata(
 
 /// Where the force column comes from.
 fn force_note(reader: &StreamReader) -> String {
-    match reader.wrench_channel() {
-        None => "world frame, the tool's force on the workpiece, from the external joint torques: f = sign (J^T)^+ tau_ext, less bias_n when bias_removed".into(),
-        Some(channel) => format!("world frame, the tool's force on the workpiece, from the wrench channel {channel} (the newest message before each status), less bias_n when bias_removed"),
-    }
+    let from = match reader.wrench_channel() {
+        None => "the external joint torques: f = sign (J^T)^+ tau_ext".to_string(),
+        Some(channel) => {
+            format!("the wrench channel {channel} (the newest message before each status)")
+        }
+    };
+    format!("world frame, the tool's force on the workpiece, from {from}, less bias_n when bias_removed")
 }

@@ -3,7 +3,8 @@
 //! external joint torques (F = sign · (Jᵀ)⁺ τ_ext, runtime's arm module),
 //! the gripper state from the newest `lcmt_schunk_wsg_status`; or the
 //! force from a wrench channel (a force/torque sensor's `phd.wrench_t`, or
-//! `phd.demo_sample_t`), the newest message before each status. Time is the
+//! `phd.demo_sample_t`), the newest message before each status; the
+//! demonstrations marked by the gripper or a marker channel. Time is the
 //! arm's own clock (the status `utime`), never the receive time, so a log
 //! and a live stream of the same arm give the same samples.
 
@@ -104,7 +105,7 @@ impl StreamReader {
 
     /// Whether the recording holds events that split it (a gripper's
     /// status, or a marker channel); without, it is one demonstration.
-    pub fn saw_gripper(&self) -> bool {
+    pub fn splits_on_events(&self) -> bool {
         self.saw_gripper || self.config.marker_channel.is_some()
     }
 

@@ -9,12 +9,11 @@ use anyhow::{anyhow, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use phd_analysis::task::{analyze_task, Stage, SubtaskKind, TaskAnalysis, TaskOptions};
 use phd_demo::{Demonstration, Placement, PlacementOverride};
-use phd_kinematics::RobotModel;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 use super::check::{text_problems, LoadedRobot, RobotSpec, Target};
-use super::coded::{unreadable, Coded};
+use super::coded::{read_robot_model, Coded};
 use super::folder::{Demo, DemoFolder};
 use phd_compiler::diagnostics::Code;
 
@@ -163,9 +162,7 @@ impl ScriptRobot {
             target: Some(Target::Lcm),
             ..RobotSpec::default()
         })?;
-        let text = std::fs::read_to_string(urdf).map_err(|e| unreadable(urdf, &e))?;
-        let model = RobotModel::parse(&text)
-            .map_err(|e| Coded::at(Code::RobotModel, urdf, e.to_string()))?;
+        let model = read_robot_model(urdf)?;
         // A script's `robot` is an identifier; the checker compares names
         // with every other character than a letter or digit as `_`.
         let name = model

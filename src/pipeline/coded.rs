@@ -68,6 +68,19 @@ pub fn unreadable(path: &Path, e: &std::io::Error) -> anyhow::Error {
     Coded::at(Code::FileUnreadable, path, format!("cannot be read: {e}")).into()
 }
 
+/// E0404 for the robot model at `path`: it does not parse, or has no
+/// such chain.
+pub fn bad_robot_model(path: &Path, e: impl fmt::Display) -> anyhow::Error {
+    Coded::at(Code::RobotModel, path, e.to_string()).into()
+}
+
+/// The robot model (URDF) at `path`: F0006 if it cannot be read, E0404 if
+/// it does not parse.
+pub fn read_robot_model(path: &Path) -> anyhow::Result<phd_kinematics::RobotModel> {
+    let text = std::fs::read_to_string(path).map_err(|e| unreadable(path, &e))?;
+    phd_kinematics::RobotModel::parse(&text).map_err(|e| bad_robot_model(path, e))
+}
+
 /// The coded error in `err`'s chain, if any, printed as `main` prints it:
 /// a pipeline, demonstration-file or recording code first.
 pub fn coded_text(err: &anyhow::Error) -> Option<String> {

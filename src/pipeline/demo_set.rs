@@ -6,7 +6,7 @@ use super::coded::{fail, Coded};
 use super::folder::Demo;
 use anyhow::Result;
 use phd_compiler::diagnostics::Code;
-use phd_compiler::plan::{Plan, Step, Termination};
+use phd_compiler::plan::{Comparison, Plan, Step, Termination};
 use phd_demo::Demonstration;
 use std::path::Path;
 
@@ -197,7 +197,13 @@ fn threshold_margins_n(plan: &Plan) -> Vec<(String, f64)> {
             continue;
         };
         for t in &s.until {
-            if let Termination::Force { threshold_n, .. } = t {
+            // A rising threshold: the steady state below it, the transition above.
+            if let Termination::Force {
+                threshold_n,
+                comparison: Comparison::Above | Comparison::AtLeast,
+                ..
+            } = t
+            {
                 let margin = (threshold_n - steady).min(transition - threshold_n);
                 margins.push((s.name.clone(), margin));
             }

@@ -22,7 +22,7 @@ use phd_runtime::arm::{ArmConfig, ArmDriver, ArmKind};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 
-use super::coded::{bad_argument, fail, Coded};
+use super::coded::{bad_argument, bad_robot_model, fail, read_robot_model, unreadable, Coded};
 use super::drake_peer::{failed, PeerArm, PeerRun, PipePeer};
 use super::evaluate::{prepare, Evaluated, SimOptions};
 use super::scene::{scene_at, ArmModel};
@@ -83,8 +83,7 @@ impl TrialSetup<'_> {
         trial: impl FnOnce(&mut ArmDriver, &mut PipePeer) -> Result<TrialRecord, ArmLinkError>,
     ) -> Result<TrialRecord> {
         let urdf = self.drake.arm.model();
-        let peer_model = RobotModel::parse(&std::fs::read_to_string(&urdf)?)
-            .map_err(|e| Coded::at(Code::RobotModel, &urdf, e.to_string()))?;
+        let peer_model = read_robot_model(&urdf)?;
         let robot = ArmModel {
             urdf: &urdf,
             model: &peer_model,
@@ -164,10 +163,9 @@ pub fn run(
     progress: &(dyn Fn(Method) + Sync),
 ) -> Result<Evaluated> {
     let urdf = drake.urdf.clone().unwrap_or_else(|| drake.arm.model());
-    let urdf_text =
-        std::fs::read_to_string(&urdf).with_context(|| format!("reading {}", urdf.display()))?;
-    let model = RobotModel::parse(&urdf_text)
-        .map_err(|e| Coded::at(Code::RobotModel, &urdf, e.to_string()))?;
+    // The text too: the arm driver is made from it for every trial.
+    let urdf_text = std::fs::read_to_string(&urdf).map_err(|e| unreadable(&urdf, &e))?;
+    let model = RobotModel::parse(&urdf_text).map_err(|e| bad_robot_model(&urdf, e))?;
     validate(opts, &model, plan)?;
     let prepared = prepare(opts, plan)?;
     let scratch = tempfile::tempdir().context("a scratch directory for the scenes")?;

@@ -2,7 +2,7 @@
 //! (for the workspace envelope the executor enforces) and an executor id
 //! for the control handshake.
 
-use super::coded::fail;
+use super::coded::{bad_robot_model, fail};
 use anyhow::Result;
 use nalgebra::Vector3;
 use phd_compiler::diagnostics::Code;
@@ -22,13 +22,7 @@ pub fn reach_of(
     let text = std::fs::read_to_string(urdf)
         .map_err(|e| crate::pipeline::coded::unreadable(urdf.as_ref(), &e))?;
     let chain = RobotModel::from_urdf_str(&text, base, tip)
-        .map_err(|e| {
-            crate::pipeline::coded::Coded::at(
-                phd_compiler::diagnostics::Code::RobotModel,
-                urdf,
-                e.to_string(),
-            )
-        })?
+        .map_err(|e| bad_robot_model(urdf, e))?
         .with_tool_offset_mm(tool_offset_mm);
     if chain.joints().is_empty() {
         return fail(

@@ -4,7 +4,7 @@
 //! values that put the tool at the task's start, pointing down, by this
 //! project's inverse kinematics of the URDF the peer simulates.
 
-use super::coded::fail;
+use super::coded::{bad_robot_model, fail, read_robot_model};
 use anyhow::Result;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use phd_compiler::diagnostics::Code;
@@ -52,15 +52,7 @@ pub struct SceneRequest<'a> {
 /// The scene of `request`.
 pub fn export(request: &SceneRequest) -> Result<SceneFile> {
     let (world, _) = crate::pipeline::world::resolve(request.world)?;
-    let text = std::fs::read_to_string(request.urdf)
-        .map_err(|e| crate::pipeline::coded::unreadable(request.urdf.as_ref(), &e))?;
-    let model = RobotModel::parse(&text).map_err(|e| {
-        crate::pipeline::coded::Coded::at(
-            phd_compiler::diagnostics::Code::RobotModel,
-            request.urdf,
-            e.to_string(),
-        )
-    })?;
+    let model = read_robot_model(request.urdf)?;
     let mut cell = Cell::of(world);
     cell.placement = request
         .placement
@@ -99,13 +91,9 @@ pub fn scene_at(
 
 fn start(request: &ArmModel, scene: &SceneExport) -> Result<RobotStart> {
     let model = request.model;
-    let chain = model.chain(request.base, request.tip).map_err(|e| {
-        crate::pipeline::coded::Coded::at(
-            phd_compiler::diagnostics::Code::RobotModel,
-            request.urdf,
-            e.to_string(),
-        )
-    })?;
+    let chain = model
+        .chain(request.base, request.tip)
+        .map_err(|e| bad_robot_model(request.urdf, e))?;
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let pose = Isometry3::from_parts(Translation3::from(Vector3::from(scene.start_mm)), down);
     let q = match chain.inverse_kinematics(&IkTarget::pose_mm(&pose), &IkOptions::default()) {

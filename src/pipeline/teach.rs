@@ -22,9 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use super::coded::Coded;
 use super::scene::{scene_at, ArmModel};
-use phd_compiler::diagnostics::Code;
 
 /// The hand's damping, N s/mm: with the nominal 1 N/mm and the few kg the
 /// iiwa's tool point moves like, a damping ratio near 0.7 (a human arm's
@@ -370,10 +368,7 @@ pub struct Taught {
 /// scenes, and `teach.json` ([`TeachLog`]: when each began on the arm's
 /// clock). The arm's own stream is for `phd record`.
 pub fn teach(request: &TeachRequest) -> Result<Taught> {
-    let text = std::fs::read_to_string(request.urdf)
-        .with_context(|| format!("reading {}", request.urdf.display()))?;
-    let model = phd_kinematics::RobotModel::parse(&text)
-        .map_err(|e| Coded::at(Code::RobotModel, request.urdf, e.to_string()))?;
+    let model = super::coded::read_robot_model(request.urdf)?;
     let world = request.world;
     let placement = request
         .placement
